@@ -1,0 +1,57 @@
+#include <pybind11/stl.h>
+
+#include "bindings/bindings.h"
+#include "io/image_output.h"
+#include "render/renderer.h"
+
+namespace py = pybind11;
+
+namespace furrow {
+
+void bindRender(py::module_& m) {
+  m.def(
+      "render",
+      [](const Scene& scene, int width, int height, int spp, uint64_t seed, int threads,
+         bool progress) {
+        if (width <= 0 || height <= 0 || width > 65536 || height > 65536)
+          throw py::value_error("resolution must be between 1 and 65536 pixels per side");
+        if (spp <= 0 || spp > 65536) throw py::value_error("spp must be between 1 and 65536");
+        RenderSettings s{width, height, spp, seed, threads, progress};
+        RenderResult r;
+        {
+          py::gil_scoped_release release;
+          r = render(scene, s);
+        }
+        py::array_t<float> img({height, width, 4});
+        std::copy(r.rgba.begin(), r.rgba.end(), img.mutable_data());
+        py::dict stats;
+        stats["render_seconds"] = r.renderSeconds;
+        stats["threads"] = r.threads;
+        py::dict counters;
+        counters["primary_rays"] = r.counters.primaryRays;
+        counters["hits"] = r.counters.hits;
+        counters["shadow_rays"] = r.counters.shadowRays;
+        stats["counters"] = counters;
+        py::dict mem;
+        mem["scene"] = r.sceneBytes;
+        mem["bvh"] = r.bvhBytes;
+        stats["memory_bytes"] = mem;
+        return py::make_tuple(img, stats);
+      },
+      py::arg("scene"), py::arg("width"), py::arg("height"), py::arg("spp") = 1,
+      py::arg("seed") = 0, py::arg("threads") = 0, py::arg("progress") = false,
+      "Render; returns (rgba float32 array of shape (H, W, 4), stats dict)");
+  m.def(
+      "write_image",
+      [](const std::string& path, const FloatArray& rgba) {
+        if (rgba.ndim() != 3 || rgba.shape(2) != 4)
+          throw py::value_error("write_image: expected an (H, W, 4) array");
+        const int h = int(rgba.shape(0)), w = int(rgba.shape(1));
+        py::gil_scoped_release release;
+        writeImage(path, rgba.data(), w, h);
+      },
+      py::arg("path"), py::arg("rgba"),
+      "Write .exr (float RGBA) or .png (sRGB 8-bit) atomically");
+}
+
+}  // namespace furrow

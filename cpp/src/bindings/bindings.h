@@ -1,0 +1,27 @@
+#pragma once
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include <string>
+#include <vector>
+
+namespace furrow {
+
+void bindScene(pybind11::module_& m);
+void bindRender(pybind11::module_& m);
+
+using FloatArray = pybind11::array_t<float, pybind11::array::c_style | pybind11::array::forcecast>;
+using UIntArray = pybind11::array_t<uint32_t, pybind11::array::c_style | pybind11::array::forcecast>;
+
+// Copies a numpy array into a vector after checking its total size is a
+// multiple of `group` (e.g. 3 floats per point); throws ValueError naming it.
+template <class T, class A>
+std::vector<T> toVector(const A& a, size_t group, const char* name) {
+  const size_t n = size_t(a.size());
+  if (n % group != 0)
+    throw pybind11::value_error(std::string(name) + ": size " + std::to_string(n) +
+                                " is not a multiple of " + std::to_string(group));
+  return std::vector<T>(a.data(), a.data() + n);
+}
+
+}  // namespace furrow

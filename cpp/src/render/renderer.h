@@ -1,0 +1,36 @@
+// Parallel tiled rendering of a Scene: primary rays, footprints, shading.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "scene/scene.h"
+
+namespace furrow {
+
+struct RenderSettings {
+  int width = 512, height = 512;
+  int spp = 1;          // 1 = the pixel centre, footprint = the whole pixel
+  uint64_t seed = 0;
+  int threads = 0;      // 0 = all cores
+  bool progress = false;
+};
+
+struct RenderCounters {
+  uint64_t primaryRays = 0;
+  uint64_t hits = 0;
+  uint64_t shadowRays = 0;
+};
+
+struct RenderResult {
+  int width = 0, height = 0;
+  std::vector<float> rgba;  // linear, row-major from the top-left pixel
+  RenderCounters counters;
+  double renderSeconds = 0;  // scene build (BVH) to finished image
+  size_t sceneBytes = 0, bvhBytes = 0;
+  int threads = 0;
+};
+
+RenderResult render(const Scene& scene, const RenderSettings& settings);
+
+}  // namespace furrow

@@ -1,0 +1,89 @@
+"""The furrow command line: render, validate, author (in the spirit of
+usdrecord / husk). Every error is one line on stderr and an exit code:
+0 success, 1 invalid data or arguments, 2 a file that cannot be read."""
+import argparse
+import sys
+
+from .errors import EXIT_INVALID, FurrowError
+
+_RENDER_HELP = """\
+Render a USD stage with the furrow groove renderer.
+
+The camera and resolution default to the stage's UsdRenderSettings prim,
+else the first UsdGeomCamera and 512x512. --spp 1 traces one ray through
+the pixel centre whose footprint is the whole pixel; larger counts are
+stratified over the pixel (box filter). Outputs: .exr is linear 32-bit
+float RGBA, .png an sRGB 8-bit preview; every file is written to a
+temporary name and renamed when complete."""
+
+
+def _add_render_parser(sub):
+    p = sub.add_parser("render", help="render a stage to .exr/.png",
+                       description=_RENDER_HELP,
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("stage", metavar="STAGE", help="USD stage to render (.usda/.usdc/.usd)")
+    p.add_argument("-o", "--output", action="append", required=True, metavar="OUT",
+                   help="output image (.exr or .png); repeat for several formats")
+    p.add_argument("--camera", metavar="PRIM_PATH", help="camera prim (default: settings, "
+                   "else the first camera)")
+    p.add_argument("--res", nargs=2, type=int, metavar=("W", "H"), help="resolution in pixels")
+    p.add_argument("--spp", type=int, default=1, help="samples per pixel (default 1)")
+    p.add_argument("--frame", type=float, metavar="TIME",
+                   help="time code to render (default: the stage's earliest time)")
+    p.add_argument("--threads", type=int, default=0, help="worker threads (default: all cores)")
+    p.add_argument("--seed", type=int, default=0, help="random seed (default 0); renders are "
+                   "identical for a given seed whatever the thread count")
+    p.add_argument("--method", choices=["grooves", "geometry"], default="grooves",
+                   help="grooves: the paper's per-footprint algorithm (default); geometry: "
+                   "grooves built as triangles, the reference")
+    p.add_argument("--stats", metavar="FILE.json", help="write render statistics as JSON")
+    p.set_defaults(func=_run_render)
+
+
+def _run_render(args) -> int:
+    from .render import RenderRequest, render
+    req = RenderRequest(
+        stage=args.stage, outputs=args.output, camera=args.camera,
+        resolution=tuple(args.res) if args.res else None, spp=args.spp, frame=args.frame,
+        threads=args.threads, seed=args.seed, method=args.method, stats=args.stats,
+        progress=sys.stderr.isatty())
+    outcome = render(req)
+    st = outcome.stats
+    print(f"furrow render: {', '.join(args.output)} ({st['resolution'][0]}x"
+          f"{st['resolution'][1]}, {st['spp']} spp, {st['render_seconds']:.3f} s)",
+          file=sys.stderr)
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    from .cli_author import add_author_parser
+    from .cli_validate import add_validate_parser
+    parser = argparse.ArgumentParser(
+        prog="furrow",
+        description="Grooves, scratches, tiles and engravings that render correctly at every "
+                    "scale, straight from USD (Bosch et al.).")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    _add_render_parser(sub)
+    add_validate_parser(sub)
+    add_author_parser(sub)
+    return parser
+
+
+def main(argv=None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except FurrowError as e:
+        print(f"furrow {args.command}: error: {e}", file=sys.stderr)
+        return e.exit_code
+    except KeyboardInterrupt:
+        print(f"furrow {args.command}: interrupted", file=sys.stderr)
+        return 130
+    except (ValueError, RuntimeError, OSError) as e:  # from the core or the file system
+        print(f"furrow {args.command}: error: {e}", file=sys.stderr)
+        return EXIT_INVALID
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,110 @@
+"""UsdGeomMesh -> world-space triangles with corner-expanded primvars.
+
+Polygons are fan-triangulated; every primvar (normals, the UV primvar) of
+any interpolation (constant, uniform, vertex, varying, faceVarying; indexed
+or not) is expanded to the three corners of each triangle, so the C++ core
+sees one layout only. Subdivision surfaces render as their control cage.
+"""
+from dataclasses import dataclass
+
+import numpy as np
+from pxr import Gf, UsdGeom
+
+from ..errors import FurrowError
+
+
+@dataclass
+class MeshData:
+    points: np.ndarray    # (N, 3) float32, world space
+    indices: np.ndarray   # (T, 3) uint32 into points
+    normals: np.ndarray   # (T, 3, 3) float32 world corner normals, or (0,)
+    uvs: np.ndarray       # (T, 3, 2) float32 corner UVs, or (0,)
+
+
+def _fan(counts: np.ndarray):
+    """Face-vertex index (T, 3) and face index (T,) of each fan triangle."""
+    counts = counts.astype(np.int64)
+    starts = np.concatenate([[0], np.cumsum(counts)[:-1]])
+    ntri = np.maximum(counts - 2, 0)
+    face = np.repeat(np.arange(len(counts)), ntri)
+    # k-th triangle of a face: (start, start + k + 1, start + k + 2)
+    k = np.arange(ntri.sum()) - np.repeat(np.cumsum(ntri) - ntri, ntri)
+    s = starts[face]
+    return np.stack([s, s + k + 1, s + k + 2], axis=1), face
+
+
+def _expand(values, interpolation, tri_fv, tri_face, fvi, what, prim):
+    """Expand primvar values to triangle corners (T, 3, dim)."""
+    values = np.asarray(values, dtype=np.float64)
+    if values.ndim == 1:
+        values = values[:, None]
+    if interpolation == UsdGeom.Tokens.constant:
+        idx = np.zeros_like(tri_fv)
+    elif interpolation == UsdGeom.Tokens.uniform:
+        idx = np.repeat(tri_face[:, None], 3, axis=1)
+    elif interpolation in (UsdGeom.Tokens.vertex, UsdGeom.Tokens.varying):
+        idx = fvi[tri_fv]
+    elif interpolation == UsdGeom.Tokens.faceVarying:
+        idx = tri_fv
+    else:
+        raise FurrowError(f"unknown interpolation '{interpolation}'", prim=prim, prop=what)
+    if len(idx) and (idx.max() >= len(values)):
+        raise FurrowError(
+            f"{len(values)} values are too few for {interpolation} interpolation",
+            prim=prim, prop=what)
+    return values[idx]
+
+
+def _world(matrix: Gf.Matrix4d):
+    m = np.array(matrix, dtype=np.float64)  # row-vector convention: p' = p @ m
+    return m[:3, :3], m[3, :3]
+
+
+def translate_mesh(mesh: UsdGeom.Mesh, time, xform_cache, uv_primvar="st") -> MeshData:
+    """Read, triangulate and transform one mesh at `time`."""
+    prim = mesh.GetPrim()
+    path = str(prim.GetPath())
+    pts = mesh.GetPointsAttr().Get(time)
+    counts = mesh.GetFaceVertexCountsAttr().Get(time)
+    fvi = mesh.GetFaceVertexIndicesAttr().Get(time)
+    if pts is None or counts is None or fvi is None:
+        raise FurrowError("mesh needs points, faceVertexCounts and faceVertexIndices",
+                          prim=path)
+    pts = np.asarray(pts, dtype=np.float64).reshape(-1, 3)
+    counts = np.asarray(counts, dtype=np.int64)
+    fvi = np.asarray(fvi, dtype=np.int64)
+    if counts.sum() != len(fvi) or (counts < 0).any():
+        raise FurrowError("faceVertexCounts does not match faceVertexIndices", prim=path,
+                          prop="faceVertexCounts")
+    if len(fvi) and (fvi.min() < 0 or fvi.max() >= len(pts)):
+        raise FurrowError("faceVertexIndices out of range of points", prim=path,
+                          prop="faceVertexIndices")
+    if not np.isfinite(pts).all():
+        raise FurrowError("non-finite point coordinates", prim=path, prop="points")
+    tri_fv, tri_face = _fan(counts)
+    rot, trans = _world(xform_cache.GetLocalToWorldTransform(prim))
+    world = pts @ rot + trans
+    indices = fvi[tri_fv].astype(np.uint32)
+
+    normals = np.zeros((0,), np.float32)
+    pv_api = UsdGeom.PrimvarsAPI(prim)
+    pv_n = pv_api.GetPrimvar("normals")
+    if pv_n and pv_n.HasAuthoredValue():
+        nvals, ninterp = pv_n.ComputeFlattened(time), pv_n.GetInterpolation()
+    else:
+        nvals, ninterp = mesh.GetNormalsAttr().Get(time), mesh.GetNormalsInterpolation()
+    if nvals is not None and len(nvals):
+        n = _expand(nvals, ninterp, tri_fv, tri_face, fvi, "normals", path)
+        inv_t = np.linalg.inv(rot).T  # normals transform by the inverse transpose
+        normals = (n @ inv_t).astype(np.float32)
+
+    uvs = np.zeros((0,), np.float32)
+    pv_uv = pv_api.GetPrimvar(uv_primvar)
+    if pv_uv and pv_uv.HasAuthoredValue():
+        uv = _expand(pv_uv.ComputeFlattened(time), pv_uv.GetInterpolation(), tri_fv, tri_face,
+                     fvi, f"primvars:{uv_primvar}", path)
+        if uv.shape[-1] != 2:
+            raise FurrowError("UV primvar must have 2 components", prim=path,
+                              prop=f"primvars:{uv_primvar}")
+        uvs = uv.astype(np.float32)
+    return MeshData(world.astype(np.float32), indices, normals, uvs)

@@ -1,0 +1,97 @@
+"""Walk a stage once and translate each prim family with its adapter.
+
+The delegate owns the mapping from prims to core objects (materials by path,
+meshes in traversal order), which is what an incremental re-sync would
+update later. Only prims that are imageable, visible at the render time and
+not of purpose proxy/guide are rendered.
+"""
+from dataclasses import dataclass, field
+
+from pxr import Usd, UsdGeom
+
+from .. import _core
+from ..errors import FurrowError
+from .camera_adapter import CameraData, translate_camera
+from .light_adapter import ADAPTERS as LIGHT_ADAPTERS
+from .material_adapter import MaterialTable
+from .mesh_adapter import translate_mesh
+from .render_settings_adapter import find_render_settings
+
+DEFAULT_RESOLUTION = (512, 512)
+
+
+@dataclass
+class TranslatedScene:
+    core: object                 # furrow._core.Scene
+    camera: CameraData
+    camera_path: str
+    resolution: tuple
+    mesh_paths: list = field(default_factory=list)
+    light_paths: list = field(default_factory=list)
+
+
+class SceneDelegate:
+    def __init__(self, stage: Usd.Stage, time=Usd.TimeCode.EarliestTime()):
+        self.stage = stage
+        self.time = time
+        self.xform_cache = UsdGeom.XformCache(time)
+        self.settings = find_render_settings(stage)
+
+    # -- camera and resolution -------------------------------------------------
+    def _camera_prim(self, camera_path):
+        path = camera_path or self.settings.camera_path
+        if path:
+            prim = self.stage.GetPrimAtPath(path)
+            if not prim or not prim.IsA(UsdGeom.Camera):
+                raise FurrowError("is not a UsdGeomCamera prim", prim=path)
+            return prim
+        prim = next((p for p in self.stage.Traverse() if p.IsA(UsdGeom.Camera)), None)
+        if prim is None:
+            raise FurrowError("the stage has no camera; add a UsdGeomCamera or pass --camera")
+        return prim
+
+    def _resolution(self, resolution):
+        res = tuple(resolution or self.settings.resolution or DEFAULT_RESOLUTION)
+        if len(res) != 2 or min(res) < 1:
+            raise FurrowError(f"invalid resolution {res}")
+        return res
+
+    # -- geometry, lights, materials -------------------------------------------
+    def _renderable(self, prim) -> bool:
+        img = UsdGeom.Imageable(prim)
+        if img.ComputeVisibility(self.time) == UsdGeom.Tokens.invisible:
+            return False
+        return img.ComputePurpose() not in (UsdGeom.Tokens.proxy, UsdGeom.Tokens.guide)
+
+    def translate(self, camera_path=None, resolution=None) -> TranslatedScene:
+        core = _core.Scene()
+        res = self._resolution(resolution)
+        cam_prim = self._camera_prim(camera_path)
+        cam = translate_camera(UsdGeom.Camera(cam_prim), self.time, *res)
+        core.set_camera(cam.cam_to_world, cam.orthographic, list(cam.window), cam.near, cam.far)
+        out = TranslatedScene(core, cam, str(cam_prim.GetPath()), res)
+        materials = MaterialTable(core)
+        for prim in self.stage.Traverse():
+            if prim.IsA(UsdGeom.Mesh):
+                if not self._renderable(prim):
+                    continue
+                self._add_mesh(core, prim, materials)
+                out.mesh_paths.append(str(prim.GetPath()))
+            elif prim.GetTypeName() in LIGHT_ADAPTERS:
+                LIGHT_ADAPTERS[prim.GetTypeName()](core, prim, self.time, self.xform_cache)
+                out.light_paths.append(str(prim.GetPath()))
+        return out
+
+    def _add_mesh(self, core, prim, materials: MaterialTable):
+        try:
+            data = translate_mesh(UsdGeom.Mesh(prim), self.time, self.xform_cache,
+                                  self._uv_primvar(prim))
+        except FurrowError as e:
+            e.file = e.file or self.stage.GetRootLayer().identifier
+            raise
+        core.add_mesh(data.points, data.indices, data.normals, data.uvs,
+                      material=materials.bound_to(prim))
+
+    def _uv_primvar(self, prim) -> str:
+        attr = prim.GetAttribute("groove:uvPrimvar")
+        return (attr.Get() if attr and attr.HasValue() else None) or "st"

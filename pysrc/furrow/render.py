@@ -1,0 +1,93 @@
+"""furrow render: stage in, image files and statistics out.
+
+Pipeline: open the stage, translate it with the scene delegate (load
+seconds), render in the C++ core (render seconds: from the start of the
+BVH and groove data build to the finished image in memory), then write
+every output atomically.
+"""
+import pathlib
+import sys
+import time
+from dataclasses import dataclass, field
+from typing import Optional
+
+from pxr import Usd
+
+from . import _core
+from .delegate import SceneDelegate
+from .errors import EXIT_UNREADABLE, FurrowError
+from .stage_io import open_stage, write_json_atomic
+
+IMAGE_EXTENSIONS = {".exr", ".png", ".jpg", ".jpeg", ".tif", ".tiff"}
+
+
+@dataclass
+class RenderRequest:
+    stage: str
+    outputs: list
+    camera: Optional[str] = None
+    resolution: Optional[tuple] = None
+    spp: int = 1
+    frame: Optional[float] = None
+    threads: int = 0
+    seed: int = 0
+    method: str = "grooves"
+    stats: Optional[str] = None
+    progress: bool = False
+
+
+@dataclass
+class RenderOutcome:
+    image: object
+    stats: dict = field(default_factory=dict)
+
+
+def _check_outputs(outputs):
+    for out in outputs:
+        p = pathlib.Path(out)
+        if p.suffix.lower() not in IMAGE_EXTENSIONS:
+            raise FurrowError(f"unsupported image format '{p.suffix}' (use .exr or .png)",
+                              file=out)
+        if not p.parent.is_dir() and str(p.parent) not in ("", "."):
+            raise FurrowError("output folder does not exist", file=out,
+                              exit_code=EXIT_UNREADABLE)
+
+
+def render(req: RenderRequest) -> RenderOutcome:
+    if req.method != "grooves":
+        raise FurrowError(f"--method {req.method} is not available yet", exit_code=EXIT_UNREADABLE)
+    if req.spp < 1:
+        raise FurrowError("--spp must be at least 1")
+    _check_outputs(req.outputs)
+    t0 = time.perf_counter()
+    stage = open_stage(req.stage)
+    tc = Usd.TimeCode(req.frame) if req.frame is not None else Usd.TimeCode.EarliestTime()
+    try:
+        scene = SceneDelegate(stage, tc).translate(req.camera, req.resolution)
+    except FurrowError as e:
+        e.file = e.file or req.stage
+        raise
+    load_seconds = time.perf_counter() - t0
+    w, h = scene.resolution
+    image, core_stats = _core.render(scene.core, w, h, spp=req.spp, seed=req.seed,
+                                     threads=req.threads, progress=req.progress)
+    stats = {
+        "render_seconds": core_stats["render_seconds"],
+        "load_seconds": load_seconds,
+        "threads": core_stats["threads"],
+        "spp": req.spp,
+        "resolution": [w, h],
+        "method": req.method,
+        "camera": scene.camera_path,
+        "effects": {},
+        "counters": core_stats["counters"],
+        "memory_bytes": core_stats["memory_bytes"],
+    }
+    for out in req.outputs:
+        try:
+            _core.write_image(out, image)
+        except RuntimeError as e:
+            raise FurrowError(str(e), file=out, exit_code=EXIT_UNREADABLE) from None
+    if req.stats:
+        write_json_atomic(req.stats, stats)
+    return RenderOutcome(image, stats)

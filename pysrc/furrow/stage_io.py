@@ -1,0 +1,48 @@
+"""Opening stages and writing small files, with errors users can act on."""
+import json
+import os
+import pathlib
+import tempfile
+
+from pxr import Sdf, Tf, Usd
+
+from .errors import EXIT_UNREADABLE, FurrowError
+
+
+def open_stage(path) -> Usd.Stage:
+    """Open a stage or raise FurrowError(exit 2) naming the file."""
+    p = pathlib.Path(path)
+    if not p.is_file():
+        raise FurrowError("no such file" if not p.exists() else "not a file", file=str(path),
+                          exit_code=EXIT_UNREADABLE)
+    try:
+        layer = Sdf.Layer.FindOrOpen(str(p))
+        stage = Usd.Stage.Open(layer) if layer else None
+    except Tf.ErrorException as e:
+        raise FurrowError(f"cannot be parsed as USD ({_parser_message(e)})",
+                          file=str(path), exit_code=EXIT_UNREADABLE) from None
+    if stage is None:
+        raise FurrowError("cannot be opened as USD", file=str(path), exit_code=EXIT_UNREADABLE)
+    return stage
+
+
+def _parser_message(err: Exception) -> str:
+    """The useful tail of a USD parser error ('file:line:col: Expected ...')."""
+    text = str(err).strip()
+    tail = text.rsplit(" : ", 1)[-1].strip().strip("'")
+    return tail or text
+
+
+def write_json_atomic(path, data) -> None:
+    """Write JSON to a sibling temporary file, then rename it into place."""
+    path = pathlib.Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent or ".")
+    try:
+        with os.fdopen(fd, "w") as f:
+            json.dump(data, f, indent=2, sort_keys=True)
+            f.write("\n")
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise

@@ -1,0 +1,369 @@
+"""furrow's validation rules: pure checks of one prim, returning findings.
+
+Each Rule names the schema it applies to and a check(prim) -> [Finding].
+Checks read values at the default time, never raise on well-typed data and
+leave NaN/inf to furrow:FiniteValues, so that each defect is reported by
+exactly one rule. registry.py turns every rule into a UsdValidation
+validator named rule.id ("furrow:" + rule.name).
+"""
+import math
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+from pxr import Tf, Usd, UsdGeom
+
+from .checks import (array_length, bad_targets, index_range, name_entries,
+                     non_finite, read_array, target_count)
+from .finding import Finding
+
+PREFIX = "furrow:"
+EFFECTS = ("masking", "shadowing", "peaks", "intersections", "ends",
+           "indirect", "transmission")
+
+
+def _type(schema: str) -> Tf.Type:
+    """The TfType of a schema identifier such as "GrooveProfile"."""
+    return Usd.SchemaRegistry.GetTypeFromName(schema)
+
+
+@dataclass(frozen=True)
+class Rule:
+    """One validation rule; registered as one UsdValidation validator.
+
+    schemas: identifiers of the schemas (typed or applied API) whose prims
+        the rule checks. error: the UsdValidation error name of its findings.
+    doc: what the rule requires. fix: one-line repair, shown per finding.
+    """
+
+    name: str
+    schemas: tuple
+    error: str
+    doc: str
+    fix: str
+    check: Callable[[Usd.Prim], list]
+
+    @property
+    def id(self) -> str:
+        """Validator name and rule id, e.g. "furrow:ProfilePointCount"."""
+        return PREFIX + self.name
+
+    def type_names(self) -> list[str]:
+        """TfType names of the schemas, as UsdValidation schemaTypes wants."""
+        return [_type(schema).typeName for schema in self.schemas]
+
+    def applies_to(self, prim: Usd.Prim) -> bool:
+        """True when prim is of (or has applied) one of the rule's schemas."""
+        registry = Usd.SchemaRegistry()
+        return any(
+            prim.HasAPI(t) if registry.IsAppliedAPISchema(t) else prim.IsA(t)
+            for t in map(_type, self.schemas))
+
+
+# --- GrooveProfile ---------------------------------------------------------
+
+def _profile_points(prim: Usd.Prim) -> np.ndarray:
+    return read_array(prim, "points", np.float64, width=2)
+
+
+def check_point_count(prim: Usd.Prim) -> list[Finding]:
+    """A profile needs at least 2 points."""
+    count = len(_profile_points(prim))
+    if count >= 2:
+        return []
+    return [Finding("points", f"has {count} point(s); a profile needs at least 2")]
+
+
+def check_endpoint_heights(prim: Usd.Prim) -> list[Finding]:
+    """The first and last points lie on the surface (w = 0)."""
+    points = _profile_points(prim)
+    if not len(points):
+        return []
+    ends = np.unique([0, len(points) - 1])
+    heights = points[ends, 1]
+    bad = np.isfinite(heights) & (heights != 0)
+    if not bad.any():
+        return []
+    values = ", ".join(f"points[{i}].w = {w:g}"
+                       for i, w in zip(ends[bad], heights[bad]))
+    return [Finding("points", f"{values}; the end heights must be 0")]
+
+
+def check_non_decreasing_b(prim: Usd.Prim) -> list[Finding]:
+    """b never decreases from one profile point to the next."""
+    b = _profile_points(prim)[:, 0]
+    decreasing = np.concatenate(([False], np.diff(b) < 0))
+    if not decreasing.any():
+        return []
+    return [Finding("points", f"b decreases at {name_entries(decreasing, 'points')}")]
+
+
+_FLOAT_ARRAYS = (("points", 2), ("scales", 1))
+
+
+def check_finite(prim: Usd.Prim) -> list[Finding]:
+    """Float arrays (points, scales) hold no NaN or infinity."""
+    return [finding for name, width in _FLOAT_ARRAYS if prim.HasAttribute(name)
+            for finding in non_finite(prim, name, width)]
+
+
+def check_facet_material_indices(prim: Usd.Prim) -> list[Finding]:
+    """One index per facet, each -1 or an index into materials."""
+    name = "facetMaterialIndices"
+    indices = read_array(prim, name, np.int64)
+    if not len(indices):
+        return []
+    facets = max(len(_profile_points(prim)) - 1, 0)
+    findings = [] if len(indices) == facets else [Finding(
+        name, f"has {len(indices)} entries but the profile has {facets} "
+              "facet(s) (len(points) - 1)")]
+    materials = target_count(prim, "materials")
+    return findings + index_range(name, indices, -1, materials, "materials")
+
+
+def check_material_targets(prim: Usd.Prim) -> list[Finding]:
+    """Every materials target is an existing UsdShade Material."""
+    return bad_targets(prim, "materials", _type("Material"))
+
+
+# --- GrooveSet -------------------------------------------------------------
+
+def _vertex_counts(prim: Usd.Prim) -> np.ndarray:
+    return read_array(prim, "curveVertexCounts", np.int64)
+
+
+def check_counts_sum(prim: Usd.Prim) -> list[Finding]:
+    """curveVertexCounts sums to the number of points."""
+    total = int(_vertex_counts(prim).sum())
+    points = array_length(prim, "points")
+    if total == points:
+        return []
+    return [Finding("curveVertexCounts",
+                    f"sums to {total} but points has {points} entries")]
+
+
+# (type, wrap) -> (minimum count, step, offset, requirement): a valid count
+# is >= minimum with (count - offset) % step == 0.
+_PATH_SHAPES = {
+    ("linear", "nonperiodic"): (2, 1, 0, "at least 2"),
+    ("linear", "periodic"): (2, 1, 0, "at least 2"),
+    ("bezier", "nonperiodic"): (4, 3, 1, "3n+1 (n >= 1)"),
+    ("bezier", "periodic"): (3, 3, 0, "3n (n >= 1)"),
+}
+
+
+def check_counts_per_path(prim: Usd.Prim) -> list[Finding]:
+    """Each path has a vertex count its type and wrap allow."""
+    kind = (prim.GetAttribute("type").Get(), prim.GetAttribute("wrap").Get())
+    if kind not in _PATH_SHAPES:
+        return []  # unknown tokens: furrow:AllowedTokens reports them
+    minimum, step, offset, requirement = _PATH_SHAPES[kind]
+    counts = _vertex_counts(prim)
+    bad = (counts < minimum) | ((counts - offset) % step != 0)
+    if not bad.any():
+        return []
+    return [Finding("curveVertexCounts",
+                    f"{name_entries(bad, 'curveVertexCounts')}: a {kind[1]} "
+                    f"{kind[0]} path needs {requirement} vertices")]
+
+
+def check_profile_indices(prim: Usd.Prim) -> list[Finding]:
+    """No, one, or one-per-path profile indices, each into profiles."""
+    name = "profileIndices"
+    indices = read_array(prim, name, np.int64)
+    paths = array_length(prim, "curveVertexCounts")
+    findings = [] if len(indices) in (0, 1, paths) else [Finding(
+        name, f"has {len(indices)} entries; expected 0, 1 or one per path "
+              f"({paths})")]
+    profiles = target_count(prim, "profiles")
+    if profiles:  # without targets furrow:ProfilesPresent reports the set
+        findings += index_range(name, indices, 0, profiles, "profiles")
+    return findings
+
+
+def check_profiles_present(prim: Usd.Prim) -> list[Finding]:
+    """A set with paths targets at least one profile."""
+    paths = array_length(prim, "curveVertexCounts")
+    if not paths or target_count(prim, "profiles"):
+        return []
+    return [Finding("profiles", f"has no targets but the set has {paths} path(s)")]
+
+
+def check_profile_targets(prim: Usd.Prim) -> list[Finding]:
+    """Every profiles target is an existing GrooveProfile."""
+    return bad_targets(prim, "profiles", _type("GrooveProfile"))
+
+
+def check_scales(prim: Usd.Prim) -> list[Finding]:
+    """No scales, or one scale >= 0 per path vertex."""
+    scales = read_array(prim, "scales", np.float64)
+    if not len(scales):
+        return []
+    vertices = array_length(prim, "points")
+    findings = [] if len(scales) == vertices else [Finding(
+        "scales", f"has {len(scales)} entries but points has {vertices}")]
+    negative = np.isfinite(scales) & (scales < 0)
+    if negative.any():
+        findings.append(Finding(
+            "scales", f"negative at {name_entries(negative, 'scales')}"))
+    return findings
+
+
+# --- tokens ----------------------------------------------------------------
+
+_TOKEN_ATTRS = ("type", "wrap", "groove:uvWrap")
+
+
+def check_allowed_tokens(prim: Usd.Prim) -> list[Finding]:
+    """type, wrap and groove:uvWrap hold one of their schema's allowedTokens."""
+    findings = []
+    for attr in filter(None, map(prim.GetAttribute, _TOKEN_ATTRS)):
+        allowed = list(attr.GetMetadata("allowedTokens") or [])
+        value = attr.Get()
+        if value not in allowed:
+            findings.append(Finding(attr.GetName(), f"is '{value}'; allowed: "
+                                                    + ", ".join(allowed)))
+    return findings
+
+
+def check_disabled_effects(prim: Usd.Prim) -> list[Finding]:
+    """groove:disabledEffects names only known effects."""
+    name = "groove:disabledEffects"
+    unknown = [e for e in prim.GetAttribute(name).Get() or [] if e not in EFFECTS]
+    if not unknown:
+        return []
+    return [Finding(name, "unknown effect(s) " + ", ".join(map(repr, unknown)))]
+
+
+# --- GrooveSurfaceAPI, GrooveRenderSettingsAPI -----------------------------
+
+def applied_to(api: str, schema: str) -> Callable[[Usd.Prim], list[Finding]]:
+    """A check that the prim carrying `api` is a `schema` prim."""
+    tf_type = _type(schema)
+
+    def check(prim: Usd.Prim) -> list[Finding]:
+        if prim.IsA(tf_type):
+            return []
+        kind = prim.GetTypeName() or "untyped prim"
+        return [Finding(None, f"{api} is applied to a {kind}; it needs a {schema}")]
+    return check
+
+
+def check_uv_primvar(prim: Usd.Prim) -> list[Finding]:
+    """The primvar named by groove:uvPrimvar is authored on the prim."""
+    name = prim.GetAttribute("groove:uvPrimvar").Get() or ""
+    primvar = UsdGeom.PrimvarsAPI(prim).GetPrimvar(name)
+    if primvar and primvar.HasAuthoredValue():
+        return []
+    return [Finding("groove:uvPrimvar", f"names '{name}' but primvars:{name} "
+                                        "is not authored on this prim")]
+
+
+def check_set_targets(prim: Usd.Prim) -> list[Finding]:
+    """Every groove:sets target is an existing GrooveSet."""
+    return bad_targets(prim, "groove:sets", _type("GrooveSet"))
+
+
+def lower_bound(name: str, bound: float,
+                strict: bool) -> Callable[[Usd.Prim], list[Finding]]:
+    """A check that attribute `name` is finite and > bound (>= if not strict)."""
+    relation = ">" if strict else ">="
+
+    def check(prim: Usd.Prim) -> list[Finding]:
+        value = prim.GetAttribute(name).Get()
+        if value is not None and math.isfinite(value) and (
+                value > bound if strict else value >= bound):
+            return []
+        return [Finding(name, f"is {value}; it must be {relation} {bound:g}")]
+    return check
+
+
+PROFILE, SET = ("GrooveProfile",), ("GrooveSet",)
+SURFACE, RENDER = ("GrooveSurfaceAPI",), ("GrooveRenderSettingsAPI",)
+
+RULES = (
+    Rule("ProfilePointCount", PROFILE, "TooFewPoints",
+         "A GrooveProfile has at least 2 points.",
+         "give the profile at least 2 (b, w) points", check_point_count),
+    Rule("ProfileEndpointHeights", PROFILE, "EndpointOffSurface",
+         "A GrooveProfile starts and ends on the surface: "
+         "points[0].w = points[-1].w = 0.",
+         "set w of the first and last point to 0", check_endpoint_heights),
+    Rule("ProfileNonDecreasingB", PROFILE, "DecreasingB",
+         "The b coordinates of a GrooveProfile's points never decrease.",
+         "reorder or move the points so b never decreases",
+         check_non_decreasing_b),
+    Rule("FiniteValues", PROFILE + SET, "NonFiniteValue",
+         "points and scales hold no NaN or infinite values.",
+         "replace NaN and infinite entries with finite numbers", check_finite),
+    Rule("FacetMaterialIndices", PROFILE, "BadFacetMaterialIndex",
+         "facetMaterialIndices is empty or has one entry per facet "
+         "(len(points) - 1), each -1 or an index into materials.",
+         "author one index per facet, each -1 or < the number of materials",
+         check_facet_material_indices),
+    Rule("ProfileMaterialTargets", PROFILE, "BadMaterialTarget",
+         "Every materials target of a GrooveProfile is a UsdShade Material.",
+         "make every materials target an existing Material prim",
+         check_material_targets),
+    Rule("CurveVertexCountsSum", SET, "VertexCountMismatch",
+         "The curveVertexCounts of a GrooveSet sum to len(points).",
+         "make curveVertexCounts sum to the number of points",
+         check_counts_sum),
+    Rule("CurveVertexCountsPerPath", SET, "BadPathVertexCount",
+         "Each GrooveSet path has at least 2 vertices (linear), or 3n+1 "
+         "(bezier, nonperiodic) or 3n (bezier, periodic) with n >= 1.",
+         "use >= 2 vertices per linear path, 3n+1 (nonperiodic) or 3n "
+         "(periodic) per bezier path", check_counts_per_path),
+    Rule("ProfileIndices", SET, "BadProfileIndex",
+         "profileIndices is empty, one value, or one value per path, each an "
+         "index into profiles.",
+         "author 0, 1 or one index per path, each < the number of profiles",
+         check_profile_indices),
+    Rule("ProfilesPresent", SET, "NoProfiles",
+         "A GrooveSet with paths targets at least one GrooveProfile.",
+         "add a GrooveProfile target to profiles", check_profiles_present),
+    Rule("ProfileTargets", SET, "BadProfileTarget",
+         "Every profiles target of a GrooveSet is a GrooveProfile.",
+         "make every profiles target an existing GrooveProfile prim",
+         check_profile_targets),
+    Rule("Scales", SET, "BadScale",
+         "scales is empty or has one value >= 0 per path vertex.",
+         "author one scale >= 0 per point, or no scales", check_scales),
+    Rule("AllowedTokens", SET + SURFACE, "DisallowedToken",
+         "type, wrap and groove:uvWrap hold one of their allowed tokens.",
+         "set the attribute to one of the allowed tokens",
+         check_allowed_tokens),
+    Rule("SurfaceOnMesh", SURFACE, "NotAMesh",
+         "GrooveSurfaceAPI is applied to Mesh prims only.",
+         "apply GrooveSurfaceAPI to a Mesh prim instead",
+         applied_to("GrooveSurfaceAPI", "Mesh")),
+    Rule("SurfaceUvPrimvar", SURFACE, "MissingUvPrimvar",
+         "The primvar named by groove:uvPrimvar is authored on the surface.",
+         "author that texCoord2f[] primvar or name an existing one in "
+         "groove:uvPrimvar", check_uv_primvar),
+    Rule("SurfaceSetTargets", SURFACE, "BadSetTarget",
+         "Every groove:sets target of a surface is a GrooveSet.",
+         "make every groove:sets target an existing GrooveSet prim",
+         check_set_targets),
+    Rule("RenderSettingsOnRenderSettings", RENDER, "NotRenderSettings",
+         "GrooveRenderSettingsAPI is applied to RenderSettings prims only.",
+         "apply GrooveRenderSettingsAPI to a RenderSettings prim instead",
+         applied_to("GrooveRenderSettingsAPI", "RenderSettings")),
+    Rule("DisabledEffects", RENDER, "UnknownEffect",
+         "groove:disabledEffects names only " + ", ".join(EFFECTS) + ".",
+         "keep only " + ", ".join(EFFECTS), check_disabled_effects),
+    Rule("OversamplingTolerance", RENDER, "OutOfRange",
+         "groove:oversamplingTolerance is finite and > 0.",
+         "set groove:oversamplingTolerance > 0 (default 0.25)",
+         lower_bound("groove:oversamplingTolerance", 0, strict=True)),
+    Rule("MaxOversampling", RENDER, "OutOfRange",
+         "groove:maxOversampling is >= 1.",
+         "set groove:maxOversampling >= 1 (default 4)",
+         lower_bound("groove:maxOversampling", 1, strict=False)),
+    Rule("ChordalTolerance", RENDER, "OutOfRange",
+         "groove:chordalTolerance is finite and > 0.",
+         "set groove:chordalTolerance > 0 (default 0.001)",
+         lower_bound("groove:chordalTolerance", 0, strict=True)),
+)
+
+RULES_BY_ID = {rule.id: rule for rule in RULES}
