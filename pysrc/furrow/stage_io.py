@@ -28,8 +28,8 @@ def open_stage(path) -> Usd.Stage:
 
 def _parser_message(err: Exception) -> str:
     """The useful tail of a USD parser error ('file:line:col: Expected ...')."""
-    text = str(err).strip()
-    tail = text.rsplit(" : ", 1)[-1].strip().strip("'")
+    text = " ".join(str(err).split())
+    tail = text.rsplit(" : ", 1)[-1].strip("' ")
     return tail or text
 
 

@@ -56,9 +56,9 @@ void bindScene(py::module_& m) {
       .def("evaluate",
            [](const PreviewSurface& p, const std::vector<double>& n, const std::vector<double>& e,
               const std::vector<double>& l) {
-             const BrdfTerms b = evalPreviewSurface(p, Vec3f(normalize(vec3(n, "n"))),
-                                                    Vec3f(normalize(vec3(e, "e"))),
-                                                    Vec3f(normalize(vec3(l, "l"))));
+             const BrdfTerms b = evalPreviewSurface(p, normalize(vec3(n, "n")),
+                                                    normalize(vec3(e, "e")),
+                                                    normalize(vec3(l, "l")));
              return py::make_tuple(std::vector<float>{b.diffuse.x, b.diffuse.y, b.diffuse.z},
                                    std::vector<float>{b.specular.x, b.specular.y, b.specular.z});
            },

@@ -25,3 +25,7 @@ std::vector<T> toVector(const A& a, size_t group, const char* name) {
 }
 
 }  // namespace furrow
+
+namespace furrow {
+void bindKernel(pybind11::module_& m);  // bind_kernel.cpp: test entry points of the groove kernel
+}

@@ -57,9 +57,8 @@ int sampleLights(const Scene& scene, RTCScene rtc, const SurfaceInteraction& si,
 Rgb shadePlain(const PreviewSurface& m, const SurfaceInteraction& si, const LightSample* lights,
                int n) {
   Rgb L = m.emissiveColor;
-  const Vec3f N(si.ns), E(si.wo);
   for (int i = 0; i < n; ++i) {
-    const BrdfTerms b = evalPreviewSurface(m, N, E, Vec3f(lights[i].wi));
+    const BrdfTerms b = evalPreviewSurface(m, si.ns, si.wo, lights[i].wi);
     L += (b.diffuse * lights[i].diffuse + b.specular * lights[i].specular) * lights[i].irradiance;
   }
   return L;

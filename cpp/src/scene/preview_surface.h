@@ -28,46 +28,53 @@ struct BrdfTerms {  // reflected radiance per unit irradiance, times cos(N, L)
   Rgb specular;
 };
 
-inline float schlickFresnel(float EdotH) { return std::pow(std::max(0.0f, 1.0f - EdotH), 5.0f); }
+inline double schlickFresnel(double EdotH) { return std::pow(std::max(0.0, 1.0 - EdotH), 5.0); }
 
-inline float ggxDistribution(float roughness, float NdotH) {
-  const float alpha = roughness * roughness;
-  const float a2 = alpha * alpha;
-  float d = NdotH * NdotH * (a2 - 1.0f) + 1.0f;
-  return a2 / (float(kPi) * d * d);
+// GGX with alpha = roughness^2. The denominator NdotH^2 (a2 - 1) + 1 is
+// written as sin^2 + cos^2 a2 (sin from a cross product) so that it cannot
+// cancel to zero for mirror-like roughness (docs/numerics.md).
+inline double ggxDistribution(double roughness, double cos2, double sin2) {
+  const double alpha = roughness * roughness;
+  const double a2 = alpha * alpha;
+  const double d = sin2 + cos2 * a2;
+  return a2 / (kPi * d * d);
 }
 
-inline float schlickSmithG(float roughness, float NdotL, float NdotE) {
-  const float k = roughness * roughness * 0.5f;
-  return (NdotE / (NdotE * (1.0f - k) + k)) * (NdotL / (NdotL * (1.0f - k) + k));
+inline double schlickSmithG(double roughness, double NdotL, double NdotE) {
+  const double k = roughness * roughness * 0.5;
+  return (NdotE / (NdotE * (1.0 - k) + k)) * (NdotL / (NdotL * (1.0 - k) + k));
 }
 
 // N, E (towards the eye), L (towards the light): unit vectors in any common
-// frame. Returns zero for light or eye below the facet.
-inline BrdfTerms evalPreviewSurface(const PreviewSurface& m, const Vec3f& N, const Vec3f& E,
-                                    const Vec3f& L) {
-  const float NdotL = dot(N, L), NdotE = dot(N, E);
-  if (NdotL <= 0.0f || NdotE <= 0.0f) return {};
-  const Vec3f H = normalize(E + L);
-  const float NdotH = std::max(0.0f, dot(N, H));
-  const float EdotH = std::max(0.0f, dot(E, H));
-  const float roughness = std::max(0.001f, m.roughness);
-  const float fresnel = schlickFresnel(EdotH);
+// frame. Returns zero for light or eye below the facet. Evaluated in double:
+// near-mirror roughness makes D huge, and float would turn 0 * inf into NaN.
+inline BrdfTerms evalPreviewSurface(const PreviewSurface& m, const Vec3d& N, const Vec3d& E,
+                                    const Vec3d& L) {
+  const double NdotL = dot(N, L), NdotE = dot(N, E);
+  if (!(NdotL > 0.0) || !(NdotE > 0.0)) return {};
+  const Vec3d H = normalize(E + L);
+  const double NdotH = std::max(0.0, dot(N, H));
+  const double EdotH = std::max(0.0, dot(E, H));
+  const Vec3d NxH = cross(N, H);
+  const double roughness = std::max(0.001, double(m.roughness));
+  const double fresnel = schlickFresnel(EdotH);
 
-  Rgb d = m.diffuseColor * float(1.0 / kPi);
-  Rgb F0 = m.specularColor, F90{1, 1, 1};
+  const Vec3d diffuseColor(m.diffuseColor);
+  Vec3d d = diffuseColor * (1.0 / kPi);
+  Vec3d F0(m.specularColor), F90{1, 1, 1};
   if (!m.useSpecularWorkflow) {
-    const float R = (1.0f - m.ior) / (1.0f + m.ior);
-    const Rgb specColor = lerp(m.metallic, Rgb{1, 1, 1}, m.diffuseColor);
-    F0 = lerp(m.metallic, specColor * (R * R), specColor);
+    const double R = (1.0 - m.ior) / (1.0 + m.ior);
+    const Vec3d specColor = lerp(double(m.metallic), Vec3d{1, 1, 1}, diffuseColor);
+    F0 = lerp(double(m.metallic), specColor * (R * R), specColor);
     F90 = specColor;
-    d *= 1.0f - m.metallic;
+    d *= 1.0 - m.metallic;
   }
-  const Rgb F = lerp(fresnel, F0, F90);
-  const float DG = ggxDistribution(roughness, NdotH) * schlickSmithG(roughness, NdotL, NdotE);
-  const Rgb s = F * (DG / (4.0f * NdotE * NdotL));
-  d = d * (Rgb{1, 1, 1} - F);
-  return {d * NdotL, s * NdotL};
+  const Vec3d F = lerp(fresnel, F0, F90);
+  const double DG = ggxDistribution(roughness, NdotH * NdotH, dot(NxH, NxH)) *
+                    schlickSmithG(roughness, NdotL, NdotE);
+  const Vec3d s = F * (DG / (4.0 * NdotE * NdotL));
+  d = d * (Vec3d{1, 1, 1} - F);
+  return {Rgb(d * NdotL), Rgb(s * NdotL)};
 }
 
 }  // namespace furrow

@@ -28,22 +28,34 @@ def array_length(prim: Usd.Prim, name: str) -> int:
     return 0 if value is None else len(value)
 
 
-def name_entries(mask: np.ndarray, label: str) -> str:
-    """'label[i], label[j] and 5 more' for the True entries of `mask`."""
+def name_entries(values: np.ndarray, mask: np.ndarray, label: str) -> str:
+    """'label[i] = v, label[j] = w and 5 more' for the True entries of `mask`."""
     (indices,) = np.nonzero(mask)
-    names = ", ".join(f"{label}[{i}]" for i in indices[:_SHOWN])
+    names = ", ".join(f"{label}[{i}] = {show(values[i])}" for i in indices[:_SHOWN])
     rest = len(indices) - _SHOWN
     return names + (f" and {rest} more" if rest > 0 else "")
+
+
+def show(value) -> str:
+    """A number, or a row of numbers as "(b, w)", in short %g form."""
+    if np.ndim(value):
+        return "(" + ", ".join(map(show, value)) + ")"
+    return "unset" if value is None else f"{value:g}"
+
+
+def plural(count: int, word: str, words: str = "") -> str:
+    """'1 point', '3 points'; `words` is the plural when not word + 's'."""
+    return f"{count} {word if count == 1 else words or word + 's'}"
 
 
 def non_finite(prim: Usd.Prim, name: str, width: int) -> list[Finding]:
     """A finding when float array `name` holds NaN or infinite values."""
     values = read_array(prim, name, np.float64, width)
-    bad = ~np.isfinite(values).reshape(len(values), -1).all(axis=1)
+    bad = ~np.isfinite(values.reshape(-1, width)).all(axis=1)
     if not bad.any():
         return []
-    return [Finding(name, f"{int(bad.sum())} non-finite value(s) at "
-                          f"{name_entries(bad, name)}")]
+    return [Finding(name, f"{plural(int(bad.sum()), 'non-finite entry', 'non-finite entries')}: "
+                          f"{name_entries(values, bad, name)}")]
 
 
 def index_range(name: str, indices: np.ndarray, low: int, count: int,
@@ -55,8 +67,8 @@ def index_range(name: str, indices: np.ndarray, low: int, count: int,
     bad = (indices < low) | (indices >= count)
     if not bad.any():
         return []
-    return [Finding(name, f"{name_entries(bad, name)} not in [{low}, {count}):"
-                          f" {of} has {count} target(s)")]
+    return [Finding(name, f"{name_entries(indices, bad, name)} not in "
+                          f"[{low}, {count}): {of} has {plural(count, 'target')}")]
 
 
 def bad_targets(prim: Usd.Prim, rel_name: str, tf_type) -> list[Finding]:

@@ -14,7 +14,7 @@ import numpy as np
 from pxr import Tf, Usd, UsdGeom
 
 from .checks import (array_length, bad_targets, index_range, name_entries,
-                     non_finite, read_array, target_count)
+                     non_finite, plural, read_array, show, target_count)
 from .finding import Finding
 
 PREFIX = "furrow:"
@@ -37,11 +37,11 @@ class Rule:
     """
 
     name: str
-    schemas: tuple
+    schemas: tuple[str, ...]
     error: str
     doc: str
     fix: str
-    check: Callable[[Usd.Prim], list]
+    check: Callable[[Usd.Prim], list[Finding]]
 
     @property
     def id(self) -> str:
@@ -71,7 +71,7 @@ def check_point_count(prim: Usd.Prim) -> list[Finding]:
     count = len(_profile_points(prim))
     if count >= 2:
         return []
-    return [Finding("points", f"has {count} point(s); a profile needs at least 2")]
+    return [Finding("points", f"has {plural(count, 'point')}; a profile needs at least 2")]
 
 
 def check_endpoint_heights(prim: Usd.Prim) -> list[Finding]:
@@ -84,18 +84,19 @@ def check_endpoint_heights(prim: Usd.Prim) -> list[Finding]:
     bad = np.isfinite(heights) & (heights != 0)
     if not bad.any():
         return []
-    values = ", ".join(f"points[{i}].w = {w:g}"
+    values = ", ".join(f"points[{i}].w = {show(w)}"
                        for i, w in zip(ends[bad], heights[bad]))
     return [Finding("points", f"{values}; the end heights must be 0")]
 
 
 def check_non_decreasing_b(prim: Usd.Prim) -> list[Finding]:
     """b never decreases from one profile point to the next."""
-    b = _profile_points(prim)[:, 0]
-    decreasing = np.concatenate(([False], np.diff(b) < 0))
+    points = _profile_points(prim)
+    decreasing = np.concatenate(([False], np.diff(points[:, 0]) < 0))
     if not decreasing.any():
         return []
-    return [Finding("points", f"b decreases at {name_entries(decreasing, 'points')}")]
+    return [Finding("points", "b decreases at "
+                              + name_entries(points, decreasing, "points"))]
 
 
 _FLOAT_ARRAYS = (("points", 2), ("scales", 1))
@@ -115,8 +116,8 @@ def check_facet_material_indices(prim: Usd.Prim) -> list[Finding]:
         return []
     facets = max(len(_profile_points(prim)) - 1, 0)
     findings = [] if len(indices) == facets else [Finding(
-        name, f"has {len(indices)} entries but the profile has {facets} "
-              "facet(s) (len(points) - 1)")]
+        name, f"has {plural(len(indices), 'entry', 'entries')} but the "
+              f"profile has {plural(facets, 'facet')} (len(points) - 1)")]
     materials = target_count(prim, "materials")
     return findings + index_range(name, indices, -1, materials, "materials")
 
@@ -139,7 +140,8 @@ def check_counts_sum(prim: Usd.Prim) -> list[Finding]:
     if total == points:
         return []
     return [Finding("curveVertexCounts",
-                    f"sums to {total} but points has {points} entries")]
+                    f"sums to {total} but points has "
+                    + plural(points, "entry", "entries"))]
 
 
 # (type, wrap) -> (minimum count, step, offset, requirement): a valid count
@@ -163,7 +165,7 @@ def check_counts_per_path(prim: Usd.Prim) -> list[Finding]:
     if not bad.any():
         return []
     return [Finding("curveVertexCounts",
-                    f"{name_entries(bad, 'curveVertexCounts')}: a {kind[1]} "
+                    f"{name_entries(counts, bad, 'curveVertexCounts')}: a {kind[1]} "
                     f"{kind[0]} path needs {requirement} vertices")]
 
 
@@ -173,8 +175,8 @@ def check_profile_indices(prim: Usd.Prim) -> list[Finding]:
     indices = read_array(prim, name, np.int64)
     paths = array_length(prim, "curveVertexCounts")
     findings = [] if len(indices) in (0, 1, paths) else [Finding(
-        name, f"has {len(indices)} entries; expected 0, 1 or one per path "
-              f"({paths})")]
+        name, f"has {plural(len(indices), 'entry', 'entries')}; expected 0, 1 "
+              f"or one per path ({paths})")]
     profiles = target_count(prim, "profiles")
     if profiles:  # without targets furrow:ProfilesPresent reports the set
         findings += index_range(name, indices, 0, profiles, "profiles")
@@ -186,7 +188,7 @@ def check_profiles_present(prim: Usd.Prim) -> list[Finding]:
     paths = array_length(prim, "curveVertexCounts")
     if not paths or target_count(prim, "profiles"):
         return []
-    return [Finding("profiles", f"has no targets but the set has {paths} path(s)")]
+    return [Finding("profiles", f"has no targets but the set has {plural(paths, 'path')}")]
 
 
 def check_profile_targets(prim: Usd.Prim) -> list[Finding]:
@@ -201,11 +203,12 @@ def check_scales(prim: Usd.Prim) -> list[Finding]:
         return []
     vertices = array_length(prim, "points")
     findings = [] if len(scales) == vertices else [Finding(
-        "scales", f"has {len(scales)} entries but points has {vertices}")]
+        "scales", f"has {plural(len(scales), 'entry', 'entries')} but points "
+                  f"has {vertices}")]
     negative = np.isfinite(scales) & (scales < 0)
     if negative.any():
         findings.append(Finding(
-            "scales", f"negative at {name_entries(negative, 'scales')}"))
+            "scales", "negative at " + name_entries(scales, negative, "scales")))
     return findings
 
 
@@ -232,7 +235,7 @@ def check_disabled_effects(prim: Usd.Prim) -> list[Finding]:
     unknown = [e for e in prim.GetAttribute(name).Get() or [] if e not in EFFECTS]
     if not unknown:
         return []
-    return [Finding(name, "unknown effect(s) " + ", ".join(map(repr, unknown)))]
+    return [Finding(name, "unknown: " + ", ".join(map(repr, unknown)))]
 
 
 # --- GrooveSurfaceAPI, GrooveRenderSettingsAPI -----------------------------
@@ -274,7 +277,7 @@ def lower_bound(name: str, bound: float,
         if value is not None and math.isfinite(value) and (
                 value > bound if strict else value >= bound):
             return []
-        return [Finding(name, f"is {value}; it must be {relation} {bound:g}")]
+        return [Finding(name, f"is {show(value)}; it must be {relation} {bound:g}")]
     return check
 
 

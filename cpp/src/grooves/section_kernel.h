@@ -1,0 +1,51 @@
+// The per-footprint 2-D kernel of paper sections 4.2-4.3 on a unified
+// cross-section: merge placed profiles by the heightfield rule, project with
+// the view and light slopes, mask, shadow, clip to the footprint segment and
+// return each facet's ratio r_i (section 4.4). Pure functions: no globals, no
+// allocation beyond the caller's reusable scratch, thread-safe.
+#pragma once
+#include "grooves/cross_section.h"
+
+namespace furrow {
+
+// Merge placed profiles into one cross-section by the heightfield rule
+// (docs/grooves.md): where any groove penetrates (h < 0), H = the minimum of
+// those heights; elsewhere H = the maximum of the h >= 0; H = 0 (ground)
+// outside all grooves. The result spans [bMin, bMax] (ground is added on
+// both sides so that the footprint and every projection lie inside).
+// Profiles may overlap in b; non-overlapping profiles are concatenated
+// with ground facets between them (the common case, no envelope work).
+void unifySection(const PlacedProfile* profiles, int count, double bMin, double bMax,
+                  UnifiedSection& out);
+
+// Slope of a direction d (unit, texture space) on the cross-section plane
+// with binormal B: t = (B . d_uv) / d_w. A point (b, w) of the section is
+// seen at x = b - w * t on the base line (the paper's projC with
+// tan(theta'_r) = -t). |t| is clamped to kMaxSlope so grazing directions
+// stay finite (docs/numerics.md).
+constexpr double kMaxSlope = 1e12;
+double projectionSlope(const Vec2d& B, const Vec3d& d);
+
+// Visible part of each facet from direction slope t (masking, equation 4),
+// as an interval of the facet parameter u in [0, 1] (u = 0 at points[i]);
+// an empty interval (u0 >= u1) when completely masked or self-masked.
+struct FacetInterval {
+  double u0 = 0, u1 = 0;
+};
+void visibleIntervals(const UnifiedSection& s, double t, FacetInterval* out);
+
+// Ratios r_i (section 4.4): the length, on the base line projected with the
+// view slope tView, of the part of facet i that is visible, lit (when lit !=
+// nullptr: the light's visible intervals from visibleIntervals with the light
+// slope) and inside the footprint segment S = [s0, s1] (equation 3), divided
+// by s1 - s0. Sum over facets <= 1. s1 > s0 required.
+void facetRatios(const UnifiedSection& s, double tView, const FacetInterval* visible,
+                 const FacetInterval* lit, double s0, double s1, double* ratios);
+
+// Whether any facet of the section can be occluded from slope t: false when
+// the projected points x = b - w t are monotone (then visibleIntervals is
+// the identity and occlusion work can be skipped, paper 4.3 / effect
+// selection).
+bool canOcclude(const UnifiedSection& s, double t);
+
+}  // namespace furrow

@@ -1,0 +1,275 @@
+"""`furrow author`: engrave a groove pattern on a mesh, in a new layer.
+
+    furrow author parallel scene.usda -o grooves.usda --count 20 --angle 45
+
+writes grooves.usda, which sublayers scene.usda (never modified) and adds a
+GrooveSet and its GrooveProfile under --root, with GrooveSurfaceAPI applied
+to the mesh. Exit codes: 0 success, 1 bad arguments or data, 2 a file cannot
+be read or written. Errors are one line on stderr:
+``furrow author: error: <file>: <prim>: <message>``.
+"""
+from __future__ import annotations
+
+import argparse
+import functools
+import sys
+from typing import Callable, NoReturn, Optional, Sequence
+
+from pxr import Usd, UsdGeom
+
+from . import patterns
+from .authoring import _prim_path, apply_groove_surface, author_over, save_layer
+from .errors import EXIT_INVALID, EXIT_UNREADABLE
+
+PROG = "furrow author"
+
+PROFILES: dict = {
+    "v": lambda a: patterns.v_profile(a.width, a.depth),
+    "u": lambda a: patterns.u_profile(a.width, a.depth),
+    "square": lambda a: patterns.square_profile(a.width, a.depth),
+    "ridge": lambda a: patterns.ridge_profile(a.width, a.depth),
+    "asym": lambda a: patterns.asymmetric_profile(a.width, a.depth),
+}
+
+
+def add_author_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    """Add the `author` verb and its pattern sub-commands to `subparsers`.
+
+    Each sub-command sets args.func(args) -> exit code.
+    """
+    author = subparsers.add_parser(
+        "author", help="engrave a groove pattern on a mesh, in a new layer over a stage",
+        description=__doc__.split("\n\n")[0] + " Pattern sub-commands are listed below; "
+                    "all lengths are in UV units of the mesh's texture coordinates.")
+    author.error = _argument_error  # bad arguments: one line, exit 1 (not argparse's 2)
+    verbs = author.add_subparsers(dest="pattern", metavar="PATTERN", required=True,
+                                  parser_class=_ArgumentParser)
+    common = _common_parser()
+    for name, (summary, add_arguments, build) in _PATTERNS.items():
+        parser = verbs.add_parser(name, parents=[common], help=summary, description=summary)
+        add_arguments(parser)
+        parser.set_defaults(func=functools.partial(_run, build=build))
+    return author
+
+
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    """Standalone `furrow author ...` (prog "furrow"); returns the exit code."""
+    parser = _ArgumentParser(prog="furrow")
+    add_author_parser(parser.add_subparsers(dest="command", metavar="COMMAND", required=True))
+    args = parser.parse_args(argv)
+    return args.func(args)
+
+
+# --------------------------------------------------------------------------
+# Running a sub-command
+# --------------------------------------------------------------------------
+
+def _run(args: argparse.Namespace, build: Callable[[argparse.Namespace], patterns.Pattern]) -> int:
+    try:
+        stage = author_over(args.stage, args.output)
+    except OSError as exc:
+        return _fail(f"{exc.filename}: {exc.strerror}", EXIT_UNREADABLE)
+    except ValueError as exc:
+        return _fail(str(exc), EXIT_INVALID)
+    try:
+        groove_set, count, mesh = _author(stage, args, build)
+    except ValueError as exc:
+        return _fail(f"{args.stage}: {exc}", EXIT_INVALID)
+    except Exception as exc:  # noqa: BLE001 - the CLI never shows a traceback
+        return _fail(f"{args.stage}: unexpected {type(exc).__name__}: {' '.join(str(exc).split())}",
+                     EXIT_INVALID)
+    try:
+        save_layer(stage.GetRootLayer())
+    except OSError as exc:
+        return _fail(f"{exc.filename}: {exc.strerror}", EXIT_UNREADABLE)
+    print(f"{PROG}: wrote {args.output}: {count} grooves in {groove_set.GetPath()} on {mesh.GetPath()}")
+    return 0
+
+
+def _author(stage: Usd.Stage, args: argparse.Namespace, build):
+    """Author the pattern into the stage's edit target; ValueError on bad data."""
+    mesh = _find_mesh(stage, args.mesh)
+    set_path = _prim_path(args.root).AppendChild(args.name or args.pattern)
+    try:
+        pattern, profile = build(args), PROFILES[args.profile](args)
+    except ValueError as exc:
+        raise ValueError(f"{set_path}: {exc}") from exc
+    facets = len(profile) - 1
+    materials = [args.material] if args.material else []
+    groove_set = patterns.author_pattern(
+        stage, set_path, pattern, profile, materials=materials,
+        facet_material_indices=[0] * facets if materials else None)
+    apply_groove_surface(
+        mesh, [groove_set], append=True,
+        uv_primvar=_setting(mesh, "groove:uvPrimvar", args.uv_primvar, "st"),
+        grid_resolution=_setting(mesh, "groove:gridResolution", args.grid, (0, 0)),
+        uv_wrap=_setting(mesh, "groove:uvWrap", args.uv_wrap, "none"))
+    return groove_set, len(pattern.paths), mesh
+
+
+def _find_mesh(stage: Usd.Stage, path: Optional[str]) -> Usd.Prim:
+    if path is None:
+        mesh = next((p for p in stage.Traverse() if p.IsA(UsdGeom.Mesh)), None)
+        if mesh is None:
+            raise ValueError("/: the stage has no Mesh prim; nothing to engrave")
+        return mesh
+    prim = stage.GetPrimAtPath(_prim_path(path))
+    if not prim:
+        raise ValueError(f"{path}: no prim at this path (--mesh)")
+    return prim
+
+
+def _setting(mesh: Usd.Prim, name: str, value, default):
+    """The option's value, else the mesh's current one (kept over an asset)."""
+    if value is not None:
+        return value
+    attr = mesh.GetAttribute(name)
+    current = attr.Get() if attr else None
+    return default if current is None else (tuple(current) if name == "groove:gridResolution" else current)
+
+
+def _fail(message: str, code: int) -> int:
+    print(f"{PROG}: error: {message}", file=sys.stderr)
+    return code
+
+
+def _argument_error(message: str) -> NoReturn:
+    raise SystemExit(_fail(message, EXIT_INVALID))
+
+
+class _ArgumentParser(argparse.ArgumentParser):
+    """ArgumentParser whose usage errors print one line and exit 1."""
+
+    def error(self, message: str) -> NoReturn:
+        _argument_error(message)
+
+
+# --------------------------------------------------------------------------
+# Arguments
+# --------------------------------------------------------------------------
+
+def _common_parser() -> argparse.ArgumentParser:
+    common = _ArgumentParser(add_help=False)
+    common.add_argument("stage", metavar="STAGE",
+                        help="input USD stage; read only, never modified")
+    common.add_argument("-o", "--output", metavar="LAYER.usda", required=True,
+                        help="new layer file to write; it sublayers STAGE, so opening it shows "
+                             "STAGE plus the grooves (replaced if it exists; never STAGE itself)")
+    common.add_argument("--mesh", metavar="PRIM_PATH",
+                        help="Mesh prim to engrave (default: the first Mesh on the stage)")
+    common.add_argument("--profile", choices=sorted(PROFILES), default="v",
+                        help="cross-section shape: v (V groove), u (rounded, 8 facets), square "
+                             "(vertical walls), ridge (protruding), asym (V with its deepest "
+                             "point at 1/4 of the width) (default: v)")
+    common.add_argument("--width", type=float, default=0.01, metavar="UV",
+                        help="cross-section width, UV units (default: 0.01)")
+    common.add_argument("--depth", type=float, default=0.005, metavar="UV",
+                        help="cross-section depth into the surface, UV units; for ridge, its "
+                             "height above the surface (default: 0.005)")
+    common.add_argument("--material", metavar="PRIM_PATH",
+                        help="UsdShade Material for every facet of the cross-section "
+                             "(default: the mesh's own bound material)")
+    common.add_argument("--root", metavar="PRIM_PATH", default="/Grooves",
+                        help="prim under which the GrooveSet and GrooveProfile are defined "
+                             "(default: /Grooves)")
+    common.add_argument("--name", metavar="NAME",
+                        help="GrooveSet prim name; the profile is NAMEProfile "
+                             "(default: the pattern name, e.g. parallel)")
+    common.add_argument("--uv-primvar", metavar="NAME",
+                        help="texCoord2f primvar of the mesh that defines UV space "
+                             "(default: the mesh's current groove:uvPrimvar, else st)")
+    common.add_argument("--uv-wrap", choices=("none", "repeat"),
+                        help="none: grooves exist where their paths are; repeat: the pattern "
+                             "repeats with period 1 in u and v (default: the mesh's current "
+                             "groove:uvWrap, else none)")
+    common.add_argument("--grid", type=int, nargs=2, metavar=("NU", "NV"),
+                        help="cells of the groove acceleration grid, 0 0 = automatic "
+                             "(default: the mesh's current groove:gridResolution, else 0 0)")
+    return common
+
+
+def _add_bounds(parser: argparse.ArgumentParser, what: str) -> None:
+    parser.add_argument("--bounds", type=float, nargs=4, default=(0.0, 0.0, 1.0, 1.0),
+                        metavar=("U0", "V0", "U1", "V1"),
+                        help=f"UV rectangle {what} (default: 0 0 1 1, the unit square)")
+
+
+def _parallel_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--count", type=int, default=16, help="number of grooves (default: 16)")
+    parser.add_argument("--angle", type=float, default=0.0, metavar="DEG",
+                        help="direction of the grooves, degrees counter-clockwise from +u (default: 0)")
+    parser.add_argument("--spacing", type=float, metavar="UV",
+                        help="distance between neighbouring grooves, UV units "
+                             "(default: the rectangle's width across the grooves / count)")
+    parser.add_argument("--length", type=float, metavar="UV",
+                        help="length of every groove, UV units, centred on the rectangle "
+                             "(default: each groove is clipped to the rectangle)")
+    _add_bounds(parser, "covered by the grooves")
+
+
+def _tiles_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--nu", type=int, default=4, help="tiles along u (default: 4)")
+    parser.add_argument("--nv", type=int, default=8, help="tiles along v (default: 8)")
+    parser.add_argument("--brick-offset", type=float, default=0.0, metavar="FRACTION",
+                        help="shift of the vertical joints of odd rows, in tile widths, "
+                             "0 <= FRACTION < 1; 0.5 = running bond (default: 0, a grid)")
+    parser.add_argument("--border", action="store_true",
+                        help="also groove the rectangle's outline (default: inner joints only)")
+    _add_bounds(parser, "divided into tiles")
+
+
+def _circles_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--count", type=int, default=20, help="number of circles (default: 20)")
+    parser.add_argument("--r-min", type=float, default=0.1, metavar="UV",
+                        help="radius of the innermost circle, UV units (default: 0.1)")
+    parser.add_argument("--r-max", type=float, default=0.45, metavar="UV",
+                        help="radius of the outermost circle, UV units (default: 0.45)")
+    parser.add_argument("--center", type=float, nargs=2, default=(0.5, 0.5), metavar=("U", "V"),
+                        help="centre of the circles, UV (default: 0.5 0.5)")
+    parser.add_argument("--segments", type=int, metavar="N",
+                        help="make each circle a polyline of N >= 3 vertices "
+                             "(default: an exact-ish periodic Bezier of 4 arcs)")
+
+
+def _scratches_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--count", type=int, default=50, help="number of scratches (default: 50)")
+    parser.add_argument("--seed", type=int, default=0,
+                        help="random seed, integer >= 0; equal seeds give equal scratches (default: 0)")
+    parser.add_argument("--length", type=float, nargs=2, default=(0.05, 0.3), metavar=("MIN", "MAX"),
+                        help="range of scratch lengths, UV units (default: 0.05 0.3)")
+    parser.add_argument("--bends", type=int, nargs=2, default=(0, 3), metavar=("MIN", "MAX"),
+                        help="range of bends per scratch (default: 0 3)")
+    parser.add_argument("--max-bend", type=float, default=20.0, metavar="DEG",
+                        help="largest turn at a bend, degrees, 0 <= DEG < 180 (default: 20)")
+    _add_bounds(parser, "where scratches start")
+
+
+def _bounds(args: argparse.Namespace):
+    u0, v0, u1, v1 = args.bounds
+    return (u0, v0), (u1, v1)
+
+
+_PATTERNS = {
+    "parallel": (
+        "evenly spaced straight grooves at an angle",
+        _parallel_arguments,
+        lambda a: patterns.parallel(a.count, a.angle, spacing=a.spacing, length=a.length,
+                                    bounds=_bounds(a)),
+    ),
+    "tiles": (
+        "joints of a grid of tiles, optionally a brick bond",
+        _tiles_arguments,
+        lambda a: patterns.tiles(a.nu, a.nv, a.brick_offset, bounds=_bounds(a), border=a.border),
+    ),
+    "circles": (
+        "concentric closed grooves (vinyl-like)",
+        _circles_arguments,
+        lambda a: patterns.circles(a.count, a.r_min, a.r_max, center=a.center, segments=a.segments),
+    ),
+    "scratches": (
+        "random bent scratches, deterministic per seed",
+        _scratches_arguments,
+        lambda a: patterns.scratches(a.count, a.seed, length=a.length, bends=a.bends,
+                                     max_bend_deg=a.max_bend, bounds=_bounds(a)),
+    ),
+}
