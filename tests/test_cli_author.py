@@ -69,8 +69,8 @@ def test_sub_commands_write_a_layer_over_the_stage(scene, tmp_path, capsys, argv
     before = scene.read_bytes()
     out = tmp_path / "grooves.usda"
     code, stdout, err = run(["author", argv[0], scene, "-o", out, *argv[1:]], capsys)
-    assert (code, err) == (0, "")
-    assert "wrote" in stdout
+    assert (code, stdout) == (0, "")
+    assert err.startswith(f"furrow author: wrote {out}: {count} grooves") and err.count("\n") == 1
     assert scene.read_bytes() == before
     assert list(Sdf.Layer.OpenAsAnonymous(str(out)).subLayerPaths) == ["./scene.usda"]
     stage = Usd.Stage.Open(str(out))
@@ -90,7 +90,7 @@ def test_options_reach_the_stage(scene, tmp_path, capsys):
     code, _, err = run(["author", "parallel", scene, "-o", out, "--count", 2, "--width", 0.04,
                         "--depth", 0.01, "--material", "/World/mortar", "--root", "/World/Engraving",
                         "--name", "lines", "--uv-wrap", "repeat", "--grid", 8, 8], capsys)
-    assert (code, err) == (0, "")
+    assert code == 0 and "error" not in err
     stage = Usd.Stage.Open(str(out))
     profile = stage.GetPrimAtPath("/World/Engraving/linesProfile")
     np.testing.assert_allclose(np.array(profile.GetAttribute("points").Get()),
@@ -187,3 +187,11 @@ def test_process_exit_code_and_no_traceback(tmp_path):
         capture_output=True, text=True, env=env, timeout=60)
     assert result.returncode == 2
     assert_one_error_line(result.stderr, "missing.usda")
+
+
+def test_wired_into_the_furrow_command(scene, tmp_path, capsys):
+    from furrow.cli import main as furrow_main
+    out = tmp_path / "grooves.usda"
+    assert furrow_main(["author", "circles", str(scene), "-o", str(out), "--segments", "32"]) == 0
+    stage = Usd.Stage.Open(str(out))
+    assert stage.GetPrimAtPath("/Grooves/circles").GetAttribute("wrap").Get() == "periodic"

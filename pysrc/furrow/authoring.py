@@ -197,7 +197,8 @@ def apply_groove_surface(
     mesh_prim.GetAttribute("groove:uvWrap").Set(uv_wrap)
 
 
-def author_over(asset_path: Union[str, os.PathLike], out_layer_path: Union[str, os.PathLike]) -> Usd.Stage:
+def author_over(asset_path: Union[str, os.PathLike],
+                out_layer_path: Union[str, os.PathLike]) -> Usd.Stage:
     """Open a stage that authors into a new layer over a published asset.
 
     The new layer (at out_layer_path, in memory until save_layer) sublayers
@@ -233,9 +234,7 @@ def author_over(asset_path: Union[str, os.PathLike], out_layer_path: Union[str, 
         layer = Sdf.Layer.New(Sdf.FileFormat.FindByExtension(out), out)
     _copy_stage_metadata(asset, layer)
     layer.subLayerPaths.append(_relative_asset_path(asset.realPath, out))
-    stage = Usd.Stage.Open(layer)
-    stage.SetEditTarget(Usd.EditTarget(layer))
-    return stage
+    return Usd.Stage.Open(layer)  # the root layer is the default edit target
 
 
 @contextlib.contextmanager
@@ -488,7 +487,8 @@ def _check_vertex_counts(counts: np.ndarray, curve_type: str, wrap: str, owner: 
         bad, need = (counts < 3) | (counts % 3 != 0), "3n (n >= 1: 3, 6, 9, ...)"
     if bad.any():
         i = np.flatnonzero(bad)[0]
-        raise _error(owner, f"paths[{i}] has {counts[i]} vertices; a {wrap} {curve_type} path needs {need}")
+        raise _error(owner, f"paths[{i}] has {counts[i]} vertices; "
+                            f"a {wrap} {curve_type} path needs {need}")
 
 
 def _profile_indices(indices, paths: int, profiles: int, owner: Sdf.Path) -> np.ndarray:
@@ -496,7 +496,8 @@ def _profile_indices(indices, paths: int, profiles: int, owner: Sdf.Path) -> np.
         return np.empty(0, dtype=np.int32)
     arr = _int_array(indices, owner, "profileIndices")
     if len(arr) not in (1, paths):
-        raise _error(owner, f"profileIndices has {len(arr)} entries; give one per path ({paths}) or one for all")
+        raise _error(owner, f"profileIndices has {len(arr)} entries; "
+                            f"give one per path ({paths}) or one for all")
     return _check_range(arr, 0, profiles - 1, owner, "profileIndices")
 
 
@@ -515,7 +516,8 @@ def _scales(scales, counts: np.ndarray, owner: Sdf.Path) -> np.ndarray:
     values = _finite_float32(np.concatenate(per_path), owner, "scales (per vertex)")
     negative = np.flatnonzero(values < 0)
     if negative.size:
-        raise _error(owner, f"scales (per vertex)[{negative[0]}] = {values[negative[0]]:g}; scales must be >= 0")
+        i = negative[0]
+        raise _error(owner, f"scales (per vertex)[{i}] = {values[i]:g}; scales must be >= 0")
     return values
 
 

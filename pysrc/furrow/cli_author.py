@@ -22,6 +22,11 @@ from .authoring import _prim_path, apply_groove_surface, author_over, save_layer
 from .errors import EXIT_INVALID, EXIT_UNREADABLE
 
 PROG = "furrow author"
+_DESCRIPTION = (
+    "Engrave a groove pattern on a mesh. The grooves (a GrooveSet, its GrooveProfile and "
+    "GrooveSurfaceAPI on the mesh) go into a new layer, -o, that sublayers STAGE; STAGE is "
+    "never modified. Lengths are in UV units of the mesh's texture coordinates. Exit status: "
+    "0 success, 1 bad arguments or data, 2 a file that cannot be read or written.")
 
 PROFILES: dict = {
     "v": lambda a: patterns.v_profile(a.width, a.depth),
@@ -39,14 +44,14 @@ def add_author_parser(subparsers: argparse._SubParsersAction) -> argparse.Argume
     """
     author = subparsers.add_parser(
         "author", help="engrave a groove pattern on a mesh, in a new layer over a stage",
-        description=__doc__.split("\n\n")[0] + " Pattern sub-commands are listed below; "
-                    "all lengths are in UV units of the mesh's texture coordinates.")
+        description=_DESCRIPTION)
     author.error = _argument_error  # bad arguments: one line, exit 1 (not argparse's 2)
     verbs = author.add_subparsers(dest="pattern", metavar="PATTERN", required=True,
                                   parser_class=_ArgumentParser)
     common = _common_parser()
     for name, (summary, add_arguments, build) in _PATTERNS.items():
-        parser = verbs.add_parser(name, parents=[common], help=summary, description=summary)
+        parser = verbs.add_parser(name, parents=[common], help=summary,
+                                  description=f"{summary}. {_DESCRIPTION}")
         add_arguments(parser)
         parser.set_defaults(func=functools.partial(_run, build=build))
     return author
@@ -82,7 +87,8 @@ def _run(args: argparse.Namespace, build: Callable[[argparse.Namespace], pattern
         save_layer(stage.GetRootLayer())
     except OSError as exc:
         return _fail(f"{exc.filename}: {exc.strerror}", EXIT_UNREADABLE)
-    print(f"{PROG}: wrote {args.output}: {count} grooves in {groove_set.GetPath()} on {mesh.GetPath()}")
+    print(f"{PROG}: wrote {args.output}: {count} grooves in {groove_set.GetPath()} on {mesh.GetPath()}",
+          file=sys.stderr)
     return 0
 
 
@@ -125,7 +131,7 @@ def _setting(mesh: Usd.Prim, name: str, value, default):
         return value
     attr = mesh.GetAttribute(name)
     current = attr.Get() if attr else None
-    return default if current is None else (tuple(current) if name == "groove:gridResolution" else current)
+    return default if current is None else current
 
 
 def _fail(message: str, code: int) -> int:

@@ -55,8 +55,8 @@ class Pattern:
 def parallel(
     count: int,
     angle_deg: float = 0.0,
-    *,
     spacing: Optional[float] = None,
+    *,
     length: Optional[float] = None,
     bounds: Bounds = UNIT_SQUARE,
 ) -> Pattern:
@@ -306,7 +306,8 @@ def author_pattern(
 def _clip_lines(feet: np.ndarray, tangent: np.ndarray, lo: np.ndarray, hi: np.ndarray):
     """Parameters (s0, s1) where lines feet + s * tangent cross the rectangle."""
     moving = tangent != 0.0
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # inf/nan when (nearly) axis-parallel
+    # Lines (nearly) parallel to an axis give inf/nan here; masked or harmless below.
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         a, b = (lo - feet) / tangent, (hi - feet) / tangent
     s0 = np.where(moving, np.minimum(a, b), -np.inf).max(axis=1)
     s1 = np.where(moving, np.maximum(a, b), np.inf).min(axis=1)

@@ -79,7 +79,7 @@ def render(req: RenderRequest) -> RenderOutcome:
         "resolution": [w, h],
         "method": req.method,
         "camera": scene.camera_path,
-        "effects": {},
+        "effects": core_stats["effects"],
         "counters": core_stats["counters"],
         "memory_bytes": core_stats["memory_bytes"],
     }

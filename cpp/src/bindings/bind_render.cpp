@@ -8,6 +8,42 @@ namespace py = pybind11;
 
 namespace furrow {
 
+namespace {
+
+py::dict countersDict(const RenderResult& r) {
+  const GrooveCounters& g = r.grooveCounters;
+  const double withGrooves = double(g.footprintsWithGrooves);
+  py::dict c;
+  c["primary_rays"] = r.counters.primaryRays;
+  c["hits"] = r.counters.hits;
+  c["shadow_rays"] = r.counters.shadowRays;
+  c["footprints_shaded"] = g.footprints;
+  c["footprints_with_grooves"] = g.footprintsWithGrooves;
+  c["mean_grooves_per_footprint"] = withGrooves > 0 ? double(g.grooves) / withGrooves : 0.0;
+  c["mean_facets_per_footprint"] = withGrooves > 0 ? double(g.facets) / withGrooves : 0.0;
+  c["footprints_with_intersection_or_end"] = g.intersectionOrEnd;
+  c["masking_sweeps"] = g.maskingSweeps;
+  c["shadow_sweeps"] = g.shadowSweeps;
+  c["light_samples_below_surface"] = g.lightsBelow;
+  c["peak_enlargements"] = g.peakEnlargements;
+  c["oversampled_footprints"] = g.oversampledFootprints;
+  c["sub_footprints"] = g.subFootprints;
+  return c;
+}
+
+py::dict effectsDict(const EffectPlan& plan) {
+  py::dict d;
+  for (int i = 0; i < kEffectCount; ++i) {
+    py::dict e;
+    e["enabled"] = plan.on[size_t(i)];
+    e["reason"] = plan.reason[size_t(i)];
+    d[effectName(Effect(i))] = e;
+  }
+  return d;
+}
+
+}  // namespace
+
 void bindRender(py::module_& m) {
   m.def(
       "render",
@@ -27,13 +63,11 @@ void bindRender(py::module_& m) {
         py::dict stats;
         stats["render_seconds"] = r.renderSeconds;
         stats["threads"] = r.threads;
-        py::dict counters;
-        counters["primary_rays"] = r.counters.primaryRays;
-        counters["hits"] = r.counters.hits;
-        counters["shadow_rays"] = r.counters.shadowRays;
-        stats["counters"] = counters;
+        stats["counters"] = countersDict(r);
+        stats["effects"] = effectsDict(r.effects);
         py::dict mem;
-        mem["scene"] = r.sceneBytes;
+        mem["grooves"] = r.grooveBytes;
+        mem["meshes"] = r.sceneBytes;
         mem["bvh"] = r.bvhBytes;
         stats["memory_bytes"] = mem;
         return py::make_tuple(img, stats);

@@ -9,6 +9,7 @@ namespace furrow {
 
 void bindScene(pybind11::module_& m);
 void bindRender(pybind11::module_& m);
+void bindGrooves(pybind11::module_& m);
 
 using FloatArray = pybind11::array_t<float, pybind11::array::c_style | pybind11::array::forcecast>;
 using UIntArray = pybind11::array_t<uint32_t, pybind11::array::c_style | pybind11::array::forcecast>;

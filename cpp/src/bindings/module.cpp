@@ -12,4 +12,6 @@ PYBIND11_MODULE(_core, m) {
   m.doc() = "furrow render core (Embree, TBB, OpenImageIO)";
   furrow::bindScene(m);
   furrow::bindRender(m);
+  furrow::bindGrooves(m);
+  furrow::bindKernel(m);
 }

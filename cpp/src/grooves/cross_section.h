@@ -29,9 +29,26 @@ struct PlacedProfile {
 // A unified cross-section (paper 4.2, figure 5b): a polyline over b, from
 // the left ground to the right ground, with one source per facet. Facets
 // may be vertical (equal b) where a profile has vertical walls.
+//
+// Normals and shading frames should be derived from `points` (a facet may be
+// a jump wall created by the heightfield rule that is no facet of any
+// profile); `sources` only says whose material/BRDF the facet uses.
 struct UnifiedSection {
   std::vector<Vec2d> points;
   std::vector<FacetSource> sources;  // points.size() - 1 entries
+  // Working buffers of unifySection, reused across calls (not part of the
+  // result; clear() keeps them and their capacity).
+  struct Scratch {
+    std::vector<int32_t> order;  // profiles sorted by first b (when unsorted)
+    std::vector<double> breaks;  // vertex b's of one overlap cluster
+    std::vector<double> sub;     // breakpoints inside one vertex interval (s in (0,1))
+    struct Line {                // one groove's facet over one vertex interval
+      double y0, y1;             // heights at the interval ends
+      int32_t groove, facet;     // FacetSource of that facet
+      int32_t profile;           // index into the profiles array
+    };
+    std::vector<Line> lines;
+  } scratch;
   void clear() { points.clear(); sources.clear(); }
   int facetCount() const { return points.empty() ? 0 : int(points.size()) - 1; }
 };

@@ -3,15 +3,16 @@
 #include <tbb/blocked_range2d.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/task_arena.h>
 
-#include <atomic>
 #include <chrono>
-#include <memory>
 
 #include "core/rng.h"
 #include "render/differentials.h"
 #include "render/direct_lighting.h"
+#include "grooves/effect_plan.h"
+#include "render/grooved_shading.h"
 #include "render/hit.h"
 #include "render/progress.h"
 #include "render/sampler.h"
@@ -41,11 +42,21 @@ struct TileContext {
   RTCScene rtc;
   const RenderSettings& settings;
   PixelSampler sampler;
+  EffectPlan plan;
+};
+
+// Per-thread working memory: grown by the first footprints, then reused by
+// every sample of every tile the thread renders (no allocation per sample).
+struct TileScratch {
+  std::vector<LightSample> lights;
+  GrooveScratch grooves;
+  RenderCounters counters;
+  GrooveCounters grooveCounters;
 };
 
 // Radiance and coverage of one pixel sample at screen position (sx, sy) in pixels.
-Rgb traceSample(const TileContext& tc, double sx, double sy, LightSample* lights,
-                RenderCounters& c, bool& hit) {
+Rgb traceSample(const TileContext& tc, double sx, double sy, TileScratch& ts, bool& hit) {
+  RenderCounters& c = ts.counters;
   const Scene& scene = tc.scene;
   const double W = tc.settings.width, H = tc.settings.height;
   const double h = tc.sampler.footprintHalfWidth();
@@ -61,17 +72,17 @@ Rgb traceSample(const TileContext& tc, double sx, double sy, LightSample* lights
   SurfaceInteraction si = makeInteraction(scene, rh, ray.dir);
   computeDifferentials(si, scene.camera.generate((sx + h) / W, sy / H),
                        scene.camera.generate(sx / W, (sy + h) / H));
-  const PreviewSurface& mat = scene.material(scene.meshes[size_t(si.mesh)].material);
-  const int n = sampleLights(scene, tc.rtc, si, lights, c.shadowRays);
-  return shadePlain(mat, si, lights, n);
+  const Mesh& mesh = scene.meshes[size_t(si.mesh)];
+  const int n = sampleLights(scene, tc.rtc, si, ts.lights.data(), c.shadowRays);
+  if (mesh.grooveSurface >= 0 && si.hasUV)
+    return shadeGrooved(scene, scene.grooveSurfaces[size_t(mesh.grooveSurface)], tc.plan, si,
+                        ts.lights.data(), n, ts.grooves, ts.grooveCounters);
+  return shadePlain(scene.material(mesh.material), si, ts.lights.data(), n);
 }
 
 void renderTile(const TileContext& tc, int x0, int x1, int y0, int y1, float* rgba,
-                RenderCounters& c) {
+                TileScratch& ts) {
   const RenderSettings& s = tc.settings;
-  // One scratch buffer per tile: no allocation per sample.
-  std::unique_ptr<LightSample[]> lights(
-      new LightSample[tc.scene.distantLights.size() + tc.scene.pointLights.size() + 1]);
   for (int y = y0; y < y1; ++y)
     for (int x = x0; x < x1; ++x) {
       Rng rng(s.seed, uint64_t(y) * uint64_t(s.width) + uint64_t(x));
@@ -80,7 +91,7 @@ void renderTile(const TileContext& tc, int x0, int x1, int y0, int y1, float* rg
       for (int i = 0; i < tc.sampler.count(); ++i) {
         const Vec2d o = tc.sampler.offset(i, rng);
         bool hit = false;
-        sum += traceSample(tc, x + o.x, y + o.y, lights.get(), c, hit);
+        sum += traceSample(tc, x + o.x, y + o.y, ts, hit);
         covered += hit;
       }
       const float inv = 1.0f / float(tc.sampler.count());
@@ -106,28 +117,38 @@ RenderResult render(const Scene& scene, const RenderSettings& settings) {
 
   const auto t0 = std::chrono::steady_clock::now();
   Accel accel(scene);
-  TileContext tc{scene, accel.handle(), settings, PixelSampler(settings.spp)};
+  const size_t lightCount = scene.distantLights.size() + scene.pointLights.size();
+  TileContext tc{scene, accel.handle(), settings, PixelSampler(settings.spp),
+                 planEffects(scene.grooveSurfaces, lightCount, scene.grooveSettings)};
   const int tilesX = (settings.width + kTile - 1) / kTile;
   const int tilesY = (settings.height + kTile - 1) / kTile;
   Progress progress(settings.progress, long(tilesX) * tilesY);
-  std::atomic<uint64_t> primary{0}, hits{0}, shadow{0};
+  tbb::enumerable_thread_specific<TileScratch> scratch([lightCount] {
+    TileScratch ts;
+    ts.lights.resize(lightCount + 1);
+    return ts;
+  });
   tbb::parallel_for(tbb::blocked_range2d<int>(0, tilesY, 1, 0, tilesX, 1),
                     [&](const tbb::blocked_range2d<int>& r) {
                       for (int ty = r.rows().begin(); ty < r.rows().end(); ++ty)
                         for (int tx = r.cols().begin(); tx < r.cols().end(); ++tx) {
-                          RenderCounters c;
                           renderTile(tc, tx * kTile, std::min(settings.width, (tx + 1) * kTile),
                                      ty * kTile, std::min(settings.height, (ty + 1) * kTile),
-                                     out.rgba.data(), c);
-                          primary += c.primaryRays;
-                          hits += c.hits;
-                          shadow += c.shadowRays;
+                                     out.rgba.data(), scratch.local());
                           progress.tick();
                         }
                     });
   out.renderSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  out.counters = {primary.load(), hits.load(), shadow.load()};
+  // Sums of per-thread counters: the same totals whatever the scheduling.
+  scratch.combine_each([&](const TileScratch& ts) {
+    out.counters.primaryRays += ts.counters.primaryRays;
+    out.counters.hits += ts.counters.hits;
+    out.counters.shadowRays += ts.counters.shadowRays;
+    out.grooveCounters.add(ts.grooveCounters);
+  });
+  out.effects = tc.plan;
   out.sceneBytes = scene.memoryBytes();
+  out.grooveBytes = scene.grooveBytes();
   out.bvhBytes = accel.bvhBytes();
   return out;
 }

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "grooves/effects.h"
 #include "scene/scene.h"
 
 namespace furrow {
@@ -26,8 +27,10 @@ struct RenderResult {
   int width = 0, height = 0;
   std::vector<float> rgba;  // linear, row-major from the top-left pixel
   RenderCounters counters;
+  GrooveCounters grooveCounters;
+  EffectPlan effects;
   double renderSeconds = 0;  // scene build (BVH) to finished image
-  size_t sceneBytes = 0, bvhBytes = 0;
+  size_t sceneBytes = 0, bvhBytes = 0, grooveBytes = 0;
   int threads = 0;
 };
 

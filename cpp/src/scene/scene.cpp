@@ -14,6 +14,12 @@ size_t Scene::memoryBytes() const {
   return n;
 }
 
+size_t Scene::grooveBytes() const {
+  size_t n = 0;
+  for (const GrooveSurface& g : grooveSurfaces) n += g.memoryBytes();
+  return n;
+}
+
 namespace {
 // Embree reports its allocations through this callback; we sum them so that
 // --stats can state the BVH's memory next to the groove data's.

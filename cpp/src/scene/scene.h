@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "grooves/effects.h"
+#include "grooves/groove_data.h"
 #include "scene/camera.h"
 #include "scene/lights.h"
 #include "scene/mesh.h"
@@ -19,13 +21,16 @@ struct Scene {
   std::vector<PreviewSurface> materials;
   std::vector<DistantLight> distantLights;
   std::vector<PointLight> pointLights;
+  std::vector<GrooveSurface> grooveSurfaces;
+  GrooveSettings grooveSettings;
   Camera camera;
   PreviewSurface defaultMaterial;  // for meshes without material:binding
 
   const PreviewSurface& material(int id) const {
     return id >= 0 && id < int(materials.size()) ? materials[size_t(id)] : defaultMaterial;
   }
-  size_t memoryBytes() const;
+  size_t memoryBytes() const;  // mesh arrays
+  size_t grooveBytes() const;  // groove representation: paths, profiles, grids
 };
 
 // Embree device + scene, owned RAII; geometry IDs equal mesh indices.

@@ -12,6 +12,7 @@ from pxr import Usd, UsdGeom
 from .. import _core
 from ..errors import FurrowError
 from .camera_adapter import CameraData, translate_camera
+from .groove_adapter import add_groove_surface
 from .light_adapter import ADAPTERS as LIGHT_ADAPTERS
 from .material_adapter import MaterialTable
 from .mesh_adapter import translate_mesh
@@ -27,6 +28,7 @@ class TranslatedScene:
     camera_path: str
     resolution: tuple
     mesh_paths: list = field(default_factory=list)
+    grooved_paths: list = field(default_factory=list)
     light_paths: list = field(default_factory=list)
 
 
@@ -89,8 +91,12 @@ class SceneDelegate:
         except FurrowError as e:
             e.file = e.file or self.stage.GetRootLayer().identifier
             raise
-        core.add_mesh(data.points, data.indices, data.normals, data.uvs,
-                      material=materials.bound_to(prim))
+        material = materials.bound_to(prim)
+        grooves = -1
+        if prim.HasAPI("GrooveSurfaceAPI") and len(data.uvs):
+            grooves = add_groove_surface(core, self.stage, prim, materials, material)
+        core.add_mesh(data.points, data.indices, data.normals, data.uvs, material=material,
+                      groove_surface=grooves)
 
     def _uv_primvar(self, prim) -> str:
         attr = prim.GetAttribute("groove:uvPrimvar")

@@ -1,0 +1,149 @@
+// Groove surfaces and settings from Python, and the per-footprint kernel
+// as a pure function for tests (furrow._core.grooves).
+#include <pybind11/stl.h>
+
+#include <stdexcept>
+
+#include "bindings/bindings.h"
+#include "grooves/build_groove_surface.h"
+#include "grooves/effect_plan.h"
+#include "grooves/footprint_kernel.h"
+#include "scene/scene.h"
+
+namespace py = pybind11;
+
+namespace furrow {
+namespace {
+
+using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
+using IntArray = py::array_t<int32_t, py::array::c_style | py::array::forcecast>;
+
+std::vector<Vec2d> toVec2(const DoubleArray& a, const char* name) {
+  const std::vector<double> flat = toVector<double>(a, 2, name);
+  std::vector<Vec2d> out(flat.size() / 2);
+  for (size_t i = 0; i < out.size(); ++i) out[i] = {flat[2 * i], flat[2 * i + 1]};
+  return out;
+}
+
+int addGrooveSurface(Scene& s, const DoubleArray& profilePoints, const IntArray& profileCounts,
+                     const IntArray& facetMaterials, const DoubleArray& pathPoints,
+                     const IntArray& pathCounts, const IntArray& pathProfiles,
+                     const DoubleArray& pathScales, const IntArray& pathCubic,
+                     const IntArray& pathPeriodic, std::pair<int, int> grid, bool repeat,
+                     int surfaceMaterial) {
+  GrooveSurfaceInput in;
+  in.profilePoints = toVec2(profilePoints, "profile_points");
+  in.profileCounts = toVector<int32_t>(profileCounts, 1, "profile_counts");
+  in.facetMaterials = toVector<int32_t>(facetMaterials, 1, "facet_materials");
+  in.pathPoints = toVec2(pathPoints, "path_points");
+  in.pathCounts = toVector<int32_t>(pathCounts, 1, "path_counts");
+  in.pathProfiles = toVector<int32_t>(pathProfiles, 1, "path_profiles");
+  in.pathScales = toVector<double>(pathScales, 1, "path_scales");
+  for (int32_t v : toVector<int32_t>(pathCubic, 1, "path_cubic")) in.pathCubic.push_back(v != 0);
+  for (int32_t v : toVector<int32_t>(pathPeriodic, 1, "path_periodic"))
+    in.pathPeriodic.push_back(v != 0);
+  in.gridU = grid.first;
+  in.gridV = grid.second;
+  in.repeat = repeat;
+  in.surfaceMaterial = surfaceMaterial;
+  try {
+    s.grooveSurfaces.push_back(buildGrooveSurface(in));
+  } catch (const std::invalid_argument& e) {
+    throw py::value_error(e.what());
+  }
+  return int(s.grooveSurfaces.size()) - 1;
+}
+
+void setGrooveSettings(Scene& s, const std::vector<std::string>& disabled, double tolerance,
+                       int maxOversampling) {
+  GrooveSettings g;
+  for (const std::string& name : disabled) {
+    Effect e;
+    if (!effectFromName(name, e)) throw py::value_error("unknown effect '" + name + "'");
+    g.allowed[size_t(e)] = false;
+  }
+  if (!(tolerance > 0)) throw py::value_error("oversampling tolerance must be > 0");
+  if (maxOversampling < 1 || maxOversampling > 64)
+    throw py::value_error("max oversampling must be between 1 and 64");
+  g.oversamplingTolerance = tolerance;
+  g.maxOversampling = maxOversampling;
+  s.grooveSettings = g;
+}
+
+Vec2d v2(const std::vector<double>& v, const char* n) {
+  if (v.size() != 2) throw py::value_error(std::string(n) + ": expected 2 values");
+  return {v[0], v[1]};
+}
+Vec3d v3(const std::vector<double>& v, const char* n) {
+  if (v.size() != 3) throw py::value_error(std::string(n) + ": expected 3 values");
+  return normalize(Vec3d{v[0], v[1], v[2]});
+}
+
+// The kernel alone on one footprint: returns None when no groove is found,
+// else a dict of per-facet arrays (normal, material, ground, r_view, r_lit).
+py::object evaluateFootprintPy(const Scene& s, int surface, const std::vector<double>& F,
+                               const std::vector<double>& A1, const std::vector<double>& A2,
+                               const std::vector<double>& E,
+                               const std::vector<std::vector<double>>& lights) {
+  if (surface < 0 || size_t(surface) >= s.grooveSurfaces.size())
+    throw py::index_error("no such groove surface");
+  if (lights.size() > size_t(kMaxKernelLights)) throw py::value_error("too many lights");
+  std::vector<Vec3d> L;
+  for (const auto& l : lights) L.push_back(v3(l, "light"));
+  GrooveQuery q;
+  q.F = v2(F, "F");
+  q.A1 = v2(A1, "A1");
+  q.A2 = v2(A2, "A2");
+  q.E = v3(E, "E");
+  q.L = L.data();
+  q.lightCount = int(L.size());
+  const GrooveSurface& g = s.grooveSurfaces[size_t(surface)];
+  const EffectPlan plan = planEffects(s.grooveSurfaces, L.size(), s.grooveSettings);
+  GrooveScratch scratch;
+  GrooveCounters counters;
+  if (!evaluateFootprint(g, s.grooveSettings, plan, q, scratch, counters)) return py::none();
+  const size_t n = scratch.facets.size(), nl = L.size();
+  py::array_t<double> normal({n, size_t(3)}), rView(n), rLit({n, nl});
+  py::array_t<int32_t> material(n);
+  py::array_t<bool> ground(n);
+  for (size_t i = 0; i < n; ++i) {
+    const FacetContribution& f = scratch.facets[i];
+    normal.mutable_at(i, 0) = f.normal.x;
+    normal.mutable_at(i, 1) = f.normal.y;
+    normal.mutable_at(i, 2) = f.normal.z;
+    material.mutable_at(i) = f.material;
+    ground.mutable_at(i) = f.ground;
+    rView.mutable_at(i) = f.rView;
+    for (size_t k = 0; k < nl; ++k) rLit.mutable_at(i, k) = scratch.rLit[size_t(f.litOffset) + k];
+  }
+  py::dict d;
+  d["normal"] = normal;
+  d["material"] = material;
+  d["ground"] = ground;
+  d["r_view"] = rView;
+  d["r_lit"] = rLit;
+  d["grooves_found"] = counters.grooves;
+  d["masking_sweeps"] = counters.maskingSweeps;
+  d["shadow_sweeps"] = counters.shadowSweeps;
+  d["sub_footprints"] = counters.subFootprints;
+  return d;
+}
+
+}  // namespace
+
+void bindGrooves(py::module_& m) {
+  m.def("add_groove_surface", &addGrooveSurface, py::arg("scene"), py::arg("profile_points"),
+        py::arg("profile_counts"), py::arg("facet_materials"), py::arg("path_points"),
+        py::arg("path_counts"), py::arg("path_profiles"), py::arg("path_scales"),
+        py::arg("path_cubic"), py::arg("path_periodic"), py::arg("grid") = std::pair<int, int>{0, 0},
+        py::arg("repeat") = false, py::arg("surface_material") = -1,
+        "Add a grooved surface's data (section 3); returns its index for add_mesh");
+  m.def("set_groove_settings", &setGrooveSettings, py::arg("scene"), py::arg("disabled") = std::vector<std::string>{},
+        py::arg("oversampling_tolerance") = 0.25, py::arg("max_oversampling") = 4);
+  m.def("evaluate_footprint", &evaluateFootprintPy, py::arg("scene"), py::arg("surface"),
+        py::arg("F"), py::arg("A1"), py::arg("A2"), py::arg("E"),
+        py::arg("lights") = std::vector<std::vector<double>>{},
+        "Run the per-footprint groove kernel (section 4) in texture space");
+}
+
+}  // namespace furrow

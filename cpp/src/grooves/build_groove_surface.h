@@ -1,0 +1,29 @@
+// Section 3 precomputation: from the flat arrays of the Python groove
+// adapter to a GrooveSurface (pieces, profile bounds, common w/h/d, grid).
+#pragma once
+#include <string>
+#include <vector>
+
+#include "grooves/groove_data.h"
+
+namespace furrow {
+
+struct GrooveSurfaceInput {
+  std::vector<Vec2d> profilePoints;       // all profiles' (b, w), concatenated
+  std::vector<int32_t> profileCounts;     // points per profile
+  std::vector<int32_t> facetMaterials;    // one per facet, core material ids
+  std::vector<Vec2d> pathPoints;          // all paths' vertices, concatenated
+  std::vector<int32_t> pathCounts;        // vertices per path
+  std::vector<int32_t> pathProfiles;      // profile per path
+  std::vector<double> pathScales;         // one per path vertex
+  std::vector<uint8_t> pathCubic;         // per path: cubic Bezier (else polyline)
+  std::vector<uint8_t> pathPeriodic;      // per path: closed loop
+  int gridU = 0, gridV = 0;
+  bool repeat = false;
+  int surfaceMaterial = -1;
+};
+
+// Throws std::invalid_argument naming the offending array on bad input.
+GrooveSurface buildGrooveSurface(const GrooveSurfaceInput& in);
+
+}  // namespace furrow

@@ -1,0 +1,68 @@
+#include "grooves/effect_plan.h"
+
+#include <string>
+
+namespace furrow {
+namespace {
+
+void decide(EffectPlan& plan, const GrooveSettings& st, Effect e, bool needed,
+            const std::string& whyNeeded, const std::string& whyNot) {
+  const size_t i = size_t(e);
+  if (!needed) {
+    plan.on[i] = false;
+    plan.reason[i] = whyNot;
+  } else if (!st.allowed[i]) {
+    plan.on[i] = false;
+    plan.reason[i] = whyNeeded + ", but switched off by the render settings";
+  } else {
+    plan.on[i] = true;
+    plan.reason[i] = whyNeeded;
+  }
+}
+
+}  // namespace
+
+EffectPlan planEffects(const std::vector<GrooveSurface>& surfaces, size_t lightCount,
+                       const GrooveSettings& st) {
+  size_t profiles = 0, relief = 0, peaks = 0, crossing = 0, ends = 0, curved = 0, paths = 0;
+  for (const GrooveSurface& s : surfaces) {
+    paths += s.paths.size();
+    for (const GrooveProfileData& p : s.profiles) {
+      ++profiles;
+      relief += !p.flat();
+      peaks += p.wMax > 0;
+    }
+    crossing += s.anyNonParallel;
+    ends += s.anyEnds;
+    curved += s.curved || s.varyingScale;
+  }
+  EffectPlan plan;
+  const std::string nProfiles = std::to_string(relief) + " of " + std::to_string(profiles) +
+                                " profiles have relief";
+  decide(plan, st, Effect::Masking, relief > 0 && paths > 0, nProfiles,
+         paths == 0 ? "no grooves in the scene" : "every profile is flat: nothing can be masked");
+  decide(plan, st, Effect::Shadowing, relief > 0 && paths > 0 && lightCount > 0,
+         nProfiles + " and the scene has " + std::to_string(lightCount) + " lights",
+         lightCount == 0 ? "the scene has no lights" : "no profile can cast a shadow");
+  decide(plan, st, Effect::Peaks, peaks > 0,
+         std::to_string(peaks) + " profiles protrude (w > 0): boxes grow by h tan(theta)",
+         "no profile protrudes above the surface");
+  decide(plan, st, Effect::Oversampling, curved > 0,
+         std::to_string(curved) + " surfaces have curved paths or varying scales",
+         "all paths are straight with constant scale");
+  // Section 5 and 6 are not implemented yet: say so, and count the
+  // footprints that would need them.
+  const std::string pending = ": section 5 is not implemented, such footprints are shaded as "
+                              "independent grooves and counted";
+  plan.reason[size_t(Effect::Intersections)] =
+      crossing ? std::to_string(crossing) + " surfaces have non-parallel grooves" + pending
+               : "all grooves of each surface are parallel";
+  plan.reason[size_t(Effect::Ends)] =
+      ends ? std::to_string(ends) + " surfaces have paths with ends" + pending
+           : "every path is a closed loop";
+  plan.reason[size_t(Effect::Indirect)] = "section 6 (inter-reflections) is not implemented";
+  plan.reason[size_t(Effect::Transmission)] = "section 6 (transmission) is not implemented";
+  return plan;
+}
+
+}  // namespace furrow

@@ -1,0 +1,35 @@
+#include "grooves/effects.h"
+
+namespace furrow {
+
+namespace {
+const char* const kNames[kEffectCount] = {"masking", "shadowing",  "peaks",    "intersections",
+                                          "ends",    "oversampling", "indirect", "transmission"};
+}
+
+const char* effectName(Effect e) { return kNames[int(e)]; }
+
+bool effectFromName(const std::string& name, Effect& out) {
+  for (int i = 0; i < kEffectCount; ++i)
+    if (name == kNames[i]) {
+      out = Effect(i);
+      return true;
+    }
+  return false;
+}
+
+void GrooveCounters::add(const GrooveCounters& o) {
+  footprints += o.footprints;
+  footprintsWithGrooves += o.footprintsWithGrooves;
+  grooves += o.grooves;
+  facets += o.facets;
+  intersectionOrEnd += o.intersectionOrEnd;
+  maskingSweeps += o.maskingSweeps;
+  shadowSweeps += o.shadowSweeps;
+  lightsBelow += o.lightsBelow;
+  peakEnlargements += o.peakEnlargements;
+  oversampledFootprints += o.oversampledFootprints;
+  subFootprints += o.subFootprints;
+}
+
+}  // namespace furrow

@@ -1,0 +1,56 @@
+// Effect selection: "simulate only the effects a scene calls for". Each
+// effect is decided once per render from the scene (EffectPlan) and then
+// per footprint inside the kernel; the counters prove what work was done.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <string>
+
+namespace furrow {
+
+enum class Effect : int {
+  Masking,        // 4.3, facets hidden from the viewer by other facets
+  Shadowing,      // 4.3, facets hidden from a light by other facets
+  Peaks,          // 4.1, box enlargement for protruding profiles (w > 0)
+  Intersections,  // 5, non-parallel grooves in one footprint
+  Ends,           // 5, path end points in a footprint
+  Oversampling,   // 4.2, k x k sub-footprints for curved paths / varying scale
+  Indirect,       // 6, specular inter-reflections on the same surface
+  Transmission,   // 6, specular transmission through facets
+  Count
+};
+constexpr int kEffectCount = int(Effect::Count);
+const char* effectName(Effect e);
+bool effectFromName(const std::string& name, Effect& out);
+
+// What the renderer will do for each effect in this render, and why.
+struct EffectPlan {
+  std::array<bool, kEffectCount> on{};
+  std::array<std::string, kEffectCount> reason;
+  bool enabled(Effect e) const { return on[size_t(e)]; }
+};
+
+struct GrooveSettings {
+  std::array<bool, kEffectCount> allowed;  // user switches (render settings / --effects)
+  double oversamplingTolerance = 0.25;
+  int maxOversampling = 4;
+  GrooveSettings() { allowed.fill(true); }
+};
+
+// Work counters, summed over the render (per tile, then merged).
+struct GrooveCounters {
+  uint64_t footprints = 0;            // hits on grooved surfaces
+  uint64_t footprintsWithGrooves = 0; // the enlarged box found a groove
+  uint64_t grooves = 0;               // grooves found, summed
+  uint64_t facets = 0;                // unified cross-section facets, summed
+  uint64_t intersectionOrEnd = 0;     // footprints with non-parallel grooves or an end
+  uint64_t maskingSweeps = 0;         // equation (4) sweeps for the view
+  uint64_t shadowSweeps = 0;          // equation (4) sweeps for lights
+  uint64_t lightsBelow = 0;           // light samples skipped: below the surface
+  uint64_t peakEnlargements = 0;      // boxes enlarged by h tan(theta)
+  uint64_t oversampledFootprints = 0; // footprints split into k x k
+  uint64_t subFootprints = 0;         // sub-footprints evaluated
+  void add(const GrooveCounters& o);
+};
+
+}  // namespace furrow

@@ -1,0 +1,75 @@
+// Paper section 4.1: the footprint's UV bounding box, enlarged by the
+// common width w and, for protruding profiles, by h tan(theta) towards the
+// viewer and each light above the surface; then the path grid's boundary
+// cells of that box.
+#include <algorithm>
+#include <cmath>
+
+#include "grooves/footprint_kernel.h"
+
+namespace furrow {
+namespace {
+
+// Enlarge [lo, hi] towards the UV direction of d by height * tan(theta),
+// only for d above the surface (equation 1, d.z = cos(theta)).
+void enlargeTowards(const Vec3d& d, double height, double limit, Vec2d& lo, Vec2d& hi) {
+  if (!(d.z > 0) || height <= 0) return;
+  // tan(theta) * unit UV direction = (d.x, d.y) / d.z; clamped at grazing.
+  const double ex = std::clamp(height * d.x / d.z, -limit, limit);
+  const double ey = std::clamp(height * d.y / d.z, -limit, limit);
+  lo = {lo.x + std::min(0.0, ex), lo.y + std::min(0.0, ey)};
+  hi = {hi.x + std::max(0.0, ex), hi.y + std::max(0.0, ey)};
+}
+
+}  // namespace
+
+void findGrooves(const GrooveSurface& surface, const EffectPlan& plan, const GrooveQuery& q,
+                 GrooveScratch& s, GrooveCounters& counters) {
+  s.found.clear();
+  if (surface.paths.empty()) return;
+  if (s.pathStamp.size() < surface.paths.size()) {
+    s.pathStamp.assign(surface.paths.size(), 0);
+    s.pathSlot.assign(surface.paths.size(), -1);
+  }
+  if (++s.stamp == 0) {  // wrapped: reset so stale stamps cannot match
+    std::fill(s.pathStamp.begin(), s.pathStamp.end(), 0);
+    s.stamp = 1;
+  }
+  const double ex = std::abs(q.A1.x) + std::abs(q.A2.x) + surface.w;
+  const double ey = std::abs(q.A1.y) + std::abs(q.A2.y) + surface.w;
+  Vec2d lo{q.F.x - ex, q.F.y - ey}, hi{q.F.x + ex, q.F.y + ey};
+  if (plan.enabled(Effect::Peaks) && surface.h > 0) {
+    // Beyond the grid's own extent an enlargement finds nothing new.
+    const Vec2d cells = surface.grid.cellSize();
+    const double limit = std::max(cells.x * surface.grid.resU(), cells.y * surface.grid.resV());
+    enlargeTowards(q.E, surface.h, limit, lo, hi);
+    for (int k = 0; k < q.lightCount; ++k) enlargeTowards(q.L[k], surface.h, limit, lo, hi);
+    ++counters.peakEnlargements;
+  }
+  const uint32_t stamp = s.stamp;
+  surface.grid.visitBoxBoundary(lo, hi, [&](uint32_t piece, Vec2d shift) {
+    const PathPiece& pc = surface.pieces[piece];
+    const Vec2d F = q.F - shift;
+    const PathPoint at = nearestPoint(pc, F);
+    const GroovePath& path = surface.paths[size_t(pc.path)];
+    const int pieceInPath = int(piece) - path.firstPiece;
+    const bool end = !path.periodic &&
+                     pieceEndInBox(pc, pieceInPath == 0, pieceInPath == path.pieceCount - 1,
+                                   lo - shift, hi - shift);
+    int32_t& slot = s.pathSlot[size_t(pc.path)];
+    if (s.pathStamp[size_t(pc.path)] != stamp) {  // first piece of this path
+      s.pathStamp[size_t(pc.path)] = stamp;
+      slot = int32_t(s.found.size());
+      s.found.push_back({pc.path, shift, at, end});
+      return;
+    }
+    FoundGroove& g = s.found[size_t(slot)];  // keep the piece nearest to F
+    g.end = g.end || end;
+    if (at.distance2 < g.at.distance2) {
+      g.at = at;
+      g.shift = shift;
+    }
+  });
+}
+
+}  // namespace furrow

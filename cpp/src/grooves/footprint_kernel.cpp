@@ -1,0 +1,255 @@
+// Paper section 4: the per-footprint algorithm over the grooves found in
+// 4.1. Parallel grooves share one cross-section plane (4.2); grooves that
+// are not parallel (intersections) are, until section 5, evaluated as
+// independent groups whose coverages are composited.
+#include <algorithm>
+#include <cmath>
+
+#include "grooves/footprint_kernel.h"
+
+namespace furrow {
+namespace {
+
+constexpr double kParallelSin = 1e-6;  // |T0 x T| below this: parallel grooves
+
+// 4.2: place each groove of a group on the common cross-section plane of
+// the reference groove: scale, mirror when its tangent opposes T0, and
+// translate by its signed offset from the footprint centre (equation 2).
+void placeGroup(const GrooveSurface& surf, const GrooveQuery& q, const Vec2d& T0, const Vec2d& B0,
+                double reach0, double reach1, GrooveScratch& s) {
+  s.placedPoints.clear();
+  s.placed.clear();
+  s.placedGroove.clear();
+  for (int32_t gi : s.group) {
+    const FoundGroove& g = s.found[size_t(gi)];
+    const GrooveProfileData& pr = surf.profiles[size_t(surf.paths[size_t(g.path)].profile)];
+    const double scale = g.at.scale;
+    const bool mirrored = dot(g.at.T, T0) < 0;
+    const double c = dot(B0, g.at.P - (q.F - g.shift));  // path position along B0
+    const double left = mirrored ? c - scale * pr.bMax : c + scale * pr.bMin;
+    const double right = mirrored ? c - scale * pr.bMin : c + scale * pr.bMax;
+    if (right < reach0 || left > reach1 || !(scale > 0)) continue;  // cannot affect S
+    const Vec2d* pts = &surf.profilePoints[size_t(pr.firstPoint)];
+    for (int k = 0; k < pr.pointCount; ++k) {
+      const Vec2d& p = pts[mirrored ? pr.pointCount - 1 - k : k];
+      s.placedPoints.push_back({mirrored ? c - scale * p.x : c + scale * p.x, scale * p.y});
+    }
+    PlacedProfile pp;
+    pp.count = pr.pointCount;
+    pp.groove = int32_t(s.placed.size());
+    pp.mirrored = mirrored;
+    s.placed.push_back(pp);
+    s.placedGroove.push_back(gi);
+  }
+  // Pointers are taken once the point storage no longer moves.
+  size_t offset = 0;
+  for (PlacedProfile& pp : s.placed) {
+    pp.points = &s.placedPoints[offset];
+    offset += size_t(pp.count);
+  }
+  std::sort(s.placed.begin(), s.placed.end(), [](const PlacedProfile& a, const PlacedProfile& b) {
+    return a.points[0].x < b.points[0].x;
+  });
+}
+
+// 4.3 for one direction: the visible intervals of every facet, or all of
+// every facet when nothing can be occluded from there (no sweep at all).
+bool occlusionIntervals(const UnifiedSection& sec, double t, bool enabled,
+                        std::vector<FacetInterval>& out) {
+  const size_t n = size_t(sec.facetCount());
+  out.resize(n);
+  if (enabled && canOcclude(sec, t)) {
+    visibleIntervals(sec, t, out.data());
+    return true;
+  }
+  std::fill(out.begin(), out.end(), FacetInterval{0.0, 1.0});
+  return false;
+}
+
+// Steps 2a-2c for one group of parallel grooves; appends contributions
+// scaled by `weight`. Returns the group's groove coverage (sum of r_view
+// over non-ground facets, unweighted).
+double evaluateGroup(const GrooveSurface& surf, const EffectPlan& plan, const GrooveQuery& q,
+                     double weight, GrooveScratch& s, GrooveCounters& counters) {
+  const FoundGroove& ref = s.found[size_t(s.group[0])];
+  const Vec2d T0 = ref.at.T, B0{-T0.y, T0.x};  // B = W x T
+  // Footprint segment S from the larger projected axis (4.2).
+  const double pm = std::max({std::abs(dot(q.A1, B0)), std::abs(dot(q.A2, B0)), 1e-200});
+  const double s0 = -pm, s1 = pm;
+  const double tView = projectionSlope(B0, q.E);
+  double tMax = std::abs(tView);
+  for (int k = 0; k < q.lightCount; ++k)
+    if (q.L[k].z > 0) tMax = std::max(tMax, std::abs(projectionSlope(B0, q.L[k])));
+  const double reach = std::min((surf.h + surf.d) * tMax, 1e300);
+  placeGroup(surf, q, T0, B0, s0 - reach, s1 + reach, s);
+  if (s.placed.empty()) return 0.0;
+  double bMin = s0, bMax = s1;
+  for (const PlacedProfile& pp : s.placed) {
+    bMin = std::min(bMin, pp.points[0].x);
+    bMax = std::max(bMax, pp.points[pp.count - 1].x);
+  }
+  unifySection(s.placed.data(), int(s.placed.size()), bMin, bMax, s.section);
+  const UnifiedSection& sec = s.section;
+  const int nf = sec.facetCount();
+  counters.facets += uint64_t(nf);
+
+  counters.maskingSweeps += occlusionIntervals(sec, tView, plan.enabled(Effect::Masking), s.visible);
+  s.ratios.resize(size_t(nf) * size_t(1 + q.lightCount));
+  double* rView = s.ratios.data();
+  facetRatios(sec, tView, s.visible.data(), nullptr, s0, s1, rView);
+  for (int k = 0; k < q.lightCount; ++k) {
+    double* rk = rView + size_t(nf) * size_t(k + 1);
+    if (!(q.L[k].z > 0)) {  // light below the surface: nothing to compute
+      std::fill(rk, rk + nf, 0.0);
+      ++counters.lightsBelow;
+      continue;
+    }
+    const double tL = projectionSlope(B0, q.L[k]);
+    if (occlusionIntervals(sec, tL, plan.enabled(Effect::Shadowing), s.lit)) {
+      ++counters.shadowSweeps;
+      facetRatios(sec, tView, s.visible.data(), s.lit.data(), s0, s1, rk);
+    } else {
+      std::copy(rView, rView + nf, rk);
+    }
+  }
+
+  double coverage = 0;
+  for (int i = 0; i < nf; ++i) {
+    const FacetSource src = sec.sources[size_t(i)];
+    bool any = rView[i] > 0;
+    for (int k = 0; k < q.lightCount && !any; ++k) any = rView[size_t(nf) * size_t(k + 1) + size_t(i)] > 0;
+    if (!any) continue;
+    if (src.groove >= 0) coverage += rView[i];
+    // 4.4: facet normal (N_b, N_w) of the section, in texture space
+    // N_b B + N_w W (the rotation of equation 5 applied to (0, N_b, N_w)).
+    const Vec2d d = sec.points[size_t(i) + 1] - sec.points[size_t(i)];
+    const Vec2d n = normalize(Vec2d{-d.y, d.x});
+    FacetContribution fc;
+    fc.normal = {n.x * B0.x, n.x * B0.y, n.y};
+    if (src.groove < 0) {
+      fc.material = surf.surfaceMaterial;
+      fc.normal = {0, 0, 1};
+      fc.ground = true;
+    } else {
+      const FoundGroove& g = s.found[size_t(s.placedGroove[size_t(src.groove)])];
+      const GrooveProfileData& pr = surf.profiles[size_t(surf.paths[size_t(g.path)].profile)];
+      fc.material = surf.facetMaterials[size_t(pr.firstFacet + src.facet)];
+    }
+    fc.rView = rView[i] * weight;
+    fc.litOffset = int32_t(s.rLit.size());
+    for (int k = 0; k < q.lightCount; ++k)
+      s.rLit.push_back(rView[size_t(nf) * size_t(k + 1) + size_t(i)] * weight);
+    s.facets.push_back(fc);
+  }
+  return coverage;
+}
+
+// Split the found grooves into groups of mutually parallel ones and
+// evaluate each; returns false when no groove reaches the footprint.
+// Until section 5 lands, groups of non-parallel grooves (intersections) are
+// independent: composited as if their coverages c_g were uncorrelated, the
+// ground keeps prod(1 - c_g) and the grooves share the rest.
+bool evaluateSingle(const GrooveSurface& surf, const EffectPlan& plan, const GrooveQuery& q,
+                    double weight, GrooveScratch& s, GrooveCounters& counters) {
+  const size_t nFound = s.found.size(), firstFacet = s.facets.size();
+  s.grouped.assign(nFound, 0);
+  double groundKeep = 1.0, coverageSum = 0.0;
+  int groups = 0;
+  for (size_t i = 0; i < nFound; ++i) {
+    if (s.grouped[i]) continue;
+    s.group.clear();
+    for (size_t j = i; j < nFound; ++j)
+      if (!s.grouped[j] && std::abs(cross(s.found[i].at.T, s.found[j].at.T)) <= kParallelSin) {
+        s.group.push_back(int32_t(j));
+        s.grouped[j] = 1;
+      }
+    const size_t before = s.facets.size();
+    const double c = evaluateGroup(surf, plan, q, weight, s, counters);
+    if (s.facets.size() == before) continue;
+    if (groups++ > 0)  // the ground is represented once, by the first group
+      s.facets.erase(std::remove_if(s.facets.begin() + long(before), s.facets.end(),
+                                    [](const FacetContribution& f) { return f.ground; }),
+                     s.facets.end());
+    groundKeep *= 1.0 - std::min(c, 1.0);
+    coverageSum += c;
+  }
+  if (groups > 1 && coverageSum > 0) {
+    ++counters.intersectionOrEnd;
+    double ground = 0;
+    for (size_t f = firstFacet; f < s.facets.size(); ++f)
+      if (s.facets[f].ground) ground += s.facets[f].rView;
+    const double grooveScale = (1.0 - groundKeep) / coverageSum;
+    const double groundScale = ground > 0 ? groundKeep * weight / ground : 0.0;
+    for (size_t f = firstFacet; f < s.facets.size(); ++f) {
+      FacetContribution& fc = s.facets[f];
+      const double k = fc.ground ? groundScale : grooveScale;
+      fc.rView *= k;
+      for (int l = 0; l < q.lightCount; ++l) s.rLit[size_t(fc.litOffset + l)] *= k;
+    }
+  }
+  return groups > 0;
+}
+
+}  // namespace
+
+bool evaluateFootprint(const GrooveSurface& surf, const GrooveSettings& settings,
+                       const EffectPlan& plan, const GrooveQuery& q, GrooveScratch& s,
+                       GrooveCounters& counters) {
+  ++counters.footprints;
+  s.facets.clear();
+  s.rLit.clear();
+  findGrooves(surf, plan, q, s, counters);
+  if (s.found.empty()) return false;
+  ++counters.footprintsWithGrooves;
+  counters.grooves += s.found.size();
+  bool endOrCrossing = false;
+  for (const FoundGroove& g : s.found) endOrCrossing = endOrCrossing || g.end;
+  if (endOrCrossing) ++counters.intersectionOrEnd;
+
+  // 4.2: oversample where the straight, constant-scale approximation is
+  // poor: curvature x footprint size, or relative scale change across it.
+  int k = 1;
+  if (plan.enabled(Effect::Oversampling)) {
+    const double size = std::max(length(q.A1), length(q.A2)) * 2.0;
+    double worst = 0;
+    for (const FoundGroove& g : s.found) {
+      worst = std::max(worst, g.at.curvature * size);
+      if (g.at.scale > 0) worst = std::max(worst, g.at.scaleRate * size / g.at.scale);
+    }
+    if (worst > settings.oversamplingTolerance)
+      k = std::min(settings.maxOversampling,
+                   int(std::ceil(worst / settings.oversamplingTolerance)));
+  }
+  if (k <= 1) return evaluateSingle(surf, plan, q, 1.0, s, counters);
+
+  ++counters.oversampledFootprints;
+  const double w = 1.0 / double(k * k);
+  bool any = false;
+  for (int j = 0; j < k; ++j)
+    for (int i = 0; i < k; ++i) {
+      GrooveQuery sub = q;
+      const double fi = (2.0 * i + 1.0) / k - 1.0, fj = (2.0 * j + 1.0) / k - 1.0;
+      sub.F = q.F + q.A1 * fi + q.A2 * fj;
+      sub.A1 = q.A1 * (1.0 / k);
+      sub.A2 = q.A2 * (1.0 / k);
+      ++counters.subFootprints;
+      GrooveCounters scratchCounters;  // sub-footprints are not footprints
+      findGrooves(surf, plan, sub, s, scratchCounters);
+      counters.peakEnlargements += scratchCounters.peakEnlargements;
+      if (s.found.empty()) {  // this part of the footprint sees the plain surface
+        FacetContribution fc;
+        fc.normal = {0, 0, 1};
+        fc.material = surf.surfaceMaterial;
+        fc.ground = true;
+        fc.rView = w;
+        fc.litOffset = int32_t(s.rLit.size());
+        for (int l = 0; l < q.lightCount; ++l) s.rLit.push_back(q.L[l].z > 0 ? w : 0.0);
+        s.facets.push_back(fc);
+        continue;
+      }
+      any = evaluateSingle(surf, plan, sub, w, s, counters) || any;
+    }
+  return any || !s.facets.empty();
+}
+
+}  // namespace furrow

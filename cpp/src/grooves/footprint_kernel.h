@@ -1,0 +1,76 @@
+// The per-footprint groove evaluation (paper section 4, steps 1-2c): find
+// grooves (4.1), clip the footprint to the unified cross-section (4.2),
+// subtract masking and shadowing (4.3) and return each facet's ratio and
+// groove-space normal for the facet contribution (4.4). A pure function of
+// its inputs on small structs; all storage is the caller's reusable scratch,
+// so it is thread-safe and allocation-free once the scratch has grown.
+#pragma once
+#include <vector>
+
+#include "grooves/cross_section.h"
+#include "grooves/effects.h"
+#include "grooves/groove_data.h"
+#include "grooves/path_geometry.h"
+#include "grooves/section_kernel.h"
+
+namespace furrow {
+
+constexpr int kMaxKernelLights = 64;
+
+struct GrooveQuery {
+  Vec2d F;         // footprint centre, UV
+  Vec2d A1, A2;    // footprint half-axes, UV (the paper's A1, A2)
+  Vec3d E;         // unit, towards the viewer, texture space (U, V, W)
+  const Vec3d* L = nullptr;  // unit, towards each light, texture space
+  int lightCount = 0;
+};
+
+// One facet's share of the footprint: r_view with masking only (for
+// emission), r_lit[k] also lit by light k; the normal in texture space.
+struct FacetContribution {
+  Vec3d normal;
+  int32_t material = -1;
+  double rView = 0;
+  int32_t litOffset = 0;  // into GrooveScratch::rLit, lightCount entries
+  bool ground = false;    // the base surface between / around grooves
+};
+
+struct FoundGroove {
+  int32_t path = -1;
+  Vec2d shift;     // UV tile offset of the path (repeat)
+  PathPoint at;    // nearest point, tangent, scale
+  bool end = false;
+};
+
+struct GrooveScratch {
+  // outputs
+  std::vector<FacetContribution> facets;
+  std::vector<double> rLit;
+  // internal, reused between footprints
+  std::vector<FoundGroove> found;
+  std::vector<uint32_t> pathStamp;
+  std::vector<int32_t> pathSlot;
+  uint32_t stamp = 0;
+  std::vector<Vec2d> placedPoints;
+  std::vector<PlacedProfile> placed;
+  std::vector<int32_t> placedGroove;
+  std::vector<int32_t> group;
+  std::vector<char> grouped;
+  UnifiedSection section;
+  std::vector<FacetInterval> visible, lit;
+  std::vector<double> ratios;
+};
+
+// Returns false when no groove affects the footprint (the caller shades
+// the base surface). Otherwise scratch.facets / scratch.rLit hold every
+// facet contribution, sub-footprint weights included.
+bool evaluateFootprint(const GrooveSurface& surface, const GrooveSettings& settings,
+                       const EffectPlan& plan, const GrooveQuery& q, GrooveScratch& scratch,
+                       GrooveCounters& counters);
+
+// 4.1 on its own (exposed for tests): grooves whose enlarged box meets the
+// footprint, one per path, nearest point first found.
+void findGrooves(const GrooveSurface& surface, const EffectPlan& plan, const GrooveQuery& q,
+                 GrooveScratch& scratch, GrooveCounters& counters);
+
+}  // namespace furrow

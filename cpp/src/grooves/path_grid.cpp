@@ -1,0 +1,75 @@
+#include "grooves/path_grid.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "grooves/groove_data.h"
+
+namespace furrow {
+namespace {
+
+void pieceBounds(const PathPiece& pc, Vec2d& lo, Vec2d& hi) {
+  const int n = pc.cubic ? 4 : 2;  // a Bezier lies in its control hull
+  lo = hi = pc.p[0];
+  for (int k = 1; k < n; ++k) {
+    lo = {std::min(lo.x, pc.p[k].x), std::min(lo.y, pc.p[k].y)};
+    hi = {std::max(hi.x, pc.p[k].x), std::max(hi.y, pc.p[k].y)};
+  }
+}
+
+}  // namespace
+
+void PathGrid::build(const std::vector<PathPiece>& pieces, int resU, int resV, bool repeat) {
+  repeat_ = repeat;
+  Vec2d lo{0, 0}, hi{1, 1};
+  if (!repeat && !pieces.empty()) {
+    pieceBounds(pieces[0], lo, hi);
+    for (const PathPiece& pc : pieces) {
+      Vec2d a, b;
+      pieceBounds(pc, a, b);
+      lo = {std::min(lo.x, a.x), std::min(lo.y, a.y)};
+      hi = {std::max(hi.x, b.x), std::max(hi.y, b.y)};
+    }
+  }
+  // Degenerate extents (all paths on one line) still get a cell size.
+  const double span = std::max(hi.x - lo.x, hi.y - lo.y);
+  const double pad = span > 0 ? span * 1e-9 : 1e-9;
+  const Vec2d ext{std::max(hi.x - lo.x, span * 1e-3) + 2 * pad,
+                  std::max(hi.y - lo.y, span * 1e-3) + 2 * pad};
+  lo_ = {lo.x - pad, lo.y - pad};
+  if (repeat) lo_ = {0, 0};
+  const Vec2d size = repeat ? Vec2d{1, 1} : ext;
+  if (resU <= 0 || resV <= 0) {
+    // Automatic: about two cells per piece along the larger side, capped so
+    // that the grid stays small next to the paths (paper 4.1 leaves it open).
+    const double n = std::sqrt(double(std::max<size_t>(1, pieces.size())));
+    const double aspect = size.x / size.y;
+    resU = int(std::clamp(std::ceil(2 * n * std::sqrt(aspect)), 1.0, 2048.0));
+    resV = int(std::clamp(std::ceil(2 * n / std::sqrt(aspect)), 1.0, 2048.0));
+  }
+  nu_ = resU;
+  nv_ = resV;
+  cell_ = {size.x / nu_, size.y / nv_};
+
+  // Two passes (count, fill) into CSR storage.
+  const size_t cells = size_t(nu_) * size_t(nv_);
+  cellStart_.assign(cells + 1, 0);
+  auto forCells = [&](const PathPiece& pc, auto&& fn) {
+    Vec2d a, b;
+    pieceBounds(pc, a, b);
+    long i0 = long(std::floor((a.x - lo_.x) / cell_.x)), i1 = long(std::floor((b.x - lo_.x) / cell_.x));
+    long j0 = long(std::floor((a.y - lo_.y) / cell_.y)), j1 = long(std::floor((b.y - lo_.y) / cell_.y));
+    i0 = std::clamp(i0, 0L, long(nu_) - 1); i1 = std::clamp(i1, 0L, long(nu_) - 1);
+    j0 = std::clamp(j0, 0L, long(nv_) - 1); j1 = std::clamp(j1, 0L, long(nv_) - 1);
+    for (long j = j0; j <= j1; ++j)
+      for (long i = i0; i <= i1; ++i) fn(size_t(j) * size_t(nu_) + size_t(i));
+  };
+  for (const PathPiece& pc : pieces) forCells(pc, [&](size_t c) { ++cellStart_[c + 1]; });
+  for (size_t c = 0; c < cells; ++c) cellStart_[c + 1] += cellStart_[c];
+  items_.assign(cellStart_[cells], 0);
+  std::vector<uint32_t> fill(cellStart_.begin(), cellStart_.end() - 1);
+  for (size_t k = 0; k < pieces.size(); ++k)
+    forCells(pieces[k], [&](size_t c) { items_[fill[c]++] = uint32_t(k); });
+}
+
+}  // namespace furrow

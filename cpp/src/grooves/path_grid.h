@@ -1,0 +1,99 @@
+// Uniform grid over the groove paths in UV space (paper section 4.1): each
+// cell lists the path pieces whose bounds overlap it. Only paths are stored,
+// not groove geometry, so editing profiles never rebuilds the grid.
+#pragma once
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "core/vec.h"
+
+namespace furrow {
+
+struct PathPiece;
+
+class PathGrid {
+ public:
+  // resolution (0, 0) = automatic from piece count and extent. With
+  // repeat the grid spans exactly one UV tile [0, 1]^2.
+  void build(const std::vector<PathPiece>& pieces, int resU, int resV, bool repeat);
+
+  int resU() const { return nu_; }
+  int resV() const { return nv_; }
+  Vec2d origin() const { return lo_; }
+  Vec2d cellSize() const { return cell_; }
+  bool repeat() const { return repeat_; }
+
+  // Calls visit(pieceIndex, shift) for each piece listed in the cells on the
+  // BOUNDARY of the UV box [lo, hi], section 4.1: grooves are rarely shorter
+  // than a footprint, so the boundary finds every path that crosses the box.
+  // All cells of the box are visited when it is at most two cells wide, or
+  // when it reaches past the grid (paths may then lie wholly inside it).
+  // With repeat, cells outside the tile wrap and shift is the tile's UV
+  // offset. A piece may be visited more than once.
+  template <class Visit>
+  void visitBoxBoundary(Vec2d lo, Vec2d hi, Visit&& visit) const;
+
+  size_t memoryBytes() const {
+    return cellStart_.size() * sizeof(uint32_t) + items_.size() * sizeof(uint32_t);
+  }
+
+ private:
+  template <class Visit>
+  void visitCell(long i, long j, Visit& visit) const;
+
+  int nu_ = 0, nv_ = 0;
+  Vec2d lo_, cell_{1, 1};
+  bool repeat_ = false;
+  std::vector<uint32_t> cellStart_;  // CSR: items_[cellStart_[c] .. cellStart_[c+1])
+  std::vector<uint32_t> items_;
+};
+
+template <class Visit>
+void PathGrid::visitCell(long i, long j, Visit& visit) const {
+  Vec2d shift;
+  if (repeat_) {
+    const long wi = ((i % nu_) + nu_) % nu_, wj = ((j % nv_) + nv_) % nv_;
+    shift = {double((i - wi) / nu_), double((j - wj) / nv_)};
+    i = wi;
+    j = wj;
+  } else if (i < 0 || j < 0 || i >= nu_ || j >= nv_) {
+    return;
+  }
+  const size_t c = size_t(j) * size_t(nu_) + size_t(i);
+  for (uint32_t k = cellStart_[c]; k < cellStart_[c + 1]; ++k) visit(items_[k], shift);
+}
+
+template <class Visit>
+void PathGrid::visitBoxBoundary(Vec2d lo, Vec2d hi, Visit&& visit) const {
+  if (nu_ == 0 || nv_ == 0) return;
+  auto cellOf = [](double x, double o, double c) { return long(std::floor((x - o) / c)); };
+  long i0 = cellOf(lo.x, lo_.x, cell_.x), i1 = cellOf(hi.x, lo_.x, cell_.x);
+  long j0 = cellOf(lo.y, lo_.y, cell_.y), j1 = cellOf(hi.y, lo_.y, cell_.y);
+  bool clipped = false;
+  if (repeat_) {  // a box wider than a tile sees every cell of the tile
+    if (i1 - i0 >= nu_) { i0 = 0; i1 = nu_ - 1; clipped = true; }
+    if (j1 - j0 >= nv_) { j0 = 0; j1 = nv_ - 1; clipped = true; }
+  } else {  // clip to the grid so huge boxes cost no more than the grid
+    if (i1 < 0 || j1 < 0 || i0 >= nu_ || j0 >= nv_) return;
+    clipped = i0 < 0 || j0 < 0 || i1 >= nu_ || j1 >= nv_;
+    i0 = std::max(i0, 0L); j0 = std::max(j0, 0L);
+    i1 = std::min(i1, long(nu_) - 1); j1 = std::min(j1, long(nv_) - 1);
+  }
+  if (clipped || i1 - i0 < 2 || j1 - j0 < 2) {
+    for (long j = j0; j <= j1; ++j)
+      for (long i = i0; i <= i1; ++i) visitCell(i, j, visit);
+    return;
+  }
+  for (long i = i0; i <= i1; ++i) {
+    visitCell(i, j0, visit);
+    visitCell(i, j1, visit);
+  }
+  for (long j = j0 + 1; j < j1; ++j) {
+    visitCell(i0, j, visit);
+    visitCell(i1, j, visit);
+  }
+}
+
+}  // namespace furrow

@@ -1,0 +1,98 @@
+"""GrooveSurfaceAPI / GrooveSet / GrooveProfile -> compact C++ groove data.
+
+The prims were validated first (furrow.validation, the same rules as
+`furrow validate`), so this adapter only flattens: every set of a surface
+is concatenated into one array per quantity, profiles are numbered across
+sets, and facet materials are resolved to core material indices (-1 in the
+schema, "the surface's own material", becomes the mesh's material).
+"""
+import numpy as np
+from pxr import Usd, UsdShade
+
+from .. import _core
+from ..errors import FurrowError
+from .material_adapter import MaterialTable
+
+
+def _array(prim, name, dtype, width=1):
+    value = prim.GetAttribute(name).Get()
+    arr = np.asarray(value if value is not None else [], dtype=dtype)
+    return arr.reshape(-1, width) if width > 1 else arr.reshape(-1)
+
+
+def _targets(prim, rel_name):
+    rel = prim.GetRelationship(rel_name)
+    return rel.GetForwardedTargets() if rel else []
+
+
+class _Profiles:
+    """Profiles of one surface, numbered in first-use order."""
+
+    def __init__(self, stage, materials: MaterialTable, surface_material: int):
+        self.stage, self.materials, self.surface_material = stage, materials, surface_material
+        self.index, self.points, self.counts, self.facet_materials = {}, [], [], []
+
+    def index_of(self, path) -> int:
+        if path not in self.index:
+            prim = self.stage.GetPrimAtPath(path)
+            pts = _array(prim, "points", np.float64, 2)
+            nfacets = len(pts) - 1
+            fmi = _array(prim, "facetMaterialIndices", np.int64)
+            if len(fmi) == 0:
+                fmi = np.full(nfacets, -1)
+            mats = [self.materials.index_of(UsdShade.Material(self.stage.GetPrimAtPath(t)))
+                    for t in _targets(prim, "materials")]
+            lut = np.array(mats + [self.surface_material], dtype=np.int32)  # -1 -> last entry
+            self.index[path] = len(self.counts)
+            self.points.append(pts)
+            self.counts.append(len(pts))
+            self.facet_materials.append(lut[fmi])
+        return self.index[path]
+
+
+def add_groove_surface(core, stage: Usd.Stage, mesh_prim, materials: MaterialTable,
+                       surface_material: int) -> int:
+    """Translate the grooves of one mesh; returns the core surface index,
+    or -1 when the surface has no groove paths (it renders as plain)."""
+    profiles = _Profiles(stage, materials, surface_material)
+    path_points, path_counts, path_profiles, path_scales, cubic, periodic = [], [], [], [], [], []
+    for set_path in _targets(mesh_prim, "groove:sets"):
+        gset = stage.GetPrimAtPath(set_path)
+        counts = _array(gset, "curveVertexCounts", np.int64)
+        if len(counts) == 0:
+            continue
+        points = _array(gset, "points", np.float64, 2)
+        prof_paths = _targets(gset, "profiles")
+        prof_ids = np.array([profiles.index_of(p) for p in prof_paths], dtype=np.int32)
+        idx = _array(gset, "profileIndices", np.int64)
+        if len(idx) == 0:
+            idx = np.zeros(len(counts), np.int64)
+        elif len(idx) == 1:
+            idx = np.full(len(counts), idx[0])
+        scales = _array(gset, "scales", np.float64)
+        if len(scales) == 0:
+            scales = np.ones(len(points))
+        is_cubic = gset.GetAttribute("type").Get() == "bezier"
+        is_periodic = gset.GetAttribute("wrap").Get() == "periodic"
+        path_points.append(points)
+        path_counts.append(counts)
+        path_profiles.append(prof_ids[idx])
+        path_scales.append(scales)
+        cubic.append(np.full(len(counts), is_cubic, np.int32))
+        periodic.append(np.full(len(counts), is_periodic, np.int32))
+    if not path_counts:
+        return -1
+    grid_attr = mesh_prim.GetAttribute("groove:gridResolution")
+    grid = tuple(grid_attr.Get()) if grid_attr and grid_attr.HasValue() else (0, 0)
+    wrap_attr = mesh_prim.GetAttribute("groove:uvWrap")
+    repeat = bool(wrap_attr and wrap_attr.Get() == "repeat")
+    try:
+        return _core.add_groove_surface(
+            core, np.concatenate(profiles.points), np.array(profiles.counts, np.int32),
+            np.concatenate(profiles.facet_materials).astype(np.int32),
+            np.concatenate(path_points), np.concatenate(path_counts).astype(np.int32),
+            np.concatenate(path_profiles), np.concatenate(path_scales),
+            np.concatenate(cubic), np.concatenate(periodic),
+            grid=(int(grid[0]), int(grid[1])), repeat=repeat, surface_material=surface_material)
+    except ValueError as e:
+        raise FurrowError(str(e), prim=str(mesh_prim.GetPath()), prop="groove:sets") from None
