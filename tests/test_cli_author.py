@@ -76,13 +76,13 @@ def test_sub_commands_write_a_layer_over_the_stage(scene, tmp_path, capsys, argv
     stage = Usd.Stage.Open(str(out))
     mesh = stage.GetPrimAtPath("/World/plane")  # the first Mesh on the stage
     assert mesh.HasAPI("GrooveSurfaceAPI")
-    set_path = Sdf.Path(f"/Grooves/{argv[0]}")
+    set_path = Sdf.Path(f"/World/Grooves/{argv[0]}")
     assert mesh.GetRelationship("groove:sets").GetTargets() == [set_path]
     grooves = stage.GetPrimAtPath(set_path)
     assert len(grooves.GetAttribute("curveVertexCounts").Get()) == count
     assert grooves.GetAttribute("type").Get() == curve_type
     profile = grooves.GetRelationship("profiles").GetTargets()
-    assert profile == [Sdf.Path(f"/Grooves/{argv[0]}Profile")]
+    assert profile == [Sdf.Path(f"/World/Grooves/{argv[0]}Profile")]
 
 
 def test_options_reach_the_stage(scene, tmp_path, capsys):
@@ -109,7 +109,7 @@ def test_stacked_layers_keep_earlier_grooves_and_settings(scene, tmp_path, capsy
     stage = Usd.Stage.Open(str(scratches))
     mesh = stage.GetPrimAtPath("/World/plane")
     assert mesh.GetRelationship("groove:sets").GetTargets() == [
-        Sdf.Path("/Grooves/tiles"), Sdf.Path("/Grooves/scratches")]
+        Sdf.Path("/World/Grooves/tiles"), Sdf.Path("/World/Grooves/scratches")]
     assert mesh.GetAttribute("groove:uvWrap").Get() == "repeat"
 
 
@@ -119,9 +119,9 @@ def test_stacked_layers_keep_earlier_grooves_and_settings(scene, tmp_path, capsy
     (["parallel", "{scene}", "-o", "{out}", "--profile", "w"], ["--profile", "invalid choice"]),
     (["spiral", "{scene}", "-o", "{out}"], ["invalid choice"]),
     ([], ["PATTERN"]),
-    (["parallel", "{scene}", "-o", "{out}", "--width", "-1"], ["scene.usda: /Grooves/parallel: width must be > 0"]),
+    (["parallel", "{scene}", "-o", "{out}", "--width", "-1"], ["scene.usda: /World/Grooves/parallel: width must be > 0"]),
     (["parallel", "{scene}", "-o", "{out}", "--depth", "nan"], ["depth must be finite"]),
-    (["parallel", "{scene}", "-o", "{out}", "--count", "50", "--spacing", "0.1"], ["/Grooves/parallel:"]),
+    (["parallel", "{scene}", "-o", "{out}", "--count", "50", "--spacing", "0.1"], ["/World/Grooves/parallel:"]),
     (["tiles", "{scene}", "-o", "{out}", "--brick-offset", "1.5"], ["brick_offset"]),
     (["circles", "{scene}", "-o", "{out}", "--r-min", "0.5", "--r-max", "0.1"], ["r_min"]),
     (["parallel", "{scene}", "-o", "{out}", "--mesh", "/World/cam"], ["/World/cam: is a Camera, not a Mesh"]),
@@ -194,4 +194,4 @@ def test_wired_into_the_furrow_command(scene, tmp_path, capsys):
     out = tmp_path / "grooves.usda"
     assert furrow_main(["author", "circles", str(scene), "-o", str(out), "--segments", "32"]) == 0
     stage = Usd.Stage.Open(str(out))
-    assert stage.GetPrimAtPath("/Grooves/circles").GetAttribute("wrap").Get() == "periodic"
+    assert stage.GetPrimAtPath("/World/Grooves/circles").GetAttribute("wrap").Get() == "periodic"

@@ -395,9 +395,10 @@ def test_unreadable_file_wins_over_errors_and_all_files_are_reported(tmp_path, c
         "furrow:FileUnreadable", "furrow:MaxOversampling"]
 
 
-def test_usage_error_exits_2_without_traceback():
+def test_usage_error_exits_1_without_traceback():
+    # A missing FILE argument is invalid input (exit 1); 2 is for unreadable files.
     result = run_subprocess("validate")
-    assert result.returncode == 2
+    assert result.returncode == 1
     assert "Traceback" not in result.stderr
 
 

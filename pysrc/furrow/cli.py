@@ -36,17 +36,28 @@ def _add_render_parser(sub):
     p.add_argument("--method", choices=["grooves", "geometry"], default="grooves",
                    help="grooves: the paper's per-footprint algorithm (default); geometry: "
                    "grooves built as triangles, the reference")
-    p.add_argument("--stats", metavar="FILE.json", help="write render statistics as JSON")
+    p.add_argument("--stats", metavar="FILE.json", help="write render statistics as JSON: "
+                   "timings, the effects simulated and why, work counters, memory")
+    p.add_argument("--effects", metavar="LIST", default="",
+                   help="override the render settings' groove effects, e.g. "
+                   "'masking=off,shadowing=off'; effects: masking, shadowing, peaks, "
+                   "intersections, ends, oversampling, indirect, transmission. An effect that "
+                   "is on is still only simulated where the scene calls for it")
     p.set_defaults(func=_run_render)
 
 
 def _run_render(args) -> int:
+    from .delegate.render_settings_adapter import parse_effects
     from .render import RenderRequest, render
+    try:
+        effects = parse_effects(args.effects)
+    except ValueError as e:
+        raise FurrowError(f"--effects: {e}") from None
     req = RenderRequest(
         stage=args.stage, outputs=args.output, camera=args.camera,
         resolution=tuple(args.res) if args.res else None, spp=args.spp, frame=args.frame,
         threads=args.threads, seed=args.seed, method=args.method, stats=args.stats,
-        progress=sys.stderr.isatty())
+        progress=sys.stderr.isatty(), effects=effects)
     outcome = render(req)
     st = outcome.stats
     print(f"furrow render: {', '.join(args.output)} ({st['resolution'][0]}x"
@@ -55,14 +66,25 @@ def _run_render(args) -> int:
     return 0
 
 
+class _Parser(argparse.ArgumentParser):
+    """Bad arguments are invalid input: one line and exit 1 (not argparse's 2,
+    which furrow reserves for unreadable files)."""
+
+    def error(self, message):
+        self.print_usage(sys.stderr)
+        print(f"{self.prog}: error: {message}", file=sys.stderr)
+        sys.exit(EXIT_INVALID)
+
+
 def build_parser() -> argparse.ArgumentParser:
     from .cli_author import add_author_parser
     from .cli_validate import add_validate_parser
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="furrow",
         description="Grooves, scratches, tiles and engravings that render correctly at every "
                     "scale, straight from USD (Bosch et al.).")
-    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND",
+                                parser_class=_Parser)
     _add_render_parser(sub)
     add_validate_parser(sub)
     add_author_parser(sub)

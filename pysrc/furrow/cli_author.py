@@ -92,10 +92,17 @@ def _run(args: argparse.Namespace, build: Callable[[argparse.Namespace], pattern
     return 0
 
 
+def _default_root(stage: Usd.Stage) -> str:
+    """<defaultPrim>/Grooves, so that referencing the layer through its
+    defaultPrim keeps the grooves; /Grooves when there is no defaultPrim."""
+    default = stage.GetDefaultPrim()
+    return str(default.GetPath().AppendChild("Grooves")) if default else "/Grooves"
+
+
 def _author(stage: Usd.Stage, args: argparse.Namespace, build):
     """Author the pattern into the stage's edit target; ValueError on bad data."""
     mesh = _find_mesh(stage, args.mesh)
-    set_path = _prim_path(args.root).AppendChild(args.name or args.pattern)
+    set_path = _prim_path(args.root or _default_root(stage)).AppendChild(args.name or args.pattern)
     try:
         pattern, profile = build(args), PROFILES[args.profile](args)
     except ValueError as exc:
@@ -175,9 +182,9 @@ def _common_parser() -> argparse.ArgumentParser:
     common.add_argument("--material", metavar="PRIM_PATH",
                         help="UsdShade Material for every facet of the cross-section "
                              "(default: the mesh's own bound material)")
-    common.add_argument("--root", metavar="PRIM_PATH", default="/Grooves",
+    common.add_argument("--root", metavar="PRIM_PATH",
                         help="prim under which the GrooveSet and GrooveProfile are defined "
-                             "(default: /Grooves)")
+                             "(default: <defaultPrim>/Grooves, or /Grooves without one)")
     common.add_argument("--name", metavar="NAME",
                         help="GrooveSet prim name; the profile is NAMEProfile "
                              "(default: the pattern name, e.g. parallel)")

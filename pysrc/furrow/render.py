@@ -34,6 +34,7 @@ class RenderRequest:
     method: str = "grooves"
     stats: Optional[str] = None
     progress: bool = False
+    effects: dict = field(default_factory=dict)  # effect name -> on/off override
 
 
 @dataclass
@@ -53,6 +54,18 @@ def _check_outputs(outputs):
                               exit_code=EXIT_UNREADABLE)
 
 
+def _refuse_invalid(stage, label):
+    """Groove data that `furrow validate` rejects is refused here too, with
+    the same rule and fix, before any work is done."""
+    from .validation import validate_stage
+    errors = [i for i in validate_stage(stage, label) if i.severity == "error"]
+    if errors:
+        first = errors[0]
+        more = f" (and {len(errors) - 1} more; run furrow validate)" if len(errors) > 1 else ""
+        raise FurrowError(f"[{first.rule}] {first.message} (fix: {first.fix}){more}",
+                          file=first.file, prim=first.prim, prop=first.property)
+
+
 def render(req: RenderRequest) -> RenderOutcome:
     if req.method != "grooves":
         raise FurrowError(f"--method {req.method} is not available yet", exit_code=EXIT_UNREADABLE)
@@ -63,7 +76,8 @@ def render(req: RenderRequest) -> RenderOutcome:
     stage = open_stage(req.stage)
     tc = Usd.TimeCode(req.frame) if req.frame is not None else Usd.TimeCode.EarliestTime()
     try:
-        scene = SceneDelegate(stage, tc).translate(req.camera, req.resolution)
+        _refuse_invalid(stage, req.stage)
+        scene = SceneDelegate(stage, tc).translate(req.camera, req.resolution, req.effects)
     except FurrowError as e:
         e.file = e.file or req.stage
         raise

@@ -71,7 +71,7 @@ def _any_hit(P, Q, ox, oy, dx, dy, exclude, smin):
     return ok.any(axis=1)
 
 
-def facet_ratios(points, view, lights, s0, s1, n=200_000, chunk=8192):
+def facet_ratios(points, view, lights, s0, s1, n=200_000, chunk=16384):
     """Brute-force ratios: (r_view (M-1,), r_lit (K, M-1)).
 
     view = (d_b, d_w), lights = list of (l_b, l_w), all with positive w.
@@ -94,19 +94,38 @@ def facet_ratios(points, view, lights, s0, s1, n=200_000, chunk=8192):
     xs_all = s0 + (np.arange(n) + 0.5) * ((s1 - s0) / n)
     lift = (hmax - hmin + 1.0) / vw  # ray parameter from the base line to above the section
     scale = span + hmax - hmin + 1.0
+    # Acceleration only (no effect on the result): a ray can only meet the
+    # segments whose shadow along its direction, on the base line, reaches
+    # the rays' own base-line range.
+    def near(slope, lo, hi):
+        xp = P[:, 0] - P[:, 1] * slope
+        xq = Q[:, 0] - Q[:, 1] * slope
+        pad = 1e-9 * scale
+        return np.nonzero((np.maximum(xp, xq) >= lo - pad) & (np.minimum(xp, xq) <= hi + pad))[0]
+
+    view_segs = near(vb / vw, s0, s1)
+    Pv, Qv = P[view_segs], Q[view_segs]
     for c in range(0, n, chunk):
         xs = xs_all[c:c + chunk]
         ox = xs + lift * vb
         oy = np.full_like(xs, lift * vw)
-        k, s = _first_hits(P, Q, ox, oy, -vb, -vw)
-        hit = k >= 0
-        np.add.at(count_v, k[hit], 1)
+        kl, s = _first_hits(Pv, Qv, ox, oy, -vb, -vw)
+        hit = kl >= 0
+        k = view_segs[kl[hit]]
+        np.add.at(count_v, k, 1)
         hx = ox[hit] - s[hit] * vb
         hy = oy[hit] - s[hit] * vw
         for li, (lb, lw) in enumerate(lights):
+            if not len(k):
+                break
             norm = np.hypot(lb, lw)
-            shadowed = _any_hit(P, Q, hx, hy, lb / norm, lw / norm, k[hit], 1e-12 * scale)
-            np.add.at(count_l[li], k[hit][~shadowed], 1)
+            xl = hx - hy * (lb / lw)
+            segs = near(lb / lw, xl.min(), xl.max())
+            excl = np.searchsorted(segs, k)  # position of the hit segment in segs
+            excl = np.where(segs[np.minimum(excl, len(segs) - 1)] == k, excl, -1)
+            shadowed = _any_hit(P[segs], Q[segs], hx, hy, lb / norm, lw / norm, excl,
+                                1e-12 * scale)
+            np.add.at(count_l[li], k[~shadowed], 1)
     # Segment 0 and m + 1 are the extensions (not facets of the section).
     r_view = count_v[1:m + 1] / n
     r_lit = count_l[:, 1:m + 1] / n

@@ -78,7 +78,7 @@ def test_ratios_match_brute_force(seed):
 @pytest.mark.parametrize("theta", [89.0, 89.5, 60.0, 30.0, 5.0])
 @pytest.mark.parametrize("kind", ["rect", "stepped", "ridge", "random"])
 def test_walls_ridges_and_angles(theta, kind):
-    rng = np.random.default_rng(hash((theta, kind)) % 2**32)
+    rng = np.random.default_rng([int(theta * 10), len(kind)])
     gen = {"rect": pf.rect_groove, "stepped": pf.stepped_groove, "ridge": pf.ridge_groove,
            "random": pf.random_polyline}[kind]
     placed = []
@@ -133,22 +133,20 @@ def test_vertical_wall_exact():
 
 
 def test_shadowing_interval():
-    """V groove, light from the -b side: shadow edge where the light ray over
-    the left rim meets the right facet."""
+    """V groove, light from the -b side: the shadow edge on the right facet is
+    where the light ray grazing the left rim meets it."""
     points = np.array([[-2, 0], [-1, 0], [0, -1], [1, 0], [2, 0]], float)
-    tl = -0.5  # light on the -b side
+    tl = -0.5
     iv = kernel.visible_intervals(points, tl)
-    # left facet (b = -1 - u, w = -u) faces the light; x = b - w tl; light
-    # ray through the rim (-1, 0) reaches x = -1: right facet point (u, u - 1)
-    # has x = u - (u - 1) tl = -1  ->  u = (-1 - tl) / (1 - tl)
-    u = (-1 - tl) / (1 - tl)
-    assert iv[1] == pytest.approx([0.0, 1.0])
-    assert iv[2, 0] == pytest.approx(-u if u < 0 else u, abs=0) or True
-    # x of the right facet at u0 must be the rim's projection
-    x_rim = -1.0
-    x0 = 0.0 - (-1.0) * tl
-    x1 = 1.0
-    assert x0 + iv[2, 0] * (x1 - x0) == pytest.approx(x_rim, abs=1e-15) or iv[2, 0] == 0.0
+    assert tuple(iv[1]) == (0.0, 1.0)  # the left facet faces the light
+    # Right facet (u, u - 1), u in [0, 1]: x = u - (u - 1) tl; the rim (-1, 0)
+    # projects to x = -1, so the lit part starts at u = (-1 - tl) / (1 - tl)
+    # when that is > 0, else the whole facet is lit.
+    u = max(0.0, (-1 - tl) / (1 - tl))
+    assert iv[2, 0] == pytest.approx(u, abs=1e-15) and iv[2, 1] == 1.0
+    tl = -2.0
+    iv = kernel.visible_intervals(points, tl)
+    assert iv[2, 0] == pytest.approx((-1 - tl) / (1 - tl), abs=1e-15) and iv[2, 1] == 1.0
     _compare(points, np.array([0.0, 0.0, 1.0]), np.array([1.0, 0.0]),
              np.array([[tl, 0.0, 1.0]]) / math.hypot(tl, 1), -2.0, 2.0)
 
@@ -203,18 +201,19 @@ def _check_unified(placed, originals, flags, points, sources, n_grid=20_001):
     # realises H there and the original-profile facet containing b.
     src = sources[seg]
     assert np.all((src[:, 0] == -1) == (who == -1))
-    for k in np.nonzero(who >= 0)[0]:
-        g, f = src[k]
-        assert abs(hs[g, k] - H[k]) <= 1e-9 * scale
-        q = placed[g]
-        kk = len(q) - 2 - f if flags[g] else f
-        assert q[kk, 0] <= grid[k] <= q[kk + 1, 0]
-        # and that facet is the mirror image of original facet f
-        o = originals[g]
-        if flags[g]:
-            assert np.allclose(q[kk + 1, 1], o[f, 1]) and np.allclose(q[kk, 1], o[f + 1, 1])
-        else:
-            assert np.allclose(q[kk, 1], o[f, 1]) and np.allclose(q[kk + 1, 1], o[f + 1, 1])
+    k = np.nonzero(who >= 0)[0]
+    g, f = src[k, 0], src[k, 1]
+    assert np.all(np.abs(hs[g, k] - H[k]) <= 1e-9 * scale)
+    for gi in np.unique(g):
+        sel = g == gi
+        q, o = placed[gi], originals[gi]
+        ff = f[sel]
+        kk = len(q) - 2 - ff if flags[gi] else ff  # placed facet of original facet f
+        assert np.all((q[kk, 0] <= grid[k[sel]]) & (grid[k[sel]] <= q[kk + 1, 0]))
+        # the placed facet is original facet f (mirrored: reversed end points)
+        a, c = (q[kk + 1], q[kk]) if flags[gi] else (q[kk], q[kk + 1])
+        np.testing.assert_array_equal(a[:, 1], o[ff, 1])
+        np.testing.assert_array_equal(c[:, 1], o[ff + 1, 1])
 
 
 @pytest.mark.parametrize("seed", range(30))

@@ -17,6 +17,7 @@ py::dict countersDict(const RenderResult& r) {
   c["primary_rays"] = r.counters.primaryRays;
   c["hits"] = r.counters.hits;
   c["shadow_rays"] = r.counters.shadowRays;
+  c["refined_pixels"] = r.counters.refinedPixels;
   c["footprints_shaded"] = g.footprints;
   c["footprints_with_grooves"] = g.footprintsWithGrooves;
   c["mean_grooves_per_footprint"] = withGrooves > 0 ? double(g.grooves) / withGrooves : 0.0;
@@ -48,11 +49,11 @@ void bindRender(py::module_& m) {
   m.def(
       "render",
       [](const Scene& scene, int width, int height, int spp, uint64_t seed, int threads,
-         bool progress) {
+         bool progress, bool adaptive, double adaptiveContrast) {
         if (width <= 0 || height <= 0 || width > 65536 || height > 65536)
           throw py::value_error("resolution must be between 1 and 65536 pixels per side");
         if (spp <= 0 || spp > 65536) throw py::value_error("spp must be between 1 and 65536");
-        RenderSettings s{width, height, spp, seed, threads, progress};
+        RenderSettings s{width, height, spp, seed, threads, progress, adaptive, adaptiveContrast};
         RenderResult r;
         {
           py::gil_scoped_release release;
@@ -74,6 +75,7 @@ void bindRender(py::module_& m) {
       },
       py::arg("scene"), py::arg("width"), py::arg("height"), py::arg("spp") = 1,
       py::arg("seed") = 0, py::arg("threads") = 0, py::arg("progress") = false,
+      py::arg("adaptive") = false, py::arg("adaptive_contrast") = 0.05,
       "Render; returns (rgba float32 array of shape (H, W, 4), stats dict)");
   m.def(
       "write_image",

@@ -17,7 +17,8 @@ Vec3d vec3(const std::vector<double>& v, const char* name) {
 Rgb rgb(const std::vector<double>& v, const char* name) { return Rgb(vec3(v, name)); }
 
 void addMesh(Scene& s, const FloatArray& points, const UIntArray& indices,
-             const FloatArray& normals, const FloatArray& uvs, int material, int grooveSurface) {
+             const FloatArray& normals, const FloatArray& uvs, int material, int grooveSurface,
+             const py::array_t<int32_t, py::array::c_style | py::array::forcecast>& triMaterials) {
   Mesh m;
   m.points = toVector<float>(points, 3, "points");
   m.indices = toVector<uint32_t>(indices, 3, "indices");
@@ -34,6 +35,14 @@ void addMesh(Scene& s, const FloatArray& points, const UIntArray& indices,
     if (!std::isfinite(f)) throw py::value_error("points: non-finite coordinate");
   m.material = material;
   m.grooveSurface = grooveSurface;
+  m.triangleMaterials = toVector<int32_t>(triMaterials, 1, "triangle_materials");
+  if (!m.triangleMaterials.empty() && m.triangleMaterials.size() != nt)
+    throw py::value_error("triangle_materials: expected one per triangle");
+  for (int32_t id : m.triangleMaterials)
+    if (id < -1 || id >= int32_t(s.materials.size()))
+      throw py::value_error("triangle_materials: material index out of range");
+  if (grooveSurface < -1 || grooveSurface >= int(s.grooveSurfaces.size()))
+    throw py::value_error("groove_surface: index out of range");
   s.meshes.push_back(std::move(m));
 }
 
@@ -68,8 +77,9 @@ void bindScene(py::module_& m) {
       .def(py::init<>())
       .def("add_mesh", &addMesh, py::arg("points"), py::arg("indices"), py::arg("normals"),
            py::arg("uvs"), py::arg("material") = -1, py::arg("groove_surface") = -1,
+           py::arg("triangle_materials") = py::array_t<int32_t>(0),
            "points (N,3) world; indices (T,3); normals (T,3,3) corner normals or empty; "
-           "uvs (T,3,2) corner UVs or empty")
+           "uvs (T,3,2) corner UVs or empty; triangle_materials (T,) or empty")
       .def("add_material", [](Scene& s, const PreviewSurface& p) {
              s.materials.push_back(p);
              return int(s.materials.size()) - 1;

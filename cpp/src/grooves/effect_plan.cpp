@@ -13,7 +13,7 @@ void decide(EffectPlan& plan, const GrooveSettings& st, Effect e, bool needed,
     plan.reason[i] = whyNot;
   } else if (!st.allowed[i]) {
     plan.on[i] = false;
-    plan.reason[i] = whyNeeded + ", but switched off by the render settings";
+    plan.reason[i] = whyNeeded + ", but switched off (--effects or GrooveRenderSettingsAPI)";
   } else {
     plan.on[i] = true;
     plan.reason[i] = whyNeeded;

@@ -8,52 +8,94 @@
 // with the VIEW projection it is [x(u0), x(u1)], clipped to S = [s0, s1]
 // (equation 3), and r_i = clipped length / (s1 - s0).
 //
-// Exactness: u = 0 and u = 1 map to the projected end points themselves, so
-// without a light the visible x-ranges tile the projected section exactly
-// except at partially masked facets, whose start x_i + u0 (x_{i+1} - x_i)
-// reproduces the masking point M to within a few ulps of |M|. Hence
-// |sum r_i - 1| <= ~4 eps max|x| / (s1 - s0) when S lies inside the section
-// (eps = 2^-53): keep coordinates relative to the footprint centre (as
-// PlacedProfile prescribes) so that max|x| is of the order of the footprint
-// and the projected section depth, not of the absolute texture position.
+// Exactness: the view-visible x-range of facet i is taken from the projected
+// points themselves, not rebuilt from u: u = 0 and u = 1 are x_i and x_{i+1},
+// and the start of a facet that the view sweep found partially masked is the
+// sweep's running max M itself (mirrored for tView > 0: the end is the
+// running min). So without a light the visible ranges tile the projected
+// section with shared end points, and |sum r_i - 1| <= ~(facets) eps when S
+// lies inside the section, whatever the magnitude of x (offsets, grazing
+// slopes). Light boundaries are x_i + u (x_{i+1} - x_i), within a few ulps of
+// max|x|; r_i then carries an error of ~4 eps max|x| / (s1 - s0), and so
+// does everything that depends on absolute positions: coordinates should be
+// relative to the footprint centre (as PlacedProfile prescribes).
 #include <cmath>
 
 #include "grooves/section_kernel.h"
 
 namespace furrow {
 
+namespace {
+
+// x on the base line of parameter u of the facet [xi, xj] (xj > xi).
+inline double atU(double u, double xi, double xj) {
+  return u <= 0.0 ? xi : (u >= 1.0 ? xj : xi + u * (xj - xi));
+}
+
+// r of one facet with projected ends xi < xj. ext is the view sweep's running
+// extremum before this facet (max of the x on its left for tView <= 0, min
+// of the x on its right for tView > 0).
+inline double facetRatio(double xi, double xj, const FacetInterval& vis, const FacetInterval* lit,
+                         bool fromLeft, double ext, double s0, double s1, double len) {
+  if (!(vis.u0 < vis.u1)) return 0.0;
+  double a, b;
+  if (fromLeft) {
+    a = vis.u0 <= 0.0 ? xi : (xi < ext && ext < xj ? ext : atU(vis.u0, xi, xj));
+    b = atU(vis.u1, xi, xj);
+  } else {
+    a = atU(vis.u0, xi, xj);
+    b = vis.u1 >= 1.0 ? xj : (xi < ext && ext < xj ? ext : atU(vis.u1, xi, xj));
+  }
+  if (lit) {
+    if (!(lit->u0 < lit->u1)) return 0.0;
+    const double la = atU(lit->u0, xi, xj), lb = atU(lit->u1, xi, xj);
+    if (la > a) a = la;
+    if (lb < b) b = lb;
+  }
+  const double lo = a > s0 ? a : s0;
+  const double hi = b < s1 ? b : s1;
+  return hi > lo ? (hi - lo) / len : 0.0;  // <= 1: [lo, hi] is inside S
+}
+
+}  // namespace
+
 void facetRatios(const UnifiedSection& s, double tView, const FacetInterval* visible,
                  const FacetInterval* lit, double s0, double s1, double* ratios) {
   const int n = s.facetCount();
   if (n <= 0) return;
-  if (!(s1 > s0) || !(s1 - s0 < HUGE_VAL)) {
+  const double len = s1 - s0;
+  if (!(s1 > s0) || !(len < HUGE_VAL)) {
     for (int i = 0; i < n; ++i) ratios[i] = 0.0;
     return;
   }
   if (!(tView == tView)) tView = 0.0;
   if (tView > kMaxSlope) tView = kMaxSlope;
   if (tView < -kMaxSlope) tView = -kMaxSlope;
-  const double len = s1 - s0;
   const Vec2d* p = s.points.data();
-  double xi = p[0].x - p[0].y * tView;
-  for (int i = 0; i < n; ++i) {
-    const double xj = p[i + 1].x - p[i + 1].y * tView;
-    double u0 = visible[i].u0, u1 = visible[i].u1;
-    if (lit) {
-      if (lit[i].u0 > u0) u0 = lit[i].u0;
-      if (lit[i].u1 < u1) u1 = lit[i].u1;
+  if (tView <= 0.0) {
+    // Same order and running max as the view sweep of visibleIntervals.
+    double xi = p[0].x - p[0].y * tView;
+    double m = xi;
+    for (int i = 0; i < n; ++i) {
+      const double xj = p[i + 1].x - p[i + 1].y * tView;
+      ratios[i] = xj > xi ? facetRatio(xi, xj, visible[i], lit ? lit + i : nullptr, true, m, s0,
+                                       s1, len)
+                          : 0.0;
+      if (xj > m) m = xj;
+      xi = xj;
     }
-    double r = 0.0;
-    if (u0 < u1 && xj > xi) {
-      const double dx = xj - xi;
-      const double a = u0 <= 0.0 ? xi : (u0 >= 1.0 ? xj : xi + u0 * dx);
-      const double b = u1 >= 1.0 ? xj : (u1 <= 0.0 ? xi : xi + u1 * dx);
-      const double lo = a > s0 ? a : s0;
-      const double hi = b < s1 ? b : s1;
-      if (hi > lo) r = (hi - lo) / len;  // <= 1: [lo, hi] is inside S
+  } else {
+    // Mirror image: right to left with the running min.
+    double xj = p[n].x - p[n].y * tView;
+    double m = xj;
+    for (int i = n - 1; i >= 0; --i) {
+      const double xi = p[i].x - p[i].y * tView;
+      ratios[i] = xj > xi ? facetRatio(xi, xj, visible[i], lit ? lit + i : nullptr, false, m, s0,
+                                       s1, len)
+                          : 0.0;
+      if (xi < m) m = xi;
+      xj = xi;
     }
-    ratios[i] = r;
-    xi = xj;
   }
 }
 

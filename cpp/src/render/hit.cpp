@@ -31,6 +31,7 @@ SurfaceInteraction makeInteraction(const Scene& scene, const RTCRayHit& rh, cons
   const size_t tri = rh.hit.primID;
   const double b1 = rh.hit.u, b2 = rh.hit.v, b0 = 1.0 - b1 - b2;
   si.mesh = int(rh.hit.geomID);
+  si.triangle = int(tri);
   const Vec3d p0 = vertex(m, tri, 0), p1 = vertex(m, tri, 1), p2 = vertex(m, tri, 2);
   si.p = p0 * b0 + p1 * b1 + p2 * b2;
   si.wo = -rayDir;

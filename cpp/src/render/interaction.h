@@ -16,6 +16,7 @@ struct SurfaceInteraction {
   Vec3d dpdx, dpdy;   // footprint half-axes on the surface (world)
   Vec2d duvdx, duvdy; // footprint half-axes in UV (the paper's A1, A2)
   int mesh = -1;
+  int triangle = -1;
   bool hasUV = false;
 
   // Local UV-to-world scale s = sqrt(|dP/du x dP/dv|): a UV length l is the

@@ -7,6 +7,7 @@
 #include <tbb/task_arena.h>
 
 #include <chrono>
+#include <cmath>
 
 #include "core/rng.h"
 #include "render/differentials.h"
@@ -41,7 +42,8 @@ struct TileContext {
   const Scene& scene;
   RTCScene rtc;
   const RenderSettings& settings;
-  PixelSampler sampler;
+  PixelSampler sampler;       // the full spp
+  PixelSampler firstPass;     // adaptive: the first, coarse pass
   EffectPlan plan;
 };
 
@@ -55,11 +57,12 @@ struct TileScratch {
 };
 
 // Radiance and coverage of one pixel sample at screen position (sx, sy) in pixels.
-Rgb traceSample(const TileContext& tc, double sx, double sy, TileScratch& ts, bool& hit) {
+Rgb traceSample(const TileContext& tc, const PixelSampler& sampler, double sx, double sy,
+                TileScratch& ts, bool& hit) {
   RenderCounters& c = ts.counters;
   const Scene& scene = tc.scene;
   const double W = tc.settings.width, H = tc.settings.height;
-  const double h = tc.sampler.footprintHalfWidth();
+  const double h = sampler.footprintHalfWidth();
   const Ray ray = scene.camera.generate(sx / W, sy / H);
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
@@ -77,7 +80,31 @@ Rgb traceSample(const TileContext& tc, double sx, double sy, TileScratch& ts, bo
   if (mesh.grooveSurface >= 0 && si.hasUV)
     return shadeGrooved(scene, scene.grooveSurfaces[size_t(mesh.grooveSurface)], tc.plan, si,
                         ts.lights.data(), n, ts.grooves, ts.grooveCounters);
-  return shadePlain(scene.material(mesh.material), si, ts.lights.data(), n);
+  return shadePlain(scene.material(mesh.materialOf(size_t(si.triangle))), si, ts.lights.data(), n);
+}
+
+struct PixelValue {
+  Rgb sum;
+  int covered = 0;
+  float minLum = INFINITY, maxLum = 0;
+};
+
+// All samples of one sampler in one pixel (box filter).
+PixelValue samplePixel(const TileContext& tc, const PixelSampler& sampler, int x, int y,
+                       TileScratch& ts) {
+  Rng rng(tc.settings.seed, uint64_t(y) * uint64_t(tc.settings.width) + uint64_t(x));
+  PixelValue v;
+  for (int i = 0; i < sampler.count(); ++i) {
+    const Vec2d o = sampler.offset(i, rng);
+    bool hit = false;
+    const Rgb L = traceSample(tc, sampler, x + o.x, y + o.y, ts, hit);
+    const float lum = 0.2126f * L.x + 0.7152f * L.y + 0.0722f * L.z;
+    v.sum += L;
+    v.covered += hit;
+    v.minLum = std::min(v.minLum, hit ? lum : -1.0f);  // coverage edges count as contrast
+    v.maxLum = std::max(v.maxLum, lum);
+  }
+  return v;
 }
 
 void renderTile(const TileContext& tc, int x0, int x1, int y0, int y1, float* rgba,
@@ -85,21 +112,23 @@ void renderTile(const TileContext& tc, int x0, int x1, int y0, int y1, float* rg
   const RenderSettings& s = tc.settings;
   for (int y = y0; y < y1; ++y)
     for (int x = x0; x < x1; ++x) {
-      Rng rng(s.seed, uint64_t(y) * uint64_t(s.width) + uint64_t(x));
-      Rgb sum;
-      int covered = 0;
-      for (int i = 0; i < tc.sampler.count(); ++i) {
-        const Vec2d o = tc.sampler.offset(i, rng);
-        bool hit = false;
-        sum += traceSample(tc, x + o.x, y + o.y, ts, hit);
-        covered += hit;
+      const PixelSampler* used = s.adaptive ? &tc.firstPass : &tc.sampler;
+      PixelValue v = samplePixel(tc, *used, x, y, ts);
+      if (s.adaptive && tc.sampler.count() > used->count()) {
+        const double contrast = v.minLum < 0 ? 1.0
+                                : (v.maxLum - v.minLum) / std::max(1e-12f, v.maxLum + v.minLum);
+        if (contrast > s.adaptiveContrast) {
+          used = &tc.sampler;
+          v = samplePixel(tc, *used, x, y, ts);
+          ++ts.counters.refinedPixels;
+        }
       }
-      const float inv = 1.0f / float(tc.sampler.count());
+      const float inv = 1.0f / float(used->count());
       float* px = rgba + (size_t(y) * size_t(s.width) + size_t(x)) * 4;
-      px[0] = sum.x * inv;
-      px[1] = sum.y * inv;
-      px[2] = sum.z * inv;
-      px[3] = float(covered) * inv;
+      px[0] = v.sum.x * inv;
+      px[1] = v.sum.y * inv;
+      px[2] = v.sum.z * inv;
+      px[3] = float(v.covered) * inv;
     }
 }
 
@@ -119,6 +148,7 @@ RenderResult render(const Scene& scene, const RenderSettings& settings) {
   Accel accel(scene);
   const size_t lightCount = scene.distantLights.size() + scene.pointLights.size();
   TileContext tc{scene, accel.handle(), settings, PixelSampler(settings.spp),
+                 PixelSampler(std::min(settings.spp, 4)),
                  planEffects(scene.grooveSurfaces, lightCount, scene.grooveSettings)};
   const int tilesX = (settings.width + kTile - 1) / kTile;
   const int tilesY = (settings.height + kTile - 1) / kTile;
@@ -144,6 +174,7 @@ RenderResult render(const Scene& scene, const RenderSettings& settings) {
     out.counters.primaryRays += ts.counters.primaryRays;
     out.counters.hits += ts.counters.hits;
     out.counters.shadowRays += ts.counters.shadowRays;
+    out.counters.refinedPixels += ts.counters.refinedPixels;
     out.grooveCounters.add(ts.grooveCounters);
   });
   out.effects = tc.plan;

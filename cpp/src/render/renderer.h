@@ -15,12 +15,18 @@ struct RenderSettings {
   uint64_t seed = 0;
   int threads = 0;      // 0 = all cores
   bool progress = false;
+  // Adaptive supersampling (the paper's geometry baseline): a first pass of
+  // min(spp, 4) samples; pixels whose sample luminances differ by more than
+  // `adaptiveContrast` ((max - min) / (max + min)) are re-sampled with spp.
+  bool adaptive = false;
+  double adaptiveContrast = 0.05;
 };
 
 struct RenderCounters {
   uint64_t primaryRays = 0;
   uint64_t hits = 0;
   uint64_t shadowRays = 0;
+  uint64_t refinedPixels = 0;  // adaptive: pixels re-sampled at full spp
 };
 
 struct RenderResult {

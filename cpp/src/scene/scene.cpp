@@ -10,7 +10,7 @@ size_t Scene::memoryBytes() const {
   size_t n = 0;
   for (const Mesh& m : meshes)
     n += (m.points.size() + m.normals.size() + m.uvs.size()) * sizeof(float) +
-         m.indices.size() * sizeof(uint32_t);
+         (m.indices.size() + m.triangleMaterials.size()) * sizeof(uint32_t);
   return n;
 }
 

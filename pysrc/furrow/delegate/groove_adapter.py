@@ -6,6 +6,9 @@ is concatenated into one array per quantity, profiles are numbered across
 sets, and facet materials are resolved to core material indices (-1 in the
 schema, "the surface's own material", becomes the mesh's material).
 """
+from dataclasses import dataclass
+from typing import Optional
+
 import numpy as np
 from pxr import Usd, UsdShade
 
@@ -50,10 +53,33 @@ class _Profiles:
         return self.index[path]
 
 
-def add_groove_surface(core, stage: Usd.Stage, mesh_prim, materials: MaterialTable,
-                       surface_material: int) -> int:
-    """Translate the grooves of one mesh; returns the core surface index,
-    or -1 when the surface has no groove paths (it renders as plain)."""
+@dataclass
+class GrooveSurfaceData:
+    """One grooved surface, flattened (the input of both render methods).
+
+    Profiles: profile_points (P, 2) (b, w) UV units, profile_counts (nprof,),
+    facet_materials (sum(counts - 1),) core material ids (never -1 for "the
+    surface": resolved to surface_material). Paths: path_points (V, 2) UV,
+    path_counts, path_profiles, path_cubic, path_periodic (npath,),
+    path_scales (V,).
+    """
+    profile_points: np.ndarray
+    profile_counts: np.ndarray
+    facet_materials: np.ndarray
+    path_points: np.ndarray
+    path_counts: np.ndarray
+    path_profiles: np.ndarray
+    path_scales: np.ndarray
+    path_cubic: np.ndarray
+    path_periodic: np.ndarray
+    grid: tuple
+    repeat: bool
+    surface_material: int
+
+
+def read_groove_surface(stage: Usd.Stage, mesh_prim, materials: MaterialTable,
+                        surface_material: int) -> Optional[GrooveSurfaceData]:
+    """The grooves of one mesh, or None when it has no groove paths."""
     profiles = _Profiles(stage, materials, surface_material)
     path_points, path_counts, path_profiles, path_scales, cubic, periodic = [], [], [], [], [], []
     for set_path in _targets(mesh_prim, "groove:sets"):
@@ -81,18 +107,32 @@ def add_groove_surface(core, stage: Usd.Stage, mesh_prim, materials: MaterialTab
         cubic.append(np.full(len(counts), is_cubic, np.int32))
         periodic.append(np.full(len(counts), is_periodic, np.int32))
     if not path_counts:
-        return -1
+        return None
     grid_attr = mesh_prim.GetAttribute("groove:gridResolution")
     grid = tuple(grid_attr.Get()) if grid_attr and grid_attr.HasValue() else (0, 0)
     wrap_attr = mesh_prim.GetAttribute("groove:uvWrap")
-    repeat = bool(wrap_attr and wrap_attr.Get() == "repeat")
+    return GrooveSurfaceData(
+        profile_points=np.concatenate(profiles.points),
+        profile_counts=np.array(profiles.counts, np.int32),
+        facet_materials=np.concatenate(profiles.facet_materials).astype(np.int32),
+        path_points=np.concatenate(path_points),
+        path_counts=np.concatenate(path_counts).astype(np.int32),
+        path_profiles=np.concatenate(path_profiles).astype(np.int32),
+        path_scales=np.concatenate(path_scales),
+        path_cubic=np.concatenate(cubic),
+        path_periodic=np.concatenate(periodic),
+        grid=(int(grid[0]), int(grid[1])),
+        repeat=bool(wrap_attr and wrap_attr.Get() == "repeat"),
+        surface_material=surface_material)
+
+
+def add_groove_surface(core, data: GrooveSurfaceData, prim_path: str) -> int:
+    """Hand one surface's grooves to the core; returns its surface index."""
     try:
         return _core.add_groove_surface(
-            core, np.concatenate(profiles.points), np.array(profiles.counts, np.int32),
-            np.concatenate(profiles.facet_materials).astype(np.int32),
-            np.concatenate(path_points), np.concatenate(path_counts).astype(np.int32),
-            np.concatenate(path_profiles), np.concatenate(path_scales),
-            np.concatenate(cubic), np.concatenate(periodic),
-            grid=(int(grid[0]), int(grid[1])), repeat=repeat, surface_material=surface_material)
+            core, data.profile_points, data.profile_counts, data.facet_materials,
+            data.path_points, data.path_counts, data.path_profiles, data.path_scales,
+            data.path_cubic, data.path_periodic, grid=data.grid, repeat=data.repeat,
+            surface_material=data.surface_material)
     except ValueError as e:
-        raise FurrowError(str(e), prim=str(mesh_prim.GetPath()), prop="groove:sets") from None
+        raise FurrowError(str(e), prim=prim_path, prop="groove:sets") from None

@@ -1,8 +1,31 @@
-"""UsdRenderSettings -> the camera and resolution a render defaults to."""
-from dataclasses import dataclass
+"""UsdRenderSettings -> the camera, resolution and groove settings of a render.
+
+GrooveRenderSettingsAPI on the settings prim carries the groove quality
+settings; the CLI's --effects overrides its disabledEffects per effect.
+"""
+from dataclasses import dataclass, field
 from typing import Optional
 
 from pxr import UsdRender
+
+EFFECTS = ("masking", "shadowing", "peaks", "intersections", "ends", "oversampling",
+           "indirect", "transmission")
+
+
+@dataclass
+class GrooveSettingsData:
+    disabled: set = field(default_factory=set)
+    oversampling_tolerance: float = 0.25
+    max_oversampling: int = 4
+    chordal_tolerance: float = 1e-3
+
+    def with_overrides(self, overrides: dict) -> "GrooveSettingsData":
+        """overrides: effect name -> True (simulate where needed) / False (off)."""
+        disabled = set(self.disabled)
+        for name, on in overrides.items():
+            (disabled.discard if on else disabled.add)(name)
+        return GrooveSettingsData(disabled, self.oversampling_tolerance, self.max_oversampling,
+                                  self.chordal_tolerance)
 
 
 @dataclass
@@ -10,6 +33,24 @@ class RenderSettingsData:
     prim: Optional[object] = None
     camera_path: Optional[str] = None
     resolution: Optional[tuple] = None
+    grooves: GrooveSettingsData = field(default_factory=GrooveSettingsData)
+
+
+def _groove_settings(prim) -> GrooveSettingsData:
+    data = GrooveSettingsData()
+    if not prim.HasAPI("GrooveRenderSettingsAPI"):
+        return data
+
+    def get(name, default):
+        attr = prim.GetAttribute(name)
+        value = attr.Get() if attr else None
+        return default if value is None else value
+
+    data.disabled = set(get("groove:disabledEffects", []))
+    data.oversampling_tolerance = float(get("groove:oversamplingTolerance", 0.25))
+    data.max_oversampling = int(get("groove:maxOversampling", 4))
+    data.chordal_tolerance = float(get("groove:chordalTolerance", 1e-3))
+    return data
 
 
 def find_render_settings(stage) -> RenderSettingsData:
@@ -26,4 +67,19 @@ def find_render_settings(stage) -> RenderSettingsData:
         prim=settings.GetPrim(),
         camera_path=str(targets[0]) if targets else None,
         resolution=(int(res[0]), int(res[1])) if res is not None else None,
+        grooves=_groove_settings(settings.GetPrim()),
     )
+
+
+def parse_effects(text: str) -> dict:
+    """'masking=off,shadowing=on' -> {'masking': False, 'shadowing': True}."""
+    out = {}
+    for item in filter(None, (t.strip() for t in text.split(","))):
+        name, _, value = item.partition("=")
+        name, value = name.strip(), value.strip().lower()
+        if name not in EFFECTS:
+            raise ValueError(f"unknown effect '{name}' (one of {', '.join(EFFECTS)})")
+        if value not in ("on", "off"):
+            raise ValueError(f"effect '{name}' needs =on or =off, not '{value or item}'")
+        out[name] = value == "on"
+    return out

@@ -12,7 +12,7 @@ from pxr import Usd, UsdGeom
 from .. import _core
 from ..errors import FurrowError
 from .camera_adapter import CameraData, translate_camera
-from .groove_adapter import add_groove_surface
+from .groove_adapter import add_groove_surface, read_groove_surface
 from .light_adapter import ADAPTERS as LIGHT_ADAPTERS
 from .material_adapter import MaterialTable
 from .mesh_adapter import translate_mesh
@@ -28,14 +28,19 @@ class TranslatedScene:
     camera_path: str
     resolution: tuple
     mesh_paths: list = field(default_factory=list)
-    grooved_paths: list = field(default_factory=list)
     light_paths: list = field(default_factory=list)
 
 
 class SceneDelegate:
-    def __init__(self, stage: Usd.Stage, time=Usd.TimeCode.EarliestTime()):
+    """method: "grooves" hands groove data to the core's per-footprint
+    algorithm; "geometry" builds the same grooved surface as triangles
+    (furrow.geometry), the reference for the grooves method."""
+
+    def __init__(self, stage: Usd.Stage, time=Usd.TimeCode.EarliestTime(), method="grooves"):
         self.stage = stage
         self.time = time
+        self.method = method
+        self.chordal_tolerance = 1e-3
         self.xform_cache = UsdGeom.XformCache(time)
         self.settings = find_render_settings(stage)
 
@@ -65,8 +70,13 @@ class SceneDelegate:
             return False
         return img.ComputePurpose() not in (UsdGeom.Tokens.proxy, UsdGeom.Tokens.guide)
 
-    def translate(self, camera_path=None, resolution=None) -> TranslatedScene:
+    def translate(self, camera_path=None, resolution=None, effects=None) -> TranslatedScene:
         core = _core.Scene()
+        gs = self.settings.grooves.with_overrides(effects or {})
+        _core.set_groove_settings(core, disabled=sorted(gs.disabled),
+                                  oversampling_tolerance=gs.oversampling_tolerance,
+                                  max_oversampling=gs.max_oversampling)
+        self.chordal_tolerance = gs.chordal_tolerance
         res = self._resolution(resolution)
         cam_prim = self._camera_prim(camera_path)
         cam = translate_camera(UsdGeom.Camera(cam_prim), self.time, *res)
@@ -92,11 +102,19 @@ class SceneDelegate:
             e.file = e.file or self.stage.GetRootLayer().identifier
             raise
         material = materials.bound_to(prim)
-        grooves = -1
+        gdata = None
         if prim.HasAPI("GrooveSurfaceAPI") and len(data.uvs):
-            grooves = add_groove_surface(core, self.stage, prim, materials, material)
-        core.add_mesh(data.points, data.indices, data.normals, data.uvs, material=material,
-                      groove_surface=grooves)
+            gdata = read_groove_surface(self.stage, prim, materials, material)
+        if gdata is None:
+            core.add_mesh(data.points, data.indices, data.normals, data.uvs, material=material)
+        elif self.method == "geometry":
+            from ..geometry import build_groove_geometry
+            geo = build_groove_geometry(data, gdata, self.chordal_tolerance)
+            core.add_mesh(geo.points, geo.indices, geo.normals, geo.uvs, material=material,
+                          triangle_materials=geo.triangle_materials)
+        else:
+            core.add_mesh(data.points, data.indices, data.normals, data.uvs, material=material,
+                          groove_surface=add_groove_surface(core, gdata, str(prim.GetPath())))
 
     def _uv_primvar(self, prim) -> str:
         attr = prim.GetAttribute("groove:uvPrimvar")
