@@ -144,6 +144,8 @@ def heightfield(profiles, bs):
     H = np.zeros_like(bs)
     who = np.full(bs.shape, -1)
     hs = np.full((len(profiles), len(bs)), np.nan)
+    if not len(profiles):
+        return H, who, hs
     for g, p in enumerate(profiles):
         p = np.asarray(p, float)
         inside = (bs >= p[0, 0]) & (bs <= p[-1, 0])

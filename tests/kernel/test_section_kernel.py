@@ -171,9 +171,8 @@ def test_can_occlude(seed):
         expect = bool(np.any(np.diff(x) < 0))
         assert kernel.can_occlude(p, t) == expect
         iv = kernel.visible_intervals(p, t)
-        if not expect:  # identity up to zero-length projections
-            full = (iv[:, 0] == 0) & (iv[:, 1] == 1)
-            assert np.all(full | (np.diff(x) == 0))
+        if not expect:  # identity
+            assert np.all((iv[:, 0] == 0) & (iv[:, 1] == 1))
 
 
 # ---------------------------------------------------------------- unifySection

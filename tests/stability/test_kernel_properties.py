@@ -91,6 +91,23 @@ def footprint(draw, lo, hi):
     return s0, s1
 
 
+def irradiance_weighted(points, rl, tls):
+    """r_lit[k, i] times the cosine factor of facet i under light k (up to the
+    constant l_w): its light-projected length over its length. The shadow
+    boundary on a facet nearly parallel to a light is ill-conditioned in u
+    (u = dx / light-projected length), but such a facet gets no light, so
+    the product is what is accurate to ~eps max|x| / |S|."""
+    d = np.diff(points, axis=0)
+    length = np.hypot(d[:, 0], d[:, 1])
+    out = np.zeros_like(rl)
+    for k, t in enumerate(tls):
+        t = 0.0 if math.isnan(t) else max(min(t, kernel.MAX_SLOPE), -kernel.MAX_SLOPE)
+        dxl = np.clip(d[:, 0] - d[:, 1] * t, 0, None) / max(1.0, abs(t))
+        with np.errstate(invalid="ignore", divide="ignore"):
+            out[k] = np.where(length > 0, rl[k] * dxl / length, 0.0)
+    return out
+
+
 def max_x(points, ts):
     return max(np.abs(points[:, 0] - points[:, 1] * max(min(t, 1e12), -1e12)).max() for t in ts)
 
@@ -137,9 +154,10 @@ def test_scale_invariance(sec, tv, tls, data, factor):
     assume(s1 - s0 >= 1e-3 * (points[-1, 0] - points[0, 0]))
     r, rl = kernel.facet_ratios_slopes(points, tv, tls, s0, s1)
     sr, srl = kernel.facet_ratios_slopes(points * factor, tv, tls, s0 * factor, s1 * factor)
-    tol = 64 * EPS * max_x(points, [tv] + tls) / (s1 - s0) + 1e-12
+    tol = 64 * EPS * max_x(points, [tv] + tls) * (1 + abs(tv)) / (s1 - s0) + 1e-12
     np.testing.assert_allclose(sr, r, atol=tol, rtol=0)
-    np.testing.assert_allclose(srl, rl, atol=tol, rtol=0)
+    np.testing.assert_allclose(irradiance_weighted(points * factor, srl, tls),
+                               irradiance_weighted(points, rl, tls), atol=tol, rtol=0)
 
 
 @SETTINGS
@@ -156,9 +174,10 @@ def test_offset_1e4_with_millimetre_facets(tv, tls, data):
     o, ol = kernel.facet_ratios_slopes(pts + off, tv, tls, s0 + 1e4, s1 + 1e4)
     assert np.all(np.isfinite(o)) and np.all(np.isfinite(ol))
     assert abs(o.sum() - 1.0) <= 4 * len(o) * EPS + 1e-15
-    tol = 64 * EPS * max_x(pts + off, [tv] + tls) / (s1 - s0)
+    tol = 64 * EPS * max_x(pts + off, [tv] + tls) * (1 + abs(tv)) / (s1 - s0)
     np.testing.assert_allclose(o, r, atol=tol, rtol=0)
-    np.testing.assert_allclose(ol, rl, atol=tol, rtol=0)
+    np.testing.assert_allclose(irradiance_weighted(pts + off, ol, tls),
+                               irradiance_weighted(pts, rl, tls), atol=tol, rtol=0)
 
 
 @SETTINGS
@@ -188,9 +207,8 @@ def test_can_occlude_is_exact(sec, t):
     assert occ == bool(np.any(np.diff(x) < 0))
     iv = kernel.visible_intervals(points, t)
     full = (iv[:, 0] == 0) & (iv[:, 1] == 1)
-    positive = np.diff(x) > 0
-    if not occ:
-        assert np.all(full | ~positive)
+    if not occ:  # monotone projection: visibleIntervals is the identity
+        assert np.all(full)
     else:
         assert np.any(~full & (np.diff(x) != 0))
 

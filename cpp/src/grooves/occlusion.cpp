@@ -17,6 +17,10 @@
 //     fully visible                            otherwise.
 //   For t > 0 it is the mirror image (right to left, running min). For t = 0
 //   nothing is masked (vertical facets then have zero projected length).
+//   A facet parallel to the direction (x_i = x_{i+1}) that is not occluded
+//   (x_i = M) counts as visible: t = 0 is then the limit of the sweep, and a
+//   facet grazed by a light is lit (its irradiance, proportional to its
+//   projected length, is zero anyway).
 // - For a heightfield polyline (b non-decreasing, vertical facets allowed)
 //   that starts and ends on the ground w = 0 (the infinite base plane beyond),
 //   this sweep is exact: a point is hidden iff an earlier point of the
@@ -67,7 +71,7 @@ void visibleIntervals(const UnifiedSection& s, double t, FacetInterval* out) {
     double xi = m;
     for (int i = 0; i < n; ++i) {
       const double xj = proj(p[i + 1], t);
-      if (xj <= m) {
+      if (xj < m || (xj == m && xi < m)) {
         out[i] = {0.0, 0.0};  // completely masked or self-masked
       } else if (xi < m) {
         // Partially visible: [m, xj]; xi < m < xj so xj - xi > 0 and, rounding
@@ -87,7 +91,7 @@ void visibleIntervals(const UnifiedSection& s, double t, FacetInterval* out) {
     double xj = m;
     for (int i = n - 1; i >= 0; --i) {
       const double xi = proj(p[i], t);
-      if (xi >= m) {
+      if (xi > m || (xi == m && xj > m)) {
         out[i] = {0.0, 0.0};
       } else if (xj > m) {
         // Partially visible: [xi, m].

@@ -1,0 +1,1 @@
+"""Example scenes: small stage builders (scenekit) and the stages in stages/."""

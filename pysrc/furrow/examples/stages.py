@@ -1,0 +1,184 @@
+"""The example stages in stages/, authored with the furrow API.
+
+    python -m furrow.examples.stages OUT_DIR     (make stages)
+
+Every plane spans 2 x 2 scene units with st = [0, 1]^2, so one UV unit is
+2 scene units (s = 2): a groove 0.004 UV wide is 0.008 units wide.
+"""
+import pathlib
+import sys
+
+import numpy as np
+from pxr import Gf, Sdf, UsdGeom, UsdRender
+
+from .. import authoring, patterns
+from .scenekit import (bind, distant_light, new_stage, perspective_camera, plane,
+                       preview_material, sphere_light)
+
+
+def _render_settings(stage, camera, resolution, disabled=()):
+    rs = UsdRender.Settings.Define(stage, "/Render/Settings")
+    rs.CreateResolutionAttr(Gf.Vec2i(*resolution))
+    rs.CreateCameraRel().SetTargets([camera.GetPath()])
+    if disabled:
+        rs.GetPrim().ApplyAPI("GrooveRenderSettingsAPI")
+        rs.GetPrim().GetAttribute("groove:disabledEffects").Set(list(disabled))
+    stage.SetMetadata("renderSettingsPrimPath", "/Render/Settings")
+    return rs
+
+
+def _stage(path):
+    stage = new_stage(path)
+    UsdGeom.Xform.Define(stage, "/World")
+    stage.SetDefaultPrim(stage.GetPrimAtPath("/World"))
+    return stage
+
+
+def fig14(path):
+    """The paper's figure 14 set-up: a plane with 250 parallel grooves seen
+    from near to far, lit by a light far to the right."""
+    stage = _stage(path)
+    floor = plane(stage, "/World/Plane", size=1.0)
+    bind(floor, preview_material(stage, "/World/Looks/Metal", diffuseColor=(0.55, 0.5, 0.45),
+                                 roughness=0.35, metallic=0.6))
+    grooves = patterns.author_pattern(stage, "/World/Grooves/Parallel",
+                                      patterns.parallel(250, angle_deg=90.0),
+                                      patterns.u_profile(0.003, 0.0012, n=6))
+    authoring.apply_groove_surface(floor.GetPrim(), [grooves])
+    cam = perspective_camera(stage, "/World/Camera", eye=(0.0, -1.05, 0.12),
+                             target=(0.0, 1.0, -0.15), focal=24.0)
+    sphere_light(stage, "/World/FarRightLight", position=(40.0, 0.5, 6.0), intensity=2.5e4)
+    distant_light(stage, "/World/Fill", elevation_deg=70.0, azimuth_deg=200.0, intensity=0.15,
+                  specular=0.0)
+    _render_settings(stage, cam, (640, 360))
+    return stage
+
+
+def vinyl(path):
+    """A vinyl record: concentric circles of two profiles, from far and near."""
+    stage = _stage(path)
+    disc = plane(stage, "/World/Record", size=1.0)
+    bind(disc, preview_material(stage, "/World/Looks/Vinyl", diffuseColor=(0.02, 0.02, 0.025),
+                                roughness=0.25, useSpecularWorkflow=1,
+                                specularColor=(0.35, 0.35, 0.35)))
+    rings = patterns.circles(80, 0.14, 0.48)
+    v = authoring.define_profile(stage, "/World/Grooves/VProfile", patterns.v_profile(0.003, 0.0015))
+    asym = authoring.define_profile(stage, "/World/Grooves/AsymProfile",
+                                    patterns.asymmetric_profile(0.003, 0.0012))
+    gset = authoring.define_groove_set(stage, "/World/Grooves/Rings", rings.paths, [v, asym],
+                                       type=rings.type, wrap=rings.wrap,
+                                       profile_indices=np.arange(len(rings.paths)) % 2)
+    authoring.apply_groove_surface(disc.GetPrim(), [gset])
+    far = perspective_camera(stage, "/World/FarCamera", eye=(0.0, -2.2, 2.6), target=(0, 0, 0),
+                             focal=35.0)
+    perspective_camera(stage, "/World/NearCamera", eye=(0.55, -0.25, 0.18),
+                       target=(0.2, 0.3, 0.0), focal=35.0)
+    distant_light(stage, "/World/Key", elevation_deg=35.0, azimuth_deg=60.0, intensity=3.0,
+                  specular=1.0)
+    sphere_light(stage, "/World/Lamp", position=(-1.5, -1.0, 2.0), intensity=20.0)
+    _render_settings(stage, far, (512, 512))
+    return stage
+
+
+def curved(path):
+    """Bezier grooves whose cross-section scale swells and shrinks (f(t))."""
+    stage = _stage(path)
+    slab = plane(stage, "/World/Slab", size=1.0)
+    bind(slab, preview_material(stage, "/World/Looks/Stone", diffuseColor=(0.6, 0.58, 0.52),
+                                roughness=0.6))
+    paths, scales = [], []
+    for k in range(6):
+        v0 = 0.15 + 0.14 * k
+        paths.append([(0.05, v0), (0.3, v0 + 0.12), (0.45, v0 - 0.12), (0.6, v0),
+                      (0.75, v0 + 0.12), (0.9, v0 - 0.1), (0.95, v0)])
+        scales.append([0.3, 0.8, 1.2, 1.5, 1.2, 0.8, 0.3])
+    profile = authoring.define_profile(stage, "/World/Grooves/UProfile",
+                                       patterns.u_profile(0.02, 0.008, n=8))
+    gset = authoring.define_groove_set(stage, "/World/Grooves/Waves", paths, [profile],
+                                       type="bezier", scales=scales)
+    authoring.apply_groove_surface(slab.GetPrim(), [gset])
+    cam = perspective_camera(stage, "/World/Camera", eye=(0.0, -1.9, 1.7), target=(0, 0, 0),
+                             focal=35.0)
+    distant_light(stage, "/World/Sun", elevation_deg=40.0, azimuth_deg=120.0, intensity=3.0,
+                  specular=0.5)
+    _render_settings(stage, cam, (512, 384))
+    return stage
+
+
+def facet_materials(path):
+    """Bricks: tile grooves whose floor facets use a mortar material while
+    the walls keep the brick surface's own material."""
+    stage = _stage(path)
+    wall = plane(stage, "/World/Wall", size=1.0)
+    bind(wall, preview_material(stage, "/World/Looks/Brick", diffuseColor=(0.55, 0.2, 0.12),
+                                roughness=0.8))
+    mortar = preview_material(stage, "/World/Looks/Mortar", diffuseColor=(0.75, 0.73, 0.68),
+                              roughness=0.9)
+    bricks = patterns.tiles(8, 16, brick_offset=0.5)
+    profile = authoring.define_profile(stage, "/World/Grooves/Joint",
+                                       patterns.square_profile(0.012, 0.004),
+                                       materials=[mortar.GetPath()],
+                                       facet_material_indices=[-1, 0, -1])
+    gset = authoring.define_groove_set(stage, "/World/Grooves/Bricks", bricks.paths, [profile])
+    authoring.apply_groove_surface(wall.GetPrim(), [gset])
+    cam = perspective_camera(stage, "/World/Camera", eye=(0.9, -1.6, 0.9), target=(0, 0, 0),
+                             focal=35.0)
+    distant_light(stage, "/World/Sun", elevation_deg=25.0, azimuth_deg=75.0, intensity=3.0,
+                  specular=0.2)
+    _render_settings(stage, cam, (512, 384))
+    return stage
+
+
+def default(path):
+    """The Quick start scene: a tiled floor with mortar joints and a grooved
+    metal plate, under a sun and a lamp."""
+    stage = _stage(path)
+    floor = plane(stage, "/World/Floor", size=1.0)
+    bind(floor, preview_material(stage, "/World/Looks/Tile", diffuseColor=(0.7, 0.68, 0.62),
+                                 roughness=0.3))
+    grout = preview_material(stage, "/World/Looks/Grout", diffuseColor=(0.25, 0.24, 0.22),
+                             roughness=0.9)
+    tiles = patterns.tiles(6, 6)
+    joint = authoring.define_profile(stage, "/World/Grooves/Joint",
+                                     patterns.u_profile(0.02, 0.006, n=6),
+                                     materials=[grout.GetPath()])
+    tset = authoring.define_groove_set(stage, "/World/Grooves/Tiles", tiles.paths, [joint])
+    authoring.apply_groove_surface(floor.GetPrim(), [tset])
+
+    plate = plane(stage, "/World/Plate", size=0.45)
+    UsdGeom.XformCommonAPI(plate).SetRotate((70.0, 0.0, 0.0))
+    UsdGeom.XformCommonAPI(plate).SetTranslate((0.2, 0.35, 0.45))
+    bind(plate, preview_material(stage, "/World/Looks/Brass", diffuseColor=(0.8, 0.6, 0.25),
+                                 roughness=0.3, metallic=1.0))
+    pset = patterns.author_pattern(stage, "/World/Grooves/Brushed",
+                                   patterns.parallel(60, angle_deg=0.0),
+                                   patterns.v_profile(0.01, 0.004))
+    authoring.apply_groove_surface(plate.GetPrim(), [pset])
+    cam = perspective_camera(stage, "/World/Camera", eye=(0.2, -1.9, 1.1), target=(0.1, 0.2, 0.2),
+                             focal=30.0)
+    distant_light(stage, "/World/Sun", elevation_deg=35.0, azimuth_deg=60.0, intensity=2.5,
+                  specular=1.0)
+    sphere_light(stage, "/World/Lamp", position=(-1.2, -0.8, 1.5), intensity=6.0)
+    _render_settings(stage, cam, (640, 400))
+    return stage
+
+
+BUILDERS = {"default": default, "fig14": fig14, "vinyl": vinyl, "curved": curved,
+            "facet_materials": facet_materials}
+
+
+def build_all(out_dir) -> list:
+    out = pathlib.Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    written = []
+    for name, build in BUILDERS.items():
+        target = out / f"{name}.usda"
+        stage = build(str(target))
+        authoring.save_layer(stage.GetRootLayer())
+        written.append(target)
+    return written
+
+
+if __name__ == "__main__":
+    for p in build_all(sys.argv[1] if len(sys.argv) > 1 else "stages"):
+        print(p)
