@@ -27,6 +27,7 @@
 //   polyline (in sweep order) projects beyond it, which by continuity puts a
 //   polyline point on the segment between it and the viewer.
 #include <cmath>
+#include <limits>
 
 #include "grooves/section_kernel.h"
 
@@ -54,6 +55,10 @@ inline double clampSlope(double t) {
 
 inline double proj(const Vec2d& p, double t) { return p.x - p.y * t; }
 
+// Bounds of the masked end of a partial interval: strictly inside (0, 1).
+constexpr double kTinyU = std::numeric_limits<double>::denorm_min();
+constexpr double kBelowOne = 1.0 - std::numeric_limits<double>::epsilon() / 2;
+
 }  // namespace
 
 void visibleIntervals(const UnifiedSection& s, double t, FacetInterval* out) {
@@ -75,9 +80,10 @@ void visibleIntervals(const UnifiedSection& s, double t, FacetInterval* out) {
         out[i] = {0.0, 0.0};  // completely masked or self-masked
       } else if (xi < m) {
         // Partially visible: [m, xj]; xi < m < xj so xj - xi > 0 and, rounding
-        // being monotone, 0 < u0 <= 1.
-        double u0 = (m - xi) / (xj - xi);
-        out[i] = {u0 < 1.0 ? u0 : 1.0, 1.0};
+        // being monotone, 0 <= u0 <= 1. Kept strictly inside (0, 1) so that
+        // facetRatios recognises the partial case (and uses m itself).
+        const double u0 = (m - xi) / (xj - xi);
+        out[i] = {std::fmin(std::fmax(u0, kTinyU), kBelowOne), 1.0};
         m = xj;
       } else {
         out[i] = {0.0, 1.0};
@@ -94,9 +100,9 @@ void visibleIntervals(const UnifiedSection& s, double t, FacetInterval* out) {
       if (xi > m || (xi == m && xj > m)) {
         out[i] = {0.0, 0.0};
       } else if (xj > m) {
-        // Partially visible: [xi, m].
-        double u1 = (m - xi) / (xj - xi);
-        out[i] = {0.0, u1 > 0.0 ? u1 : 0.0};
+        // Partially visible: [xi, m] (mirror image of the case above).
+        const double u1 = (m - xi) / (xj - xi);
+        out[i] = {0.0, std::fmin(std::fmax(u1, kTinyU), kBelowOne)};
         m = xi;
       } else {
         out[i] = {0.0, 1.0};

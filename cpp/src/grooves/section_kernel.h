@@ -28,7 +28,11 @@ double projectionSlope(const Vec2d& B, const Vec3d& d);
 
 // Visible part of each facet from direction slope t (masking, equation 4),
 // as an interval of the facet parameter u in [0, 1] (u = 0 at points[i]);
-// an empty interval (u0 >= u1) when completely masked or self-masked.
+// an empty interval (u0 >= u1) when completely masked or self-masked. A
+// partially masked facet has its masked end strictly inside (0, 1) (u0 > 0
+// for t < 0, u1 < 1 for t > 0) even where the ratio rounds to 0 or 1. With t
+// = 0 every interval is [0, 1]; a facet parallel to the direction that is
+// not occluded counts as visible. Conventions: occlusion.cpp.
 struct FacetInterval {
   double u0 = 0, u1 = 0;
 };
@@ -38,14 +42,17 @@ void visibleIntervals(const UnifiedSection& s, double t, FacetInterval* out);
 // view slope tView, of the part of facet i that is visible, lit (when lit !=
 // nullptr: the light's visible intervals from visibleIntervals with the light
 // slope) and inside the footprint segment S = [s0, s1] (equation 3), divided
-// by s1 - s0. Sum over facets <= 1. s1 > s0 required.
+// by s1 - s0. Sum over facets <= 1; == 1 to ~facets * eps without a light
+// when S lies inside the section. s1 > s0 required (else all 0). `visible`
+// is visibleIntervals(s, tView) (or all [0, 1] to disable masking).
+// Precision: footprint_clipping.cpp.
 void facetRatios(const UnifiedSection& s, double tView, const FacetInterval* visible,
                  const FacetInterval* lit, double s0, double s1, double* ratios);
 
-// Whether any facet of the section can be occluded from slope t: false when
-// the projected points x = b - w t are monotone (then visibleIntervals is
-// the identity and occlusion work can be skipped, paper 4.3 / effect
-// selection).
+// Whether any facet of the section can be occluded from slope t: false iff
+// the projected points x = b - w t are monotone non-decreasing (then
+// visibleIntervals is exactly the identity and occlusion work can be
+// skipped, paper 4.3 / effect selection). One pass, no allocation.
 bool canOcclude(const UnifiedSection& s, double t);
 
 }  // namespace furrow

@@ -1,0 +1,45 @@
+"""Grooved test scenes: a 2 x 2 plane (st = [0, 1]^2, so s = 2) under an
+orthographic camera, with straight parallel grooves along v (image columns)."""
+import numpy as np
+from pxr import UsdGeom
+
+from furrow import authoring, patterns
+from furrow.render import RenderRequest, render
+from stagekit import bind, distant_light, new_stage, ortho_camera, plane, preview_material
+
+
+def grooved_plane(path, profile, count=20, view_tilt_deg=0.0, light_elev=60.0, light_azim=90.0,
+                  lights=True, roughness=0.5, paths=None, curve="linear", wrap="nonperiodic",
+                  materials=(), facet_material_indices=None):
+    """Grooves along v at u = (i + 0.5) / count; the camera looks down,
+    tilted by view_tilt_deg about the v axis (towards +u) so that its view
+    direction lies in the cross-section plane."""
+    stage = new_stage(path)
+    m = plane(stage, size=1.0)
+    bind(m, preview_material(stage, "/World/Mat", diffuseColor=(0.6, 0.5, 0.4),
+                             roughness=roughness))
+    cam = ortho_camera(stage, aperture=8.0, height=5.0)
+    api = UsdGeom.XformCommonAPI(cam)
+    t = np.radians(view_tilt_deg)
+    api.SetTranslate((5.0 * np.sin(t), 0.0, 5.0 * np.cos(t)))
+    api.SetRotate((0.0, view_tilt_deg, 0.0))
+    if lights:
+        distant_light(stage, elevation_deg=light_elev, azimuth_deg=light_azim, intensity=3.0,
+                      specular=1.0)
+    if paths is None:
+        u = (np.arange(count) + 0.5) / count
+        paths = [np.array([(x, -0.1), (x, 1.1)]) for x in u]
+    mats = [preview_material(stage, f"/World/Facet{i}", **kw).GetPath()
+            for i, kw in enumerate(materials)]
+    prof = authoring.define_profile(stage, "/World/Grooves/Profile", profile, materials=mats,
+                                    facet_material_indices=facet_material_indices)
+    gset = authoring.define_groove_set(stage, "/World/Grooves/Set", paths, [prof], type=curve,
+                                       wrap=wrap)
+    authoring.apply_groove_surface(m.GetPrim(), [gset])
+    stage.Save()
+    return stage
+
+
+def render_stats(path, res=(64, 64), **kw):
+    out = render(RenderRequest(stage=str(path), outputs=[], resolution=res, **kw))
+    return out.image, out.stats
