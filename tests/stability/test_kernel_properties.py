@@ -43,21 +43,22 @@ moderate_slopes = st.one_of(st.floats(-20.0, 20.0), st.sampled_from(GRAZING + [0
 
 
 @st.composite
-def inner_points(draw, depth):
+def inner_points(draw, depth, subnormal=True):
     """Heightfield points inside b in [-1, 1]: vertical walls (repeated b),
     zero-length facets (repeated points), collinear runs, peaks (w > 0)."""
+    heights = st.floats(-1.0, 0.5, allow_subnormal=subnormal)
     n = draw(st.integers(0, 10))
     pts = []
     for _ in range(n):
         b = draw(st.floats(-1.0, 1.0))
-        w = draw(st.floats(-1.0, 0.5)) * depth
+        w = draw(heights) * depth
         pts.append([b, w])
     pts.sort(key=lambda p: p[0])
     out = []
     for p in pts:
         kind = draw(st.sampled_from(["plain", "plain", "wall", "repeat", "collinear"]))
         if kind == "wall":
-            out += [p, [p[0], draw(st.floats(-1.0, 0.5)) * depth]]
+            out += [p, [p[0], draw(heights) * depth]]
         elif kind == "repeat":
             out += [p, list(p)]
         elif kind == "collinear" and out:
@@ -234,7 +235,10 @@ def placed_profiles(draw):
     profs, flags = [], []
     for _ in range(count):
         depth = draw(st.sampled_from([0.01, 1.0, 1000.0]))
-        inner = draw(inner_points(depth))
+        # No subnormal heights here: the heightfield rule is discontinuous at
+        # h = 0 under a peak, and a groove only 5e-324 deep is negative or
+        # zero depending on how its interpolation rounds (kernel vs numpy).
+        inner = draw(inner_points(depth, subnormal=False))
         p = np.array([[-1.0, 0.0]] + inner + [[1.0, 0.0]])
         width = draw(st.floats(0.05, 1.0))
         p[:, 0] *= width

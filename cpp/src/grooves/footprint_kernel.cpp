@@ -114,6 +114,7 @@ double evaluateGroup(const GrooveSurface& surf, const EffectPlan& plan, const Gr
   }
 
   double coverage = 0;
+  const size_t firstOfGroup = s.facets.size();
   for (int i = 0; i < nf; ++i) {
     const FacetSource src = sec.sources[size_t(i)];
     bool any = rView[i] > 0;
@@ -124,22 +125,35 @@ double evaluateGroup(const GrooveSurface& surf, const EffectPlan& plan, const Gr
     // N_b B + N_w W (the rotation of equation 5 applied to (0, N_b, N_w)).
     const Vec2d d = sec.points[size_t(i) + 1] - sec.points[size_t(i)];
     const Vec2d n = normalize(Vec2d{-d.y, d.x});
-    FacetContribution fc;
-    fc.normal = {n.x * B0.x, n.x * B0.y, n.y};
-    if (src.groove < 0) {
-      fc.material = surf.surfaceMaterial;
-      fc.normal = {0, 0, 1};
-      fc.ground = true;
-    } else {
+    // Facets that share normal and material (the same profile facet of
+    // several parallel grooves, or every ground facet) are merged, so the
+    // BRDF is evaluated once per distinct facet (4.4).
+    int64_t key = -1;
+    int32_t material = surf.surfaceMaterial;
+    if (src.groove >= 0) {
       const FoundGroove& g = s.found[size_t(s.placedGroove[size_t(src.groove)])];
-      const GrooveProfileData& pr = surf.profiles[size_t(surf.paths[size_t(g.path)].profile)];
-      fc.material = surf.facetMaterials[size_t(pr.firstFacet + src.facet)];
+      const int32_t profile = surf.paths[size_t(g.path)].profile;
+      const GrooveProfileData& pr = surf.profiles[size_t(profile)];
+      material = surf.facetMaterials[size_t(pr.firstFacet + src.facet)];
+      const bool mirrored = dot(g.at.T, T0) < 0;  // as placed by placeGroup
+      key = (int64_t(profile) * 2 + (mirrored ? 1 : 0)) * (int64_t(1) << 32) + src.facet;
     }
-    fc.rView = rView[i] * weight;
-    fc.litOffset = int32_t(s.rLit.size());
+    size_t slot = firstOfGroup;
+    while (slot < s.facets.size() && s.facets[slot].key != key) ++slot;
+    if (slot == s.facets.size()) {
+      FacetContribution fc;
+      fc.key = key;
+      fc.ground = key < 0;
+      fc.material = material;
+      fc.normal = fc.ground ? Vec3d{0, 0, 1} : Vec3d{n.x * B0.x, n.x * B0.y, n.y};
+      fc.litOffset = int32_t(s.rLit.size());
+      s.rLit.resize(s.rLit.size() + size_t(q.lightCount), 0.0);
+      s.facets.push_back(fc);
+    }
+    FacetContribution& fc = s.facets[slot];
+    fc.rView += rView[i] * weight;
     for (int k = 0; k < q.lightCount; ++k)
-      s.rLit.push_back(rView[size_t(nf) * size_t(k + 1) + size_t(i)] * weight);
-    s.facets.push_back(fc);
+      s.rLit[size_t(fc.litOffset + k)] += rView[size_t(nf) * size_t(k + 1) + size_t(i)] * weight;
   }
   return coverage;
 }

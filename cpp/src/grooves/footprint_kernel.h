@@ -33,6 +33,7 @@ struct FacetContribution {
   double rView = 0;
   int32_t litOffset = 0;  // into GrooveScratch::rLit, lightCount entries
   bool ground = false;    // the base surface between / around grooves
+  int64_t key = -1;       // merge key: -1 ground, else (profile, mirrored, facet)
 };
 
 struct FoundGroove {

@@ -17,6 +17,42 @@ void pieceBounds(const PathPiece& pc, Vec2d& lo, Vec2d& hi) {
   }
 }
 
+// Cells a piece's bounds cover in a grid of nu x nv cells over [lo, lo + size].
+double cellsCovered(const PathPiece& pc, const Vec2d& lo, const Vec2d& size, int nu, int nv) {
+  Vec2d a, b;
+  pieceBounds(pc, a, b);
+  const double cu = size.x / nu, cv = size.y / nv;
+  const double iu = std::floor((b.x - lo.x) / cu) - std::floor((a.x - lo.x) / cu) + 1;
+  const double iv = std::floor((b.y - lo.y) / cv) - std::floor((a.y - lo.y) / cv) + 1;
+  return std::min(iu, double(nu)) * std::min(iv, double(nv));
+}
+
+// Automatic resolution (paper 4.1 leaves it open): among power-of-two
+// grids, the one minimising the mean pieces per cell (lookup work) plus a
+// memory term (cells and list entries per piece). Anisotropic grids win for
+// families of parallel grooves: 250 grooves along v get 256 x 1 cells, so a
+// lookup meets about one path and the grid costs ~2 KB.
+void autoResolution(const std::vector<PathPiece>& pieces, const Vec2d& lo, const Vec2d& size,
+                    int& resU, int& resV) {
+  constexpr double kMemoryWeight = 0.1;
+  const double n = double(std::max<size_t>(1, pieces.size()));
+  double best = INFINITY;
+  resU = resV = 1;
+  for (int nu = 1; nu <= 4096; nu *= 2)
+    for (int nv = 1; nv <= 4096; nv *= 2) {
+      const double cells = double(nu) * double(nv);
+      if (cells > 4 * n + 16) continue;
+      double items = 0;
+      for (const PathPiece& pc : pieces) items += cellsCovered(pc, lo, size, nu, nv);
+      const double cost = items / cells + kMemoryWeight * (cells + items) / n;
+      if (cost < best) {
+        best = cost;
+        resU = nu;
+        resV = nv;
+      }
+    }
+}
+
 }  // namespace
 
 void PathGrid::build(const std::vector<PathPiece>& pieces, int resU, int resV, bool repeat) {
@@ -39,14 +75,7 @@ void PathGrid::build(const std::vector<PathPiece>& pieces, int resU, int resV, b
   lo_ = {lo.x - pad, lo.y - pad};
   if (repeat) lo_ = {0, 0};
   const Vec2d size = repeat ? Vec2d{1, 1} : ext;
-  if (resU <= 0 || resV <= 0) {
-    // Automatic: about two cells per piece along the larger side, capped so
-    // that the grid stays small next to the paths (paper 4.1 leaves it open).
-    const double n = std::sqrt(double(std::max<size_t>(1, pieces.size())));
-    const double aspect = size.x / size.y;
-    resU = int(std::clamp(std::ceil(2 * n * std::sqrt(aspect)), 1.0, 2048.0));
-    resV = int(std::clamp(std::ceil(2 * n / std::sqrt(aspect)), 1.0, 2048.0));
-  }
+  if (resU <= 0 || resV <= 0) autoResolution(pieces, lo_, size, resU, resV);
   nu_ = resU;
   nv_ = resV;
   cell_ = {size.x / nu_, size.y / nv_};

@@ -28,7 +28,10 @@ struct BrdfTerms {  // reflected radiance per unit irradiance, times cos(N, L)
   Rgb specular;
 };
 
-inline double schlickFresnel(double EdotH) { return std::pow(std::max(0.0, 1.0 - EdotH), 5.0); }
+inline double schlickFresnel(double EdotH) {
+  const double m = std::max(0.0, 1.0 - EdotH), m2 = m * m;
+  return m2 * m2 * m;
+}
 
 // GGX with alpha = roughness^2. The denominator NdotH^2 (a2 - 1) + 1 is
 // written as sin^2 + cos^2 a2 (sin from a cross product) so that it cannot
