@@ -17,7 +17,6 @@ Precision (what the assertions below establish):
 from __future__ import annotations
 
 import math
-import sys
 
 import numpy as np
 import pytest
@@ -25,8 +24,7 @@ from hypothesis import HealthCheck, assume, given, settings, strategies as st
 
 kernel = pytest.importorskip("furrow._core").kernel
 
-sys.path.insert(0, str(__import__("pathlib").Path(__file__).resolve().parent.parent))
-from kernel import brute_force as bf  # noqa: E402
+from kernel import brute_force as bf  # tests/ is on sys.path (tests/conftest.py)
 
 EPS = np.finfo(float).eps
 SETTINGS = settings(max_examples=200, deadline=None, derandomize=True, database=None,

@@ -12,9 +12,16 @@ namespace furrow {
 // (docs/grooves.md): where any groove penetrates (h < 0), H = the minimum of
 // those heights; elsewhere H = the maximum of the h >= 0; H = 0 (ground)
 // outside all grooves. The result spans [bMin, bMax] (ground is added on
-// both sides so that the footprint and every projection lie inside).
-// Profiles may overlap in b; non-overlapping profiles are concatenated
-// with ground facets between them (the common case, no envelope work).
+// both sides so that the footprint and every projection lie inside),
+// extended to the profiles' own range if they reach beyond it. Profiles may
+// come in any order and may overlap in b; non-overlapping profiles are
+// concatenated with ground facets between them (the common case, no
+// envelope work). out.sources[i] = (groove, facet of the ORIGINAL profile,
+// i.e. count - 2 - k for placed facet k of a mirrored one), (-1, -1) for
+// ground; a vertical facet where H jumps takes the source of the profile wall
+// there, else of the higher side. Repeated points are dropped. Allocation:
+// only growth of out's vectors (out.points, out.sources, out.scratch);
+// reuse `out` across calls. Algorithm: unify_section.cpp.
 void unifySection(const PlacedProfile* profiles, int count, double bMin, double bMax,
                   UnifiedSection& out);
 
@@ -22,7 +29,8 @@ void unifySection(const PlacedProfile* profiles, int count, double bMin, double 
 // with binormal B: t = (B . d_uv) / d_w. A point (b, w) of the section is
 // seen at x = b - w * t on the base line (the paper's projC with
 // tan(theta'_r) = -t). |t| is clamped to kMaxSlope so grazing directions
-// stay finite (docs/numerics.md).
+// stay finite (docs/numerics.md): d_w = 0 gives +-kMaxSlope (0 when d_b = 0
+// too), NaN components give 0. Every kernel function clamps t the same way.
 constexpr double kMaxSlope = 1e12;
 double projectionSlope(const Vec2d& B, const Vec3d& d);
 

@@ -18,8 +18,7 @@ from .checks import (array_length, bad_targets, index_range, name_entries,
 from .finding import Finding
 
 PREFIX = "furrow:"
-EFFECTS = ("masking", "shadowing", "peaks", "intersections", "ends",
-           "indirect", "transmission")
+from ..delegate.render_settings_adapter import EFFECTS
 
 
 def _type(schema: str) -> Tf.Type:
