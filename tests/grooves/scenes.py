@@ -13,14 +13,15 @@ def grooved_plane(path, profile, count=20, view_tilt_deg=0.0, light_elev=60.0, l
                   materials=(), facet_material_indices=None):
     """Grooves along v at u = (i + 0.5) / count; the camera looks down,
     tilted by view_tilt_deg about the v axis (towards +u) so that its view
-    direction lies in the cross-section plane."""
+    direction lies in the cross-section plane. Its aperture (8 cos(tilt)
+    tenths of a unit wide) always frames u in [0.3, 0.7]."""
     stage = new_stage(path)
     m = plane(stage, size=1.0)
     bind(m, preview_material(stage, "/World/Mat", diffuseColor=(0.6, 0.5, 0.4),
                              roughness=roughness))
-    cam = ortho_camera(stage, aperture=8.0, height=5.0)
-    api = UsdGeom.XformCommonAPI(cam)
     t = np.radians(view_tilt_deg)
+    cam = ortho_camera(stage, aperture=8.0 * np.cos(t), height=5.0)
+    api = UsdGeom.XformCommonAPI(cam)
     api.SetTranslate((5.0 * np.sin(t), 0.0, 5.0 * np.cos(t)))
     api.SetRotate((0.0, view_tilt_deg, 0.0))
     if lights:

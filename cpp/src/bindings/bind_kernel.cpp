@@ -95,10 +95,10 @@ void bindKernel(py::module_& m) {
         }
         UnifiedSection s;
         unifySection(placed.data(), int(n), bMin, bMax, s);
-        const py::ssize_t m = py::ssize_t(s.points.size());
-        py::array_t<double> p({m, py::ssize_t(2)});
-        py::array_t<int32_t> src({m > 0 ? m - 1 : 0, py::ssize_t(2)});
-        for (py::ssize_t i = 0; i < m; ++i) {
+        const py::ssize_t np_ = py::ssize_t(s.points.size());
+        py::array_t<double> p({np_, py::ssize_t(2)});
+        py::array_t<int32_t> src({np_ > 0 ? np_ - 1 : 0, py::ssize_t(2)});
+        for (py::ssize_t i = 0; i < np_; ++i) {
           p.mutable_data()[2 * i] = s.points[i].x;
           p.mutable_data()[2 * i + 1] = s.points[i].y;
         }

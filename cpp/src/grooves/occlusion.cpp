@@ -39,7 +39,8 @@ double projectionSlope(const Vec2d& B, const Vec3d& d) {
   if (!(db == db) || !(dw == dw)) return 0.0;  // NaN input: treat as no parallax
   if (db == 0.0) return 0.0;                   // in the groove direction or along W
   // |db / dw| > kMaxSlope, written without dividing (dw may be 0 or tiny).
-  if (std::fabs(db) >= kMaxSlope * std::fabs(dw)) return std::copysign(kMaxSlope, db * (dw < 0 ? -1.0 : 1.0));
+  if (std::fabs(db) >= kMaxSlope * std::fabs(dw))
+    return std::copysign(kMaxSlope, dw < 0 ? -db : db);
   return db / dw;
 }
 

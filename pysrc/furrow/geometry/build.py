@@ -6,6 +6,7 @@ Pipeline, all in the UV space of the mesh:
                  uvWrap repeat copies)
   strip.py       each piece's groove as lines (breaklines, ends) and planes
   cell_complex   the base triangles as a conforming complex of convex cells
+  quadtree.py    phase 0: cut cells where carving would cut far and wide
   carve.py       phase 1: split cells by each piece's strip and breaklines
   resolve.py     phase 2: split until one plane wins each cell (the rule)
   lift.py        phase 3: raise cells by height * s along the normal, weld,
@@ -23,6 +24,7 @@ from .carve import carve
 from .cell_complex import CellComplex
 from .lift import Lifted, cell_heights, triangulate, weld
 from .pieces import repeat_copies, straight_pieces
+from .quadtree import subdivide
 from .resolve import resolve
 from .strip import Strip
 from .walls import build_walls, split_twisting_jumps
@@ -95,6 +97,7 @@ def build_groove_geometry(mesh, gdata, chordal_tolerance=1e-3, keep_uvs=False) -
         s = strips[member[0]]
         return int(facet_materials[s.first_facet + member[1]])
 
+    nodes = subdivide(cx, strips)
     carve(cx, strips)
     winner = resolve(cx, plane_of)
     split_twisting_jumps(cx, winner, plane_of)
@@ -138,6 +141,7 @@ def build_groove_geometry(mesh, gdata, chordal_tolerance=1e-3, keep_uvs=False) -
         "wall_triangles": int(keep[n_cell:n_cell + len(wall_tris)].sum()),
         "cells": int(len(winner)),
         "pieces": int(len(pieces)),
+        "quadtree_splits": int(nodes),
         "chordal_tolerance": float(chordal_tolerance),
     }
     return GrooveGeometry(points.astype(np.float32), tri.astype(np.uint32), normals, uvs,

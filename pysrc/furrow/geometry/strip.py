@@ -49,10 +49,10 @@ class Strip:
         # Half-planes of the strip, inside where value <= 0.
         g0, gl = self.breaklines[0], self.breaklines[-1]
         self.boundary = [
-            (-tx, -ty, tp),                 # l >= 0
-            (tx, ty, -tp - L),              # l <= L
             (-g0[0], -g0[1], -g0[2]),       # b >= s b_0
             gl,                             # b <= s b_last
+            (-tx, -ty, tp),                 # l >= 0
+            (tx, ty, -tp - L),              # l <= L
         ]
         self.planes = []   # per facet: (gu, gv, c) or None for a vertical facet
         self.vertical = []  # facet indices with b_k == b_k+1
