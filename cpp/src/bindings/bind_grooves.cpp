@@ -8,6 +8,7 @@
 #include "grooves/build_groove_surface.h"
 #include "grooves/effect_plan.h"
 #include "grooves/footprint_kernel.h"
+#include "render/rates.h"
 #include "scene/scene.h"
 
 namespace py = pybind11;
@@ -129,9 +130,55 @@ py::object evaluateFootprintPy(const Scene& s, int surface, const std::vector<do
   return d;
 }
 
+// Benchmark: the kernel on N footprints (rows F.u F.v A1.u A1.v A2.u A2.v)
+// seen from E and lit by `lights`; returns (seconds, footprints with grooves).
+py::tuple kernelRate(const Scene& s, int surface, const DoubleArray& footprints,
+                     const std::vector<double>& E, const std::vector<std::vector<double>>& lights,
+                     int threads) {
+  if (surface < 0 || size_t(surface) >= s.grooveSurfaces.size())
+    throw py::index_error("no such groove surface");
+  if (lights.size() > size_t(kMaxKernelLights)) throw py::value_error("too many lights");
+  const std::vector<double> f = toVector<double>(footprints, 6, "footprints");
+  std::vector<Vec3d> L;
+  for (const auto& l : lights) L.push_back(v3(l, "light"));
+  std::vector<GrooveQuery> queries(f.size() / 6);
+  for (size_t i = 0; i < queries.size(); ++i) {
+    GrooveQuery& q = queries[i];
+    q.F = {f[6 * i], f[6 * i + 1]};
+    q.A1 = {f[6 * i + 2], f[6 * i + 3]};
+    q.A2 = {f[6 * i + 4], f[6 * i + 5]};
+    q.E = v3(E, "E");
+    q.L = L.data();
+    q.lightCount = int(L.size());
+  }
+  uint64_t with = 0;
+  double seconds;
+  {
+    py::gil_scoped_release release;
+    seconds = evaluateFootprints(s, surface, queries, threads, with);
+  }
+  return py::make_tuple(seconds, with);
+}
+
 }  // namespace
 
 void bindGrooves(py::module_& m) {
+  m.def("kernel_rate", &kernelRate, py::arg("scene"), py::arg("surface"), py::arg("footprints"),
+        py::arg("E"), py::arg("lights") = std::vector<std::vector<double>>{},
+        py::arg("threads") = 0, "Benchmark the per-footprint kernel: (seconds, with_grooves)");
+  m.def(
+      "primary_ray_rate",
+      [](const Scene& s, int width, int height, int threads) {
+        uint64_t hits = 0;
+        double seconds;
+        {
+          py::gil_scoped_release release;
+          seconds = tracePrimaryRays(s, width, height, threads, hits);
+        }
+        return py::make_tuple(seconds, hits);
+      },
+      py::arg("scene"), py::arg("width"), py::arg("height"), py::arg("threads") = 0,
+      "Benchmark raw Embree primary rays, no shading: (seconds, hits)");
   m.def("add_groove_surface", &addGrooveSurface, py::arg("scene"), py::arg("profile_points"),
         py::arg("profile_counts"), py::arg("facet_materials"), py::arg("path_points"),
         py::arg("path_counts"), py::arg("path_profiles"), py::arg("path_scales"),

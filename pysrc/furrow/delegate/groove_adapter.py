@@ -14,6 +14,7 @@ from pxr import Usd, UsdShade
 
 from .. import _core
 from ..errors import FurrowError
+from .limits import Limits
 from .material_adapter import MaterialTable
 
 
@@ -21,6 +22,12 @@ def _array(prim, name, dtype, width=1):
     value = prim.GetAttribute(name).Get()
     arr = np.asarray(value if value is not None else [], dtype=dtype)
     return arr.reshape(-1, width) if width > 1 else arr.reshape(-1)
+
+
+def _length(prim, name) -> int:
+    """Number of array entries authored, without converting them."""
+    value = prim.GetAttribute(name).Get()
+    return 0 if value is None else len(value)
 
 
 def _targets(prim, rel_name):
@@ -31,13 +38,15 @@ def _targets(prim, rel_name):
 class _Profiles:
     """Profiles of one surface, numbered in first-use order."""
 
-    def __init__(self, stage, materials: MaterialTable, surface_material: int):
+    def __init__(self, stage, materials: MaterialTable, surface_material: int, limits: Limits):
         self.stage, self.materials, self.surface_material = stage, materials, surface_material
+        self.limits = limits
         self.index, self.points, self.counts, self.facet_materials = {}, [], [], []
 
     def index_of(self, path) -> int:
         if path not in self.index:
             prim = self.stage.GetPrimAtPath(path)
+            self.limits.check("profile_points", _length(prim, "points"), prim, "points")
             pts = _array(prim, "points", np.float64, 2)
             nfacets = len(pts) - 1
             fmi = _array(prim, "facetMaterialIndices", np.int64)
@@ -80,10 +89,16 @@ class GrooveSurfaceData:
 def read_groove_surface(stage: Usd.Stage, mesh_prim, materials: MaterialTable,
                         surface_material: int) -> Optional[GrooveSurfaceData]:
     """The grooves of one mesh, or None when it has no groove paths."""
-    profiles = _Profiles(stage, materials, surface_material)
+    limits = Limits.from_env()
+    profiles = _Profiles(stage, materials, surface_material, limits)
     path_points, path_counts, path_profiles, path_scales, cubic, periodic = [], [], [], [], [], []
+    vertices = 0
     for set_path in _targets(mesh_prim, "groove:sets"):
         gset = stage.GetPrimAtPath(set_path)
+        limits.check("paths_per_set", _length(gset, "curveVertexCounts"), gset,
+                     "curveVertexCounts")
+        vertices += _length(gset, "points")
+        limits.check("path_vertices", vertices, gset, "points")
         counts = _array(gset, "curveVertexCounts", np.int64)
         if len(counts) == 0:
             continue

@@ -9,6 +9,7 @@ Pipeline, all in the UV space of the mesh:
   quadtree.py    phase 0: cut cells where carving would cut far and wide
   carve.py       phase 1: split cells by each piece's strip and breaklines
   resolve.py     phase 2: split until one plane wins each cell (the rule)
+  merge.py       phase 2b: merge neighbours on the same plane
   lift.py        phase 3: raise cells by height * s along the normal, weld,
                  fan-triangulate
   walls.py       phase 4: vertical walls along jumps
@@ -22,6 +23,7 @@ import numpy as np
 from .base_mesh import BaseMesh
 from .carve import carve
 from .cell_complex import CellComplex
+from .merge import merge_cells
 from .lift import Lifted, cell_heights, triangulate, weld
 from .pieces import repeat_copies, straight_pieces
 from .quadtree import subdivide
@@ -100,12 +102,14 @@ def build_groove_geometry(mesh, gdata, chordal_tolerance=1e-3, keep_uvs=False) -
     nodes = subdivide(cx, strips)
     carve(cx, strips)
     winner = resolve(cx, plane_of)
+    merges = merge_cells(cx, winner)
     split_twisting_jumps(cx, winner, plane_of)
     heights = cell_heights(cx, winner, plane_of)
     lifted = Lifted()
-    wid = weld(cx, heights, lifted, eps)
+    wid, levels = weld(cx, heights, lifted, eps)
     cell_tris, cell_owner = triangulate(cx, winner, plane_of, wid, lifted)
-    wall_tris, wall_mats, wall_dirs = build_walls(cx, winner, plane_of, material_of, strips, wid)
+    wall_tris, wall_mats, wall_dirs = build_walls(cx, winner, plane_of, material_of, strips,
+                                                  wid, levels, lifted)
     points = lifted.finish(base)
 
     # Assemble: cell triangles, walls, then untouched triangles (no UV area).
@@ -142,6 +146,7 @@ def build_groove_geometry(mesh, gdata, chordal_tolerance=1e-3, keep_uvs=False) -
         "cells": int(len(winner)),
         "pieces": int(len(pieces)),
         "quadtree_splits": int(nodes),
+        "merges": int(merges),
         "chordal_tolerance": float(chordal_tolerance),
     }
     return GrooveGeometry(points.astype(np.float32), tri.astype(np.uint32), normals, uvs,

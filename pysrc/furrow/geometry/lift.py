@@ -13,9 +13,7 @@ import numpy as np
 
 from .base_mesh import BaseMesh
 from .cell_complex import CellComplex
-
-COLLINEAR_SIN = 1e-9
-
+from .fan import fan
 
 class Lifted:
     """World vertices being built: uv (k, 2), height (k,), tri (k,) lists,
@@ -54,7 +52,8 @@ def cell_heights(cx: CellComplex, winner, plane_of):
 
 
 def weld(cx: CellComplex, heights, lifted: Lifted, eps):
-    """World vertex id per (cell, vertex id): {(c, v): index into lifted}."""
+    """World vertex ids: ({(cell, vertex id): index into lifted},
+    {vertex id: [(height, index)] ascending})."""
     cells = list(heights)
     vid, hh, owner = [], [], []
     for c in cells:
@@ -79,25 +78,10 @@ def weld(cx: CellComplex, heights, lifted: Lifted, eps):
     wid = {}
     for (c, v, w) in zip(owner, vid.tolist(), ids.tolist()):
         wid[(c, v)] = w
-    return wid
-
-
-def _fan_apex(us, vs, verts):
-    """Index of a corner whose neighbours are corners, or None."""
-    n = len(verts)
-    corner = []
-    for i in range(n):
-        a, b, c = verts[i - 1], verts[i], verts[(i + 1) % n]
-        e1u, e1v = us[b] - us[a], vs[b] - vs[a]
-        e2u, e2v = us[c] - us[b], vs[c] - vs[b]
-        cr = abs(e1u * e2v - e1v * e2u)
-        corner.append(cr > COLLINEAR_SIN * np.hypot(e1u, e1v) * np.hypot(e2u, e2v))
-    if all(corner):
-        return 0
-    for i in range(n):
-        if corner[i] and corner[i - 1] and corner[(i + 1) % n]:
-            return i
-    return None
+    levels = {}  # vertex id -> [(height, world id)] ascending
+    for i in first.tolist():
+        levels.setdefault(int(sv[i]), []).append((float(sh[i]), int(cluster[i]) + base_index))
+    return wid, levels
 
 
 def triangulate(cx: CellComplex, winner, plane_of, wid, lifted: Lifted):
@@ -106,21 +90,14 @@ def triangulate(cx: CellComplex, winner, plane_of, wid, lifted: Lifted):
     us, vs = cx.us, cx.vs
     for c, m in winner.items():
         verts = cx.cells[c]
-        ids = [wid[(c, v)] for v in verts]
-        n = len(verts)
-        apex = _fan_apex(us, vs, verts)
-        if apex is not None:
-            for i in range(1, n - 1):
-                tris.append((ids[apex], ids[(apex + i) % n], ids[(apex + i + 1) % n]))
-                owner.append(c)
-            continue
-        cu, cv = cx.centroid(c)
-        h = 0.0
-        if m is not None:
-            gu, gv, k = plane_of(m)
-            h = gu * cu + gv * cv + k
-        mid = lifted.add((cu, cv), h, cx.tri[c])
-        for i in range(n):
-            tris.append((mid, ids[i], ids[(i + 1) % n]))
-            owner.append(c)
+
+        def centroid_vertex():
+            cu, cv = cx.centroid(c)
+            gu, gv, k = (0.0, 0.0, 0.0) if m is None else plane_of(m)
+            return lifted.add((cu, cv), gu * cu + gv * cv + k, cx.tri[c])
+
+        cell_tris = fan([(us[v], vs[v]) for v in verts], [wid[(c, v)] for v in verts],
+                        centroid_vertex)
+        tris.extend(cell_tris)
+        owner.extend([c] * len(cell_tris))
     return tris, owner

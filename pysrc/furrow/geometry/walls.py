@@ -14,6 +14,7 @@ facet lying on the edge that overlaps the jump the most, else the material
 of the higher side (the wall is the side of the cut material).
 """
 from .cell_complex import CellComplex
+from .fan import fan
 
 
 def _height(plane, u, v):
@@ -69,8 +70,18 @@ def _wall_material(cx, strips, winner, material_of, a, b, C, D, hc, hd):
     return material_of(winner[C] if hc >= hd else winner[D])
 
 
-def build_walls(cx: CellComplex, winner, plane_of, material_of, strips, wid):
+def _side(levels, h_from, h_to, eps):
+    """World ids at one wall end from height h_from to h_to, including every
+    welded vertex in between (other walls end there: no T-junctions)."""
+    lo, hi = min(h_from, h_to), max(h_from, h_to)
+    ids = [(h, w) for h, w in levels if lo - eps <= h <= hi + eps]
+    ids.sort(reverse=h_from > h_to)
+    return ids
+
+
+def build_walls(cx: CellComplex, winner, plane_of, material_of, strips, wid, levels, lifted):
     """Wall triangles [(w0, w1, w2)], their materials and UV edge directions."""
+    eps = cx.eps
     us, vs = cx.us, cx.vs
     pl = {c: (None if m is None else plane_of(m)) for c, m in winner.items()}
     tris, mats, dirs = [], [], []
@@ -81,13 +92,18 @@ def build_walls(cx: CellComplex, winner, plane_of, material_of, strips, wid):
         hc = _height(pl[C], 0.5 * (us[a] + us[b]), 0.5 * (vs[a] + vs[b]))
         hd = _height(pl[D], 0.5 * (us[a] + us[b]), 0.5 * (vs[a] + vs[b]))
         mat = _wall_material(cx, strips, winner, material_of, a, b, C, D, hc, hd)
-        direction = (us[b] - us[a], vs[b] - vs[a])
-        if aC != aD:
-            tris.append((aC, bC, aD))
-            mats.append(mat)
-            dirs.append(direction)
-        if bC != bD:
-            tris.append((bC, bD, aD))
-            mats.append(mat)
-            dirs.append(direction)
+        # Polygon in the wall's plane, coordinates (position along a-b, height).
+        side_a = _side(levels[a], lifted.height[aC], lifted.height[aD], eps)   # C -> D
+        side_b = _side(levels[b], lifted.height[bD], lifted.height[bC], eps)   # D -> C
+        coords = [(0.0, h) for h, _ in side_a] + [(1.0, h) for h, _ in side_b]
+        ids = [w for _, w in side_a] + [w for _, w in side_b]
+
+        def centroid_vertex():
+            hm = sum(h for _, h in coords) / len(coords)
+            return lifted.add((0.5 * (us[a] + us[b]), 0.5 * (vs[a] + vs[b])), hm, cx.tri[C])
+
+        wall = fan(coords, ids, centroid_vertex)
+        tris.extend(wall)
+        mats.extend([mat] * len(wall))
+        dirs.extend([(us[b] - us[a], vs[b] - vs[a])] * len(wall))
     return tris, mats, dirs

@@ -1,0 +1,73 @@
+"""furrow bench overhead: what grooves cost over the plain surface.
+
+Renders a stage twice in one run, as authored and with GrooveSurfaceAPI
+removed (in the session layer, the files are untouched), and reports the
+ratio of render_seconds; next to it the raw Embree primary-ray rate of the
+plain stage (intersection only) and the per-footprint kernel's rate on
+pixel-sized footprints over the grooved region.
+"""
+import math
+import time
+
+import numpy as np
+from pxr import Usd
+
+from . import _core
+from .delegate import SceneDelegate
+from .stage_io import open_stage
+
+
+def _without_grooves(stage: Usd.Stage) -> int:
+    removed = 0
+    with Usd.EditContext(stage, stage.GetSessionLayer()):
+        for prim in stage.Traverse():
+            if prim.HasAPI("GrooveSurfaceAPI"):
+                prim.RemoveAPI("GrooveSurfaceAPI")
+                removed += 1
+    return removed
+
+
+def _best_render(scene, res, threads, repeats):
+    return min(_core.render(scene.core, *res, threads=threads)[1]["render_seconds"]
+               for _ in range(repeats))
+
+
+def _kernel_rate(scene, res, threads):
+    """Footprints/s of the kernel alone: one pixel-sized footprint per pixel
+    over UV [0, 1]^2, seen 60 degrees from the normal, one light."""
+    w, h = res
+    u, v = np.meshgrid((np.arange(w) + 0.5) / w, (np.arange(h) + 0.5) / h)
+    fp = np.zeros((w * h, 6))
+    fp[:, 0], fp[:, 1] = u.ravel(), v.ravel()
+    fp[:, 2], fp[:, 5] = 0.5 / w, 0.5 / h / math.cos(math.radians(60.0))
+    E = [math.sin(math.radians(60.0)), 0.0, math.cos(math.radians(60.0))]
+    L = [[-0.5, 0.3, 0.8]]
+    seconds, with_grooves = _core.kernel_rate(scene.core, 0, fp, E, L, threads=threads)
+    return len(fp) / seconds, with_grooves
+
+
+def overhead(stage_path, res=(1024, 1024), threads=0, repeats=3) -> dict:
+    grooved = SceneDelegate(open_stage(stage_path)).translate(resolution=res)
+    plain_stage = open_stage(stage_path)
+    if _without_grooves(plain_stage) == 0:
+        raise ValueError(f"{stage_path}: no mesh has GrooveSurfaceAPI")
+    plain = SceneDelegate(plain_stage).translate(resolution=res)
+    t_grooved = _best_render(grooved, res, threads, repeats)
+    t_plain = _best_render(plain, res, threads, repeats)
+    ray_seconds, hits = min(_core.primary_ray_rate(plain.core, *res, threads=threads)
+                            for _ in range(repeats))
+    kernel_fps, with_grooves = _kernel_rate(grooved, res, threads)
+    stats = _core.render(grooved.core, *res, threads=threads)[1]
+    return {
+        "stage": str(stage_path),
+        "resolution": list(res),
+        "threads": stats["threads"],
+        "render_seconds_grooved": t_grooved,
+        "render_seconds_plain": t_plain,
+        "overhead_ratio": t_grooved / t_plain,
+        "embree_primary_rays_per_second": res[0] * res[1] / ray_seconds,
+        "kernel_footprints_per_second": kernel_fps,
+        "kernel_footprints_with_grooves": with_grooves,
+        "footprints_with_grooves_in_render": stats["counters"]["footprints_with_grooves"],
+        "measured_at": time.strftime("%Y-%m-%d %H:%M:%S"),
+    }
