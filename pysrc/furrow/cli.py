@@ -36,6 +36,13 @@ def _add_render_parser(sub):
     p.add_argument("--method", choices=["grooves", "geometry"], default="grooves",
                    help="grooves: the paper's per-footprint algorithm (default); geometry: "
                    "grooves built as triangles, the reference")
+    p.add_argument("--adaptive", action="store_true",
+                   help="the paper's baseline: refine pixels whose samples differ, up to --spp "
+                   "(a first pass of at most 4 samples; pixels above 5%% contrast get all)")
+    p.add_argument("--chordal-tolerance", type=float, metavar="UV", default=None,
+                   help="--method geometry: Bezier and periodic paths are tessellated to this "
+                   "chordal tolerance in UV units (default: the render settings' "
+                   "groove:chordalTolerance, else 1e-3); reported in --stats")
     p.add_argument("--stats", metavar="FILE.json", help="write render statistics as JSON: "
                    "timings, the effects simulated and why, work counters, memory")
     p.add_argument("--effects", metavar="LIST", default="",
@@ -57,7 +64,8 @@ def _run_render(args) -> int:
         stage=args.stage, outputs=args.output, camera=args.camera,
         resolution=tuple(args.res) if args.res else None, spp=args.spp, frame=args.frame,
         threads=args.threads, seed=args.seed, method=args.method, stats=args.stats,
-        progress=sys.stderr.isatty(), effects=effects)
+        progress=sys.stderr.isatty(), effects=effects, adaptive=args.adaptive,
+        chordal_tolerance=args.chordal_tolerance)
     outcome = render(req)
     st = outcome.stats
     print(f"furrow render: {', '.join(args.output)} ({st['resolution'][0]}x"

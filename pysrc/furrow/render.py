@@ -35,6 +35,8 @@ class RenderRequest:
     stats: Optional[str] = None
     progress: bool = False
     effects: dict = field(default_factory=dict)  # effect name -> on/off override
+    adaptive: bool = False  # refine pixels whose first samples differ, up to spp
+    chordal_tolerance: Optional[float] = None  # geometry method; None = render settings'
 
 
 @dataclass
@@ -67,8 +69,10 @@ def _refuse_invalid(stage, label):
 
 
 def render(req: RenderRequest) -> RenderOutcome:
-    if req.method != "grooves":
-        raise FurrowError(f"--method {req.method} is not available yet", exit_code=EXIT_UNREADABLE)
+    if req.method not in ("grooves", "geometry"):
+        raise FurrowError(f"unknown method '{req.method}' (grooves or geometry)")
+    if req.chordal_tolerance is not None and not req.chordal_tolerance > 0:
+        raise FurrowError("--chordal-tolerance must be > 0 (UV units)")
     if req.spp < 1:
         raise FurrowError("--spp must be at least 1")
     _check_outputs(req.outputs)
@@ -77,14 +81,18 @@ def render(req: RenderRequest) -> RenderOutcome:
     tc = Usd.TimeCode(req.frame) if req.frame is not None else Usd.TimeCode.EarliestTime()
     try:
         _refuse_invalid(stage, req.stage)
-        scene = SceneDelegate(stage, tc).translate(req.camera, req.resolution, req.effects)
+        delegate = SceneDelegate(stage, tc, method=req.method)
+        if req.chordal_tolerance is not None:  # the command line over the render settings
+            delegate.settings.grooves.chordal_tolerance = req.chordal_tolerance
+        scene = delegate.translate(req.camera, req.resolution, req.effects)
     except FurrowError as e:
         e.file = e.file or req.stage
         raise
     load_seconds = time.perf_counter() - t0
     w, h = scene.resolution
     image, core_stats = _core.render(scene.core, w, h, spp=req.spp, seed=req.seed,
-                                     threads=req.threads, progress=req.progress)
+                                     threads=req.threads, progress=req.progress,
+                                     adaptive=req.adaptive)
     stats = {
         "render_seconds": core_stats["render_seconds"],
         "load_seconds": load_seconds,
@@ -96,7 +104,15 @@ def render(req: RenderRequest) -> RenderOutcome:
         "effects": core_stats["effects"],
         "counters": core_stats["counters"],
         "memory_bytes": core_stats["memory_bytes"],
+        "adaptive": req.adaptive,
     }
+    if req.method == "geometry":
+        stats["geometry"] = {
+            "triangles": sum(i["triangles"] for i in delegate.geometry_info),
+            "wall_triangles": sum(i["wall_triangles"] for i in delegate.geometry_info),
+            "chordal_tolerance": delegate.chordal_tolerance,
+            "grooved_meshes": len(delegate.geometry_info),
+        }
     for out in req.outputs:
         try:
             _core.write_image(out, image)

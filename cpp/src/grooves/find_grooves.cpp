@@ -53,6 +53,14 @@ void findGrooves(const GrooveSurface& surface, const EffectPlan& plan, const Gro
     const PathPoint at = nearestPoint(pc, F);
     const GroovePath& path = surface.paths[size_t(pc.path)];
     const int pieceInPath = int(piece) - path.firstPiece;
+    // Straight ends (until section 5 lands): a footprint centre beyond an
+    // end of its path, along the end tangent, is not in that groove.
+    if (!path.periodic) {
+      const double along = dot(F - at.P, at.T);
+      if ((pieceInPath == 0 && at.t == 0.0 && along < 0) ||
+          (pieceInPath == path.pieceCount - 1 && at.t == 1.0 && along > 0))
+        return;
+    }
     const bool end = !path.periodic &&
                      pieceEndInBox(pc, pieceInPath == 0, pieceInPath == path.pieceCount - 1,
                                    lo - shift, hi - shift);

@@ -41,6 +41,7 @@ class SceneDelegate:
         self.time = time
         self.method = method
         self.chordal_tolerance = 1e-3
+        self.geometry_info = []  # method "geometry": furrow.geometry info per grooved mesh
         self.xform_cache = UsdGeom.XformCache(time)
         self.settings = find_render_settings(stage)
 
@@ -110,6 +111,7 @@ class SceneDelegate:
         elif self.method == "geometry":
             from ..geometry import build_groove_geometry
             geo = build_groove_geometry(data, gdata, self.chordal_tolerance)
+            self.geometry_info.append(geo.info)
             core.add_mesh(geo.points, geo.indices, geo.normals, geo.uvs, material=material,
                           triangle_materials=geo.triangle_materials)
         else:

@@ -43,6 +43,25 @@ class BaseMesh:
             flip = np.einsum("ij,ij->i", self.normals.sum(axis=1), n) < 0
             n[flip] = -n[flip]
         self.face_normal = n
+        self.group = self._coplanar_groups()
+
+    def _coplanar_groups(self):
+        """Group id per triangle: triangles with one common affine UV -> world
+        map (a planar mesh with affine UVs) share a group, and their cells may
+        merge across the triangles' edges. With authored normals (interpolated
+        displacement directions) every triangle is its own group."""
+        n = len(self.indices)
+        if self.normals is not None or n == 0:
+            return np.arange(n)
+        origin = self.world[:, 0] - self.dpdu * self.uv[:, 0, :1] - self.dpdv * self.uv[:, 0, 1:]
+        maps = np.concatenate([origin, self.dpdu, self.dpdv, self.face_normal], axis=1)
+        scale = max(1e-300, float(np.abs(maps).max()))
+        keys = np.round(maps / scale, 9)
+        keys[~self.valid] = np.nan
+        _, group = np.unique(keys, axis=0, return_inverse=True)
+        group = group.reshape(-1)
+        group[~self.valid] = -1 - np.arange(int((~self.valid).sum()))
+        return group
 
     def __len__(self):
         return len(self.indices)

@@ -102,7 +102,7 @@ def build_groove_geometry(mesh, gdata, chordal_tolerance=1e-3, keep_uvs=False) -
     nodes = subdivide(cx, strips)
     carve(cx, strips)
     winner = resolve(cx, plane_of)
-    merges = merge_cells(cx, winner)
+    merges = merge_cells(cx, winner, base.group)
     split_twisting_jumps(cx, winner, plane_of)
     heights = cell_heights(cx, winner, plane_of)
     lifted = Lifted()

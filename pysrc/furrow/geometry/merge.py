@@ -5,7 +5,8 @@ its whole cell), so after the rule is resolved many adjacent cells of the
 same base triangle carry the same plane. Two such cells sharing exactly one
 edge are merged when their union is convex, and a vertex left straight
 (180 degrees) with only two edges is removed from every cell around it.
-The surface is unchanged; the complex stays conforming.
+The surface is unchanged; the complex stays conforming. Cells of different
+base triangles merge when the triangles share one affine UV -> world map.
 """
 from .cell_complex import CellComplex, _key
 
@@ -75,8 +76,10 @@ def _drop_straight(cx: CellComplex, v, cell):
     cx.edges.setdefault(k, []).extend(around1)
 
 
-def merge_cells(cx: CellComplex, winner):
-    """Merge cells in place; updates `winner`. Returns the number of merges."""
+def merge_cells(cx: CellComplex, winner, group):
+    """Merge cells in place; updates `winner`. group[tri]: cells of base
+    triangles of one group (one affine map) may merge. Returns the number
+    of merges."""
     merges = 0
     changed = True
     while changed:
@@ -86,7 +89,7 @@ def merge_cells(cx: CellComplex, winner):
                 continue  # stale: the edge was merged away or re-keyed
             C, D = cells
             if (cx.cells[C] is None or cx.cells[D] is None or winner.get(C, 0) != winner.get(D, 1)
-                    or cx.tri[C] != cx.tri[D]):
+                    or group[cx.tri[C]] != group[cx.tri[D]]):
                 continue
             a, b = key
             if len(set(cx.cells[C]) & set(cx.cells[D])) != 2:

@@ -1,0 +1,196 @@
+"""Shared helpers of the stability suite (issue 5): groove surfaces built
+straight into the core (the per-footprint kernel through the bindings),
+small whole renders from stages, the checks every output must pass, and the
+physical radiance bound of the acceptance.
+
+Conventions: texture space (U, V, W), W = the surface normal; directions are
+unit and point away from the surface (towards the viewer or the light).
+`direction(theta, phi)` has polar angle theta from W and azimuth phi from +U.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from furrow import _core
+
+RATIO_SLACK = 1e-6   # the contract: sum r_i <= 1 + 1e-6
+
+
+def direction(theta_deg, phi_deg=0.0):
+    t, p = math.radians(theta_deg), math.radians(phi_deg)
+    return [math.sin(t) * math.cos(p), math.sin(t) * math.sin(p), math.cos(t)]
+
+
+# ---------------------------------------------------------------------------
+# Groove surfaces straight into the core
+# ---------------------------------------------------------------------------
+
+@dataclass
+class Surface:
+    """Flat arrays of one groove surface (the groove adapter's output)."""
+    profiles: list                      # (N_i, 2) arrays (b, w)
+    paths: list                         # (M_j, 2) arrays (u, v)
+    path_profiles: list = None          # per path, default 0
+    scales: list = None                 # per path: number or (M_j,) array
+    cubic: bool = False
+    periodic: bool = False
+    repeat: bool = False
+    grid: tuple = (0, 0)
+    surface_material: int = 0
+    facet_materials: list = field(default=None)  # per profile: (N_i - 1,) ids
+
+    def arrays(self):
+        prof = [np.asarray(p, np.float64).reshape(-1, 2) for p in self.profiles]
+        paths = [np.asarray(p, np.float64).reshape(-1, 2) for p in self.paths]
+        fm = self.facet_materials or [np.full(len(p) - 1, 1 + i) for i, p in enumerate(prof)]
+        scales = self.scales or [1.0] * len(paths)
+        sc = [np.broadcast_to(np.asarray(s, np.float64), (len(p),)) for s, p in zip(scales, paths)]
+        return dict(
+            profile_points=np.concatenate(prof),
+            profile_counts=np.array([len(p) for p in prof], np.int32),
+            facet_materials=np.concatenate(fm).astype(np.int32),
+            path_points=np.concatenate(paths),
+            path_counts=np.array([len(p) for p in paths], np.int32),
+            path_profiles=np.array(self.path_profiles or [0] * len(paths), np.int32),
+            path_scales=np.concatenate(sc),
+            path_cubic=np.full(len(paths), int(self.cubic), np.int32),
+            path_periodic=np.full(len(paths), int(self.periodic), np.int32))
+
+    def build(self, disabled=(), tolerance=0.25, max_oversampling=4):
+        """(scene, surface index); raises ValueError for data the core refuses."""
+        scene = _core.Scene()
+        _core.set_groove_settings(scene, disabled=list(disabled),
+                                  oversampling_tolerance=tolerance,
+                                  max_oversampling=max_oversampling)
+        a = self.arrays()
+        idx = _core.add_groove_surface(
+            scene, a["profile_points"], a["profile_counts"], a["facet_materials"],
+            a["path_points"], a["path_counts"], a["path_profiles"], a["path_scales"],
+            a["path_cubic"], a["path_periodic"], grid=tuple(self.grid), repeat=self.repeat,
+            surface_material=self.surface_material)
+        return scene, idx
+
+
+def parallel_paths(count, u0=0.0, u1=1.0, v0=-0.1, v1=1.1, offset=(0.0, 0.0)):
+    """Grooves along +v at u = u0 + (k + 0.5) (u1 - u0) / count."""
+    u = u0 + (np.arange(count) + 0.5) * (u1 - u0) / count
+    ou, ov = offset
+    return [np.array([(x + ou, v0 + ov), (x + ou, v1 + ov)]) for x in u]
+
+
+def evaluate(scene, idx, F, A1, A2, E, lights=()):
+    return _core.evaluate_footprint(scene, idx, list(map(float, F)), list(map(float, A1)),
+                                    list(map(float, A2)), list(map(float, E)),
+                                    [list(map(float, l)) for l in lights])
+
+
+def check_footprint(res, nlights, *, conserving=False, what=""):
+    """The per-footprint properties of issue 5: finite outputs, r >= 0,
+    sum r_view <= 1 + 1e-6, every lit part inside the visible part, unit
+    normals facing up (heightfield facets). conserving: the footprint sees one
+    group of parallel grooves, so the ratios tile it (sum r_view = 1)."""
+    if res is None:
+        return
+    r, rl, n = res["r_view"], res["r_lit"], res["normal"]
+    assert rl.shape == (len(r), nlights), what
+    assert np.all(np.isfinite(r)) and np.all(np.isfinite(rl)) and np.all(np.isfinite(n)), what
+    assert np.all(r >= 0) and np.all(rl >= 0), (what, r, rl)
+    assert r.sum() <= 1 + RATIO_SLACK, (what, r.sum())
+    assert np.all(rl.sum(axis=0) <= 1 + RATIO_SLACK), (what, rl.sum(axis=0))
+    assert np.all(rl <= r[:, None] + 1e-12), what
+    assert np.allclose(np.linalg.norm(n, axis=1), 1.0, atol=1e-9), (what, n)
+    assert np.all(n[:, 2] >= -1e-12), (what, n)  # a heightfield has no overhangs
+    if conserving:
+        assert abs(r.sum() - 1) <= RATIO_SLACK, (what, r.sum())
+
+
+def groove_coverage(res):
+    return 0.0 if res is None else float(res["r_view"][~res["ground"]].sum())
+
+
+# ---------------------------------------------------------------------------
+# Physical radiance bound
+# ---------------------------------------------------------------------------
+
+def _sphere_normals(n=4000):
+    """Fibonacci points on the upper hemisphere plus the pole."""
+    i = np.arange(n) + 0.5
+    z = i / n
+    phi = i * math.pi * (3 - math.sqrt(5))
+    r = np.sqrt(1 - z * z)
+    return np.concatenate([np.stack([r * np.cos(phi), r * np.sin(phi), z], 1), [[0, 0, 1]]])
+
+
+def _cap(h, n=600, max_angle=0.05):
+    """Normals in a small cap around the half vector h, where the GGX lobe
+    peaks (a mirror-like lobe is narrower than the hemisphere sampling)."""
+    h = np.asarray(h, float) / np.linalg.norm(h)
+    a = np.array([1.0, 0, 0]) if abs(h[0]) < 0.9 else np.array([0, 1.0, 0])
+    t = np.cross(h, a)
+    t /= np.linalg.norm(t)
+    b = np.cross(h, t)
+    k = np.arange(n) + 0.5
+    ang = max_angle * np.sqrt(k / n)
+    phi = k * math.pi * (3 - math.sqrt(5))
+    out = (np.cos(ang)[:, None] * h + np.sin(ang)[:, None] * (np.cos(phi)[:, None] * t
+                                                            + np.sin(phi)[:, None] * b))
+    return np.concatenate([[h], out])
+
+
+def facet_bound(material, e, l):
+    """max over facet normals n of (diffuse + specular)(n, e, l) per channel:
+    the most radiance, per unit irradiance of a light towards l, that any
+    facet of this UsdPreviewSurface can send towards e (the BRDF times
+    cos(n, l), as PreviewSurface.evaluate returns it). The sum of the facets'
+    r_lit is at most 1, so a footprint's reflected radiance is at most E times
+    the largest of these over its materials (plus emission, times r_view
+    summing to <= 1). Sampled densely over the hemisphere and finely around
+    the half vector; a 2 % margin covers the sampling and float rounding."""
+    e = np.asarray(e, float) / np.linalg.norm(e)
+    l = np.asarray(l, float) / np.linalg.norm(l)
+    normals = _sphere_normals()
+    h = e + l
+    if np.linalg.norm(h) > 1e-9:
+        normals = np.concatenate([normals, _cap(h), _cap(h, max_angle=0.5)])
+    best = np.zeros(3)
+    for n in normals:
+        d, s = material.evaluate(list(n), list(e), list(l))
+        best = np.maximum(best, np.array(d) + np.array(s))
+    return best * 1.02 + 1e-6
+
+
+def preview(diffuse=(0.6, 0.5, 0.4), roughness=0.5, specular=None, metallic=0.0, emissive=None,
+            ior=1.5):
+    p = _core.PreviewSurface()
+    p.diffuse_color = list(diffuse)
+    p.roughness = roughness
+    p.metallic = metallic
+    p.ior = ior
+    if specular is not None:
+        p.use_specular_workflow = True
+        p.specular_color = list(specular)
+    if emissive is not None:
+        p.emissive_color = list(emissive)
+    return p
+
+
+def radiance_bound(materials, e, l, irradiance):
+    """Per-channel bound for one distant light of irradiance E towards l and
+    an orthographic view towards e (both world space)."""
+    b = np.zeros(3)
+    for m in materials:
+        b = np.maximum(b, facet_bound(m, e, l) * irradiance + np.array(m.emissive_color))
+    return b
+
+
+def check_image(img, bound, what=""):
+    """Finite pixels in [0, bound], alpha in [0, 1]."""
+    assert np.all(np.isfinite(img)), what
+    rgb = img[..., :3]
+    assert rgb.min() >= 0, (what, rgb.min())
+    excess = rgb - np.asarray(bound, float)
+    assert excess.max() <= 0, (what, rgb.reshape(-1, 3).max(0), bound)
+    assert img[..., 3].min() >= 0 and img[..., 3].max() <= 1 + 1e-6, what
