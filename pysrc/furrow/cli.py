@@ -96,6 +96,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_render_parser(sub)
     add_validate_parser(sub)
     add_author_parser(sub)
+    from .bench import add_bench_parser; add_bench_parser(sub)  # noqa: E702
     return parser
 
 

@@ -107,6 +107,23 @@ def check_footprint(res, nlights, *, conserving=False, what=""):
         assert abs(r.sum() - 1) <= RATIO_SLACK, (what, r.sum())
 
 
+def moments(res, transform=None):
+    """Order-free summary of a footprint's facets, continuous when a facet's
+    ratio goes to 0 (so two evaluations that split the facets differently
+    compare): sum r_view, sum r_view n, sum r_view n n^T, the groove coverage,
+    and the same for each light's r_lit. transform maps normals first (e.g. a
+    rotation back to a reference layout)."""
+    if res is None:
+        return None
+    n = res["normal"] if transform is None else np.array([transform(v) for v in res["normal"]])
+    out = []
+    for w in [res["r_view"]] + [res["r_lit"][:, k] for k in range(res["r_lit"].shape[1])]:
+        out += [w.sum(), *(w[:, None] * n).sum(0),
+                *(w[:, None, None] * n[:, :, None] * n[:, None, :]).sum(0)[np.triu_indices(3)]]
+    out.append(groove_coverage(res))
+    return np.array(out)
+
+
 def groove_coverage(res):
     return 0.0 if res is None else float(res["r_view"][~res["ground"]].sum())
 

@@ -178,28 +178,30 @@ def _radiance_like(res, lights):
 @given(prof=profiles(width=0.02), theta=st.floats(5.0, 85.0), phi=st.floats(0.0, 360.0),
        ltheta=st.floats(5.0, 85.0), lphi=st.floats(0.0, 360.0), data=st.data())
 def test_continuity_in_view_and_light_directions(prof, theta, phi, ltheta, lphi, data):
-    """Away from grazing, the Lambert-weighted ratios move by O(delta) when the
-    view or the light turns by delta (1e-6 rad here). Discontinuities exist
-    only where the combinatorics change at directions parallel to a facet (a
-    facet's projected length crosses 0); those are O(delta) too in r, so the
-    bound is a constant times delta with a generous constant."""
+    """Away from the documented discontinuity (a light crossing the horizon
+    stops lighting at once, docs/conventions.md) the ratios are continuous,
+    piecewise linear functions of the slopes t = tan(theta'): turning the view
+    or the light by delta moves each slope by <= delta / cos^2(theta), each
+    projected point x = b - w t by <= depth * that, so each facet's ratio by
+    <= 3 depth dt / |S|, and n.l by <= delta. The Lambert-weighted sum is
+    checked against that bound."""
     paths = kit.parallel_paths(10, 0.4, 0.6)
     scene, idx = kit.Surface([prof], paths).build()
     F = [0.5 + data.draw(st.floats(-0.05, 0.05)), 0.5]
     A = 0.01
     d = 1e-4  # degrees
-    base = _radiance_like(kit.evaluate(scene, idx, F, [A, 0], [0, A], kit.direction(theta, phi),
-                                       [kit.direction(ltheta, lphi)]), [kit.direction(ltheta, lphi)])
+    E0, L0 = kit.direction(theta, phi), [kit.direction(ltheta, lphi)]
+    r0 = kit.evaluate(scene, idx, F, [A, 0], [0, A], E0, L0)
+    base = _radiance_like(r0, L0)
+    depth = float(np.abs(prof[:, 1]).max())
+    facets = 10 * len(prof) + 11
     for dt, dp, lt, lp in [(d, 0, 0, 0), (0, d, 0, 0), (0, 0, d, 0), (0, 0, 0, d)]:
-        L = kit.direction(ltheta + lt, lphi + lp)
+        L = [kit.direction(ltheta + lt, lphi + lp)]
         moved = _radiance_like(kit.evaluate(scene, idx, F, [A, 0], [0, A],
-                                            kit.direction(theta + dt, phi + dp), [L]), [L])
-        # d degrees: the slope moves by <= d * pi/180 / cos^2(85 deg) ~ 2.3e-4,
-        # projected lengths by at most the section depth times that, relative to
-        # the footprint 2A (depth <= 1000 * width here is excluded by width 0.02
-        # and depth factor <= 1000: 20 / 0.02 * 2.3e-4 ~ 0.23).
-        np.testing.assert_allclose(moved, base, atol=0.25 * d / 1e-4 * 1e-3 +
-                                   (np.abs(prof[:, 1]).max() / A) * 3e-4, rtol=0)
+                                            kit.direction(theta + dt, phi + dp), L), L)
+        slope = math.radians(d) / math.cos(math.radians(max(theta, ltheta) + d)) ** 2
+        tol = 3 * facets * depth * slope / (2 * A) + 2 * math.radians(d) + 1e-12
+        np.testing.assert_allclose(moved, base, atol=tol, rtol=0)
 
 
 def _rotate(v, a):
@@ -231,14 +233,8 @@ def test_rotating_uv_layout_with_the_view(prof, angle, theta, phi, data):
     assert (r0 is None) == (r1 is None)
     if r0 is None:
         return
-    tol = 1e-9 + 1e-12 * max(1.0, abs(E[0] / max(E[2], 1e-300)))
-    for key in ("r_view",):
-        np.testing.assert_allclose(np.sort(r1[key]), np.sort(r0[key]), atol=1e-9)
-    np.testing.assert_allclose(r1["r_lit"].sum(axis=0), r0["r_lit"].sum(axis=0), atol=1e-9)
-    # The facet normals rotate with the layout (matched by ratio-weighted sums).
-    n0 = np.array([_rotate(n, a) for n in r0["normal"]])
-    np.testing.assert_allclose((r1["normal"] * r1["r_view"][:, None]).sum(0),
-                               (n0 * r0["r_view"][:, None]).sum(0), atol=1e-8 + tol)
+    back = lambda n: _rotate(n, -a)  # noqa: E731
+    np.testing.assert_allclose(kit.moments(r1, back), kit.moments(r0), atol=1e-9, rtol=0)
 
 
 @SETTINGS
@@ -266,8 +262,7 @@ def test_uv_translation(prof, shift, theta, phi, data):
     # Path points and F are rounded to ~eps |shift|; the footprint is 6e-3.
     tol = 64 * np.finfo(float).eps * np.abs(sh).max() / 0.003 * (1 + math.tan(math.radians(theta)))
     np.testing.assert_allclose(r1["r_view"].sum(), r0["r_view"].sum(), atol=1e-12)
-    np.testing.assert_allclose(np.sort(r1["r_view"]), np.sort(r0["r_view"]), atol=tol + 1e-12)
-    np.testing.assert_allclose(r1["r_lit"].sum(0), r0["r_lit"].sum(0), atol=tol + 1e-12)
+    np.testing.assert_allclose(kit.moments(r1), kit.moments(r0), atol=tol + 1e-12, rtol=0)
 
 
 @SETTINGS
@@ -295,9 +290,6 @@ def test_mirroring_a_symmetric_profile(prof, theta, phi, data):
         return
     for r in (rm, rr):
         kit.check_footprint(r, 1, conserving=True)
-        np.testing.assert_allclose(r["r_view"].sum(), r0["r_view"].sum(), atol=1e-12)
-        np.testing.assert_allclose(r["r_lit"].sum(0), r0["r_lit"].sum(0), atol=1e-9)
-    np.testing.assert_allclose((rm["normal"] * rm["r_view"][:, None]).sum(0) * flip,
-                               (r0["normal"] * r0["r_view"][:, None]).sum(0), atol=1e-9)
-    np.testing.assert_allclose((rr["normal"] * rr["r_view"][:, None]).sum(0),
-                               (r0["normal"] * r0["r_view"][:, None]).sum(0), atol=1e-9)
+    np.testing.assert_allclose(kit.moments(rm, lambda n: n * flip), kit.moments(r0), atol=1e-9,
+                               rtol=0)
+    np.testing.assert_allclose(kit.moments(rr), kit.moments(r0), atol=1e-9, rtol=0)

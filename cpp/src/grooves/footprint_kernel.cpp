@@ -17,9 +17,17 @@ constexpr double kParallelSin = 1e-6;  // |T0 x T| below this: parallel grooves
 // translate by its signed offset from the footprint centre (equation 2).
 void placeGroup(const GrooveSurface& surf, const GrooveQuery& q, const Vec2d& T0, const Vec2d& B0,
                 double reach0, double reach1, GrooveScratch& s) {
-  s.placedPoints.clear();
-  s.placed.clear();
-  s.placedGroove.clear();
+  // Sized once for the whole group, then written by index (no push_back
+  // chains in the per-footprint loop).
+  size_t total = 0;
+  for (int32_t gi : s.group) {
+    const FoundGroove& g = s.found[size_t(gi)];
+    total += size_t(surf.profiles[size_t(surf.paths[size_t(g.path)].profile)].pointCount);
+  }
+  s.placedPoints.resize(total);
+  s.placed.resize(s.group.size());
+  s.placedGroove.resize(s.group.size());
+  size_t nPoints = 0, nPlaced = 0;
   for (int32_t gi : s.group) {
     const FoundGroove& g = s.found[size_t(gi)];
     const GrooveProfileData& pr = surf.profiles[size_t(surf.paths[size_t(g.path)].profile)];
@@ -30,26 +38,37 @@ void placeGroup(const GrooveSurface& surf, const GrooveQuery& q, const Vec2d& T0
     const double right = mirrored ? c - scale * pr.bMin : c + scale * pr.bMax;
     if (right < reach0 || left > reach1 || !(scale > 0)) continue;  // cannot affect S
     const Vec2d* pts = &surf.profilePoints[size_t(pr.firstPoint)];
+    Vec2d* out = &s.placedPoints[nPoints];
     for (int k = 0; k < pr.pointCount; ++k) {
       const Vec2d& p = pts[mirrored ? pr.pointCount - 1 - k : k];
-      s.placedPoints.push_back({mirrored ? c - scale * p.x : c + scale * p.x, scale * p.y});
+      out[k] = {mirrored ? c - scale * p.x : c + scale * p.x, scale * p.y};
     }
-    PlacedProfile pp;
+    PlacedProfile& pp = s.placed[nPlaced];
+    pp.points = out;  // placedPoints no longer grows: the pointer stays valid
     pp.count = pr.pointCount;
-    pp.groove = int32_t(s.placed.size());
+    pp.groove = int32_t(nPlaced);
     pp.mirrored = mirrored;
-    s.placed.push_back(pp);
-    s.placedGroove.push_back(gi);
+    s.placedGroove[nPlaced] = gi;
+    nPoints += size_t(pr.pointCount);
+    ++nPlaced;
   }
-  // Pointers are taken once the point storage no longer moves.
-  size_t offset = 0;
-  for (PlacedProfile& pp : s.placed) {
-    pp.points = &s.placedPoints[offset];
-    offset += size_t(pp.count);
-  }
+  s.placed.resize(nPlaced);
+  s.placedGroove.resize(nPlaced);
   std::sort(s.placed.begin(), s.placed.end(), [](const PlacedProfile& a, const PlacedProfile& b) {
     return a.points[0].x < b.points[0].x;
   });
+}
+
+// 4.4: the normal (N_b, N_w) of section facet i, in texture space
+// N_b B + N_w W (the rotation of equation 5 applied to (0, N_b, N_w)).
+Vec3d sectionNormal(const UnifiedSection& sec, int i, const Vec2d& B0) {
+  const Vec2d d = sec.points[size_t(i) + 1] - sec.points[size_t(i)];
+  // Scaled by its largest component first: |d|^2 of a facet shorter than
+  // ~1e-154 underflows to 0 and normalize() would return a zero normal
+  // (docs/numerics.md). Unified sections have no repeated points (dm > 0).
+  const double dm = std::max(std::abs(d.x), std::abs(d.y));
+  const Vec2d n = dm > 0 ? normalize(Vec2d{-d.y / dm, d.x / dm}) : Vec2d{0, 1};
+  return {n.x * B0.x, n.x * B0.y, n.y};
 }
 
 // 4.3 for one direction: the visible intervals of every facet, or all of
@@ -121,10 +140,6 @@ double evaluateGroup(const GrooveSurface& surf, const EffectPlan& plan, const Gr
     for (int k = 0; k < q.lightCount && !any; ++k) any = rView[size_t(nf) * size_t(k + 1) + size_t(i)] > 0;
     if (!any) continue;
     if (src.groove >= 0) coverage += rView[i];
-    // 4.4: facet normal (N_b, N_w) of the section, in texture space
-    // N_b B + N_w W (the rotation of equation 5 applied to (0, N_b, N_w)).
-    const Vec2d d = sec.points[size_t(i) + 1] - sec.points[size_t(i)];
-    const Vec2d n = normalize(Vec2d{-d.y, d.x});
     // Facets that share normal and material (the same profile facet of
     // several parallel grooves, or every ground facet) are merged, so the
     // BRDF is evaluated once per distinct facet (4.4).
@@ -145,7 +160,7 @@ double evaluateGroup(const GrooveSurface& surf, const EffectPlan& plan, const Gr
       fc.key = key;
       fc.ground = key < 0;
       fc.material = material;
-      fc.normal = fc.ground ? Vec3d{0, 0, 1} : Vec3d{n.x * B0.x, n.x * B0.y, n.y};
+      fc.normal = fc.ground ? Vec3d{0, 0, 1} : sectionNormal(sec, i, B0);
       fc.litOffset = int32_t(s.rLit.size());
       s.rLit.resize(s.rLit.size() + size_t(q.lightCount), 0.0);
       s.facets.push_back(fc);

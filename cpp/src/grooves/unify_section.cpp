@@ -73,11 +73,14 @@ inline double lastB(const PlacedProfile& pr) { return pr.points[pr.count - 1].x;
 // source. Repeated points are dropped, b is kept non-decreasing.
 struct Emitter {
   UnifiedSection& out;
+  Vec2d last;  // kept in a register: re-reading points.back() after each
+               // push_back would chain every emit through memory
+  explicit Emitter(UnifiedSection& o) : out(o), last(o.points.back()) {}
   void to(double b, double w, FacetSource src) {
-    const Vec2d q = out.points.back();
-    if (b < q.x) b = q.x;
-    if (b == q.x && w == q.y) return;
-    out.points.push_back({b, w});
+    if (b < last.x) b = last.x;
+    if (b == last.x && w == last.y) return;
+    last = {b, w};
+    out.points.push_back(last);
     out.sources.push_back(src);
   }
 };
@@ -149,7 +152,7 @@ void emitCluster(const PlacedProfile* profiles, int k0, int k1, UnifiedSection& 
   const double* v = sc.breaks.data();
   const int nv = int(sc.breaks.size());
 
-  Emitter em{out};
+  Emitter em(out);
   em.to(v[0], 0.0, kGround);
   // Pending piece: the facet being extended ends at (pendB, pendW).
   bool pending = false;
@@ -260,7 +263,7 @@ void emitCluster(const PlacedProfile* profiles, int k0, int k1, UnifiedSection& 
 
 // A profile that overlaps no other: copied as it is.
 void emitSingle(const PlacedProfile& pr, UnifiedSection& out) {
-  Emitter em{out};
+  Emitter em(out);
   const Vec2d* p = pr.points;
   const int n = pr.count;
   em.to(p[0].x, 0.0, kGround);

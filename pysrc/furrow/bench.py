@@ -1,0 +1,352 @@
+"""furrow bench accuracy: error against render time, the grooves method
+beside the geometry method (the paper's Table 1 comparison, measured).
+
+The reference is the geometry method (grooves built as triangles,
+furrow.geometry) at --reference-spp. The sweep renders the grooves method
+over its quality settings (spp, footprint oversampling tolerance / max k,
+effects on or off) and the geometry method over spp, plain and adaptive
+(the paper's baseline: pixels whose first samples differ get all of them).
+Errors over the pixels the reference covers, linear RGB: relative RMSE
+sqrt(mean((a - r)^2)) / sqrt(mean(r^2)) and the largest absolute error of
+one pixel channel. Writes accuracy.csv, accuracy.md and accuracy.png.
+"""
+import argparse
+import csv
+import math
+import os
+import pathlib
+import sys
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .errors import FurrowError
+
+GEOMETRY_SPP = (1, 4, 16, 64, 256, 1024)
+GROOVES_SPP = (1, 4, 16)
+EFFECTS = ("masking", "shadowing", "peaks", "intersections", "ends", "oversampling",
+           "indirect", "transmission")
+FLOOR_ERROR = 0.01  # equal-error target: the grooves method's error, or 1% if larger
+
+_HELP = """\
+Measure accuracy against render time on STAGE (the paper's Table 1).
+
+Reference: the geometry method (grooves built into the mesh as triangles)
+at --reference-spp, seed 1 (the sweep uses seed 0, so even a sweep render
+at the reference's spp shows its noise). Sweep: the grooves method at spp
+1/4/16 for three footprint-oversampling settings (the stage's, tolerance
+0.1 with k <= 8, and k = 1) plus all effects off at 1 spp; the geometry
+method at spp 1, 4, 16, ... up to --max-spp, plain and adaptive. Prints the
+time gain at equal error (the geometry spp and render seconds needed to
+reach the grooves method's 1-spp error, or 1% if larger) and the memory
+gain; writes DIR/accuracy.csv, DIR/accuracy.md, DIR/accuracy.png."""
+
+
+@dataclass
+class Run:
+    method: str
+    label: str
+    spp: int
+    adaptive: bool = False
+    tolerance: float = float("nan")
+    max_k: int = 0
+    effects: str = "stage"
+    render_seconds: float = 0.0
+    rel_rmse: float = float("nan")
+    max_abs: float = float("nan")
+    refined_pixels: int = 0
+    memory_bytes: int = 0
+    extra: dict = field(default_factory=dict)
+
+
+def add_bench_parser(sub):
+    bench = sub.add_parser("bench", help="benchmarks (accuracy against render time)")
+    kinds = bench.add_subparsers(dest="bench", required=True, metavar="BENCH",
+                                 parser_class=type(bench))
+    p = kinds.add_parser("accuracy", help="error vs render time, grooves vs geometry",
+                         description=_HELP, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("stage", metavar="STAGE", help="USD stage with grooved surfaces")
+    p.add_argument("--out", metavar="DIR", default="bench-accuracy",
+                   help="output folder (created; default ./bench-accuracy)")
+    p.add_argument("--res", nargs=2, type=int, metavar=("W", "H"),
+                   help="resolution (default: the stage's render settings, else 512x512)")
+    p.add_argument("--reference-spp", type=int, default=1024, metavar="N",
+                   help="samples per pixel of the geometry reference (default 1024)")
+    p.add_argument("--max-spp", type=int, default=256, metavar="N",
+                   help="largest geometry spp of the sweep (default 256)")
+    p.add_argument("--threads", type=int, default=0, help="worker threads (default: all cores)")
+    p.add_argument("--camera", metavar="PRIM_PATH", help="camera prim (default: settings)")
+    p.set_defaults(func=_run_accuracy)
+
+
+# -- metrics --------------------------------------------------------------------
+
+def errors(image, reference):
+    """(relative RMSE, max absolute channel error) over covered pixels."""
+    covered = reference[..., 3] > 0
+    if not covered.any():
+        raise FurrowError("the reference covers no pixel: nothing to compare")
+    a = image[..., :3][covered].astype(np.float64)
+    r = reference[..., :3][covered].astype(np.float64)
+    norm = math.sqrt(float(np.mean(r * r)))
+    rmse = math.sqrt(float(np.mean((a - r) ** 2)))
+    return (rmse / norm if norm > 0 else float("inf")), float(np.abs(a - r).max())
+
+
+def equal_error(curve, target):
+    """Render seconds and spp at which a geometry curve [(spp, seconds,
+    error)] reaches `target`, interpolated in log-log between sweep points;
+    (None, None) if it never does."""
+    pts = sorted(curve)
+    for i, (spp, sec, err) in enumerate(pts):
+        if err <= target:
+            if i == 0:
+                return sec, float(spp)
+            s0, t0, e0 = pts[i - 1]
+            f = (math.log(target) - math.log(e0)) / (math.log(err) - math.log(e0))
+            return (math.exp(math.log(t0) + f * (math.log(sec) - math.log(t0))),
+                    math.exp(math.log(s0) + f * (math.log(spp) - math.log(s0))))
+    return None, None
+
+
+# -- rendering --------------------------------------------------------------------
+
+class _Progress:
+    def __init__(self, total, enabled):
+        self.total, self.done, self.enabled = total, 0, enabled
+
+    def step(self, what):
+        if not self.enabled:
+            return
+        width = 30
+        filled = int(width * self.done / max(1, self.total))
+        sys.stderr.write(f"\r[{'#' * filled}{'.' * (width - filled)}] {self.done}/{self.total} "
+                         f"{what:<40.40}")
+        sys.stderr.flush()
+
+    def advance(self):
+        self.done += 1
+
+    def close(self):
+        if self.enabled:
+            sys.stderr.write("\r" + " " * 80 + "\r")
+            sys.stderr.flush()
+
+
+def _translate(stage, method, camera, resolution):
+    from pxr import Usd
+
+    from .delegate import SceneDelegate
+    t0 = time.perf_counter()
+    delegate = SceneDelegate(stage, Usd.TimeCode.EarliestTime(), method=method)
+    scene = delegate.translate(camera, resolution)
+    return delegate, scene, time.perf_counter() - t0
+
+
+def _render(core, scene, spp, seed, threads, adaptive=False):
+    w, h = scene.resolution
+    return core.render(scene.core, w, h, spp=spp, seed=seed, threads=threads,
+                       adaptive=adaptive)
+
+
+def _memory(stats, method):
+    m = stats["memory_bytes"]
+    return int(m["meshes"] + m["bvh"] + (m["grooves"] if method == "grooves" else 0))
+
+
+def _grooves_configs(settings):
+    """(label, tolerance, max k, disabled effects, spp list) of the sweep."""
+    base = sorted(settings.disabled)
+    tol, k = settings.oversampling_tolerance, settings.max_oversampling
+    configs = [(f"grooves tol {tol:g} k {k}", tol, k, base, GROOVES_SPP)]
+    if (tol, k) != (0.1, 8):
+        configs.append(("grooves tol 0.1 k 8", 0.1, 8, base, GROOVES_SPP))
+    if k != 1:
+        configs.append(("grooves k 1", tol, 1, base, GROOVES_SPP))
+    configs.append(("grooves effects off", tol, k, list(EFFECTS), (1,)))
+    return configs
+
+
+def run_accuracy(stage_path, out_dir, resolution=None, reference_spp=1024, max_spp=256,
+                 threads=0, camera=None, progress=False, log=print):
+    from . import _core
+    from .stage_io import open_stage
+    if reference_spp < 1 or max_spp < 1:
+        raise FurrowError("--reference-spp and --max-spp must be at least 1")
+    out = pathlib.Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    stage = open_stage(stage_path)
+    t_start = time.perf_counter()
+
+    g_delegate, g_scene, g_load = _translate(stage, "grooves", camera, resolution)
+    m_delegate, m_scene, m_load = _translate(stage, "geometry", camera, resolution)
+    if not m_delegate.geometry_info:
+        raise FurrowError("the stage has no grooved mesh to compare", file=stage_path)
+    triangles = sum(i["triangles"] for i in m_delegate.geometry_info)
+    chordal = m_delegate.chordal_tolerance
+
+    geo_spp = [s for s in GEOMETRY_SPP if s <= max_spp]
+    configs = _grooves_configs(g_delegate.settings.grooves)
+    total = 1 + 2 * len(geo_spp) - (1 if 1 in geo_spp else 0) + sum(len(c[4]) for c in configs)
+    bar = _Progress(total, progress)
+
+    bar.step(f"reference: geometry {reference_spp} spp")
+    reference, ref_stats = _render(_core, m_scene, reference_spp, 1, threads)
+    bar.advance()
+    runs = []
+
+    def measure(run, image, stats):
+        run.render_seconds = stats["render_seconds"]
+        run.rel_rmse, run.max_abs = errors(image, reference)
+        run.refined_pixels = int(stats["counters"]["refined_pixels"])
+        run.memory_bytes = _memory(stats, run.method)
+        runs.append(run)
+        bar.advance()
+
+    for spp in geo_spp:
+        for adaptive in ((False, True) if spp > 1 else (False,)):
+            label = "geometry adaptive" if adaptive else "geometry"
+            bar.step(f"{label} {spp} spp")
+            image, stats = _render(_core, m_scene, spp, 0, threads, adaptive)
+            measure(Run("geometry", label, spp, adaptive), image, stats)
+
+    first_grooves = None
+    for label, tol, k, disabled, spps in configs:
+        _core.set_groove_settings(g_scene.core, disabled=disabled, oversampling_tolerance=tol,
+                                  max_oversampling=k)
+        for spp in spps:
+            bar.step(f"{label} {spp} spp")
+            image, stats = _render(_core, g_scene, spp, 0, threads)
+            effects = "off" if len(disabled) == len(EFFECTS) else (
+                "stage" if not disabled else "-" + "-".join(disabled))
+            measure(Run("grooves", label, spp, False, tol, k, effects), image, stats)
+            if first_grooves is None:
+                first_grooves = image
+    bar.close()
+    bench_seconds = time.perf_counter() - t_start
+
+    w, h = g_scene.resolution
+    _core.write_image(str(out / "reference.png"), reference)
+    _core.write_image(str(out / "grooves.png"), first_grooves)
+    summary = _summary(runs, configs[0][0], ref_stats)
+    summary.update(stage=str(stage_path), resolution=(w, h), reference_spp=reference_spp,
+                   triangles=triangles, chordal_tolerance=chordal, bench_seconds=bench_seconds,
+                   threads=ref_stats["threads"], geometry_load_seconds=m_load,
+                   grooves_load_seconds=g_load, reference_seconds=ref_stats["render_seconds"])
+    _write_csv(out / "accuracy.csv", runs)
+    _write_md(out / "accuracy.md", runs, summary)
+    _write_png(out / "accuracy.png", runs, summary)
+    for line in _summary_lines(summary):
+        log(line)
+    return runs, summary
+
+
+def _summary(runs, default_label, ref_stats):
+    """Time and memory gain at equal error (the grooves method at 1 spp and
+    its stage settings against the geometry curves)."""
+    grooves = next(r for r in runs if r.label == default_label and r.spp == 1)
+    target = max(grooves.rel_rmse, FLOOR_ERROR)
+    s = {"grooves": grooves, "target_error": target}
+    for label in ("geometry", "geometry adaptive"):
+        curve = [(r.spp, r.render_seconds, r.rel_rmse) for r in runs
+                 if r.label == label or (label == "geometry adaptive" and r.label == "geometry"
+                                         and r.spp == 1)]
+        seconds, spp = equal_error(curve, target)
+        geo_mem = next(r.memory_bytes for r in runs if r.method == "geometry")
+        s[label] = {"seconds": seconds, "spp": spp,
+                    "time_gain": seconds / grooves.render_seconds if seconds else None,
+                    "memory_bytes": geo_mem,
+                    "memory_gain": geo_mem / max(1, grooves.memory_bytes)}
+    return s
+
+
+def _fmt(x, digits=3):
+    if x is None or (isinstance(x, float) and not math.isfinite(x)):
+        return "-"
+    return f"{x:.{digits}g}"
+
+
+def _summary_lines(s):
+    g = s["grooves"]
+    lines = [
+        f"furrow bench accuracy: {s['stage']} at {s['resolution'][0]}x{s['resolution'][1]}, "
+        f"{s['threads']} threads; reference = geometry method at {s['reference_spp']} spp "
+        f"({s['triangles']} triangles, chordal tolerance {s['chordal_tolerance']:g} UV)",
+        f"  grooves method ({g.label}, 1 spp): relative RMSE {g.rel_rmse:.4f}, "
+        f"{g.render_seconds:.3f} s, {g.memory_bytes / 1024:.1f} KiB",
+        f"  equal-error target: {s['target_error']:.4f}"
+        + (" (1% floor)" if s["target_error"] > g.rel_rmse else ""),
+    ]
+    for label in ("geometry", "geometry adaptive"):
+        e = s[label]
+        if e["seconds"] is None:
+            lines.append(f"  {label}: does not reach the target within the sweep")
+        else:
+            lines.append(f"  {label}: ~{e['spp']:.0f} spp, {e['seconds']:.3f} s -> time gain "
+                         f"{e['time_gain']:.2f}x")
+    e = s["geometry"]
+    lines.append(f"  memory: geometry {e['memory_bytes'] / 1024:.1f} KiB vs grooves "
+                 f"{g.memory_bytes / 1024:.1f} KiB -> memory gain {e['memory_gain']:.2f}x")
+    lines.append(f"  bench time {s['bench_seconds']:.1f} s (reference {s['reference_seconds']:.1f} s)")
+    return lines
+
+
+def _write_csv(path, runs):
+    tmp = path.with_suffix(".csv.tmp")
+    with open(tmp, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["method", "label", "spp", "adaptive", "oversampling_tolerance",
+                    "max_oversampling", "effects", "render_seconds", "rel_rmse", "max_abs_error",
+                    "refined_pixels", "memory_bytes"])
+        for r in runs:
+            w.writerow([r.method, r.label, r.spp, int(r.adaptive),
+                        "" if math.isnan(r.tolerance) else f"{r.tolerance:g}",
+                        r.max_k or "", r.effects, f"{r.render_seconds:.6f}", f"{r.rel_rmse:.6g}",
+                        f"{r.max_abs:.6g}", r.refined_pixels, r.memory_bytes])
+    os.replace(tmp, path)
+
+
+def _write_md(path, runs, s):
+    g = s["grooves"]
+    lines = ["# Accuracy against render time", "",
+             "\n".join("    " + line for line in _summary_lines(s)), "",
+             "| method | spp | adaptive | oversampling (tol, k) | effects | render s | "
+             "rel. RMSE | max abs err | refined px | memory KiB |",
+             "|---|---:|:-:|---|---|---:|---:|---:|---:|---:|"]
+    for r in runs:
+        over = "" if r.method == "geometry" else f"{r.tolerance:g}, {r.max_k}"
+        lines.append(f"| {r.label} | {r.spp} | {'yes' if r.adaptive else ''} | {over} | "
+                     f"{r.effects if r.method == 'grooves' else ''} | {r.render_seconds:.3f} | "
+                     f"{r.rel_rmse:.4f} | {r.max_abs:.4f} | {r.refined_pixels or ''} | "
+                     f"{r.memory_bytes / 1024:.1f} |")
+    lines += ["", "## Gain at equal error (cf. the paper's Table 1)", "",
+              "| | target rel. RMSE | grooves s | geometry spp | geometry s | time gain | "
+              "memory gain |", "|---|---:|---:|---:|---:|---:|---:|"]
+    for label in ("geometry", "geometry adaptive"):
+        e = s[label]
+        lines.append(f"| {label} | {s['target_error']:.4f} | {g.render_seconds:.3f} | "
+                     f"{_fmt(e['spp'])} | {_fmt(e['seconds'])} | {_fmt(e['time_gain'])} | "
+                     f"{e['memory_gain']:.2f} |")
+    lines += ["", "![error against render time](accuracy.png)", ""]
+    tmp = path.with_suffix(".md.tmp")
+    tmp.write_text("\n".join(lines))
+    os.replace(tmp, path)
+
+
+def _write_png(path, runs, s):
+    from . import _core
+    from .bench_plot import loglog_plot
+    labels = list(dict.fromkeys(r.label for r in runs))
+    series = [(label, [(r.render_seconds, r.rel_rmse) for r in runs if r.label == label])
+              for label in labels]
+    title = f"{pathlib.Path(s['stage']).name} {s['resolution'][0]}x{s['resolution'][1]}"
+    img = loglog_plot(series, "render seconds", "relative RMSE", title)
+    _core.write_image(str(path), img)
+
+
+def _run_accuracy(args) -> int:
+    run_accuracy(args.stage, args.out, tuple(args.res) if args.res else None,
+                 args.reference_spp, args.max_spp, args.threads, args.camera,
+                 progress=sys.stderr.isatty())
+    return 0
