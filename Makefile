@@ -12,7 +12,7 @@ APT_PACKAGES := libembree-dev libopenimageio-dev libopenexr-dev libtbb-dev cmake
 PY_DEPS := scikit-build-core pybind11 usd-core numpy pytest hypothesis jinja2
 SOURCES := $(shell find cpp pysrc plugin -type f -not -name '*.pyc' -not -path '*/__pycache__/*' 2>/dev/null) pyproject.toml
 
-.PHONY: render test sysdeps install schema test-asan clean
+.PHONY: render test sysdeps install schema stages test-asan clean
 .DEFAULT_GOAL := render
 
 render: install
@@ -50,3 +50,7 @@ schema: $(VENV)/.deps-stamp
 
 clean:
 	rm -rf build out $(VENV)
+
+# Regenerate the example stages in stages/ from furrow.examples.stages.
+stages: install
+	$(PY) -m furrow.examples.stages stages
