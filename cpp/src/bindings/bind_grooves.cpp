@@ -56,7 +56,7 @@ int addGrooveSurface(Scene& s, const DoubleArray& profilePoints, const IntArray&
 }
 
 void setGrooveSettings(Scene& s, const std::vector<std::string>& disabled, double tolerance,
-                       int maxOversampling) {
+                       int maxOversampling, const std::string& filter) {
   GrooveSettings g;
   for (const std::string& name : disabled) {
     Effect e;
@@ -66,6 +66,9 @@ void setGrooveSettings(Scene& s, const std::vector<std::string>& disabled, doubl
   if (!(tolerance > 0)) throw py::value_error("oversampling tolerance must be > 0");
   if (maxOversampling < 1 || maxOversampling > 64)
     throw py::value_error("max oversampling must be between 1 and 64");
+  if (filter == "largestAxis") g.filter = FootprintFilter::LargestAxis;
+  else if (filter == "parallelogram") g.filter = FootprintFilter::Parallelogram;
+  else throw py::value_error("footprint filter must be largestAxis or parallelogram");
   g.oversamplingTolerance = tolerance;
   g.maxOversampling = maxOversampling;
   s.grooveSettings = g;
@@ -186,7 +189,8 @@ void bindGrooves(py::module_& m) {
         py::arg("repeat") = false, py::arg("surface_material") = -1,
         "Add a grooved surface's data (section 3); returns its index for add_mesh");
   m.def("set_groove_settings", &setGrooveSettings, py::arg("scene"), py::arg("disabled") = std::vector<std::string>{},
-        py::arg("oversampling_tolerance") = 0.25, py::arg("max_oversampling") = 4);
+        py::arg("oversampling_tolerance") = 0.25, py::arg("max_oversampling") = 4,
+        py::arg("footprint_filter") = "parallelogram");
   m.def("evaluate_footprint", &evaluateFootprintPy, py::arg("scene"), py::arg("surface"),
         py::arg("F"), py::arg("A1"), py::arg("A2"), py::arg("E"),
         py::arg("lights") = std::vector<std::vector<double>>{},

@@ -65,8 +65,14 @@ void addPath(const GrooveSurfaceInput& in, size_t pathIndex, size_t first, Groov
                   pc.s[c] >= 0,
               "paths: non-finite vertex or negative scale");
     }
-    // Duplicate vertices make zero-length segments that add nothing.
-    if (!cubic && pc.p[0].x == pc.p[1].x && pc.p[0].y == pc.p[1].y && pieces > 1) continue;
+    // Duplicate vertices make zero-length segments (and a Bezier whose control
+    // points coincide, a zero-length curve) that add nothing; a path made of
+    // them only is no groove at all, rather than a groove of arbitrary
+    // tangent at one point (docs/numerics.md).
+    bool degenerate = true;
+    for (int c = 1; c <= step; ++c)
+      degenerate = degenerate && pc.p[c].x == pc.p[0].x && pc.p[c].y == pc.p[0].y;
+    if (degenerate) continue;
     s.pieces.push_back(pc);
   }
   path.pieceCount = int32_t(s.pieces.size()) - path.firstPiece;

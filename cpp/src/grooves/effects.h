@@ -30,8 +30,12 @@ struct EffectPlan {
   bool enabled(Effect e) const { return on[size_t(e)]; }
 };
 
+// How the footprint is weighed on the cross-section plane (4.2).
+enum class FootprintFilter { LargestAxis, Parallelogram };
+
 struct GrooveSettings {
   std::array<bool, kEffectCount> allowed;  // user switches (render settings / --effects)
+  FootprintFilter filter = FootprintFilter::Parallelogram;
   double oversamplingTolerance = 0.25;
   int maxOversampling = 4;
   GrooveSettings() { allowed.fill(true); }

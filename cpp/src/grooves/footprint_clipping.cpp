@@ -19,6 +19,7 @@
 // max|x|; r_i then carries an error of ~4 eps max|x| / (s1 - s0), and so
 // does everything that depends on absolute positions: coordinates should be
 // relative to the footprint centre (as PlacedProfile prescribes).
+#include <algorithm>
 #include <cmath>
 
 #include "grooves/section_kernel.h"
@@ -36,7 +37,8 @@ inline double atU(double u, double xi, double xj) {
 // extremum before this facet (max of the x on its left for tView <= 0, min
 // of the x on its right for tView > 0).
 inline double facetRatio(double xi, double xj, const FacetInterval& vis, const FacetInterval* lit,
-                         bool fromLeft, double ext, double s0, double s1, double len) {
+                         bool fromLeft, double ext, double s0, double s1, double len,
+                         const FootprintWeight* weight) {
   if (!(vis.u0 < vis.u1)) return 0.0;
   double a, b;
   if (fromLeft) {
@@ -54,13 +56,33 @@ inline double facetRatio(double xi, double xj, const FacetInterval& vis, const F
   }
   const double lo = a > s0 ? a : s0;
   const double hi = b < s1 ? b : s1;
-  return hi > lo ? (hi - lo) / len : 0.0;  // <= 1: [lo, hi] is inside S
+  if (!(hi > lo)) return 0.0;
+  return weight ? weight->cdf(hi) - weight->cdf(lo) : (hi - lo) / len;  // <= 1: inside S
 }
 
 }  // namespace
 
+double FootprintWeight::cdf(double x) const {
+  double hi = std::abs(a), lo = std::abs(b);
+  if (lo > hi) std::swap(hi, lo);
+  const double y = std::abs(x);
+  double g;  // integral of the density over [0, y]
+  if (y >= hi + lo) {
+    g = 0.5;
+  } else if (lo <= 0.0 || y <= hi - lo) {
+    g = y / (2.0 * hi);  // the flat top (all of it when lo = 0)
+  } else {
+    // Written from z = y - (hi - lo) so that a thin trapezoid (lo << hi)
+    // does not cancel: g = y / (2 hi) - z^2 / (8 hi lo).
+    const double z = y - (hi - lo);
+    g = y / (2.0 * hi) - z * z / (8.0 * hi * lo);
+  }
+  return x < 0 ? 0.5 - g : 0.5 + g;
+}
+
 void facetRatios(const UnifiedSection& s, double tView, const FacetInterval* visible,
-                 const FacetInterval* lit, double s0, double s1, double* ratios) {
+                 const FacetInterval* lit, double s0, double s1, double* ratios,
+                 const FootprintWeight* weight) {
   const int n = s.facetCount();
   if (n <= 0) return;
   const double len = s1 - s0;
@@ -79,7 +101,7 @@ void facetRatios(const UnifiedSection& s, double tView, const FacetInterval* vis
     for (int i = 0; i < n; ++i) {
       const double xj = p[i + 1].x - p[i + 1].y * tView;
       ratios[i] = xj > xi ? facetRatio(xi, xj, visible[i], lit ? lit + i : nullptr, true, m, s0,
-                                       s1, len)
+                                       s1, len, weight)
                           : 0.0;
       if (xj > m) m = xj;
       xi = xj;
@@ -91,7 +113,7 @@ void facetRatios(const UnifiedSection& s, double tView, const FacetInterval* vis
     for (int i = n - 1; i >= 0; --i) {
       const double xi = p[i].x - p[i].y * tView;
       ratios[i] = xj > xi ? facetRatio(xi, xj, visible[i], lit ? lit + i : nullptr, false, m, s0,
-                                       s1, len)
+                                       s1, len, weight)
                           : 0.0;
       if (xi < m) m = xi;
       xj = xi;

@@ -10,7 +10,11 @@
 namespace furrow {
 namespace {
 
-constexpr double kParallelSin = 1e-6;  // |T0 x T| below this: parallel grooves
+// Grooves whose tangents differ by less than ~1.1 degrees at their nearest
+// points share one cross-section plane (4.2): concentric or gently diverging
+// paths are parallel within a footprint, and treating them as crossing would
+// composite them as independent (see evaluateSingle).
+constexpr double kParallelSin = 0.02;
 
 // 4.2: place each groove of a group on the common cross-section plane of
 // the reference groove: scale, mirror when its tangent opposes T0, and
@@ -88,12 +92,18 @@ bool occlusionIntervals(const UnifiedSection& sec, double t, bool enabled,
 // Steps 2a-2c for one group of parallel grooves; appends contributions
 // scaled by `weight`. Returns the group's groove coverage (sum of r_view
 // over non-ground facets, unweighted).
-double evaluateGroup(const GrooveSurface& surf, const EffectPlan& plan, const GrooveQuery& q,
+double evaluateGroup(const GrooveSurface& surf, const GrooveSettings& settings,
+                     const EffectPlan& plan, const GrooveQuery& q,
                      double weight, GrooveScratch& s, GrooveCounters& counters) {
   const FoundGroove& ref = s.found[size_t(s.group[0])];
   const Vec2d T0 = ref.at.T, B0{-T0.y, T0.x};  // B = W x T
-  // Footprint segment S from the larger projected axis (4.2).
-  const double pm = std::max({std::abs(dot(q.A1, B0)), std::abs(dot(q.A2, B0)), 1e-200});
+  // Footprint segment S (4.2): the paper's, from the larger projected axis,
+  // or the whole support of the projected box filter, weighed as a trapezoid.
+  FootprintWeight fw{std::abs(dot(q.A1, B0)), std::abs(dot(q.A2, B0))};
+  const bool trapezoid = settings.filter == FootprintFilter::Parallelogram;
+  const double pm = std::max(trapezoid ? fw.halfWidth() : std::max(fw.a, fw.b), 1e-200);
+  if (trapezoid && !(fw.halfWidth() > 1e-200)) fw = {pm, 0.0};
+  const FootprintWeight* filterWeight = trapezoid ? &fw : nullptr;
   const double s0 = -pm, s1 = pm;
   const double tView = projectionSlope(B0, q.E);
   double tMax = std::abs(tView);
@@ -115,7 +125,7 @@ double evaluateGroup(const GrooveSurface& surf, const EffectPlan& plan, const Gr
   counters.maskingSweeps += occlusionIntervals(sec, tView, plan.enabled(Effect::Masking), s.visible);
   s.ratios.resize(size_t(nf) * size_t(1 + q.lightCount));
   double* rView = s.ratios.data();
-  facetRatios(sec, tView, s.visible.data(), nullptr, s0, s1, rView);
+  facetRatios(sec, tView, s.visible.data(), nullptr, s0, s1, rView, filterWeight);
   for (int k = 0; k < q.lightCount; ++k) {
     double* rk = rView + size_t(nf) * size_t(k + 1);
     if (!(q.L[k].z > 0)) {  // light below the surface: nothing to compute
@@ -126,7 +136,7 @@ double evaluateGroup(const GrooveSurface& surf, const EffectPlan& plan, const Gr
     const double tL = projectionSlope(B0, q.L[k]);
     if (occlusionIntervals(sec, tL, plan.enabled(Effect::Shadowing), s.lit)) {
       ++counters.shadowSweeps;
-      facetRatios(sec, tView, s.visible.data(), s.lit.data(), s0, s1, rk);
+      facetRatios(sec, tView, s.visible.data(), s.lit.data(), s0, s1, rk, filterWeight);
     } else {
       std::copy(rView, rView + nf, rk);
     }
@@ -178,7 +188,8 @@ double evaluateGroup(const GrooveSurface& surf, const EffectPlan& plan, const Gr
 // Until section 5 lands, groups of non-parallel grooves (intersections) are
 // independent: composited as if their coverages c_g were uncorrelated, the
 // ground keeps prod(1 - c_g) and the grooves share the rest.
-bool evaluateSingle(const GrooveSurface& surf, const EffectPlan& plan, const GrooveQuery& q,
+bool evaluateSingle(const GrooveSurface& surf, const GrooveSettings& settings,
+                    const EffectPlan& plan, const GrooveQuery& q,
                     double weight, GrooveScratch& s, GrooveCounters& counters) {
   const size_t nFound = s.found.size(), firstFacet = s.facets.size();
   s.grouped.assign(nFound, 0);
@@ -193,7 +204,7 @@ bool evaluateSingle(const GrooveSurface& surf, const EffectPlan& plan, const Gro
         s.grouped[j] = 1;
       }
     const size_t before = s.facets.size();
-    const double c = evaluateGroup(surf, plan, q, weight, s, counters);
+    const double c = evaluateGroup(surf, settings, plan, q, weight, s, counters);
     if (s.facets.size() == before) continue;
     if (groups++ > 0)  // the ground is represented once, by the first group
       s.facets.erase(std::remove_if(s.facets.begin() + long(before), s.facets.end(),
@@ -249,7 +260,7 @@ bool evaluateFootprint(const GrooveSurface& surf, const GrooveSettings& settings
       k = std::min(settings.maxOversampling,
                    int(std::ceil(worst / settings.oversamplingTolerance)));
   }
-  if (k <= 1) return evaluateSingle(surf, plan, q, 1.0, s, counters);
+  if (k <= 1) return evaluateSingle(surf, settings, plan, q, 1.0, s, counters);
 
   ++counters.oversampledFootprints;
   const double w = 1.0 / double(k * k);
@@ -276,7 +287,7 @@ bool evaluateFootprint(const GrooveSurface& surf, const GrooveSettings& settings
         s.facets.push_back(fc);
         continue;
       }
-      any = evaluateSingle(surf, plan, sub, w, s, counters) || any;
+      any = evaluateSingle(surf, settings, plan, sub, w, s, counters) || any;
     }
   return any || !s.facets.empty();
 }

@@ -54,8 +54,19 @@ void visibleIntervals(const UnifiedSection& s, double t, FacetInterval* out);
 // when S lies inside the section. s1 > s0 required (else all 0). `visible`
 // is visibleIntervals(s, tView) (or all [0, 1] to disable masking).
 // Precision: footprint_clipping.cpp.
+// The pixel footprint's box filter projected on B. A parallelogram whose
+// half-axes project to a and b spreads along B as U(-a, a) + U(-b, b), a
+// trapezoid on [-(a + b), a + b]: its CDF weighs each facet's clipped interval
+// exactly (an alternative to the paper's uniform segment, 4.2).
+struct FootprintWeight {
+  double a = 0, b = 0;  // |A1 . B|, |A2 . B|
+  double halfWidth() const { return a + b; }
+  double cdf(double x) const;  // in [0, 1], x measured from the footprint centre
+};
+
 void facetRatios(const UnifiedSection& s, double tView, const FacetInterval* visible,
-                 const FacetInterval* lit, double s0, double s1, double* ratios);
+                 const FacetInterval* lit, double s0, double s1, double* ratios,
+                 const FootprintWeight* weight = nullptr);
 
 // Whether any facet of the section can be occluded from slope t: false iff
 // the projected points x = b - w t are monotone non-decreasing (then

@@ -268,7 +268,29 @@ void emitSingle(const PlacedProfile& pr, UnifiedSection& out) {
   const int n = pr.count;
   em.to(p[0].x, 0.0, kGround);
   em.to(p[0].x, p[0].y, sourceOf(pr, 0));  // dropped when the profile starts at w = 0
-  for (int j = 1; j < n; ++j) em.to(p[j].x, p[j].y, sourceOf(pr, j - 1));
+  for (int j = 1; j < n; ++j) {
+    // A run of points at one b is ONE wall, from the height before the run
+    // to the height after it, as in emitCluster and the geometry method: the
+    // heights in between (a zero-width fin) are not part of the heightfield,
+    // so a fin must not depend on whether rounding clusters the profile with
+    // a neighbour (docs/numerics.md). The wall takes the run's facet that
+    // overlaps the jump the most.
+    if (j + 1 < n && p[j + 1].x == p[j].x && p[j - 1].x == p[j].x) continue;
+    int src = j - 1;
+    if (p[j - 1].x == p[j].x && j >= 2 && p[j - 2].x == p[j].x) {
+      int first = j - 1;
+      while (first > 0 && p[first - 1].x == p[j].x) --first;
+      const double y0 = p[first].y;
+      const double lo = std::min(y0, p[j].y), hi = std::max(y0, p[j].y);
+      double best = -1.0;
+      for (int k = first; k < j; ++k) {
+        const double ov = std::min(hi, std::max(p[k].y, p[k + 1].y)) -
+                          std::max(lo, std::min(p[k].y, p[k + 1].y));
+        if (ov > best) best = ov, src = k;
+      }
+    }
+    em.to(p[j].x, p[j].y, sourceOf(pr, src));
+  }
   em.to(p[n - 1].x, 0.0, sourceOf(pr, n - 2));
 }
 

@@ -3,6 +3,7 @@
 GrooveRenderSettingsAPI on the settings prim carries the groove quality
 settings; the CLI's --effects overrides its disabledEffects per effect.
 """
+import dataclasses
 from dataclasses import dataclass, field
 from typing import Optional
 
@@ -18,14 +19,14 @@ class GrooveSettingsData:
     oversampling_tolerance: float = 0.25
     max_oversampling: int = 4
     chordal_tolerance: float = 1e-3
+    footprint_filter: str = "parallelogram"
 
     def with_overrides(self, overrides: dict) -> "GrooveSettingsData":
         """overrides: effect name -> True (simulate where needed) / False (off)."""
         disabled = set(self.disabled)
         for name, on in overrides.items():
             (disabled.discard if on else disabled.add)(name)
-        return GrooveSettingsData(disabled, self.oversampling_tolerance, self.max_oversampling,
-                                  self.chordal_tolerance)
+        return dataclasses.replace(self, disabled=disabled)
 
 
 @dataclass
@@ -50,6 +51,7 @@ def _groove_settings(prim) -> GrooveSettingsData:
     data.oversampling_tolerance = float(get("groove:oversamplingTolerance", 0.25))
     data.max_oversampling = int(get("groove:maxOversampling", 4))
     data.chordal_tolerance = float(get("groove:chordalTolerance", 1e-3))
+    data.footprint_filter = str(get("groove:footprintFilter", "parallelogram"))
     return data
 
 

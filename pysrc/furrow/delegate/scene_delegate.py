@@ -76,7 +76,8 @@ class SceneDelegate:
         gs = self.settings.grooves.with_overrides(effects or {})
         _core.set_groove_settings(core, disabled=sorted(gs.disabled),
                                   oversampling_tolerance=gs.oversampling_tolerance,
-                                  max_oversampling=gs.max_oversampling)
+                                  max_oversampling=gs.max_oversampling,
+                                  footprint_filter=gs.footprint_filter)
         self.chordal_tolerance = gs.chordal_tolerance
         res = self._resolution(resolution)
         cam_prim = self._camera_prim(camera_path)

@@ -213,11 +213,12 @@ def check_scales(prim: Usd.Prim) -> list[Finding]:
 
 # --- tokens ----------------------------------------------------------------
 
-_TOKEN_ATTRS = ("type", "wrap", "groove:uvWrap")
+_TOKEN_ATTRS = ("type", "wrap", "groove:uvWrap", "groove:footprintFilter")
 
 
 def check_allowed_tokens(prim: Usd.Prim) -> list[Finding]:
-    """type, wrap and groove:uvWrap hold one of their schema's allowedTokens."""
+    """type, wrap, groove:uvWrap and groove:footprintFilter hold one of their
+    schema's allowedTokens."""
     findings = []
     for attr in filter(None, map(prim.GetAttribute, _TOKEN_ATTRS)):
         allowed = list(attr.GetMetadata("allowedTokens") or [])
@@ -331,8 +332,8 @@ RULES = (
     Rule("Scales", SET, "BadScale",
          "scales is empty or has one value >= 0 per path vertex.",
          "author one scale >= 0 per point, or no scales", check_scales),
-    Rule("AllowedTokens", SET + SURFACE, "DisallowedToken",
-         "type, wrap and groove:uvWrap hold one of their allowed tokens.",
+    Rule("AllowedTokens", SET + SURFACE + RENDER, "DisallowedToken",
+         "type, wrap, groove:uvWrap and groove:footprintFilter hold one of their allowed tokens.",
          "set the attribute to one of the allowed tokens",
          check_allowed_tokens),
     Rule("SurfaceOnMesh", SURFACE, "NotAMesh",
