@@ -27,6 +27,16 @@ def _render_settings(stage, camera, resolution, disabled=()):
     return rs
 
 
+def _shot(stage, eye, resolution, sun, target=(0, 0, 0), focal=35.0):
+    """The camera at `eye`, a sun (elevation, azimuth, intensity, specular)
+    and the render settings that select them."""
+    cam = perspective_camera(stage, "/World/Camera", eye=eye, target=target, focal=focal)
+    elevation, azimuth, intensity, specular = sun
+    distant_light(stage, "/World/Sun", elevation_deg=elevation, azimuth_deg=azimuth,
+                  intensity=intensity, specular=specular)
+    _render_settings(stage, cam, resolution)
+
+
 def _stage(path):
     stage = new_stage(path)
     UsdGeom.Xform.Define(stage, "/World")
@@ -97,11 +107,7 @@ def curved(path):
     gset = authoring.define_groove_set(stage, "/World/Grooves/Waves", paths, [profile],
                                        type="bezier", scales=scales)
     authoring.apply_groove_surface(slab.GetPrim(), [gset])
-    cam = perspective_camera(stage, "/World/Camera", eye=(0.0, -1.9, 1.7), target=(0, 0, 0),
-                             focal=35.0)
-    distant_light(stage, "/World/Sun", elevation_deg=40.0, azimuth_deg=120.0, intensity=3.0,
-                  specular=0.5)
-    _render_settings(stage, cam, (512, 384))
+    _shot(stage, (0.0, -1.9, 1.7), (512, 384), sun=(40.0, 120.0, 3.0, 0.5))
     return stage
 
 
@@ -121,11 +127,7 @@ def facet_materials(path):
                                        facet_material_indices=[-1, 0, -1])
     gset = authoring.define_groove_set(stage, "/World/Grooves/Bricks", bricks.paths, [profile])
     authoring.apply_groove_surface(wall.GetPrim(), [gset])
-    cam = perspective_camera(stage, "/World/Camera", eye=(0.9, -1.6, 0.9), target=(0, 0, 0),
-                             focal=35.0)
-    distant_light(stage, "/World/Sun", elevation_deg=25.0, azimuth_deg=75.0, intensity=3.0,
-                  specular=0.2)
-    _render_settings(stage, cam, (512, 384))
+    _shot(stage, (0.9, -1.6, 0.9), (512, 384), sun=(25.0, 75.0, 3.0, 0.2))
     return stage
 
 
@@ -154,12 +156,9 @@ def default(path):
                                    patterns.parallel(60, angle_deg=0.0),
                                    patterns.v_profile(0.01, 0.004))
     authoring.apply_groove_surface(plate.GetPrim(), [pset])
-    cam = perspective_camera(stage, "/World/Camera", eye=(0.2, -1.9, 1.1), target=(0.1, 0.2, 0.2),
-                             focal=30.0)
-    distant_light(stage, "/World/Sun", elevation_deg=35.0, azimuth_deg=60.0, intensity=2.5,
-                  specular=1.0)
+    _shot(stage, (0.2, -1.9, 1.1), (640, 400), sun=(35.0, 60.0, 2.5, 1.0), target=(0.1, 0.2, 0.2),
+          focal=30.0)
     sphere_light(stage, "/World/Lamp", position=(-1.2, -0.8, 1.5), intensity=6.0)
-    _render_settings(stage, cam, (640, 400))
     return stage
 
 
