@@ -34,7 +34,11 @@ Measure accuracy against render time on STAGE (the paper's Table 1).
 
 Reference: the geometry method (grooves built into the mesh as triangles)
 at --reference-spp, seed 1 (the sweep uses seed 0, so even a sweep render
-at the reference's spp shows its noise). Sweep: the grooves method at spp
+at the reference's spp shows its noise), with Bezier paths tessellated to
+--reference-chordal-tolerance (a chord's facets turn the highlights of a
+curved groove into sectors: 1e-3 UV is far from converged on a vinyl
+record). Stages with Bezier paths also get geometry renders at the stage's
+chordal tolerance and at 1e-4, which show that floor. Sweep: the grooves method at spp
 1/4/16 for three footprint-oversampling settings (the stage's, tolerance
 0.1 with k <= 8, and k = 1) plus all effects off at 1 spp; the geometry
 method at spp 1, 4, 16, ... up to --max-spp, plain and adaptive. Prints the
@@ -75,6 +79,9 @@ def add_bench_parser(sub):
                    help="samples per pixel of the geometry reference (default 1024)")
     p.add_argument("--max-spp", type=int, default=256, metavar="N",
                    help="largest geometry spp of the sweep (default 256)")
+    p.add_argument("--reference-chordal-tolerance", type=float, default=1e-5, metavar="UV",
+                   help="chordal tolerance of Bezier paths in the reference and the geometry "
+                   "sweep (default 1e-5 UV units)")
     p.add_argument("--threads", type=int, default=0, help="worker threads (default: all cores)")
     p.add_argument("--camera", metavar="PRIM_PATH", help="camera prim (default: settings)")
     p.set_defaults(func=_run_accuracy)
@@ -134,12 +141,14 @@ class _Progress:
             sys.stderr.flush()
 
 
-def _translate(stage, method, camera, resolution):
+def _translate(stage, method, camera, resolution, chordal_tolerance=None):
     from pxr import Usd
 
     from .delegate import SceneDelegate
     t0 = time.perf_counter()
     delegate = SceneDelegate(stage, Usd.TimeCode.EarliestTime(), method=method)
+    if chordal_tolerance is not None:
+        delegate.settings.grooves.chordal_tolerance = chordal_tolerance
     scene = delegate.translate(camera, resolution)
     return delegate, scene, time.perf_counter() - t0
 
@@ -168,27 +177,42 @@ def _grooves_configs(settings):
     return configs
 
 
+def _has_bezier(stage):
+    return any(p.GetTypeName() == "GrooveSet" and p.GetAttribute("type").Get() == "bezier"
+               for p in stage.Traverse())
+
+
 def run_accuracy(stage_path, out_dir, resolution=None, reference_spp=1024, max_spp=256,
-                 threads=0, camera=None, progress=False, log=print):
+                 threads=0, camera=None, progress=False, log=print,
+                 reference_tolerance=1e-5):
     from . import _core
     from .stage_io import open_stage
     if reference_spp < 1 or max_spp < 1:
         raise FurrowError("--reference-spp and --max-spp must be at least 1")
+    if not reference_tolerance > 0:
+        raise FurrowError("--reference-chordal-tolerance must be > 0 (UV units)")
     out = pathlib.Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     stage = open_stage(stage_path)
     t_start = time.perf_counter()
 
     g_delegate, g_scene, g_load = _translate(stage, "grooves", camera, resolution)
-    m_delegate, m_scene, m_load = _translate(stage, "geometry", camera, resolution)
+    curved = _has_bezier(stage)
+    stage_tolerance = g_delegate.settings.grooves.chordal_tolerance
+    m_delegate, m_scene, m_load = _translate(stage, "geometry", camera, resolution,
+                                             reference_tolerance if curved else None)
     if not m_delegate.geometry_info:
         raise FurrowError("the stage has no grooved mesh to compare", file=stage_path)
     triangles = sum(i["triangles"] for i in m_delegate.geometry_info)
     chordal = m_delegate.chordal_tolerance
 
     geo_spp = [s for s in GEOMETRY_SPP if s <= max_spp]
+    floor_spp = [s for s in (64, 256) if s <= max_spp] or [max_spp]
+    floor_tols = sorted({stage_tolerance, 1e-4} - {chordal}, reverse=True) if curved else []
+    floor_tols = [t for t in floor_tols if t > chordal]
     configs = _grooves_configs(g_delegate.settings.grooves)
-    total = 1 + 2 * len(geo_spp) - (1 if 1 in geo_spp else 0) + sum(len(c[4]) for c in configs)
+    total = (1 + 2 * len(geo_spp) - (1 if 1 in geo_spp else 0) + sum(len(c[4]) for c in configs)
+             + len(floor_tols) * len(floor_spp))
     bar = _Progress(total, progress)
 
     bar.step(f"reference: geometry {reference_spp} spp")
@@ -210,6 +234,17 @@ def run_accuracy(stage_path, out_dir, resolution=None, reference_spp=1024, max_s
             bar.step(f"{label} {spp} spp")
             image, stats = _render(_core, m_scene, spp, 0, threads, adaptive)
             measure(Run("geometry", label, spp, adaptive), image, stats)
+
+    for tol in floor_tols:  # the tessellation's own error, at the stage's tolerance and 1e-4
+        bar.step(f"geometry: tessellating to {tol:g}")
+        f_delegate, f_scene, _ = _translate(stage, "geometry", camera, resolution, tol)
+        label = f"geometry tol {tol:g}"
+        for spp in floor_spp:
+            bar.step(f"{label} {spp} spp")
+            image, stats = _render(_core, f_scene, spp, 0, threads)
+            measure(Run("geometry", label, spp), image, stats)
+            runs[-1].extra["triangles"] = sum(i["triangles"] for i in f_delegate.geometry_info)
+        del f_scene
 
     first_grooves = None
     for label, tol, k, disabled, spps in configs:
@@ -253,11 +288,31 @@ def _summary(runs, default_label, ref_stats):
                  if r.label == label or (label == "geometry adaptive" and r.label == "geometry"
                                          and r.spp == 1)]
         seconds, spp = equal_error(curve, target)
-        geo_mem = next(r.memory_bytes for r in runs if r.method == "geometry")
+        geo_mem = next(r.memory_bytes for r in runs if r.label == "geometry")
+        longest = max(c[1] for c in curve)
         s[label] = {"seconds": seconds, "spp": spp,
                     "time_gain": seconds / grooves.render_seconds if seconds else None,
+                    # not reached: the gain exceeds that of the sweep's longest render
+                    "time_gain_above": None if seconds else longest / grooves.render_seconds,
+                    "max_spp": max(c[0] for c in curve),
                     "memory_bytes": geo_mem,
                     "memory_gain": geo_mem / max(1, grooves.memory_bytes)}
+    # Memory at equal error: the coarsest tessellation whose error floor (its
+    # best render) reaches the target; a coarser one that does not bounds it.
+    tess = {}
+    for r in runs:
+        if r.label == "geometry" or r.label.startswith("geometry tol "):
+            best = tess.get(r.label, (r.memory_bytes, float("inf")))
+            tess[r.label] = (r.memory_bytes, min(best[1], r.rel_rmse))
+    reach = sorted((mem, label) for label, (mem, err) in tess.items() if err <= target)
+    short = sorted((mem, label) for label, (mem, err) in tess.items() if err > target)
+    mem, label = reach[0] if reach else (tess["geometry"][0], "geometry")
+    below = [m for m in short if m[0] < mem]
+    s["memory_at_equal_error"] = {
+        "label": label, "memory_bytes": mem, "memory_gain": mem / max(1, grooves.memory_bytes),
+        "reached": bool(reach),
+        "gain_above": below[-1][0] / max(1, grooves.memory_bytes) if below else None,
+        "above_label": below[-1][1] if below else None}
     return s
 
 
@@ -281,13 +336,21 @@ def _summary_lines(s):
     for label in ("geometry", "geometry adaptive"):
         e = s[label]
         if e["seconds"] is None:
-            lines.append(f"  {label}: does not reach the target within the sweep")
+            lines.append(f"  {label}: does not reach the target within {e['max_spp']} spp -> "
+                         f"time gain > {e['time_gain_above']:.2f}x")
         else:
             lines.append(f"  {label}: ~{e['spp']:.0f} spp, {e['seconds']:.3f} s -> time gain "
                          f"{e['time_gain']:.2f}x")
-    e = s["geometry"]
-    lines.append(f"  memory: geometry {e['memory_bytes'] / 1024:.1f} KiB vs grooves "
-                 f"{g.memory_bytes / 1024:.1f} KiB -> memory gain {e['memory_gain']:.2f}x")
+    m = s["memory_at_equal_error"]
+    line = (f"  memory: geometry {m['memory_bytes'] / 1024:.1f} KiB ({m['label']}"
+            f"{'' if m['reached'] else ', does not reach the target'}) vs grooves "
+            f"{g.memory_bytes / 1024:.1f} KiB (groove data + base mesh + BVH) -> memory gain "
+            f"{m['memory_gain']:.2f}x")
+    if m["gain_above"] is not None:
+        line += f"; at least {m['gain_above']:.2f}x ({m['above_label']} is not accurate enough)"
+    lines.append(line)
+    lines.append(f"  scene translation: geometry {s['geometry_load_seconds']:.1f} s (building the "
+                 f"triangles), grooves {s['grooves_load_seconds']:.1f} s; not in render seconds")
     lines.append(f"  bench time {s['bench_seconds']:.1f} s (reference {s['reference_seconds']:.1f} s)")
     return lines
 
@@ -323,12 +386,20 @@ def _write_md(path, runs, s):
     lines += ["", "## Gain at equal error (cf. the paper's Table 1)", "",
               "| | target rel. RMSE | grooves s | geometry spp | geometry s | time gain | "
               "memory gain |", "|---|---:|---:|---:|---:|---:|---:|"]
+    m = s["memory_at_equal_error"]
     for label in ("geometry", "geometry adaptive"):
         e = s[label]
+        e = dict(e, memory_gain=m["memory_gain"])
         lines.append(f"| {label} | {s['target_error']:.4f} | {g.render_seconds:.3f} | "
-                     f"{_fmt(e['spp'])} | {_fmt(e['seconds'])} | {_fmt(e['time_gain'])} | "
+                     f"{_fmt(e['spp']) if e['spp'] else '> ' + str(e['max_spp'])} | "
+                     f"{_fmt(e['seconds'])} | "
+                     f"{_fmt(e['time_gain']) if e['time_gain'] else '> ' + _fmt(e['time_gain_above'])} | "
                      f"{e['memory_gain']:.2f} |")
-    lines += ["", "![error against render time](accuracy.png)", ""]
+    lines += ["", f"Memory gain: geometry as `{m['label']}` (the coarsest tessellation whose "
+              "best render reaches the target error), grooves as groove data + base mesh + "
+              "BVH." + (f" At least {m['gain_above']:.2f}x: `{m['above_label']}` does not reach "
+                        "the target." if m["gain_above"] else ""),
+              "", "![error against render time](accuracy.png)", ""]
     tmp = path.with_suffix(".md.tmp")
     tmp.write_text("\n".join(lines))
     os.replace(tmp, path)
@@ -348,5 +419,6 @@ def _write_png(path, runs, s):
 def _run_accuracy(args) -> int:
     run_accuracy(args.stage, args.out, tuple(args.res) if args.res else None,
                  args.reference_spp, args.max_spp, args.threads, args.camera,
-                 progress=sys.stderr.isatty())
+                 progress=sys.stderr.isatty(),
+                 reference_tolerance=args.reference_chordal_tolerance)
     return 0

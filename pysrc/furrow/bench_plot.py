@@ -34,7 +34,7 @@ _FONT = {  # 5x7 glyphs, rows top to bottom
     "d": ["00001", "00001", "01101", "10011", "10001", "10001", "01111"],
     "e": ["00000", "00000", "01110", "10001", "11111", "10000", "01110"],
     "f": ["00110", "01001", "01000", "11100", "01000", "01000", "01000"],
-    "g": ["00000", "01111", "10001", "10001", "01111", "00001", "01110"],
+    "g": ["00000", "01111", "10001", "10011", "01101", "00001", "01110"],
     "h": ["10000", "10000", "10110", "11001", "10001", "10001", "10001"],
     "i": ["00100", "00000", "01100", "00100", "00100", "00100", "01110"],
     "j": ["00010", "00000", "00110", "00010", "00010", "10010", "01100"],
@@ -141,10 +141,10 @@ def _tick_label(v):
     return f"{v:.10f}".rstrip("0")
 
 
-def loglog_plot(series, xlabel, ylabel, title="", width=900, height=600):
+def loglog_plot(series, xlabel, ylabel, title="", width=1100, height=650):
     """series: [(label, [(x, y), ...])] with x, y > 0. Returns RGBA (H, W, 4)."""
     cv = Canvas(width, height)
-    left, right, top, bottom = 90, width - 260, 40, height - 70
+    left, right, top, bottom = 120, width - 330, 50, height - 80
     xs = [x for _, pts in series for x, _ in pts if x > 0]
     ys = [y for _, pts in series for _, y in pts if y > 0]
     if not xs or not ys:
@@ -167,7 +167,7 @@ def loglog_plot(series, xlabel, ylabel, title="", width=900, height=600):
                 x = px(v)
                 cv.rect(x, top, x + 1, bottom, grid if m == 1 else (0.93, 0.93, 0.93))
                 if m == 1 or (lx1 - lx0) <= 2:
-                    cv.text(int(x), bottom + 8, _tick_label(v), ink, 1, "centre")
+                    cv.text(int(x), bottom + 8, _tick_label(v), ink, 2, "centre")
     for e in range(ly0, ly1 + 1):
         for m in (1, 2, 5):
             v = m * 10.0 ** e
@@ -175,10 +175,10 @@ def loglog_plot(series, xlabel, ylabel, title="", width=900, height=600):
                 y = py(v)
                 cv.rect(left, y, right, y + 1, grid if m == 1 else (0.93, 0.93, 0.93))
                 if m == 1 or (ly1 - ly0) <= 2:
-                    cv.text(left - 6, int(y) - 3, _tick_label(v), ink, 1, "right")
+                    cv.text(left - 8, int(y) - 7, _tick_label(v), ink, 2, "right")
     cv.rect(left, top, left + 2, bottom + 1, ink)
     cv.rect(left, bottom, right + 1, bottom + 2, ink)
-    cv.text((left + right) // 2, bottom + 32, xlabel, ink, 2, "centre")
+    cv.text((left + right) // 2, bottom + 40, xlabel, ink, 2, "centre")
     cv.text_vertical(14, (top + bottom) // 2, ylabel, ink, 2)
     if title:
         cv.text((left + right) // 2, 10, title, ink, 2, "centre")
@@ -189,8 +189,8 @@ def loglog_plot(series, xlabel, ylabel, title="", width=900, height=600):
             cv.line(px(x0), py(y0), px(x1), py(y1), 2.0, color)
         for x, y in pts:
             cv.marker(marker, px(x), py(y), 4, color)
-        ly = top + 10 + 22 * i
+        ly = top + 10 + 30 * i
         cv.line(right + 16, ly + 7, right + 44, ly + 7, 2.0, color)
         cv.marker(marker, right + 30, ly + 7, 4, color)
-        cv.text(right + 52, ly, label, ink, 1)
+        cv.text(right + 52, ly, label, ink, 2)
     return cv.rgba

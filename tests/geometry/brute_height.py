@@ -29,10 +29,12 @@ def profiles(gdata):
             for s, n in zip(starts, gdata.profile_counts)]
 
 
-def groove_heights(gdata, uv, shifts=((0.0, 0.0),)):
-    """(G, m) heights of every segment groove at uv (m, 2), NaN outside."""
+def groove_heights(gdata, uv, shifts=((0.0, 0.0),), with_materials=False):
+    """(G, m) heights of every segment groove at uv (m, 2), NaN outside
+    (and the (G, m) material of the facet under each point)."""
     prof = profiles(gdata)
-    rows = []
+    first_facet = np.concatenate([[0], np.cumsum(np.asarray(gdata.profile_counts) - 1)[:-1]])
+    rows, mats = [], []
     for p0, p1, s0, s1, k in segments(gdata):
         for sh in shifts:
             q0, q1 = p0 + sh, p1 + sh
@@ -49,13 +51,30 @@ def groove_heights(gdata, uv, shifts=((0.0, 0.0),)):
             with np.errstate(divide="ignore", invalid="ignore"):
                 h = s * np.interp(b / np.where(s > 0, s, 1), pb, pw)
             rows.append(np.where(inside, h, np.nan))
-    return np.array(rows).reshape(-1, len(uv))
+            with np.errstate(divide="ignore", invalid="ignore"):
+                facet = np.searchsorted(pb, b / np.where(s > 0, s, 1), side="right") - 1
+            facet = np.clip(facet, 0, len(pb) - 2)
+            mats.append(np.asarray(gdata.facet_materials)[first_facet[k] + facet])
+    heights = np.array(rows).reshape(-1, len(uv))
+    if with_materials:
+        return heights, np.array(mats, dtype=np.int64).reshape(-1, len(uv))
+    return heights
 
 
-def surface_height(gdata, uv, repeat_shifts=None):
-    """H at uv (m, 2)."""
+def surface_height(gdata, uv, repeat_shifts=None, with_materials=False):
+    """H at uv (m, 2) (and the material of the facet realising it)."""
     shifts = repeat_shifts if repeat_shifts is not None else ((0.0, 0.0),)
-    h = groove_heights(gdata, uv, shifts)
-    neg = np.where(h < 0, h, np.inf).min(axis=0)
-    pos = np.where(h >= 0, h, -np.inf).max(axis=0)
-    return np.where(np.isfinite(neg), neg, np.where(np.isfinite(pos), pos, 0.0))
+    h, mat = groove_heights(gdata, uv, shifts, with_materials=True)
+    if len(h) == 0:
+        zero = np.zeros(len(uv))
+        return (zero, np.full(len(uv), gdata.surface_material)) if with_materials else zero
+    negs = np.where(h < 0, h, np.inf)
+    poss = np.where(h >= 0, h, -np.inf)
+    neg, pos = negs.min(axis=0), poss.max(axis=0)
+    H = np.where(np.isfinite(neg), neg, np.where(np.isfinite(pos), pos, 0.0))
+    if not with_materials:
+        return H
+    cols = np.arange(len(uv))
+    pick = np.where(np.isfinite(neg), negs.argmin(axis=0), poss.argmax(axis=0))
+    M = np.where(np.isfinite(neg) | np.isfinite(pos), mat[pick, cols], gdata.surface_material)
+    return H, M

@@ -68,14 +68,17 @@ def to_uvh(mesh, geo):
 def ray_heights(uvh, samples, chunk=512):
     """Height of the built surface above each UV sample (first hit of a
     vertical ray from above) and the number of non-vertical triangles
-    covering it (1 for a heightfield without holes or overlaps)."""
+    covering it (1 for a heightfield without holes or overlaps), and the
+    index of the triangle hit."""
     tri = uvh
     a, b, c = tri[:, 0, :2], tri[:, 1, :2], tri[:, 2, :2]
     det = (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
     flat = np.abs(det) > 1e-14
+    index = np.nonzero(flat)[0]
     a, b, c, det, hh = a[flat], b[flat], c[flat], det[flat], tri[flat][:, :, 2]
     heights = np.full(len(samples), np.nan)
     count = np.zeros(len(samples), int)
+    hit = np.full(len(samples), -1)
     for s in range(0, len(samples), chunk):
         p = samples[s:s + chunk, None, :]
         l1 = ((p[..., 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (p[..., 1] - a[:, 1]) * (c[:, 0] - a[:, 0])) / det
@@ -85,8 +88,12 @@ def ray_heights(uvh, samples, chunk=512):
         inside = (l0 >= tol) & (l1 >= tol) & (l2 >= tol)
         strictly = (l0 > 1e-7) & (l1 > 1e-7) & (l2 > 1e-7)
         h = l0 * hh[:, 0] + l1 * hh[:, 1] + l2 * hh[:, 2]
-        heights[s:s + chunk] = np.where(inside, h, -np.inf).max(axis=1)
+        hv = np.where(inside, h, -np.inf)
+        best = hv.argmax(axis=1)
+        heights[s:s + chunk] = hv[np.arange(len(best)), best]
+        hit[s:s + chunk] = index[best]
         count[s:s + chunk] = strictly.sum(axis=1)
         miss = ~inside.any(axis=1)
         heights[s:s + chunk][miss] = np.nan
-    return heights, count
+        hit[s:s + chunk][miss] = -1
+    return heights, count, hit

@@ -10,6 +10,7 @@ unit and point away from the surface (towards the viewer or the light).
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -17,6 +18,17 @@ import numpy as np
 from furrow import _core
 
 RATIO_SLACK = 1e-6   # the contract: sum r_i <= 1 + 1e-6
+
+
+def examples(n):
+    """Hypothesis example count: n in `make test`; FURROW_STABILITY_SCALE=k
+    multiplies it (k = 50 for a deep hunt); FURROW_STABILITY_RANDOM=1 makes
+    the runs random instead of derandomized (docs/numerics.md)."""
+    return max(1, int(n * float(os.environ.get("FURROW_STABILITY_SCALE", "1"))))
+
+
+def derandomize():
+    return not os.environ.get("FURROW_STABILITY_RANDOM")
 
 
 def direction(theta_deg, phi_deg=0.0):
@@ -72,6 +84,14 @@ class Surface:
             a["path_cubic"], a["path_periodic"], grid=tuple(self.grid), repeat=self.repeat,
             surface_material=self.surface_material)
         return scene, idx
+
+
+# Invariance tests space grooves of width 0.02 by 0.025: where two grooves'
+# ranges touch exactly, rounding decides between a gap of a few ulps (a
+# knife-edge ridge of full wall height between vertical end walls) and an
+# overlap (no ridge); test_named_cases.py::test_touching_grooves_with_end_walls
+# tracks that case.
+SPACED = 0.025
 
 
 def parallel_paths(count, u0=0.0, u1=1.0, v0=-0.1, v1=1.1, offset=(0.0, 0.0)):
@@ -211,3 +231,180 @@ def check_image(img, bound, what=""):
     excess = rgb - np.asarray(bound, float)
     assert excess.max() <= 0, (what, rgb.reshape(-1, 3).max(0), bound)
     assert img[..., 3].min() >= 0 and img[..., 3].max() <= 1 + 1e-6, what
+
+
+# ---------------------------------------------------------------------------
+# Small whole renders
+# ---------------------------------------------------------------------------
+
+@dataclass
+class RenderCase:
+    """A grooved plane [-1, 1]^2 (st = [0, 1]^2 affinely unless st_offset /
+    st_scale say otherwise) under an orthographic camera looking at `target`
+    from direction `view` (theta, phi) in degrees (world = texture frame up to
+    the UV scale: +X = +u, +Y = +v, +Z = W), lit by one distant light of
+    irradiance `irradiance` from `light` (theta, phi), or `light_dir` given
+    exactly (for a light exactly on the horizon)."""
+    profile: object
+    paths: list
+    view: tuple = (0.0, 0.0)
+    light: tuple = (45.0, 180.0)
+    light_dir: tuple = None
+    irradiance: float = 3.0
+    frame: float = 0.6                   # scene units framed by the camera
+    target: tuple = (0.0, 0.0, 0.0)
+    st_offset: tuple = (0.0, 0.0)
+    st_scale: float = 1.0
+    size: float = 1.0                    # plane half-size, scene units
+    curve: str = "linear"
+    wrap: str = "nonperiodic"
+    scales: list = None
+    uv_wrap: str = "none"
+    base: dict = field(default_factory=lambda: dict(diffuseColor=(0.6, 0.5, 0.4),
+                                                    roughness=0.5))
+    facets: list = field(default_factory=list)   # facet materials (preview kwargs)
+    facet_material_indices: list = None
+    res: tuple = (16, 16)
+    spp: int = 1
+
+    def stage(self, path):
+        from pxr import Gf, Sdf, UsdGeom, UsdLux
+        from furrow import authoring
+        from stagekit import bind, new_stage, preview_material
+        stage = new_stage(path)
+        m = UsdGeom.Mesh.Define(stage, "/World/Plane")
+        s = self.size
+        m.CreatePointsAttr([(-s, -s, 0), (s, -s, 0), (s, s, 0), (-s, s, 0)])
+        m.CreateFaceVertexCountsAttr([4])
+        m.CreateFaceVertexIndicesAttr([0, 1, 2, 3])
+        ou, ov = self.st_offset
+        k = self.st_scale
+        pv = UsdGeom.PrimvarsAPI(m).CreatePrimvar("st", Sdf.ValueTypeNames.TexCoord2fArray,
+                                                  UsdGeom.Tokens.faceVarying)
+        pv.Set([(ou, ov), (ou + k, ov), (ou + k, ov + k), (ou, ov + k)])
+        bind(m, preview_material(stage, "/World/Mat", **self.base))
+        cam = UsdGeom.Camera.Define(stage, "/World/Cam")
+        cam.CreateProjectionAttr(UsdGeom.Tokens.orthographic)
+        cam.CreateHorizontalApertureAttr(self.frame * 10)
+        cam.CreateVerticalApertureAttr(self.frame * 10 * self.res[1] / self.res[0])
+        d = np.array(direction(*self.view))
+        target = np.array(self.target, float)
+        eye = target + d * 5.0
+        cam.CreateClippingRangeAttr(Gf.Vec2f(0.01, 100.0))
+        up = (0, 0, 1) if abs(d[2]) < 0.99 else (0, 1, 0)
+        look = Gf.Matrix4d().SetLookAt(Gf.Vec3d(*eye), Gf.Vec3d(*target), Gf.Vec3d(*up))
+        cam.AddTransformOp().Set(look.GetInverse())
+        light = UsdLux.DistantLight.Define(stage, "/World/Sun")
+        light.CreateIntensityAttr(self.irradiance)
+        light.CreateNormalizeAttr(True)
+        light.CreateAngleAttr(0.0)
+        light.CreateSpecularAttr(1.0)
+        to_light = self.to_light()
+        # Light +Z (towards the light) = to_light: an exact orthonormal frame.
+        z = to_light
+        x = np.cross([0, 1.0, 0] if abs(z[1]) < 0.9 else [1.0, 0, 0], z)
+        x /= np.linalg.norm(x)
+        y = np.cross(z, x)
+        light.AddTransformOp().Set(Gf.Matrix4d(*x, 0, *y, 0, *z, 0, 0, 0, 0, 1))
+        mats = [preview_material(stage, f"/World/Facet{i}", **kw).GetPath()
+                for i, kw in enumerate(self.facets)]
+        prof = authoring.define_profile(stage, "/World/Grooves/Profile", self.profile,
+                                        materials=mats,
+                                        facet_material_indices=self.facet_material_indices)
+        gset = authoring.define_groove_set(stage, "/World/Grooves/Set", self.paths, [prof],
+                                           type=self.curve, wrap=self.wrap, scales=self.scales)
+        authoring.apply_groove_surface(m.GetPrim(), [gset], uv_wrap=self.uv_wrap)
+        stage.Save()
+        return stage
+
+    def to_light(self):
+        if self.light_dir is not None:
+            v = np.array(self.light_dir, float)
+            return v / np.linalg.norm(v)
+        return np.array(direction(*self.light))
+
+    def materials(self):
+        return [preview(**_core_kwargs(kw)) for kw in [self.base] + list(self.facets)]
+
+    def bound(self):
+        l = self.to_light()
+        if l[2] <= 0:
+            return np.array([m.emissive_color for m in self.materials()]).max(0) + 1e-6
+        return radiance_bound(self.materials(), direction(*self.view), l, self.irradiance)
+
+    def render(self, tmp_path, name="case", **kw):
+        from furrow.render import RenderRequest, render
+        path = unique_path(tmp_path, name)
+        self.stage(path)
+        out = render(RenderRequest(stage=str(path), outputs=[], resolution=self.res,
+                                   spp=self.spp, **kw))
+        return out.image, out.stats
+
+    def check(self, tmp_path, name="case", **kw):
+        """Render and apply the acceptance: finite pixels in [0, bound]."""
+        img, stats = self.render(tmp_path, name, **kw)
+        check_image(img, self.bound(), what=name)
+        return img, stats
+
+
+def unique_path(folder, name, suffix=".usda"):
+    """A new file name: USD keeps every layer it opened, so CreateNew on the
+    same identifier twice in one process fails."""
+    from pxr import Sdf
+    path, k = folder / f"{name}{suffix}", 1
+    while path.exists() or Sdf.Layer.Find(str(path)):
+        path, k = folder / f"{name}-{k}{suffix}", k + 1
+    return path
+
+
+def _core_kwargs(kw):
+    out = {}
+    for k, v in kw.items():
+        key = {"diffuseColor": "diffuse", "specularColor": "specular",
+               "emissiveColor": "emissive"}.get(k, k)
+        out[key] = v
+    if "useSpecularWorkflow" in out:
+        if not out.pop("useSpecularWorkflow"):
+            out.pop("specular", None)
+        else:
+            out.setdefault("specular", (0.0, 0.0, 0.0))
+    return out
+
+
+# ---------------------------------------------------------------------------
+# The command line, in a child process (a crash or hang fails the test, not
+# the suite); several renders per child to pay the pxr import once.
+# ---------------------------------------------------------------------------
+
+_CLI_BATCH = r"""
+import contextlib, io, json, os, sys, traceback
+from furrow import cli
+for argv in json.loads(sys.argv[1]):
+    err = io.StringIO()
+    try:
+        with contextlib.redirect_stderr(err):
+            rc = cli.main(argv)
+    except SystemExit as e:
+        rc = e.code
+    except BaseException:
+        rc, err = "traceback", io.StringIO(traceback.format_exc())
+    print(json.dumps({"rc": rc, "stderr": err.getvalue()}), flush=True)
+"""
+
+
+def cli_batch(argvs, env=None, timeout=120):
+    """Run `furrow ARGV` for each argv in one child interpreter; returns one
+    dict per argv: rc (int, or "traceback" for an uncaught exception) and
+    stderr. A crash (signal) or a hang raises AssertionError naming the last
+    argv that completed."""
+    import json
+    import subprocess
+    import sys
+    full = dict(os.environ, **(env or {}))
+    p = subprocess.run([sys.executable, "-c", _CLI_BATCH, json.dumps(argvs)], env=full,
+                       capture_output=True, text=True, timeout=timeout)
+    lines = [json.loads(l) for l in p.stdout.splitlines() if l.startswith("{")]
+    assert p.returncode == 0 and len(lines) == len(argvs), (
+        f"child exited {p.returncode} after {len(lines)} of {len(argvs)} renders "
+        f"(next: {argvs[len(lines)] if len(lines) < len(argvs) else None}): {p.stderr[-2000:]}")
+    return lines

@@ -21,9 +21,10 @@ from hypothesis import HealthCheck, assume, given, settings, strategies as st
 
 from stability import kit
 
-SETTINGS = settings(max_examples=150, deadline=None, derandomize=True, database=None,
+SETTINGS = settings(max_examples=kit.examples(150), deadline=None,
+                    derandomize=kit.derandomize(), database=None,
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
-FEW = settings(SETTINGS, max_examples=60)
+FEW = settings(SETTINGS, max_examples=kit.examples(60))
 
 WIDTHS = [1e-7, 1e-3, 0.02, 0.3, 1e3]
 ANGLES = [0.0, 30.0, 60.0, 89.9, 89.99, 89.999, 90.0]
@@ -217,7 +218,7 @@ def test_rotating_uv_layout_with_the_view(prof, angle, theta, phi, data):
     directions rotated likewise, give the same facets (normals rotated)."""
     a = math.radians(angle)
     centre = np.array([0.5, 0.5])
-    paths = kit.parallel_paths(6, 0.44, 0.56, 0.0, 1.0)
+    paths = kit.parallel_paths(6, 0.425, 0.575, 0.0, 1.0)  # not touching: see kit.SPACED
     rpaths = [np.array([centre + _rotate(p - centre, a) for p in path]) for path in paths]
     s0, i0 = kit.Surface([prof], paths).build()
     s1, i1 = kit.Surface([prof], rpaths).build()
@@ -246,7 +247,7 @@ def test_uv_translation(prof, shift, theta, phi, data):
     the ratios by no more than the rounding of the coordinates: ~eps |offset|
     relative to the footprint."""
     sh = np.array(shift)
-    paths = kit.parallel_paths(5, 0.45, 0.55, 0.0, 1.0)
+    paths = kit.parallel_paths(5, 0.4375, 0.5625, 0.0, 1.0)
     s0, i0 = kit.Surface([prof], paths).build()
     s1, i1 = kit.Surface([prof], [p + sh for p in paths]).build()
     F = np.array([0.5 + data.draw(st.floats(-0.03, 0.03)), 0.5])
@@ -273,7 +274,7 @@ def test_mirroring_a_symmetric_profile(prof, theta, phi, data):
     from the mirrored directions (u -> 1 - u): the same ratios, normals with
     the u component negated. Reversing the paths' direction of travel changes
     nothing at all."""
-    paths = kit.parallel_paths(4, 0.46, 0.54, 0.0, 1.0)
+    paths = kit.parallel_paths(4, 0.45, 0.55, 0.0, 1.0)
     scene, idx = kit.Surface([prof], paths).build()
     rscene, ridx = kit.Surface([prof], [p[::-1].copy() for p in paths]).build()
     u = 0.5 + data.draw(st.floats(-0.03, 0.03))

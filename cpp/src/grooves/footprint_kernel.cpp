@@ -163,14 +163,21 @@ double evaluateGroup(const GrooveSurface& surf, const GrooveSettings& settings,
       const bool mirrored = dot(g.at.T, T0) < 0;  // as placed by placeGroup
       key = (int64_t(profile) * 2 + (mirrored ? 1 : 0)) * (int64_t(1) << 32) + src.facet;
     }
+    // Pieces of one facet merge only when their normals agree: a sliver left
+    // by rounding where two grooves touch (a few ulps long) has a meaningless
+    // direction and must not lend it to the whole facet (docs/numerics.md).
+    const Vec3d normal = key < 0 ? Vec3d{0, 0, 1} : sectionNormal(sec, i, B0);
     size_t slot = firstOfGroup;
-    while (slot < s.facets.size() && s.facets[slot].key != key) ++slot;
+    while (slot < s.facets.size() &&
+           !(s.facets[slot].key == key && dot(s.facets[slot].normal - normal,
+                                              s.facets[slot].normal - normal) <= 1e-12))
+      ++slot;
     if (slot == s.facets.size()) {
       FacetContribution fc;
       fc.key = key;
       fc.ground = key < 0;
       fc.material = material;
-      fc.normal = fc.ground ? Vec3d{0, 0, 1} : sectionNormal(sec, i, B0);
+      fc.normal = normal;
       fc.litOffset = int32_t(s.rLit.size());
       s.rLit.resize(s.rLit.size() + size_t(q.lightCount), 0.0);
       s.facets.push_back(fc);
@@ -256,9 +263,11 @@ bool evaluateFootprint(const GrooveSurface& surf, const GrooveSettings& settings
       worst = std::max(worst, g.at.curvature * size);
       if (g.at.scale > 0) worst = std::max(worst, g.at.scaleRate * size / g.at.scale);
     }
+    // min in double before the conversion: the curvature at a cusp of a
+    // degenerate Bezier is unbounded and int(huge) is undefined.
     if (worst > settings.oversamplingTolerance)
-      k = std::min(settings.maxOversampling,
-                   int(std::ceil(worst / settings.oversamplingTolerance)));
+      k = int(std::min(double(settings.maxOversampling),
+                       std::ceil(worst / settings.oversamplingTolerance)));
   }
   if (k <= 1) return evaluateSingle(surf, settings, plan, q, 1.0, s, counters);
 

@@ -86,8 +86,9 @@ void PathGrid::build(const std::vector<PathPiece>& pieces, int resU, int resV, b
   auto forCells = [&](const PathPiece& pc, auto&& fn) {
     Vec2d a, b;
     pieceBounds(pc, a, b);
-    long i0 = long(std::floor((a.x - lo_.x) / cell_.x)), i1 = long(std::floor((b.x - lo_.x) / cell_.x));
-    long j0 = long(std::floor((a.y - lo_.y) / cell_.y)), j1 = long(std::floor((b.y - lo_.y) / cell_.y));
+    // clampedCell: pieces far outside a repeat tile must not overflow long.
+    long i0 = clampedCell((a.x - lo_.x) / cell_.x), i1 = clampedCell((b.x - lo_.x) / cell_.x);
+    long j0 = clampedCell((a.y - lo_.y) / cell_.y), j1 = clampedCell((b.y - lo_.y) / cell_.y);
     i0 = std::clamp(i0, 0L, long(nu_) - 1); i1 = std::clamp(i1, 0L, long(nu_) - 1);
     j0 = std::clamp(j0, 0L, long(nv_) - 1); j1 = std::clamp(j1, 0L, long(nv_) - 1);
     for (long j = j0; j <= j1; ++j)

@@ -13,6 +13,13 @@ namespace furrow {
 
 struct PathPiece;
 
+// floor(x) as a cell index, clamped to +-1e15 (NaN to +1e15) so that the
+// conversion is defined; differences of two such indices fit in a long.
+inline long clampedCell(double x) {
+  const double k = std::floor(x);
+  return k < 1e15 ? (k > -1e15 ? long(k) : -1000000000000000L) : 1000000000000000L;
+}
+
 class PathGrid {
  public:
   // resolution (0, 0) = automatic from piece count and extent. With
@@ -68,7 +75,10 @@ void PathGrid::visitCell(long i, long j, Visit& visit) const {
 template <class Visit>
 void PathGrid::visitBoxBoundary(Vec2d lo, Vec2d hi, Visit&& visit) const {
   if (nu_ == 0 || nv_ == 0) return;
-  auto cellOf = [](double x, double o, double c) { return long(std::floor((x - o) / c)); };
+  // Clamped before the conversion to long: a box far off the grid (huge
+  // footprints at grazing, large UV offsets) would overflow it (undefined
+  // behaviour); +-1e15 cells are off any grid (docs/numerics.md).
+  auto cellOf = [](double x, double o, double c) { return clampedCell((x - o) / c); };
   long i0 = cellOf(lo.x, lo_.x, cell_.x), i1 = cellOf(hi.x, lo_.x, cell_.x);
   long j0 = cellOf(lo.y, lo_.y, cell_.y), j1 = cellOf(hi.y, lo_.y, cell_.y);
   bool clipped = false;

@@ -28,7 +28,7 @@ from .lift import Lifted, cell_heights, triangulate, weld
 from .pieces import repeat_copies, straight_pieces
 from .quadtree import subdivide
 from .resolve import resolve
-from .strip import Strip
+from .strip import piece_strips
 from .walls import build_walls, split_twisting_jumps
 
 
@@ -51,9 +51,10 @@ def _profiles(gdata):
 
 
 def _reach(pieces, profiles):
-    """Half-width of each piece's strip (largest |b| times largest scale)."""
+    """Reach of each piece's strip beyond its ends: twice the largest |b|
+    times the largest scale (a mitred corner lies within 1 / cos(30 deg))."""
     width = np.array([np.abs(p[:, 0]).max() for p, _ in profiles])
-    return width[pieces.profile] * np.maximum(pieces.s0, pieces.s1)
+    return 2.0 * width[pieces.profile] * np.maximum(pieces.s0, pieces.s1)
 
 
 def build_groove_geometry(mesh, gdata, chordal_tolerance=1e-3, keep_uvs=False) -> GrooveGeometry:
@@ -85,9 +86,13 @@ def build_groove_geometry(mesh, gdata, chordal_tolerance=1e-3, keep_uvs=False) -
             verts.append(vertex_of[key])
         cx.add_cell(verts, t)
 
-    strips = [Strip(i, pieces.p0[i], pieces.p1[i], pieces.s0[i], pieces.s1[i],
-                    profiles[pieces.profile[i]][0], profiles[pieces.profile[i]][1])
-              for i in range(len(pieces))]
+    strips = []
+    for i in range(len(pieces)):
+        prof, first_facet = profiles[pieces.profile[i]]
+        strips += piece_strips(len(strips), pieces.p0[i], pieces.p1[i], pieces.s0[i],
+                               pieces.s1[i], prof, first_facet, pieces.m0[i], pieces.m1[i])
+    for k, s in enumerate(strips):  # members are (strip index, facet)
+        s.piece = k
     facet_materials = np.asarray(gdata.facet_materials, dtype=np.int64)
 
     def plane_of(member):
@@ -145,6 +150,7 @@ def build_groove_geometry(mesh, gdata, chordal_tolerance=1e-3, keep_uvs=False) -
         "wall_triangles": int(keep[n_cell:n_cell + len(wall_tris)].sum()),
         "cells": int(len(winner)),
         "pieces": int(len(pieces)),
+        "strips": int(len(strips)),
         "quadtree_splits": int(nodes),
         "merges": int(merges),
         "chordal_tolerance": float(chordal_tolerance),

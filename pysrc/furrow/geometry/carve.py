@@ -9,17 +9,30 @@ not cut each other's cells. Afterwards every cell lies inside one facet
 region or outside the strip of every piece: over a cell each groove that
 covers it is one plane (strip.py).
 """
+import numpy as np
+
 from .cell_complex import CellComplex
 from .strip import Strip
 
 
 def carve(cx: CellComplex, strips):
+    if len(strips) > 32:  # bucket the cells by the typical strip size
+        polys = [np.array(s.polygon) for s in strips]
+        lo = np.min([p.min(0) for p in polys], axis=0)
+        hi = np.max([p.max(0) for p in polys], axis=0)
+        size = float(np.median([np.ptp(p, axis=0).max() for p in polys]))
+        extent = float((hi - lo).max())
+        cx.use_grid(lo, hi, max(size, extent / 512.0, 1e-12))
     for strip in strips:
         carve_strip(cx, strip)
 
 
 def carve_strip(cx: CellComplex, strip: Strip):
-    for c in cx.near(strip.p0, strip.T, strip.B, (0.0, strip.L), (strip.b_lo, strip.b_hi)):
+    poly = strip.polygon
+    box = (min(p[0] for p in poly), min(p[1] for p in poly),
+           max(p[0] for p in poly), max(p[1] for p in poly))
+    for c in cx.near(strip.p0, strip.T, strip.B, (strip.t_lo, strip.t_hi),
+                     (strip.b_lo, strip.b_hi), box):
         if cx.cells[c] is None or any(cx.outside(c, h) for h in strip.boundary):
             continue
         cur = c

@@ -11,7 +11,8 @@ Adjacency is topological (edge -> cells, by vertex id), so cells of base
 triangles that overlap in UV (mirrored or stacked UV layouts) never
 interact; only the splitting lines look at coordinates. Each cell keeps its
 base triangle and its groove memberships (piece, facet); splits copy both.
-A bounding circle per cell, in numpy arrays, finds the cells near a piece.
+A bounding circle per cell, in numpy arrays, and a uniform grid of buckets
+(use_grid) find the cells near a piece without looking at every cell.
 """
 import math
 
@@ -33,6 +34,37 @@ class CellComplex:
         self._cap = 0
         self._cu = self._cv = self._cr = np.zeros(0)
         self._alive = np.zeros(0, bool)
+        self._grid = None      # (lo u, lo v, bucket size, n): buckets of cell ids
+        self._buckets = {}
+        self._large = []       # cells spanning too many buckets: always candidates
+
+    LARGE_CELL_BUCKETS = 64
+
+    def use_grid(self, lo, hi, cell_size):
+        """Index live cells (and all later ones) in square buckets of cell_size."""
+        n = max(1, int(np.ceil(max(hi[0] - lo[0], hi[1] - lo[1]) / cell_size)))
+        self._grid = (float(lo[0]), float(lo[1]), float(cell_size), n)
+        self._buckets, self._large = {}, []
+        for c in self.live_cells():
+            self._register(c)
+
+    def _bucket_range(self, ulo, vlo, uhi, vhi):
+        gu, gv, size, n = self._grid
+        i0 = min(n - 1, max(0, int((ulo - gu) / size)))
+        i1 = min(n - 1, max(0, int((uhi - gu) / size)))
+        j0 = min(n - 1, max(0, int((vlo - gv) / size)))
+        j1 = min(n - 1, max(0, int((vhi - gv) / size)))
+        return i0, i1, j0, j1
+
+    def _register(self, c):
+        u, v, r = self._cu[c], self._cv[c], self._cr[c]
+        i0, i1, j0, j1 = self._bucket_range(u - r, v - r, u + r, v + r)
+        if (i1 - i0 + 1) * (j1 - j0 + 1) > self.LARGE_CELL_BUCKETS:
+            self._large.append(c)
+            return
+        for i in range(i0, i1 + 1):
+            for j in range(j0, j1 + 1):
+                self._buckets.setdefault((i, j), []).append(c)
 
     # -- vertices and cells ----------------------------------------------------
     def add_vertex(self, u, v):
@@ -56,6 +88,8 @@ class CellComplex:
         self._cu[c], self._cv[c] = cu, cv
         self._cr[c] = max(math.hypot(us[v] - cu, vs[v] - cv) for v in verts)
         self._alive[c] = True
+        if self._grid is not None:
+            self._register(c)
         return c
 
     def _grow(self):
@@ -89,18 +123,29 @@ class CellComplex:
         return (sum(self.us[v] for v in verts) / n, sum(self.vs[v] for v in verts) / n)
 
     # -- queries -----------------------------------------------------------------
-    def near(self, origin, t_axis, b_axis, t_range, b_range):
+    def near(self, origin, t_axis, b_axis, t_range, b_range, box=None):
         """Live cells whose bounding circle meets the box t_range x b_range
-        of the frame (origin, t_axis, b_axis) (orthonormal axes)."""
-        n = len(self.cells)
-        du = self._cu[:n] - origin[0]
-        dv = self._cv[:n] - origin[1]
-        r = self._cr[:n]
+        of the frame (origin, t_axis, b_axis) (orthonormal axes). box: that
+        region's UV bounding box (ulo, vlo, uhi, vhi), to use the grid."""
+        if self._grid is not None and box is not None:
+            i0, i1, j0, j1 = self._bucket_range(*box)
+            found = set(self._large)
+            for i in range(i0, i1 + 1):
+                for j in range(j0, j1 + 1):
+                    found.update(self._buckets.get((i, j), ()))
+            idx = np.fromiter(found, dtype=np.int64, count=len(found))
+        else:
+            idx = np.arange(len(self.cells))
+        if len(idx) == 0:
+            return []
+        du = self._cu[idx] - origin[0]
+        dv = self._cv[idx] - origin[1]
+        r = self._cr[idx]
         t = du * t_axis[0] + dv * t_axis[1]
         b = du * b_axis[0] + dv * b_axis[1]
-        ok = (self._alive[:n] & (t >= t_range[0] - r) & (t <= t_range[1] + r)
+        ok = (self._alive[idx] & (t >= t_range[0] - r) & (t <= t_range[1] + r)
               & (b >= b_range[0] - r) & (b <= b_range[1] + r))
-        return np.nonzero(ok)[0].tolist()
+        return np.sort(idx[ok]).tolist()
 
     def values(self, c, line):
         a, b, k = line

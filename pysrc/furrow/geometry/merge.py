@@ -81,32 +81,33 @@ def merge_cells(cx: CellComplex, winner, group):
     triangles of one group (one affine map) may merge. Returns the number
     of merges."""
     merges = 0
-    changed = True
-    while changed:
-        changed = False
-        for key, cells in list(cx.edges.items()):
-            if len(cells) != 2 or cx.edges.get(key) is not cells:
-                continue  # stale: the edge was merged away or re-keyed
-            C, D = cells
-            if (cx.cells[C] is None or cx.cells[D] is None or winner.get(C, 0) != winner.get(D, 1)
-                    or group[cx.tri[C]] != group[cx.tri[D]]):
-                continue
-            a, b = key
-            if len(set(cx.cells[C]) & set(cx.cells[D])) != 2:
-                continue
-            ring = _union(cx, C, D, a, b)
-            if ring is None:
-                continue
-            members = tuple(dict.fromkeys(cx.members[C] + cx.members[D]))
-            w, tri = winner.pop(C), cx.tri[C]
-            winner.pop(D)
-            cx._kill(C)
-            cx._kill(D)
-            U = cx.add_cell(ring, tri, members)
-            winner[U] = w
-            for v in (a, b):
-                if v in cx.cells[U]:
-                    _drop_straight(cx, v, U)
-            merges += 1
-            changed = True
+    work = list(cx.edges)
+    while work:
+        key = work.pop()
+        cells = cx.edges.get(key)
+        if cells is None or len(cells) != 2:
+            continue
+        C, D = cells
+        if (winner.get(C, 0) != winner.get(D, 1)
+                or group[cx.tri[C]] != group[cx.tri[D]]):
+            continue
+        a, b = key
+        if len(set(cx.cells[C]) & set(cx.cells[D])) != 2:
+            continue
+        ring = _union(cx, C, D, a, b)
+        if ring is None:
+            continue
+        members = tuple(dict.fromkeys(cx.members[C] + cx.members[D]))
+        w, tri = winner.pop(C), cx.tri[C]
+        winner.pop(D)
+        cx._kill(C)
+        cx._kill(D)
+        U = cx.add_cell(ring, tri, members)
+        winner[U] = w
+        for v in (a, b):
+            if v in cx.cells[U]:
+                _drop_straight(cx, v, U)
+        verts = cx.cells[U]
+        work.extend(_key(verts[i], verts[(i + 1) % len(verts)]) for i in range(len(verts)))
+        merges += 1
     return merges

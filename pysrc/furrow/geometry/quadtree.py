@@ -29,23 +29,18 @@ class PieceBoxes:
     def __init__(self, strips):
         n = len(strips)
         self.lo, self.hi = np.zeros((n, 2)), np.zeros((n, 2))
-        self.end_lo, self.end_hi = np.zeros((n, 2, 2)), np.zeros((n, 2, 2))
         self.t_angle, self.b_angle, self.width = np.zeros(n), np.zeros(n), np.zeros(n)
+        self.end_lo = np.full((n, 4, 2), np.inf)   # up to 4 end edges per strip
+        self.end_hi = np.full((n, 4, 2), -np.inf)
         for i, s in enumerate(strips):
-            p0 = np.array(s.p0)
-            T, B = np.array(s.T), np.array(s.B)
-            ends = []
-            for l, sc in ((0.0, s.s0), (s.L, s.s0 + s.ds)):
-                c = p0 + l * T
-                a, b = c + sc * s.bs[0] * B, c + sc * s.bs[-1] * B
-                ends.append((np.minimum(a, b), np.maximum(a, b)))
-            corners = np.array([e for pair in ends for e in pair])
-            self.lo[i], self.hi[i] = corners.min(0), corners.max(0)
-            for k in range(2):
-                self.end_lo[i, k], self.end_hi[i, k] = ends[k]
+            poly = np.array(s.polygon)
+            self.lo[i], self.hi[i] = poly.min(0), poly.max(0)
+            for k, (p, q) in enumerate(s.end_segments[:4]):
+                self.end_lo[i, k] = np.minimum(p, q)
+                self.end_hi[i, k] = np.maximum(p, q)
             self.t_angle[i] = math.atan2(s.T[1], s.T[0]) % math.pi
             self.b_angle[i] = (self.t_angle[i] + 0.5 * math.pi) % math.pi
-            self.width[i] = s.b_hi - s.b_lo
+            self.width[i] = max(s.b_hi - s.b_lo, 1e-300)
 
 
 def _directions(angles):

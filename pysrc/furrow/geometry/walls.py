@@ -53,9 +53,9 @@ def _wall_material(cx, strips, winner, material_of, a, b, C, D, hc, hd):
         s = strips[p]
         if not s.vertical:
             continue
-        l, _, sc = s.local(mu, mv)
-        if l < -cx.eps or l > s.L + cx.eps:
+        if not s.inside(mu, mv, cx.eps):
             continue
+        _, _, sc = s.local(mu, mv)
         for k in s.vertical:
             line = s.breaklines[k]
             if (abs(line[0] * us[a] + line[1] * vs[a] + line[2]) > 10 * cx.eps

@@ -1,0 +1,245 @@
+// libFuzzer target for the per-footprint groove kernel (issue 5): bytes are
+// decoded into a small GrooveSurfaceInput (1-3 profiles, 1-4 paths, lines or
+// cubic Beziers, open or closed, any scales) and a GrooveQuery (footprint
+// centre and half-axes, view, 0-3 lights), then
+//   buildGrooveSurface   (std::invalid_argument = refused input, fine) and
+//   evaluateFootprint
+// run, and the outputs are checked:
+//   - every normal, r_view and r_lit finite, r >= 0, normals unit;
+//   - for data the validation rules accept (b non-decreasing, end heights 0:
+//     "valid" mode, chosen by the first byte), also r_lit <= r_view + 1e-12,
+//     normals facing up (a heightfield), material ids from the data, and,
+//     unless masking is switched off, sum r_view <= 1 + 1e-6 and
+//     sum r_lit <= 1 + 1e-6 per light.
+// Values are NaN-free doubles of every magnitude the renderer can meet:
+// exact 0 and -0, subnormals, 1e-300 .. FLT_MAX (the schema stores float32,
+// so data never exceeds it), footprints down to 0 and up to 1e30.
+//
+// Build and run (docs/numerics.md): make fuzz
+//   FUZZ_RUNS=1000000 make fuzz     (the default; -runs= of libFuzzer)
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include "grooves/build_groove_surface.h"
+#include "grooves/effect_plan.h"
+#include "grooves/footprint_kernel.h"
+
+using namespace furrow;
+
+namespace {
+
+struct Reader {
+  const uint8_t* p;
+  size_t n;
+  uint8_t byte() {
+    if (n == 0) return 0;
+    --n;
+    return *p++;
+  }
+  uint16_t u16() { return uint16_t(byte() | (byte() << 8)); }
+  int range(int lo, int hi) { return lo + int(byte()) % (hi - lo + 1); }
+  // A NaN-free double: extremes from a table, or m * 10^e * scale.
+  double real(double scale = 1.0) {
+    static const double kSpecial[] = {0.0,
+                                      -0.0,
+                                      1.0,
+                                      -1.0,
+                                      0.5,
+                                      1e-300,
+                                      -1e-300,
+                                      std::numeric_limits<double>::denorm_min(),
+                                      DBL_EPSILON,
+                                      1e-7,
+                                      1e-3,
+                                      1e3,
+                                      1e4,
+                                      1e6,
+                                      double(FLT_MAX),
+                                      -double(FLT_MAX)};
+    const uint8_t k = byte();
+    if (k < 16) return kSpecial[k];
+    const double m = (double(u16()) / 32767.5) - 1.0;
+    const int e = int(byte() % 25) - 12;
+    const double v = m * std::pow(10.0, e) * scale;
+    return std::fmax(-double(FLT_MAX), std::fmin(double(FLT_MAX), v));
+  }
+  Vec3d unit() {
+    // Directions: exact axes, grazing, below the horizon, or arbitrary.
+    const uint8_t k = byte() % 8;
+    Vec3d d;
+    if (k == 0) return {0, 0, 1};
+    if (k == 1) return {1, 0, 0};
+    if (k == 2) return {0, 1, 0};
+    if (k == 3) return {0, -1e-300, 1};
+    const double th = (k == 4 ? 89.9 + 0.1 * double(byte()) / 255.0 : 180.0 * double(byte()) / 255.0) *
+                      kPi / 180.0;
+    const double ph = 2 * kPi * double(u16()) / 65535.0;
+    d = {std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th)};
+    if (k == 5) d.z = 0.0;  // exactly on the horizon
+    return normalize(d);
+  }
+};
+
+[[noreturn]] void fail(const char* what, double v) {
+  std::fprintf(stderr, "fuzz_footprint: %s (%.17g)\n", what, v);
+  std::abort();
+}
+
+void check(bool ok, const char* what, double v = 0) {
+  if (!ok) fail(what, v);
+}
+
+// FUZZ_DUMP=1 ./fuzz_footprint CRASH_FILE prints the decoded case.
+void dump(const GrooveSurfaceInput& in, const GrooveQuery& q, const GrooveSurface& s,
+          const GrooveScratch& sc) {
+  std::fprintf(stderr, "profiles:");
+  size_t p = 0;
+  for (int32_t n : in.profileCounts) {
+    std::fprintf(stderr, "\n ");
+    for (int k = 0; k < n; ++k, ++p)
+      std::fprintf(stderr, " (%.17g, %.17g)", in.profilePoints[p].x, in.profilePoints[p].y);
+  }
+  std::fprintf(stderr, "\npaths:");
+  size_t v = 0;
+  for (size_t i = 0; i < in.pathCounts.size(); ++i) {
+    std::fprintf(stderr, "\n  profile %d cubic %d periodic %d:", in.pathProfiles[i],
+                 int(in.pathCubic[i]), int(in.pathPeriodic[i]));
+    for (int k = 0; k < in.pathCounts[i]; ++k, ++v)
+      std::fprintf(stderr, " (%.17g, %.17g | %.17g)", in.pathPoints[v].x, in.pathPoints[v].y,
+                   in.pathScales[v]);
+  }
+  std::fprintf(stderr, "\ngrid %d x %d repeat %d; w %g h %g d %g\n", s.grid.resU(), s.grid.resV(),
+               int(in.repeat), s.w, s.h, s.d);
+  std::fprintf(stderr, "F (%.17g, %.17g) A1 (%.17g, %.17g) A2 (%.17g, %.17g)\n", q.F.x, q.F.y,
+               q.A1.x, q.A1.y, q.A2.x, q.A2.y);
+  std::fprintf(stderr, "E (%.17g, %.17g, %.17g)\n", q.E.x, q.E.y, q.E.z);
+  for (int k = 0; k < q.lightCount; ++k)
+    std::fprintf(stderr, "L%d (%.17g, %.17g, %.17g)\n", k, q.L[k].x, q.L[k].y, q.L[k].z);
+  for (const FacetContribution& f : sc.facets)
+    std::fprintf(stderr, "facet key %lld ground %d n (%g, %g, %g) r_view %.17g\n",
+                 (long long)f.key, int(f.ground), f.normal.x, f.normal.y, f.normal.z, f.rView);
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  Reader r{data, size};
+  const uint8_t mode = r.byte();
+  const bool valid = (mode & 1) == 0;  // data the validation rules accept
+  GrooveSurfaceInput in;
+
+  // Profiles.
+  const int nProfiles = r.range(1, 3);
+  const double width = r.real();
+  for (int i = 0; i < nProfiles; ++i) {
+    const int n = r.range(2, 8);
+    std::vector<Vec2d> pts(static_cast<size_t>(n));
+    for (Vec2d& p : pts) p = {r.real(width), r.real(width)};
+    if (valid) {
+      std::vector<double> b(static_cast<size_t>(n));
+      for (int k = 0; k < n; ++k) b[size_t(k)] = pts[size_t(k)].x;
+      std::sort(b.begin(), b.end());
+      for (int k = 0; k < n; ++k) pts[size_t(k)].x = b[size_t(k)];
+      pts.front().y = pts.back().y = 0.0;
+      if (mode & 2) {  // a vertical wall (keeps b non-decreasing)
+        const int k = r.range(0, n - 2);
+        pts[size_t(k + 1)].x = pts[size_t(k)].x;
+      }
+    }
+    in.profilePoints.insert(in.profilePoints.end(), pts.begin(), pts.end());
+    in.profileCounts.push_back(n);
+    for (int k = 0; k + 1 < n; ++k) in.facetMaterials.push_back(r.range(0, 3));
+  }
+
+  // Paths: lines or cubic Beziers, open or closed, near a common origin.
+  const Vec2d origin{r.real(), r.real()};
+  const double extent = r.real();
+  const int nPaths = r.range(1, 4);
+  for (int i = 0; i < nPaths; ++i) {
+    const bool cubic = r.byte() & 1, periodic = r.byte() & 1;
+    int n = cubic ? (periodic ? 3 * r.range(1, 2) : 3 * r.range(1, 2) + 1) : r.range(2, 5);
+    if (r.byte() == 0) n = r.range(1, 6);  // counts the curve type does not allow
+    const bool constScale = r.byte() & 1;
+    const double s0 = std::fabs(r.real());
+    for (int k = 0; k < n; ++k) {
+      Vec2d v{origin.x + r.real(extent), origin.y + r.real(extent)};
+      if (k > 0 && (r.byte() & 3) == 0) v = in.pathPoints.back();  // duplicate vertices
+      in.pathPoints.push_back(v);
+      in.pathScales.push_back(constScale ? s0 : std::fabs(r.real()));
+    }
+    in.pathCounts.push_back(n);
+    in.pathProfiles.push_back(r.range(0, nProfiles - 1 + (valid ? 0 : 1)));
+    in.pathCubic.push_back(cubic);
+    in.pathPeriodic.push_back(periodic);
+  }
+  in.gridU = (r.byte() & 1) ? 0 : r.range(1, 64);
+  in.gridV = in.gridU == 0 ? 0 : r.range(1, 64);
+  in.repeat = r.byte() & 1;
+  in.surfaceMaterial = r.range(-1, 3);
+
+  GrooveSurface s;
+  try {
+    s = buildGrooveSurface(in);
+  } catch (const std::invalid_argument&) {
+    return 0;
+  }
+
+  GrooveSettings settings;
+  const uint8_t off = r.byte();
+  for (int e = 0; e < kEffectCount; ++e) settings.allowed[size_t(e)] = !((off >> e) & 1);
+  settings.oversamplingTolerance = (r.byte() & 1) ? 0.25 : 1e-3;
+  settings.maxOversampling = r.range(1, 4);
+
+  GrooveQuery q;
+  q.F = {origin.x + r.real(extent), origin.y + r.real(extent)};
+  const double a = std::fabs(r.real());
+  q.A1 = {r.real(a), r.real(a)};
+  q.A2 = {r.real(a), r.real(a)};
+  q.E = r.unit();
+  Vec3d L[3];
+  q.lightCount = r.range(0, 3);
+  for (int k = 0; k < q.lightCount; ++k) L[k] = r.unit();
+  q.L = L;
+
+  const EffectPlan plan = planEffects({s}, size_t(q.lightCount), settings);
+  GrooveScratch scratch;
+  GrooveCounters counters;
+  if (!evaluateFootprint(s, settings, plan, q, scratch, counters)) return 0;
+
+  if (std::getenv("FUZZ_DUMP")) dump(in, q, s, scratch);
+  double sumView = 0, sumLit[3] = {0, 0, 0};
+  for (const FacetContribution& f : scratch.facets) {
+    check(f.litOffset >= 0 && size_t(f.litOffset + q.lightCount) <= scratch.rLit.size(),
+          "litOffset", f.litOffset);
+    check(std::isfinite(f.rView) && f.rView >= 0, "r_view", f.rView);
+    const double len = length(f.normal);
+    check(std::isfinite(len) && std::fabs(len - 1) < 1e-9, "normal length", len);
+    sumView += f.rView;
+    for (int k = 0; k < q.lightCount; ++k) {
+      const double rl = scratch.rLit[size_t(f.litOffset + k)];
+      check(std::isfinite(rl) && rl >= 0, "r_lit", rl);
+      sumLit[k] += rl;
+      if (valid) check(rl <= f.rView + 1e-12, "r_lit > r_view", rl - f.rView);
+    }
+    if (valid) {
+      check(f.normal.z >= -1e-12, "normal below the surface", f.normal.z);
+      check(f.material == in.surfaceMaterial || (f.material >= 0 && f.material <= 3),
+            "material id", f.material);
+    }
+  }
+  // With masking switched off (--effects masking=off, an ablation) facets
+  // overlapping in projection are all counted: sums above 1 are expected.
+  if (valid && settings.allowed[size_t(Effect::Masking)]) {
+    check(sumView <= 1 + 1e-6, "sum r_view", sumView);
+    for (int k = 0; k < q.lightCount; ++k) check(sumLit[k] <= 1 + 1e-6, "sum r_lit", sumLit[k]);
+  }
+  return 0;
+}
