@@ -87,7 +87,7 @@ test-asan: sysdeps $(ASAN_VENV)/.install-stamp
 
 # make fuzz: libFuzzer on the per-footprint kernel (cpp/fuzz/fuzz_footprint.cpp),
 # with ASan + UBSan, compiled with clang from cpp/src/grooves/*.cpp directly (no
-# Python, no pybind11). FUZZ_RUNS executions (default 10^6, about 2 minutes)
+# Python, no pybind11). FUZZ_RUNS executions (default 10^6, ~4-5 minutes)
 # from the corpus build/fuzz/corpus/ (grown by each run); a failing input is
 # written to build/fuzz/crash-* (replay: build/fuzz/fuzz_footprint FILE, with
 # FUZZ_DUMP=1 to print the decoded case).

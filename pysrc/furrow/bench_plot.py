@@ -62,8 +62,10 @@ _FONT = {  # 5x7 glyphs, rows top to bottom
 
 # Linear RGB (the PNG writer applies the sRGB curve).
 COLORS = [(0.0, 0.13, 0.6), (0.7, 0.05, 0.02), (0.0, 0.35, 0.05), (0.6, 0.25, 0.0),
-          (0.35, 0.0, 0.45), (0.0, 0.3, 0.35), (0.3, 0.3, 0.3)]
-MARKERS = ["circle", "square", "triangle", "diamond", "circle", "square", "triangle"]
+          (0.35, 0.0, 0.45), (0.0, 0.3, 0.35), (0.3, 0.3, 0.3), (0.8, 0.0, 0.35),
+          (0.35, 0.35, 0.0), (0.0, 0.0, 0.0)]
+MARKERS = ["circle", "square", "triangle", "diamond", "circle", "square", "triangle",
+           "diamond", "square", "circle"]
 
 
 class Canvas:
