@@ -156,7 +156,7 @@ def _translate(stage, method, camera, resolution, chordal_tolerance=None):
 def _render(core, scene, spp, seed, threads, adaptive=False):
     w, h = scene.resolution
     return core.render(scene.core, w, h, spp=spp, seed=seed, threads=threads,
-                       adaptive=adaptive)
+                       adaptive=adaptive, jitter=scene.jitter)
 
 
 def _memory(stats, method):

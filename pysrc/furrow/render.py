@@ -92,7 +92,7 @@ def render(req: RenderRequest) -> RenderOutcome:
     w, h = scene.resolution
     image, core_stats = _core.render(scene.core, w, h, spp=req.spp, seed=req.seed,
                                      threads=req.threads, progress=req.progress,
-                                     adaptive=req.adaptive)
+                                     adaptive=req.adaptive, jitter=scene.jitter)
     stats = {
         "render_seconds": core_stats["render_seconds"],
         "load_seconds": load_seconds,

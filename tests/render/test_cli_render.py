@@ -52,14 +52,17 @@ def test_exr_is_float_rgba_for_oiiotool(tmp_path, stage_path):
     assert "16 x   16, 4 channel, float" in info and "R, G, B, A" in info
 
 
-def test_same_image_for_any_thread_count(tmp_path, stage_path):
+@pytest.mark.parametrize("method", ["grooves", "geometry"])
+def test_same_image_for_any_thread_count(tmp_path, stage_path, method):
     from furrow.render import RenderRequest, render
-    imgs = [render(RenderRequest(stage=str(stage_path), outputs=[], resolution=(37, 23), spp=5,
-                                 threads=t, seed=3)).image for t in (1, 2, 3)]
+    def run(threads, seed):
+        return render(RenderRequest(stage=str(stage_path), outputs=[], resolution=(37, 23), spp=5,
+                                    threads=threads, seed=seed, method=method)).image
+    imgs = [run(t, 3) for t in (1, 2, 3)]
     assert all(np.array_equal(imgs[0], im) for im in imgs[1:])
-    other = render(RenderRequest(stage=str(stage_path), outputs=[], resolution=(37, 23), spp=5,
-                                 seed=4)).image
-    assert not np.array_equal(imgs[0], other), "the seed changes the sample positions"
+    # Point-sampled geometry jitters samples in their strata, so the seed
+    # moves them; the grooves method integrates each stratum from its centre.
+    assert np.array_equal(imgs[0], run(2, 4)) == (method == "grooves")
 
 
 def test_no_file_for_missing_stage(tmp_path):

@@ -49,11 +49,20 @@ void bindRender(py::module_& m) {
   m.def(
       "render",
       [](const Scene& scene, int width, int height, int spp, uint64_t seed, int threads,
-         bool progress, bool adaptive, double adaptiveContrast) {
+         bool progress, bool adaptive, double adaptiveContrast, bool jitter) {
         if (width <= 0 || height <= 0 || width > 65536 || height > 65536)
           throw py::value_error("resolution must be between 1 and 65536 pixels per side");
         if (spp <= 0 || spp > 65536) throw py::value_error("spp must be between 1 and 65536");
-        RenderSettings s{width, height, spp, seed, threads, progress, adaptive, adaptiveContrast};
+        RenderSettings s;
+        s.width = width;
+        s.height = height;
+        s.spp = spp;
+        s.jitter = jitter;
+        s.seed = seed;
+        s.threads = threads;
+        s.progress = progress;
+        s.adaptive = adaptive;
+        s.adaptiveContrast = adaptiveContrast;
         RenderResult r;
         {
           py::gil_scoped_release release;
@@ -76,7 +85,10 @@ void bindRender(py::module_& m) {
       py::arg("scene"), py::arg("width"), py::arg("height"), py::arg("spp") = 1,
       py::arg("seed") = 0, py::arg("threads") = 0, py::arg("progress") = false,
       py::arg("adaptive") = false, py::arg("adaptive_contrast") = 0.05,
-      "Render; returns (rgba float32 array of shape (H, W, 4), stats dict)");
+      py::arg("jitter") = false,
+      "Render; returns (rgba float32 array of shape (H, W, 4), stats dict). jitter: jitter "
+      "samples within their strata (for point-sampled geometry; the groove kernel integrates "
+      "each stratum and samples its centre)");
   m.def(
       "write_image",
       [](const std::string& path, const FloatArray& rgba) {

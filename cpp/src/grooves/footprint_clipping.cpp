@@ -57,7 +57,10 @@ inline double facetRatio(double xi, double xj, const FacetInterval& vis, const F
   const double lo = a > s0 ? a : s0;
   const double hi = b < s1 ? b : s1;
   if (!(hi > lo)) return 0.0;
-  return weight ? weight->cdf(hi) - weight->cdf(lo) : (hi - lo) / len;  // <= 1: inside S
+  // max(0, .): the piecewise cdf is monotone only up to rounding (a few ulps
+  // where its pieces meet), and a ratio is a measure (docs/numerics.md).
+  return weight ? std::max(0.0, weight->cdf(hi) - weight->cdf(lo))
+                : (hi - lo) / len;  // <= 1: inside S
 }
 
 }  // namespace

@@ -48,7 +48,7 @@ Rgb traceSample(const TileContext& tc, const PixelSampler& sampler, double sx, d
   RenderCounters& c = ts.counters;
   const Scene& scene = tc.scene;
   const double W = tc.settings.width, H = tc.settings.height;
-  const double h = sampler.footprintHalfWidth();
+  const Vec2d h = sampler.footprintHalfAxes();
   const Ray ray = scene.camera.generate(sx / W, sy / H);
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
@@ -59,8 +59,8 @@ Rgb traceSample(const TileContext& tc, const PixelSampler& sampler, double sx, d
   if (!hit) return {};
   ++c.hits;
   SurfaceInteraction si = makeInteraction(scene, rh, ray.dir);
-  computeDifferentials(si, scene.camera.generate((sx + h) / W, sy / H),
-                       scene.camera.generate(sx / W, (sy + h) / H));
+  computeDifferentials(si, scene.camera.generate((sx + h.x) / W, sy / H),
+                       scene.camera.generate(sx / W, (sy + h.y) / H));
   const Mesh& mesh = scene.meshes[size_t(si.mesh)];
   const int n = sampleLights(scene, tc.rtc, si, ts.lights.data(), c.shadowRays);
   if (mesh.grooveSurface >= 0 && si.hasUV)
@@ -133,8 +133,8 @@ RenderResult render(const Scene& scene, const RenderSettings& settings) {
   const auto t0 = std::chrono::steady_clock::now();
   Accel accel(scene);
   const size_t lightCount = scene.distantLights.size() + scene.pointLights.size();
-  TileContext tc{scene, accel.handle(), settings, PixelSampler(settings.spp),
-                 PixelSampler(std::min(settings.spp, 4)),
+  TileContext tc{scene, accel.handle(), settings, PixelSampler(settings.spp, settings.jitter),
+                 PixelSampler(std::min(settings.spp, 4), settings.jitter),
                  planEffects(scene.grooveSurfaces, lightCount, scene.grooveSettings)};
   const int tilesX = (settings.width + kTile - 1) / kTile;
   const int tilesY = (settings.height + kTile - 1) / kTile;

@@ -12,6 +12,7 @@ namespace furrow {
 struct RenderSettings {
   int width = 512, height = 512;
   int spp = 1;          // 1 = the pixel centre, footprint = the whole pixel
+  bool jitter = false;  // jitter samples in their strata (point-sampling methods)
   uint64_t seed = 0;
   int threads = 0;      // 0 = all cores
   bool progress = false;

@@ -1,9 +1,11 @@
-// Pixel sample positions: spp = 1 is the pixel centre; a square spp is a
-// jittered k x k grid; any other spp uses N-rooks (stratified in x and y).
+// Pixel samples on a kx x ky grid of strata (kx ky = spp, as square as spp
+// allows); spp = 1 is the pixel centre. Each sample's footprint is its
+// stratum, so the footprints of a pixel tile it exactly: the groove kernel
+// integrates each stratum analytically, and its samples sit at the strata
+// centres. Methods that only point-sample (the geometry reference) jitter
+// within the strata instead.
 #pragma once
-#include <algorithm>
 #include <cmath>
-#include <numeric>
 
 #include "core/rng.h"
 #include "core/vec.h"
@@ -12,27 +14,24 @@ namespace furrow {
 
 class PixelSampler {
  public:
-  explicit PixelSampler(int spp) : spp_(spp), k_(int(std::lround(std::sqrt(double(spp))))) {
-    if (k_ * k_ != spp_) k_ = 0;
-    // y stratum of sample i is (i * step_) mod spp: a permutation (rank-1
-    // lattice) when step_ is coprime with spp.
-    step_ = std::max(1, int(std::ceil(std::sqrt(double(spp_)))));
-    while (std::gcd(step_, spp_) != 1) ++step_;
+  PixelSampler(int spp, bool jitter) : spp_(spp), jitter_(jitter) {
+    kx_ = int(std::floor(std::sqrt(double(spp))));
+    while (kx_ > 1 && spp % kx_ != 0) --kx_;
+    ky_ = spp / kx_;
   }
   int count() const { return spp_; }
   // Offset in [0, 1)^2 within the pixel for sample i.
   Vec2d offset(int i, Rng& rng) const {
-    if (spp_ == 1) return {0.5, 0.5};
-    if (k_ > 0) return {(i % k_ + rng.uniform()) / k_, (i / k_ + rng.uniform()) / k_};
-    const int y = int((long(i) * step_) % spp_);
-    return {(i + rng.uniform()) / spp_, (y + rng.uniform()) / spp_};
+    const double jx = jitter_ && spp_ > 1 ? rng.uniform() : 0.5;
+    const double jy = jitter_ && spp_ > 1 ? rng.uniform() : 0.5;
+    return {(i % kx_ + jx) / kx_, (i / kx_ + jy) / ky_};
   }
-  // Half-axis of a sample's footprint in pixels: the whole pixel for one
-  // sample, a 1/sqrt(spp) share of it otherwise (as pbrt scales differentials).
-  double footprintHalfWidth() const { return 0.5 / std::sqrt(double(spp_)); }
+  // Half-axes of a sample's footprint in pixels along x and y: its stratum.
+  Vec2d footprintHalfAxes() const { return {0.5 / kx_, 0.5 / ky_}; }
 
  private:
-  int spp_, k_, step_ = 1;
+  int spp_, kx_ = 1, ky_ = 1;
+  bool jitter_;
 };
 
 }  // namespace furrow

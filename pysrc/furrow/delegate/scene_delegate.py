@@ -28,6 +28,9 @@ class TranslatedScene:
     camera_path: str
     resolution: tuple
     mesh_paths: list = field(default_factory=list)
+    # Point-sampled (the geometry method): pixel samples are jittered within
+    # their strata. The grooves method integrates each stratum instead.
+    jitter: bool = False
     light_paths: list = field(default_factory=list)
 
 
@@ -83,7 +86,8 @@ class SceneDelegate:
         cam_prim = self._camera_prim(camera_path)
         cam = translate_camera(UsdGeom.Camera(cam_prim), self.time, *res)
         core.set_camera(cam.cam_to_world, cam.orthographic, list(cam.window), cam.near, cam.far)
-        out = TranslatedScene(core, cam, str(cam_prim.GetPath()), res)
+        out = TranslatedScene(core, cam, str(cam_prim.GetPath()), res,
+                              jitter=self.method == "geometry")
         materials = MaterialTable(core)
         for prim in self.stage.Traverse():
             if prim.IsA(UsdGeom.Mesh):
