@@ -65,7 +65,7 @@ class Run:
 
 
 def add_bench_parser(sub):
-    bench = sub.add_parser("bench", help="benchmarks (accuracy against render time)")
+    bench = sub.add_parser("bench", help="benchmarks: accuracy against render time, overhead")
     kinds = bench.add_subparsers(dest="bench", required=True, metavar="BENCH",
                                  parser_class=type(bench))
     p = kinds.add_parser("accuracy", help="error vs render time, grooves vs geometry",
@@ -85,6 +85,8 @@ def add_bench_parser(sub):
     p.add_argument("--threads", type=int, default=0, help="worker threads (default: all cores)")
     p.add_argument("--camera", metavar="PRIM_PATH", help="camera prim (default: settings)")
     p.set_defaults(func=_run_accuracy)
+    from .bench_overhead import add_overhead_parser
+    add_overhead_parser(kinds)
 
 
 # -- metrics --------------------------------------------------------------------

@@ -6,6 +6,7 @@ ratio of render_seconds; next to it the raw Embree primary-ray rate of the
 plain stage (intersection only) and the per-footprint kernel's rate on
 pixel-sized footprints over the grooved region.
 """
+import argparse
 import math
 import time
 
@@ -14,7 +15,8 @@ from pxr import Usd
 
 from . import _core
 from .delegate import SceneDelegate
-from .stage_io import open_stage
+from .errors import FurrowError
+from .stage_io import open_stage, write_json_atomic
 
 
 def _without_grooves(stage: Usd.Stage) -> int:
@@ -47,11 +49,11 @@ def _kernel_rate(scene, res, threads):
 
 
 def overhead(stage_path, res=(1024, 1024), threads=0, repeats=3) -> dict:
-    grooved = SceneDelegate(open_stage(stage_path)).translate(resolution=res)
     plain_stage = open_stage(stage_path)
     if _without_grooves(plain_stage) == 0:
-        raise ValueError(f"{stage_path}: no mesh has GrooveSurfaceAPI")
+        raise FurrowError("no mesh has GrooveSurfaceAPI", file=str(stage_path))
     plain = SceneDelegate(plain_stage).translate(resolution=res)
+    grooved = SceneDelegate(open_stage(stage_path)).translate(resolution=res)
     t_grooved = _best_render(grooved, res, threads, repeats)
     t_plain = _best_render(plain, res, threads, repeats)
     ray_seconds, hits = min(_core.primary_ray_rate(plain.core, *res, threads=threads)
@@ -71,3 +73,30 @@ def overhead(stage_path, res=(1024, 1024), threads=0, repeats=3) -> dict:
         "footprints_with_grooves_in_render": stats["counters"]["footprints_with_grooves"],
         "measured_at": time.strftime("%Y-%m-%d %H:%M:%S"),
     }
+
+
+def add_overhead_parser(kinds):
+    p = kinds.add_parser("overhead", help="grooved vs plain render time, kernel and ray rates",
+                         description=__doc__,
+                         formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("stage", metavar="STAGE", help="USD stage with grooved surfaces")
+    p.add_argument("--res", nargs=2, type=int, default=(1024, 1024), metavar=("W", "H"),
+                   help="resolution (default 1024 1024)")
+    p.add_argument("--threads", type=int, default=0, help="worker threads (default: all cores)")
+    p.add_argument("--repeats", type=int, default=3,
+                   help="renders per variant; the fastest counts (default 3)")
+    p.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
+    p.set_defaults(func=_run_overhead)
+
+
+def _run_overhead(args) -> int:
+    r = overhead(args.stage, tuple(args.res), args.threads, max(1, args.repeats))
+    print(f"{r['stage']} at {r['resolution'][0]}x{r['resolution'][1]}, 1 spp, "
+          f"{r['threads']} threads:\n"
+          f"  render_seconds grooved {r['render_seconds_grooved']:.4f}  plain "
+          f"{r['render_seconds_plain']:.4f}  ratio {r['overhead_ratio']:.2f}x\n"
+          f"  Embree primary rays (no shading) {r['embree_primary_rays_per_second'] / 1e6:.1f} M/s"
+          f"\n  groove kernel {r['kernel_footprints_per_second'] / 1e6:.2f} M footprints/s")
+    if args.json:
+        write_json_atomic(args.json, r)
+    return 0
