@@ -88,7 +88,8 @@ test-asan: sysdeps $(ASAN_VENV)/.install-stamp
 # make fuzz: libFuzzer on the per-footprint kernel (cpp/fuzz/fuzz_footprint.cpp),
 # with ASan + UBSan, compiled with clang from cpp/src/grooves/*.cpp directly (no
 # Python, no pybind11). FUZZ_RUNS executions (default 10^6, ~4-5 minutes)
-# from the corpus build/fuzz/corpus/ (grown by each run); a failing input is
+# from the corpus build/fuzz/corpus/ (grown by each run) and the committed
+# regression inputs cpp/fuzz/corpus/ (every past failure); a failing input is
 # written to build/fuzz/crash-* (replay: build/fuzz/fuzz_footprint FILE, with
 # FUZZ_DUMP=1 to print the decoded case).
 CLANGXX ?= clang++-14
@@ -112,4 +113,4 @@ $(FUZZ_BIN): $(FUZZ_SOURCES) $(FUZZ_HEADERS) | fuzz-deps
 fuzz: $(FUZZ_BIN)
 	mkdir -p build/fuzz/corpus
 	cd build/fuzz && ./fuzz_footprint -runs=$(FUZZ_RUNS) -seed=$(FUZZ_SEED) -max_len=512 \
-	  -print_final_stats=1 corpus
+	  -print_final_stats=1 corpus ../../cpp/fuzz/corpus
