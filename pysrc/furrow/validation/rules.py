@@ -13,12 +13,12 @@ from typing import Callable
 import numpy as np
 from pxr import Tf, Usd, UsdGeom
 
+from ..delegate.render_settings_adapter import EFFECTS
 from .checks import (array_length, bad_targets, index_range, name_entries,
                      non_finite, plural, read_array, show, target_count)
 from .finding import Finding
 
 PREFIX = "furrow:"
-from ..delegate.render_settings_adapter import EFFECTS
 
 
 def _type(schema: str) -> Tf.Type:
