@@ -30,10 +30,12 @@ sysdeps:
 	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing; \
 	fi
 
-$(VENV)/.deps-stamp: pyproject.toml | sysdeps
-	test -x $(PY) || $(PYTHON) -m venv $(VENV)
-	$(PIP) install --upgrade pip
-	$(PIP) install $(PY_DEPS)
+# A virtual environment with furrow's Python dependencies (.venv/, .venv-asan/).
+.PRECIOUS: %/.deps-stamp
+%/.deps-stamp: pyproject.toml | sysdeps
+	test -x $*/bin/python || $(PYTHON) -m venv $*
+	$*/bin/python -m pip --disable-pip-version-check -q install --upgrade pip
+	$*/bin/python -m pip --disable-pip-version-check -q install $(PY_DEPS)
 	touch $@
 
 # The package itself, built by scikit-build-core (build/ keeps CMake's cache,
@@ -70,12 +72,6 @@ ASAN_PIP := $(ASAN_PY) -m pip --disable-pip-version-check -q
 ASAN_TESTS ?= tests/kernel tests/grooves tests/render tests/stability
 ASAN_ENV = LD_PRELOAD="$$(gcc -print-file-name=libasan.so) $$(gcc -print-file-name=libstdc++.so)" \
   ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-
-$(ASAN_VENV)/.deps-stamp: pyproject.toml | sysdeps
-	test -x $(ASAN_PY) || $(PYTHON) -m venv $(ASAN_VENV)
-	$(ASAN_PIP) install --upgrade pip
-	$(ASAN_PIP) install $(PY_DEPS)
-	touch $@
 
 $(ASAN_VENV)/.install-stamp: $(ASAN_VENV)/.deps-stamp $(SOURCES)
 	$(ASAN_PIP) install --no-build-isolation --no-deps -C cmake.define.FURROW_SANITIZE=ON \
