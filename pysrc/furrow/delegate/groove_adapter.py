@@ -14,20 +14,9 @@ from pxr import Usd, UsdShade
 
 from .. import _core
 from ..errors import FurrowError
+from ..usd_arrays import array_length, read_array
 from .limits import Limits
 from .material_adapter import MaterialTable
-
-
-def _array(prim, name, dtype, width=1):
-    value = prim.GetAttribute(name).Get()
-    arr = np.asarray(value if value is not None else [], dtype=dtype)
-    return arr.reshape(-1, width) if width > 1 else arr.reshape(-1)
-
-
-def _length(prim, name) -> int:
-    """Number of array entries authored, without converting them."""
-    value = prim.GetAttribute(name).Get()
-    return 0 if value is None else len(value)
 
 
 def _targets(prim, rel_name):
@@ -46,10 +35,10 @@ class _Profiles:
     def index_of(self, path) -> int:
         if path not in self.index:
             prim = self.stage.GetPrimAtPath(path)
-            self.limits.check("profile_points", _length(prim, "points"), prim, "points")
-            pts = _array(prim, "points", np.float64, 2)
+            self.limits.check("profile_points", array_length(prim, "points"), prim, "points")
+            pts = read_array(prim, "points", np.float64, 2)
             nfacets = len(pts) - 1
-            fmi = _array(prim, "facetMaterialIndices", np.int64)
+            fmi = read_array(prim, "facetMaterialIndices", np.int64)
             if len(fmi) == 0:
                 fmi = np.full(nfacets, -1)
             mats = [self.materials.index_of(UsdShade.Material(self.stage.GetPrimAtPath(t)))
@@ -95,22 +84,22 @@ def read_groove_surface(stage: Usd.Stage, mesh_prim, materials: MaterialTable,
     vertices = 0
     for set_path in _targets(mesh_prim, "groove:sets"):
         gset = stage.GetPrimAtPath(set_path)
-        limits.check("paths_per_set", _length(gset, "curveVertexCounts"), gset,
+        limits.check("paths_per_set", array_length(gset, "curveVertexCounts"), gset,
                      "curveVertexCounts")
-        vertices += _length(gset, "points")
+        vertices += array_length(gset, "points")
         limits.check("path_vertices", vertices, gset, "points")
-        counts = _array(gset, "curveVertexCounts", np.int64)
+        counts = read_array(gset, "curveVertexCounts", np.int64)
         if len(counts) == 0:
             continue
-        points = _array(gset, "points", np.float64, 2)
+        points = read_array(gset, "points", np.float64, 2)
         prof_paths = _targets(gset, "profiles")
         prof_ids = np.array([profiles.index_of(p) for p in prof_paths], dtype=np.int32)
-        idx = _array(gset, "profileIndices", np.int64)
+        idx = read_array(gset, "profileIndices", np.int64)
         if len(idx) == 0:
             idx = np.zeros(len(counts), np.int64)
         elif len(idx) == 1:
             idx = np.full(len(counts), idx[0])
-        scales = _array(gset, "scales", np.float64)
+        scales = read_array(gset, "scales", np.float64)
         if len(scales) == 0:
             scales = np.ones(len(points))
         is_cubic = gset.GetAttribute("type").Get() == "bezier"

@@ -6,26 +6,10 @@ a rule stays fast on stages with millions of path vertices.
 import numpy as np
 from pxr import Usd
 
+from ..usd_arrays import array_length, read_array  # noqa: F401 (re-exported for rules)
 from .finding import Finding
 
 _SHOWN = 3  # offending entries named in a message; the rest are counted
-
-
-def read_array(prim: Usd.Prim, name: str, dtype, width: int = 1) -> np.ndarray:
-    """The default-time value of attribute `name` as a numpy array.
-
-    Unauthored or absent attributes read as empty. `width` > 1 gives an
-    (n, width) array for tuple types such as float2[].
-    """
-    value = prim.GetAttribute(name).Get()
-    values = np.asarray([] if value is None else value, dtype=dtype)
-    return values.reshape(-1, width) if width > 1 else values.reshape(-1)
-
-
-def array_length(prim: Usd.Prim, name: str) -> int:
-    """Number of entries of array attribute `name` (0 when unauthored)."""
-    value = prim.GetAttribute(name).Get()
-    return 0 if value is None else len(value)
 
 
 def name_entries(values: np.ndarray, mask: np.ndarray, label: str) -> str:
