@@ -29,9 +29,10 @@ def _without_grooves(stage: Usd.Stage) -> int:
     return removed
 
 
-def _best_render(scene, res, threads, repeats):
-    return min(_core.render(scene.core, *res, threads=threads)[1]["render_seconds"]
-               for _ in range(repeats))
+def _best_render(scene, res, threads, repeats) -> dict:
+    """The statistics of the fastest of `repeats` renders."""
+    runs = [_core.render(scene.core, *res, threads=threads)[1] for _ in range(repeats)]
+    return min(runs, key=lambda st: st["render_seconds"])
 
 
 def _kernel_rate(scene, res, threads):
@@ -54,12 +55,12 @@ def overhead(stage_path, res=(1024, 1024), threads=0, repeats=3) -> dict:
         raise FurrowError("no mesh has GrooveSurfaceAPI", file=str(stage_path))
     plain = SceneDelegate(plain_stage).translate(resolution=res)
     grooved = SceneDelegate(open_stage(stage_path)).translate(resolution=res)
-    t_grooved = _best_render(grooved, res, threads, repeats)
-    t_plain = _best_render(plain, res, threads, repeats)
+    stats = _best_render(grooved, res, threads, repeats)
+    t_grooved = stats["render_seconds"]
+    t_plain = _best_render(plain, res, threads, repeats)["render_seconds"]
     ray_seconds, hits = min(_core.primary_ray_rate(plain.core, *res, threads=threads)
                             for _ in range(repeats))
     kernel_fps, with_grooves = _kernel_rate(grooved, res, threads)
-    stats = _core.render(grooved.core, *res, threads=threads)[1]
     return {
         "stage": str(stage_path),
         "resolution": list(res),
