@@ -94,6 +94,12 @@ class Surface:
 SPACED = 0.025
 
 
+def as_stored(points):
+    """Path vertices as the core stores them: float32, the schema's own
+    precision (groove_data.h), widened back to double."""
+    return np.asarray(points, np.float32).astype(np.float64)
+
+
 def parallel_paths(count, u0=0.0, u1=1.0, v0=-0.1, v1=1.1, offset=(0.0, 0.0)):
     """Grooves along +v at u = u0 + (k + 0.5) (u1 - u0) / count."""
     u = u0 + (np.arange(count) + 0.5) * (u1 - u0) / count

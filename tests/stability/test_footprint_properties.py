@@ -215,11 +215,17 @@ def _rotate(v, a):
        theta=st.floats(0.0, 89.0), phi=st.floats(0.0, 360.0), data=st.data())
 def test_rotating_uv_layout_with_the_view(prof, angle, theta, phi, data):
     """The same grooves rotated in UV about the footprint centre, seen from
-    directions rotated likewise, give the same facets (normals rotated)."""
+    directions rotated likewise, give the same facets (normals rotated).
+    Quarter turns of the float32 paths are exact; other angles round the
+    rotated vertices to float32 (half an ulp, 2^-25 at UV < 1), which moves
+    the grooves by that much relative to the 0.002 footprint."""
     a = math.radians(angle)
     centre = np.array([0.5, 0.5])
-    paths = kit.parallel_paths(6, 0.425, 0.575, 0.0, 1.0)  # not touching: see kit.SPACED
+    # Not touching (see kit.SPACED); dyadic, so that quarter turns are exact.
+    paths = [np.array([(x, 0.0), (x, 1.0)]) for x in 0.5 + (np.arange(6) - 2.5) * 3 / 128]
     rpaths = [np.array([centre + _rotate(p - centre, a) for p in path]) for path in paths]
+    if angle % 90 == 0:  # exactly a quarter turn: no rounding at all
+        rpaths = [np.round(p * 1024) / 1024 for p in rpaths]
     s0, i0 = kit.Surface([prof], paths).build()
     s1, i1 = kit.Surface([prof], rpaths).build()
     F = np.array([0.5 + data.draw(st.floats(-0.04, 0.04)), 0.5 + data.draw(st.floats(-0.1, 0.1))])
@@ -235,7 +241,9 @@ def test_rotating_uv_layout_with_the_view(prof, angle, theta, phi, data):
     if r0 is None:
         return
     back = lambda n: _rotate(n, -a)  # noqa: E731
-    np.testing.assert_allclose(kit.moments(r1, back), kit.moments(r0), atol=1e-9, rtol=0)
+    moved = max(np.abs(kit.as_stored(p) - p).max() for p in rpaths)
+    np.testing.assert_allclose(kit.moments(r1, back), kit.moments(r0),
+                               atol=1e-9 + 16 * moved / 0.002, rtol=0)
 
 
 @SETTINGS
@@ -244,10 +252,12 @@ def test_rotating_uv_layout_with_the_view(prof, angle, theta, phi, data):
        theta=st.floats(0.0, 89.9), phi=st.floats(0.0, 360.0), data=st.data())
 def test_uv_translation(prof, shift, theta, phi, data):
     """Translating the grooves and the footprint in UV (by up to 1e6) changes
-    the ratios by no more than the rounding of the coordinates: ~eps |offset|
-    relative to the footprint."""
+    the ratios by no more than the rounding of the footprint centre: ~eps
+    |offset| relative to the footprint. The grooves lie on the float32 grid
+    at the offset (spacing 3/128, or 1/16 at 1e6) so they move exactly."""
     sh = np.array(shift)
-    paths = kit.parallel_paths(5, 0.4375, 0.5625, 0.0, 1.0)
+    step = 1 / 16 if np.abs(sh).max() >= 2 ** 17 else 3 / 128
+    paths = [np.array([(x, 0.0), (x, 1.0)]) for x in 0.5 + (np.arange(5) - 2) * step]
     s0, i0 = kit.Surface([prof], paths).build()
     s1, i1 = kit.Surface([prof], [p + sh for p in paths]).build()
     F = np.array([0.5 + data.draw(st.floats(-0.03, 0.03)), 0.5])
@@ -274,7 +284,7 @@ def test_mirroring_a_symmetric_profile(prof, theta, phi, data):
     from the mirrored directions (u -> 1 - u): the same ratios, normals with
     the u component negated. Reversing the paths' direction of travel changes
     nothing at all."""
-    paths = kit.parallel_paths(4, 0.45, 0.55, 0.0, 1.0)
+    paths = kit.parallel_paths(4, 0.4375, 0.5625, 0.0, 1.0)  # dyadic: u -> 1 - u is exact
     scene, idx = kit.Surface([prof], paths).build()
     rscene, ridx = kit.Surface([prof], [p[::-1].copy() for p in paths]).build()
     u = 0.5 + data.draw(st.floats(-0.03, 0.03))

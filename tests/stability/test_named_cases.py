@@ -288,25 +288,25 @@ def test_flat_profiles(tmp_path):
 
 # --- sizes and positions ---------------------------------------------------
 
-@pytest.mark.parametrize("width", [1e-7, 1e3])
-def test_grooves_1e_7_and_1e3_wide_are_scale_free(width):
-    """The kernel is scale-free: the same layout scaled by width / 0.02 about
-    the footprint centre gives the same ratios."""
-    k = width / 0.02
+@pytest.mark.parametrize("k", [pytest.param(2.0 ** -18, id="7.6e-8"),
+                               pytest.param(2.0 ** 16, id="1.3e3")])
+def test_grooves_1e_7_and_1e3_wide_are_scale_free(k):
+    """The kernel is scale-free: the same layout scaled by k about the UV
+    origin gives the same ratios. The widths are 0.02 k, with k a power of
+    two so that the float32 paths the core stores scale exactly."""
     views = angles_near([0.0, 45.0, 89.9])
     lights = [kit.direction(50, 180), kit.direction(88, 10)]
     ref = kit.Surface([V], kit.parallel_paths(8, 0.42, 0.58)).build()
-    c = np.array([0.5, 0.5])
-    scaled = kit.Surface([V * k], [c + (p - c) * k for p in kit.parallel_paths(8, 0.42, 0.58)]
+    scaled = kit.Surface([V * k], [kit.as_stored(p) * k for p in kit.parallel_paths(8, 0.42, 0.58)]
                          ).build()
     for F in FOOTPRINTS:
         for E in views:
             a = kit.evaluate(*ref, F, [0.003, 0.001], [0, 0.004], E, lights)
-            b = kit.evaluate(*scaled, c + (np.array(F) - c) * k, [0.003 * k, 0.001 * k],
+            b = kit.evaluate(*scaled, np.array(F) * k, [0.003 * k, 0.001 * k],
                              [0, 0.004 * k], E, lights)
             kit.check_footprint(b, 2, conserving=True)
             # Positions ~0.5 carry ~eps of rounding, relative to the footprint.
-            tol = 1e-9 + 64 * EPS / (0.004 * k)
+            tol = 1e-9 + 64 * EPS / 0.004
             np.testing.assert_allclose(kit.moments(b), kit.moments(a), atol=tol)
 
 
@@ -352,7 +352,8 @@ def test_grooves_1e3_uv_units_wide(tmp_path):
 
 @pytest.mark.parametrize("offset", [1e4, 1e6])
 def test_uv_coordinates_offset_by_1e4_and_more(tmp_path, offset):
-    """Kernel: offsets of 1e4 .. 1e8 in double cost ~eps * offset / footprint.
+    """Kernel: footprints offset by 1e4 .. 1e8 in double cost ~eps * offset /
+    footprint, with grooves on the float32 grid there.
     Render: st and the paths offset by 1e4 or 1e6 (paths on the float32 grid
     the schema stores them in: 2^-10 at 1e4, 2^-4 at 1e6) give the same
     image. (At 1e7 float32 rounds the paths to whole UV units: the data
@@ -367,13 +368,18 @@ def test_uv_coordinates_offset_by_1e4_and_more(tmp_path, offset):
     assert st["counters"]["footprints_with_grooves"] > 0
     np.testing.assert_allclose(b, a, atol=1e-5)
     for big in (1e4, 1e6, 1e8):
+        # Grooves on the float32 grid at that offset (spacing 1/32, or the
+        # grid's own spacing where it is coarser: 2^-4 at 1e6, 8 at 1e8).
         o = np.array([big, -big])
-        ref = kit.Surface([V], kit.parallel_paths(8, 0.42, 0.58)).build()
-        moved = kit.Surface([V], [p + o for p in kit.parallel_paths(8, 0.42, 0.58)]).build()
+        step = max(1 / 32, float(np.spacing(np.float32(big))))
+        layout = [np.array([((j - 4) * step, -16.0), ((j - 4) * step, 16.0)]) for j in range(9)]
+        ref = kit.Surface([V], layout).build()
+        moved = kit.Surface([V], [p + o for p in layout]).build()
         for F in FOOTPRINTS:
+            F = np.array(F) - 0.5
             for E in angles_near([0.0, 45.0, 89.0]):
                 ra = kit.evaluate(*ref, F, [0.003, 0.001], [0, 0.004], E, [kit.direction(50, 0)])
-                rb = kit.evaluate(*moved, np.array(F) + o, [0.003, 0.001], [0, 0.004], E,
+                rb = kit.evaluate(*moved, F + o, [0.003, 0.001], [0, 0.004], E,
                                   [kit.direction(50, 0)])
                 kit.check_footprint(rb, 1, conserving=True)
                 tol = 64 * EPS * big / 0.004 * 60
@@ -452,7 +458,7 @@ def test_footprint_smaller_than_float_precision_of_its_uv_coordinates(tmp_path):
 def test_footprint_covering_the_whole_grooved_region(tmp_path):
     """A footprint larger than all the grooves: conserving; the grooves' share
     is their total width over the footprint segment."""
-    scene, idx = kit.Surface([V], kit.parallel_paths(20, 0.3, 0.7)).build()
+    scene, idx = kit.Surface([V], kit.parallel_paths(20, 0.25, 0.75)).build()  # not touching
     for a in (2.0, 1e3, 1e8):
         for E in angles_near([0.0, 60.0, 89.99]):
             res = kit.evaluate(scene, idx, (0.5, 0.5), [a, 0], [0, a], E, [kit.direction(40, 0)])
@@ -566,23 +572,26 @@ def test_degenerate_but_legal_data_through_the_cli(tmp_path):
 
 
 def test_touching_grooves_keep_their_facet_normals():
-    """Grooves 0.02 wide spaced 0.02 (positions as numpy computes them, so
-    neighbours overlap or leave a gap by a few ulps): where two grooves meet,
-    rounding leaves a sliver of one facet a few ulps long whose direction is
-    meaningless. Seen from overhead at the junction, each side must still be
-    shaded with its own profile facet's normal (regression: the sliver's
-    normal used to be taken for the whole facet), and by symmetry the
-    ratio-weighted normals cancel across the junction."""
-    prof = np.array([(-0.01, 0.0), (-0.01, -0.002), (0.0, 0.0), (0.01, -0.002), (0.01, 0.0)])
-    scene, idx = kit.Surface([prof], kit.parallel_paths(4, 0.46, 0.54, 0.0, 1.0)).build()
-    s = 0.002 / math.hypot(0.01, 0.002)
+    """Grooves 1/64 wide spaced 1/64 (exact in float32): neighbours touch
+    exactly, but the placement c = B . (P - F) rounds in double, so where two
+    grooves meet a sliver of one facet a few ulps long (or a gap) appears
+    whose direction is meaningless. Seen from overhead at the junction, each
+    side must still be shaded with its own profile facet's normal
+    (regression: the sliver's normal used to be taken for the whole facet),
+    and by symmetry the ratio-weighted normals cancel across the junction."""
+    h = 1 / 128
+    prof = np.array([(-h, 0.0), (-h, -0.002), (0.0, 0.0), (h, -0.002), (h, 0.0)])
+    scene, idx = kit.Surface([prof], kit.parallel_paths(4, 0.5 - 4 * h, 0.5 + 4 * h, 0.0, 1.0)
+                             ).build()
+    s = 0.002 / math.hypot(h, 0.002)
     allowed = [(0.0, 0.0, 1.0), (s, 0.0, math.sqrt(1 - s * s)), (-s, 0.0, math.sqrt(1 - s * s)),
                (1.0, 0.0, 0.0), (-1.0, 0.0, 0.0)]
-    for F in [(0.5, 0.5), (0.48, 0.5), (0.52, 0.5), (0.499, 0.3), (0.501, 0.7)]:
+    junctions = (0.5 - 2 * h, 0.5, 0.5 + 2 * h)
+    for F in [(0.5, 0.5), (junctions[0], 0.5), (junctions[2], 0.5), (0.499, 0.3), (0.501, 0.7)]:
         res = kit.evaluate(scene, idx, F, [0.002, 0.0005], [0, 0.002], [0, 0, 1], [])
         kit.check_footprint(res, 0, conserving=True)
         for n, r in zip(res["normal"], res["r_view"]):
             if r > 1e-9:
                 assert min(np.abs(n - a).max() for a in allowed) < 1e-9, (F, n, r)
-        if F[0] in (0.48, 0.5, 0.52):
+        if F[0] in junctions:
             assert abs((res["normal"][:, 0] * res["r_view"]).sum()) < 1e-9, F

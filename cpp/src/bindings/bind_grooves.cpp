@@ -187,7 +187,17 @@ void bindGrooves(py::module_& m) {
         py::arg("path_counts"), py::arg("path_profiles"), py::arg("path_scales"),
         py::arg("path_cubic"), py::arg("path_periodic"), py::arg("grid") = std::pair<int, int>{0, 0},
         py::arg("repeat") = false, py::arg("surface_material") = -1,
-        "Add a grooved surface's data (section 3); returns its index for add_mesh");
+        "Add a grooved surface's data (section 3); returns its index for add_mesh. Path "
+        "vertices and scales are stored in float32, the schema's precision");
+  m.def(
+      "groove_surface_bytes",
+      [](const Scene& s, int surface) {
+        if (surface < 0 || size_t(surface) >= s.grooveSurfaces.size())
+          throw py::index_error("no such groove surface");
+        return s.grooveSurfaces[size_t(surface)].memoryBytes();
+      },
+      py::arg("scene"), py::arg("surface"),
+      "Bytes of one surface's groove representation (what --stats sums as memory_bytes.grooves)");
   m.def("set_groove_settings", &setGrooveSettings, py::arg("scene"), py::arg("disabled") = std::vector<std::string>{},
         py::arg("oversampling_tolerance") = 0.25, py::arg("max_oversampling") = 4,
         py::arg("footprint_filter") = "parallelogram");

@@ -38,74 +38,85 @@ void addProfiles(const GrooveSurfaceInput& in, GrooveSurface& s) {
   s.facetMaterials = in.facetMaterials;
 }
 
-// Cut one path into pieces (line segments or cubic Bezier segments).
-void addPath(const GrooveSurfaceInput& in, size_t pathIndex, size_t first, GrooveSurface& s) {
+// Store one path's vertices (float32, as the schema holds them) and list
+// its pieces with their bounds for the grid.
+void addPath(const GrooveSurfaceInput& in, size_t pathIndex, size_t first, GrooveSurface& s,
+             std::vector<PieceBounds>& live) {
   const int32_t n = in.pathCounts[pathIndex];
   const bool cubic = in.pathCubic[pathIndex], periodic = in.pathPeriodic[pathIndex];
-  GroovePath path;
-  path.profile = in.pathProfiles[pathIndex];
-  require(path.profile >= 0 && size_t(path.profile) < s.profiles.size(),
-          "paths: profile index out of range");
-  path.periodic = periodic;
-  path.firstPiece = int32_t(s.pieces.size());
-  auto vertex = [&](int32_t k) { return in.pathPoints[first + size_t(k % n)]; };
-  auto scale = [&](int32_t k) { return in.pathScales[first + size_t(k % n)]; };
-  const int32_t step = cubic ? 3 : 1;
-  const int32_t pieces = cubic ? (periodic ? n / 3 : (n - 1) / 3) : (periodic ? n : n - 1);
+  const int32_t profile = in.pathProfiles[pathIndex];
+  require(profile >= 0 && size_t(profile) < s.profiles.size(), "paths: profile index out of range");
   require(cubic ? (periodic ? n >= 3 && n % 3 == 0 : n >= 4 && (n - 1) % 3 == 0) : n >= 2,
           "paths: wrong vertex count for the curve type");
-  for (int32_t k = 0; k < pieces; ++k) {
-    PathPiece pc;
-    pc.path = int32_t(pathIndex);
-    pc.cubic = cubic;
-    for (int c = 0; c <= step; ++c) {
-      pc.p[c] = vertex(k * step + c);
-      pc.s[c] = scale(k * step + c);
-      require(std::isfinite(pc.p[c].x) && std::isfinite(pc.p[c].y) && std::isfinite(pc.s[c]) &&
-                  pc.s[c] >= 0,
-              "paths: non-finite vertex or negative scale");
-    }
-    // Duplicate vertices make zero-length segments (and a Bezier whose control
-    // points coincide, a zero-length curve) that add nothing; a path made of
-    // them only is no groove at all, rather than a groove of arbitrary
-    // tangent at one point (docs/numerics.md).
-    bool degenerate = true;
-    for (int c = 1; c <= step; ++c)
-      degenerate = degenerate && pc.p[c].x == pc.p[0].x && pc.p[c].y == pc.p[0].y;
-    if (degenerate) continue;
-    s.pieces.push_back(pc);
+  require(s.pathVertices.size() + size_t(n) + 1 < UINT32_MAX, "paths: too many vertices");
+  const uint32_t start = uint32_t(s.pathVertices.size());
+  for (int32_t k = 0; k <= n; ++k) {  // k == n: a periodic path's closing vertex
+    if (k == n && !periodic) break;
+    const Vec2d v = in.pathPoints[first + size_t(k % n)];
+    const double scale = in.pathScales[first + size_t(k % n)];
+    const Vec2f stored{float(v.x), float(v.y)};
+    require(std::isfinite(stored.x) && std::isfinite(stored.y) && std::isfinite(float(scale)) &&
+                scale >= 0,
+            "paths: non-finite vertex (float32) or negative scale");
+    s.pathVertices.push_back(stored);
+    s.pathScales.push_back(float(scale));
   }
-  path.pieceCount = int32_t(s.pieces.size()) - path.firstPiece;
-  s.paths.push_back(path);
+  s.pathProfile.push_back(profile);
+  s.pathFlags.push_back(uint8_t((cubic ? kPathCubic : 0) | (periodic ? kPathPeriodic : 0)));
+  s.pathStart.push_back(uint32_t(s.pathVertices.size()));
+  // Duplicate vertices make zero-length segments (and a Bezier whose control
+  // points coincide, a zero-length curve) that add nothing: they stay in the
+  // vertex list but not in the grid, so a path made of them only is no
+  // groove at all, rather than a groove of arbitrary tangent at one point
+  // (docs/numerics.md).
+  const uint32_t step = cubic ? 3 : 1;
+  for (uint32_t v = start; v + step < s.pathStart.back(); v += step) {
+    PieceBounds b;
+    b.id = v;
+    b.lo = b.hi = Vec2d(s.pathVertices[v]);
+    for (uint32_t c = 1; c <= step; ++c) {  // a Bezier lies in its control hull
+      const Vec2d p(s.pathVertices[v + c]);
+      b.lo = {std::min(b.lo.x, p.x), std::min(b.lo.y, p.y)};
+      b.hi = {std::max(b.hi.x, p.x), std::max(b.hi.y, p.y)};
+    }
+    if (b.lo.x != b.hi.x || b.lo.y != b.hi.y) live.push_back(b);
+  }
 }
 
 Vec2d pieceDirection(const PathPiece& pc) { return normalize(pc.p[pc.cubic ? 3 : 1] - pc.p[0]); }
 
-void summarise(GrooveSurface& s, const std::vector<double>& pathMaxScale) {
-  bool haveDir = false;
-  Vec2d dir0;
-  for (size_t i = 0; i < s.paths.size(); ++i) {
-    const GroovePath& path = s.paths[i];
-    const GrooveProfileData& pr = s.profiles[size_t(path.profile)];
-    const double m = pathMaxScale[i];
+void summarise(GrooveSurface& s, const std::vector<PieceBounds>& live) {
+  for (size_t i = 0; i < s.pathCount(); ++i) {
+    const GrooveProfileData& pr = s.profiles[size_t(s.pathProfile[i])];
+    const float m = *std::max_element(s.pathScales.begin() + s.pathStart[i],
+                                      s.pathScales.begin() + s.pathStart[i + 1]);
     s.w = std::max(s.w, std::max(std::abs(pr.bMin), std::abs(pr.bMax)) * m);
     s.h = std::max(s.h, pr.wMax * m);
     s.d = std::max(s.d, -pr.wMin * m);
-    s.anyEnds = s.anyEnds || !path.periodic;
-    for (int32_t k = path.firstPiece; k < path.firstPiece + path.pieceCount; ++k) {
-      const PathPiece& pc = s.pieces[size_t(k)];
-      s.curved = s.curved || pc.cubic;
-      const Vec2d d = pieceDirection(pc);
-      if (!haveDir) {
-        dir0 = d;
-        haveDir = true;
-      } else if (std::abs(cross(dir0, d)) > 1e-6 || pc.cubic) {
-        s.anyNonParallel = true;
-        if (k > path.firstPiece) s.curved = true;  // the polyline bends
-      }
-      for (int c = 1; c <= (pc.cubic ? 3 : 1); ++c) s.varyingScale = s.varyingScale || pc.s[c] != pc.s[0];
-    }
+    s.anyEnds = s.anyEnds || !s.periodic(i);
+    s.varyingScale = s.varyingScale || *std::min_element(s.pathScales.begin() + s.pathStart[i],
+                                                         s.pathScales.begin() + s.pathStart[i + 1]) != m;
   }
+  bool haveDir = false;
+  Vec2d dir0;
+  uint32_t previousPath = UINT32_MAX;
+  for (const PieceBounds& b : live) {
+    const uint32_t path = s.pathOfPiece(b.id);
+    const PathPiece pc = s.piece(b.id, s.cubic(path));
+    s.curved = s.curved || pc.cubic;
+    const Vec2d d = pieceDirection(pc);
+    if (!haveDir) {
+      dir0 = d;
+      haveDir = true;
+    } else if (std::abs(cross(dir0, d)) > 1e-6 || pc.cubic) {
+      s.anyNonParallel = true;
+      if (path == previousPath) s.curved = true;  // the polyline bends
+    }
+    previousPath = path;
+  }
+  // Unit scales everywhere (the usual case) need no storage.
+  if (std::all_of(s.pathScales.begin(), s.pathScales.end(), [](float x) { return x == 1.0f; }))
+    s.pathScales.clear();
 }
 
 }  // namespace
@@ -119,18 +130,17 @@ GrooveSurface buildGrooveSurface(const GrooveSurfaceInput& in) {
   require(in.pathProfiles.size() == np && in.pathCubic.size() == np && in.pathPeriodic.size() == np,
           "paths: per-path arrays differ in length");
   require(in.pathScales.size() == in.pathPoints.size(), "paths: one scale per vertex needed");
-  std::vector<double> pathMaxScale(np, 0.0);
+  std::vector<PieceBounds> live;
+  s.pathStart.push_back(0);
   size_t first = 0;
   for (size_t i = 0; i < np; ++i) {
     require(in.pathCounts[i] > 0 && first + size_t(in.pathCounts[i]) <= in.pathPoints.size(),
             "paths: vertices shorter than counts");
-    addPath(in, i, first, s);
-    for (int32_t k = 0; k < in.pathCounts[i]; ++k)
-      pathMaxScale[i] = std::max(pathMaxScale[i], in.pathScales[first + size_t(k)]);
+    addPath(in, i, first, s, live);
     first += size_t(in.pathCounts[i]);
   }
-  summarise(s, pathMaxScale);
-  s.grid.build(s.pieces, in.gridU, in.gridV, in.repeat);
+  summarise(s, live);
+  s.grid.build(live, in.gridU, in.gridV, in.repeat);
   return s;
 }
 

@@ -26,7 +26,7 @@ EffectPlan planEffects(const std::vector<GrooveSurface>& surfaces, size_t lightC
                        const GrooveSettings& st) {
   size_t profiles = 0, relief = 0, peaks = 0, crossing = 0, ends = 0, curved = 0, paths = 0;
   for (const GrooveSurface& s : surfaces) {
-    paths += s.paths.size();
+    paths += s.pathCount();
     for (const GrooveProfileData& p : s.profiles) {
       ++profiles;
       relief += !p.flat();

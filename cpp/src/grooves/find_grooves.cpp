@@ -26,10 +26,11 @@ void enlargeTowards(const Vec3d& d, double height, double limit, Vec2d& lo, Vec2
 void findGrooves(const GrooveSurface& surface, const EffectPlan& plan, const GrooveQuery& q,
                  GrooveScratch& s, GrooveCounters& counters) {
   s.found.clear();
-  if (surface.paths.empty()) return;
-  if (s.pathStamp.size() < surface.paths.size()) {
-    s.pathStamp.assign(surface.paths.size(), 0);
-    s.pathSlot.assign(surface.paths.size(), -1);
+  const size_t paths = surface.pathCount();
+  if (paths == 0) return;
+  if (s.pathStamp.size() < paths) {
+    s.pathStamp.assign(paths, 0);
+    s.pathSlot.assign(paths, -1);
   }
   if (++s.stamp == 0) {  // wrapped: reset so stale stamps cannot match
     std::fill(s.pathStamp.begin(), s.pathStamp.end(), 0);
@@ -48,27 +49,24 @@ void findGrooves(const GrooveSurface& surface, const EffectPlan& plan, const Gro
   }
   const uint32_t stamp = s.stamp;
   surface.grid.visitBoxBoundary(lo, hi, [&](uint32_t piece, Vec2d shift) {
-    const PathPiece& pc = surface.pieces[piece];
+    const uint32_t path = surface.pathOfPiece(piece);
+    const PathPiece pc = surface.piece(piece, surface.cubic(path));
     const Vec2d F = q.F - shift;
     const PathPoint at = nearestPoint(pc, F);
-    const GroovePath& path = surface.paths[size_t(pc.path)];
-    const int pieceInPath = int(piece) - path.firstPiece;
-    // Straight ends (until section 5 lands): a footprint centre beyond an
-    // end of its path, along the end tangent, is not in that groove.
-    if (!path.periodic) {
+    bool end = false;
+    if (!surface.periodic(path)) {
+      // Straight ends (until section 5 lands): a footprint centre beyond an
+      // end of its path, along the end tangent, is not in that groove.
+      const bool first = surface.startsPath(path, piece), last = surface.endsPath(path, piece);
       const double along = dot(F - at.P, at.T);
-      if ((pieceInPath == 0 && at.t == 0.0 && along < 0) ||
-          (pieceInPath == path.pieceCount - 1 && at.t == 1.0 && along > 0))
-        return;
+      if ((first && at.t == 0.0 && along < 0) || (last && at.t == 1.0 && along > 0)) return;
+      end = pieceEndInBox(pc, first, last, lo - shift, hi - shift);
     }
-    const bool end = !path.periodic &&
-                     pieceEndInBox(pc, pieceInPath == 0, pieceInPath == path.pieceCount - 1,
-                                   lo - shift, hi - shift);
-    int32_t& slot = s.pathSlot[size_t(pc.path)];
-    if (s.pathStamp[size_t(pc.path)] != stamp) {  // first piece of this path
-      s.pathStamp[size_t(pc.path)] = stamp;
+    int32_t& slot = s.pathSlot[path];
+    if (s.pathStamp[path] != stamp) {  // first piece of this path
+      s.pathStamp[path] = stamp;
       slot = int32_t(s.found.size());
-      s.found.push_back({pc.path, shift, at, end});
+      s.found.push_back({int32_t(path), shift, at, end});
       return;
     }
     FoundGroove& g = s.found[size_t(slot)];  // keep the piece nearest to F

@@ -26,7 +26,7 @@ void placeGroup(const GrooveSurface& surf, const GrooveQuery& q, const Vec2d& T0
   size_t total = 0;
   for (int32_t gi : s.group) {
     const FoundGroove& g = s.found[size_t(gi)];
-    total += size_t(surf.profiles[size_t(surf.paths[size_t(g.path)].profile)].pointCount);
+    total += size_t(surf.profiles[size_t(surf.pathProfile[size_t(g.path)])].pointCount);
   }
   s.placedPoints.resize(total);
   s.placed.resize(s.group.size());
@@ -34,7 +34,7 @@ void placeGroup(const GrooveSurface& surf, const GrooveQuery& q, const Vec2d& T0
   size_t nPoints = 0, nPlaced = 0;
   for (int32_t gi : s.group) {
     const FoundGroove& g = s.found[size_t(gi)];
-    const GrooveProfileData& pr = surf.profiles[size_t(surf.paths[size_t(g.path)].profile)];
+    const GrooveProfileData& pr = surf.profiles[size_t(surf.pathProfile[size_t(g.path)])];
     const double scale = g.at.scale;
     const bool mirrored = dot(g.at.T, T0) < 0;
     const double c = dot(B0, g.at.P - (q.F - g.shift));  // path position along B0
@@ -157,7 +157,7 @@ double evaluateGroup(const GrooveSurface& surf, const GrooveSettings& settings,
     int32_t material = surf.surfaceMaterial;
     if (src.groove >= 0) {
       const FoundGroove& g = s.found[size_t(s.placedGroove[size_t(src.groove)])];
-      const int32_t profile = surf.paths[size_t(g.path)].profile;
+      const int32_t profile = surf.pathProfile[size_t(g.path)];
       const GrooveProfileData& pr = surf.profiles[size_t(profile)];
       material = surf.facetMaterials[size_t(pr.firstFacet + src.facet)];
       const bool mirrored = dot(g.at.T, T0) < 0;  // as placed by placeGroup

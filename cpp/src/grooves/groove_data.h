@@ -1,6 +1,8 @@
 // Compact groove data of one grooved surface (paper section 3): profiles,
-// paths cut into pieces (line segments or cubic Bezier segments), the
-// common bounding values w, h, d and the path grid of section 4.1.
+// paths as vertex lists in the schema's own float32, the common bounding
+// values w, h, d and the path grid of section 4.1. Only what USD stores is
+// kept, so the representation stays a small multiple of the authored data
+// (Table 1 compares it with the same grooves built as triangles).
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -18,28 +20,31 @@ struct GrooveProfileData {
   bool flat() const { return wMin == 0 && wMax == 0; }
 };
 
-// One piece of a path: a line segment (p[0], p[1]) or a cubic Bezier
-// (p[0..3]); scales at the same control points (the paper's f(t), a
-// linear / cubic Bernstein interpolation along the piece).
+// One piece of a path as the kernel reads it, decoded from the compact
+// storage into double: a line segment (p[0], p[1]) or a cubic Bezier
+// (p[0..3]); scales at the same control points (the paper's f(t), a linear
+// / cubic Bernstein interpolation along the piece). A value, never stored.
 struct PathPiece {
   Vec2d p[4];
   double s[4] = {1, 1, 1, 1};
-  int32_t path = 0;
   bool cubic = false;
 };
 
-struct GroovePath {
-  int32_t profile = 0;
-  int32_t firstPiece = 0, pieceCount = 0;
-  bool periodic = false;  // closed loop: no ends
-};
+enum PathFlags : uint8_t { kPathCubic = 1, kPathPeriodic = 2 };
 
 struct GrooveSurface {
   std::vector<Vec2d> profilePoints;     // (b, w) per profile, concatenated
   std::vector<int32_t> facetMaterials;  // core material per facet (surface material resolved)
   std::vector<GrooveProfileData> profiles;
-  std::vector<GroovePath> paths;
-  std::vector<PathPiece> pieces;
+  // Paths. Path i owns vertices [pathStart[i], pathStart[i + 1]); a periodic
+  // path repeats its first vertex at its end, so that every piece's control
+  // points are consecutive. A piece is named by the index of its first
+  // vertex (the grid lists these ids).
+  std::vector<Vec2f> pathVertices;      // float32, as the schema's float2[] holds them
+  std::vector<float> pathScales;        // one per vertex; empty when every scale is 1
+  std::vector<uint32_t> pathStart;      // CSR offsets, pathCount() + 1 entries
+  std::vector<int32_t> pathProfile;     // profile per path
+  std::vector<uint8_t> pathFlags;       // PathFlags per path
   PathGrid grid;
   bool repeat = false;       // groove:uvWrap = repeat: the pattern tiles with period 1
   int surfaceMaterial = -1;  // the mesh's bound material (ground facets)
@@ -51,10 +56,61 @@ struct GrooveSurface {
   bool anyEnds = false;       // some path is nonperiodic
   bool anyNonParallel = false;
 
+  size_t pathCount() const { return pathProfile.size(); }
+  bool cubic(size_t path) const { return pathFlags[path] & kPathCubic; }
+  bool periodic(size_t path) const { return pathFlags[path] & kPathPeriodic; }
+  int step(size_t path) const { return cubic(path) ? 3 : 1; }
+
+  // The path a piece (its first vertex) belongs to: the last CSR offset at
+  // or below it. A path index per piece would cost 4 bytes a piece; this
+  // branch-free binary search costs ~log2(paths) conditional moves.
+  uint32_t pathOfPiece(uint32_t piece) const {
+    const uint32_t* base = pathStart.data();
+    for (size_t n = pathStart.size() - 1; n > 1;) {  // the sentinel is never the answer
+      const size_t half = n / 2;
+      base = base[half] <= piece ? base + half : base;
+      n -= half;
+    }
+    return uint32_t(base - pathStart.data());
+  }
+
+  PathPiece piece(uint32_t first, bool isCubic) const {
+    PathPiece pc;
+    pc.cubic = isCubic;
+    const int n = isCubic ? 4 : 2;
+    for (int c = 0; c < n; ++c) {
+      pc.p[c] = Vec2d(pathVertices[first + uint32_t(c)]);
+      if (!pathScales.empty()) pc.s[c] = pathScales[first + uint32_t(c)];
+    }
+    return pc;
+  }
+
+  // Is the piece the first (last) one that has a length? Zero-length pieces
+  // (duplicate vertices) carry nothing, so the path's end is the first
+  // vertex that moves on; usually this is one comparison.
+  bool startsPath(size_t path, uint32_t first) const {
+    for (uint32_t k = first; k > pathStart[path]; --k)
+      if (!same(k - 1, first)) return false;
+    return true;
+  }
+  bool endsPath(size_t path, uint32_t first) const {
+    const uint32_t last = first + uint32_t(step(path));
+    for (uint32_t k = last + 1; k < pathStart[path + 1]; ++k)
+      if (!same(k, last)) return false;
+    return true;
+  }
+
   size_t memoryBytes() const {
     return profilePoints.size() * sizeof(Vec2d) + facetMaterials.size() * sizeof(int32_t) +
-           profiles.size() * sizeof(GrooveProfileData) + paths.size() * sizeof(GroovePath) +
-           pieces.size() * sizeof(PathPiece) + grid.memoryBytes();
+           profiles.size() * sizeof(GrooveProfileData) + pathVertices.size() * sizeof(Vec2f) +
+           pathScales.size() * sizeof(float) + pathStart.size() * sizeof(uint32_t) +
+           pathProfile.size() * sizeof(int32_t) + pathFlags.size() * sizeof(uint8_t) +
+           grid.memoryBytes();
+  }
+
+ private:
+  bool same(uint32_t a, uint32_t b) const {
+    return pathVertices[a].x == pathVertices[b].x && pathVertices[a].y == pathVertices[b].y;
   }
 };
 

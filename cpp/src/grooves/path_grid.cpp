@@ -3,24 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
-#include "grooves/groove_data.h"
-
 namespace furrow {
 namespace {
 
-void pieceBounds(const PathPiece& pc, Vec2d& lo, Vec2d& hi) {
-  const int n = pc.cubic ? 4 : 2;  // a Bezier lies in its control hull
-  lo = hi = pc.p[0];
-  for (int k = 1; k < n; ++k) {
-    lo = {std::min(lo.x, pc.p[k].x), std::min(lo.y, pc.p[k].y)};
-    hi = {std::max(hi.x, pc.p[k].x), std::max(hi.y, pc.p[k].y)};
-  }
-}
-
 // Cells a piece's bounds cover in a grid of nu x nv cells over [lo, lo + size].
-double cellsCovered(const PathPiece& pc, const Vec2d& lo, const Vec2d& size, int nu, int nv) {
-  Vec2d a, b;
-  pieceBounds(pc, a, b);
+double cellsCovered(const PieceBounds& pc, const Vec2d& lo, const Vec2d& size, int nu, int nv) {
+  const Vec2d a = pc.lo, b = pc.hi;
   const double cu = size.x / nu, cv = size.y / nv;
   const double iu = std::floor((b.x - lo.x) / cu) - std::floor((a.x - lo.x) / cu) + 1;
   const double iv = std::floor((b.y - lo.y) / cv) - std::floor((a.y - lo.y) / cv) + 1;
@@ -32,7 +20,7 @@ double cellsCovered(const PathPiece& pc, const Vec2d& lo, const Vec2d& size, int
 // memory term (cells and list entries per piece). Anisotropic grids win for
 // families of parallel grooves: 250 grooves along v get 256 x 1 cells, so a
 // lookup meets about one path and the grid costs ~2 KB.
-void autoResolution(const std::vector<PathPiece>& pieces, const Vec2d& lo, const Vec2d& size,
+void autoResolution(const std::vector<PieceBounds>& pieces, const Vec2d& lo, const Vec2d& size,
                     int& resU, int& resV) {
   constexpr double kMemoryWeight = 0.1;
   const double n = double(std::max<size_t>(1, pieces.size()));
@@ -43,7 +31,7 @@ void autoResolution(const std::vector<PathPiece>& pieces, const Vec2d& lo, const
       const double cells = double(nu) * double(nv);
       if (cells > 4 * n + 16) continue;
       double items = 0;
-      for (const PathPiece& pc : pieces) items += cellsCovered(pc, lo, size, nu, nv);
+      for (const PieceBounds& pc : pieces) items += cellsCovered(pc, lo, size, nu, nv);
       const double cost = items / cells + kMemoryWeight * (cells + items) / n;
       if (cost < best) {
         best = cost;
@@ -55,16 +43,15 @@ void autoResolution(const std::vector<PathPiece>& pieces, const Vec2d& lo, const
 
 }  // namespace
 
-void PathGrid::build(const std::vector<PathPiece>& pieces, int resU, int resV, bool repeat) {
+void PathGrid::build(const std::vector<PieceBounds>& pieces, int resU, int resV, bool repeat) {
   repeat_ = repeat;
   Vec2d lo{0, 0}, hi{1, 1};
   if (!repeat && !pieces.empty()) {
-    pieceBounds(pieces[0], lo, hi);
-    for (const PathPiece& pc : pieces) {
-      Vec2d a, b;
-      pieceBounds(pc, a, b);
-      lo = {std::min(lo.x, a.x), std::min(lo.y, a.y)};
-      hi = {std::max(hi.x, b.x), std::max(hi.y, b.y)};
+    lo = pieces[0].lo;
+    hi = pieces[0].hi;
+    for (const PieceBounds& pc : pieces) {
+      lo = {std::min(lo.x, pc.lo.x), std::min(lo.y, pc.lo.y)};
+      hi = {std::max(hi.x, pc.hi.x), std::max(hi.y, pc.hi.y)};
     }
   }
   // Degenerate extents (all paths on one line) still get a cell size.
@@ -83,9 +70,8 @@ void PathGrid::build(const std::vector<PathPiece>& pieces, int resU, int resV, b
   // Two passes (count, fill) into CSR storage.
   const size_t cells = size_t(nu_) * size_t(nv_);
   cellStart_.assign(cells + 1, 0);
-  auto forCells = [&](const PathPiece& pc, auto&& fn) {
-    Vec2d a, b;
-    pieceBounds(pc, a, b);
+  auto forCells = [&](const PieceBounds& pc, auto&& fn) {
+    const Vec2d a = pc.lo, b = pc.hi;
     // clampedCell: pieces far outside a repeat tile must not overflow long.
     long i0 = clampedCell((a.x - lo_.x) / cell_.x), i1 = clampedCell((b.x - lo_.x) / cell_.x);
     long j0 = clampedCell((a.y - lo_.y) / cell_.y), j1 = clampedCell((b.y - lo_.y) / cell_.y);
@@ -94,12 +80,11 @@ void PathGrid::build(const std::vector<PathPiece>& pieces, int resU, int resV, b
     for (long j = j0; j <= j1; ++j)
       for (long i = i0; i <= i1; ++i) fn(size_t(j) * size_t(nu_) + size_t(i));
   };
-  for (const PathPiece& pc : pieces) forCells(pc, [&](size_t c) { ++cellStart_[c + 1]; });
+  for (const PieceBounds& pc : pieces) forCells(pc, [&](size_t c) { ++cellStart_[c + 1]; });
   for (size_t c = 0; c < cells; ++c) cellStart_[c + 1] += cellStart_[c];
   items_.assign(cellStart_[cells], 0);
   std::vector<uint32_t> fill(cellStart_.begin(), cellStart_.end() - 1);
-  for (size_t k = 0; k < pieces.size(); ++k)
-    forCells(pieces[k], [&](size_t c) { items_[fill[c]++] = uint32_t(k); });
+  for (const PieceBounds& pc : pieces) forCells(pc, [&](size_t c) { items_[fill[c]++] = pc.id; });
 }
 
 }  // namespace furrow

@@ -1,5 +1,5 @@
 // Uniform grid over the groove paths in UV space (paper section 4.1): each
-// cell lists the path pieces whose bounds overlap it. Only paths are stored,
+// cell lists the ids of the path pieces whose bounds overlap it. Only paths are stored,
 // not groove geometry, so editing profiles never rebuilds the grid.
 #pragma once
 #include <algorithm>
@@ -11,7 +11,11 @@
 
 namespace furrow {
 
-struct PathPiece;
+// The UV bounds of one piece, named by its id (what the grid lists).
+struct PieceBounds {
+  Vec2d lo, hi;
+  uint32_t id = 0;
+};
 
 // floor(x) as a cell index, clamped to +-1e15 (NaN to +1e15) so that the
 // conversion is defined; differences of two such indices fit in a long.
@@ -24,7 +28,7 @@ class PathGrid {
  public:
   // resolution (0, 0) = automatic from piece count and extent. With
   // repeat the grid spans exactly one UV tile [0, 1]^2.
-  void build(const std::vector<PathPiece>& pieces, int resU, int resV, bool repeat);
+  void build(const std::vector<PieceBounds>& pieces, int resU, int resV, bool repeat);
 
   int resU() const { return nu_; }
   int resV() const { return nv_; }
