@@ -25,13 +25,14 @@ def test_fig14_memory_gain_is_at_least_40x(tmp_path):
     assert gain >= 40, (grooves, geometry)
 
 
-def _groove_bytes(paths, scales=None):
+def _groove_bytes(paths, scales=None, profiles=None):
     scene = _core.Scene()
     prof = np.array([(-0.01, 0.0), (0.0, -0.01), (0.01, 0.0)])
     pts = np.concatenate(paths)
     idx = _core.add_groove_surface(
-        scene, prof, np.array([3], np.int32), np.full(2, -1, np.int32), pts,
-        np.array([len(p) for p in paths], np.int32), np.zeros(len(paths), np.int32),
+        scene, np.concatenate([prof, prof]), np.array([3, 3], np.int32),
+        np.full(4, -1, np.int32), pts, np.array([len(p) for p in paths], np.int32),
+        np.zeros(len(paths), np.int32) if profiles is None else profiles,
         np.ones(len(pts)) if scales is None else scales, np.zeros(len(paths), np.int32),
         np.zeros(len(paths), np.int32), grid=(64, 1))
     return _core.groove_surface_bytes(scene, idx)
@@ -39,12 +40,15 @@ def _groove_bytes(paths, scales=None):
 
 @pytest.mark.parametrize("count", [100, 1000])
 def test_a_straight_path_costs_what_its_vertices_cost(count):
-    """Per straight path: two float32 vertices (16 B), its CSR offset, profile
-    index and flags (9 B) and its grid entry (4 B); unit scales are not
-    stored, varying ones cost 4 B per vertex."""
+    """Per straight path: two float32 vertices (16 B), its CSR offset (4 B)
+    and its grid entry (4 B). What all paths share (profile, curve type,
+    unit scales) is stored once; per-path profiles cost 4 B a path, varying
+    scales 4 B a vertex."""
     paths = [np.array([(x, 0.0), (x, 1.0)]) for x in np.linspace(0.01, 0.99, count)]
     one = _groove_bytes(paths[:1])
     many = _groove_bytes(paths)
-    assert (many - one) / (count - 1) == pytest.approx(16 + 9 + 4, abs=0.5)
+    assert (many - one) / (count - 1) == pytest.approx(16 + 4 + 4, abs=0.5)
     scaled = _groove_bytes(paths, scales=np.linspace(0.5, 1.0, 2 * count))
-    assert scaled - many == 4 * 2 * count
+    assert scaled - many == 4 * (2 * count - 1)
+    two_profiles = _groove_bytes(paths, profiles=np.arange(count, dtype=np.int32) % 2)
+    assert two_profiles - many == 4 * (count - 1)

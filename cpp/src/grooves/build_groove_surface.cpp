@@ -88,14 +88,16 @@ Vec2d pieceDirection(const PathPiece& pc) { return normalize(pc.p[pc.cubic ? 3 :
 void summarise(GrooveSurface& s, const std::vector<PieceBounds>& live) {
   for (size_t i = 0; i < s.pathCount(); ++i) {
     const GrooveProfileData& pr = s.profiles[size_t(s.pathProfile[i])];
-    const float m = *std::max_element(s.pathScales.begin() + s.pathStart[i],
-                                      s.pathScales.begin() + s.pathStart[i + 1]);
+    double lo = INFINITY, m = 0;
+    for (uint32_t v = s.pathStart[i]; v < s.pathStart[i + 1]; ++v) {
+      lo = std::min(lo, double(s.pathScales[v]));
+      m = std::max(m, double(s.pathScales[v]));
+    }
     s.w = std::max(s.w, std::max(std::abs(pr.bMin), std::abs(pr.bMax)) * m);
     s.h = std::max(s.h, pr.wMax * m);
     s.d = std::max(s.d, -pr.wMin * m);
     s.anyEnds = s.anyEnds || !s.periodic(i);
-    s.varyingScale = s.varyingScale || *std::min_element(s.pathScales.begin() + s.pathStart[i],
-                                                         s.pathScales.begin() + s.pathStart[i + 1]) != m;
+    s.varyingScale = s.varyingScale || lo != m;
   }
   bool haveDir = false;
   Vec2d dir0;
@@ -114,9 +116,6 @@ void summarise(GrooveSurface& s, const std::vector<PieceBounds>& live) {
     }
     previousPath = path;
   }
-  // Unit scales everywhere (the usual case) need no storage.
-  if (std::all_of(s.pathScales.begin(), s.pathScales.end(), [](float x) { return x == 1.0f; }))
-    s.pathScales.clear();
 }
 
 }  // namespace
@@ -139,6 +138,9 @@ GrooveSurface buildGrooveSurface(const GrooveSurfaceInput& in) {
     addPath(in, i, first, s, live);
     first += size_t(in.pathCounts[i]);
   }
+  s.pathScales.collapse();
+  s.pathProfile.collapse();
+  s.pathFlags.collapse();
   summarise(s, live);
   s.grid.build(live, in.gridU, in.gridV, in.repeat);
   return s;

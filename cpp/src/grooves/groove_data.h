@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/collapsed_array.h"
 #include "core/vec.h"
 #include "grooves/path_grid.h"
 
@@ -41,10 +42,10 @@ struct GrooveSurface {
   // points are consecutive. A piece is named by the index of its first
   // vertex (the grid lists these ids).
   std::vector<Vec2f> pathVertices;      // float32, as the schema's float2[] holds them
-  std::vector<float> pathScales;        // one per vertex; empty when every scale is 1
+  CollapsedArray<float> pathScales;     // per vertex (float32, as the schema's float[])
   std::vector<uint32_t> pathStart;      // CSR offsets, pathCount() + 1 entries
-  std::vector<int32_t> pathProfile;     // profile per path
-  std::vector<uint8_t> pathFlags;       // PathFlags per path
+  CollapsedArray<int32_t> pathProfile;  // profile per path
+  CollapsedArray<uint8_t> pathFlags;    // PathFlags per path
   PathGrid grid;
   bool repeat = false;       // groove:uvWrap = repeat: the pattern tiles with period 1
   int surfaceMaterial = -1;  // the mesh's bound material (ground facets)
@@ -56,7 +57,7 @@ struct GrooveSurface {
   bool anyEnds = false;       // some path is nonperiodic
   bool anyNonParallel = false;
 
-  size_t pathCount() const { return pathProfile.size(); }
+  size_t pathCount() const { return pathStart.empty() ? 0 : pathStart.size() - 1; }
   bool cubic(size_t path) const { return pathFlags[path] & kPathCubic; }
   bool periodic(size_t path) const { return pathFlags[path] & kPathPeriodic; }
   int step(size_t path) const { return cubic(path) ? 3 : 1; }
@@ -80,7 +81,7 @@ struct GrooveSurface {
     const int n = isCubic ? 4 : 2;
     for (int c = 0; c < n; ++c) {
       pc.p[c] = Vec2d(pathVertices[first + uint32_t(c)]);
-      if (!pathScales.empty()) pc.s[c] = pathScales[first + uint32_t(c)];
+      pc.s[c] = pathScales[first + uint32_t(c)];
     }
     return pc;
   }
@@ -103,9 +104,8 @@ struct GrooveSurface {
   size_t memoryBytes() const {
     return profilePoints.size() * sizeof(Vec2d) + facetMaterials.size() * sizeof(int32_t) +
            profiles.size() * sizeof(GrooveProfileData) + pathVertices.size() * sizeof(Vec2f) +
-           pathScales.size() * sizeof(float) + pathStart.size() * sizeof(uint32_t) +
-           pathProfile.size() * sizeof(int32_t) + pathFlags.size() * sizeof(uint8_t) +
-           grid.memoryBytes();
+           pathScales.memoryBytes() + pathStart.size() * sizeof(uint32_t) +
+           pathProfile.memoryBytes() + pathFlags.memoryBytes() + grid.memoryBytes();
   }
 
  private:
