@@ -86,14 +86,6 @@ class Surface:
         return scene, idx
 
 
-# Invariance tests space grooves of width 0.02 by 0.025: where two grooves'
-# ranges touch exactly, rounding decides between a gap of a few ulps (a
-# knife-edge ridge of full wall height between vertical end walls) and an
-# overlap (no ridge); test_named_cases.py::test_touching_grooves_with_end_walls
-# tracks that case.
-SPACED = 0.025
-
-
 def as_stored(points):
     """Path vertices as the core stores them: float32, the schema's own
     precision (groove_data.h), widened back to double."""

@@ -221,7 +221,8 @@ def test_rotating_uv_layout_with_the_view(prof, angle, theta, phi, data):
     the grooves by that much relative to the 0.002 footprint."""
     a = math.radians(angle)
     centre = np.array([0.5, 0.5])
-    # Not touching (see kit.SPACED); dyadic, so that quarter turns are exact.
+    # Apart (rotated float32 vertices of grooves laid edge to edge would be
+    # apart or overlap by their rounding); dyadic, so quarter turns are exact.
     paths = [np.array([(x, 0.0), (x, 1.0)]) for x in 0.5 + (np.arange(6) - 2.5) * 3 / 128]
     rpaths = [np.array([centre + _rotate(p - centre, a) for p in path]) for path in paths]
     if angle % 90 == 0:  # exactly a quarter turn: no rounding at all

@@ -473,23 +473,30 @@ def test_footprint_covering_the_whole_grooved_region(tmp_path):
 
 # --- degenerate but legal data, through the command line ------------------
 
-@pytest.mark.xfail(strict=False, reason="touching end walls: a rounding-dependent knife-edge "
-                   "ridge (issue 5 report, for the lead)")
 def test_touching_grooves_with_end_walls():
-    """Square grooves 0.02 wide spaced 0.02: neighbouring walls meet. The
-    19 junctions are identical, so their footprints must shade alike; but
-    the rounding of each groove's placement (c = B . (P - F)) decides between
-    a gap of a few ulps (a knife-edge ridge of full wall height, whose shadow
-    covers d tan(60) of the floor) and an overlap (no ridge): the lit share
-    is 0.947 at some junctions and 0.447 at others."""
-    scene, idx = kit.Surface([SQUARE], kit.parallel_paths(20, 0.3, 0.7)).build()
+    """Square grooves 0.025 wide whose paths (exact in float32, along (3, 4))
+    lie 0.025 apart: neighbouring vertical walls meet, and the 19 junctions
+    are identical (to within a footprint shift of ~1e-17). The placement
+    c = B . (P - F) rounds differently at each junction: a gap of a few ulps must not leave a knife-edge ridge of full
+    wall height (its shadow would cover d tan(60) of the floor) where an
+    overlap leaves none. Regression: a ridge at every junction here (lit
+    share 0.5), at some junctions only in other layouts (0.947 / 0.447)."""
+    T = np.array([3 / 8, 1 / 2])  # direction (3, 4) / 5, spacing 1/32 along u: 0.025 apart
+    starts = [np.array([0.25 + k / 32, 0.0]) for k in range(20)]
+    scene, idx = kit.Surface([patterns.square_profile(0.025, 0.01)],
+                             [np.array([p, p + T]) for p in starts]).build()
     lit = []
     for j in range(1, 20):
-        res = kit.evaluate(scene, idx, (0.3 + 0.02 * j, 0.5), [0.003, 0], [0, 0.003], [0, 0, 1],
+        # Near the middle of the junction between paths j - 1 and j; the
+        # offset's rounding differs with j, and so does the placement's.
+        F = starts[j] + (-1 / 64 + 1e-4 / 3, 0.0) + T / 2
+        res = kit.evaluate(scene, idx, F, [0.003, 0], [0, 0.003], [0, 0, 1],
                            [kit.direction(60, 0)])
         kit.check_footprint(res, 1, conserving=True)
         lit.append(res["r_lit"].sum())
-    np.testing.assert_allclose(lit, lit[0], atol=1e-9)
+    # Without ridges the floor is continuous: no wall within d tan(60) of a
+    # junction, so every footprint is wholly lit (a ridge shadowed half).
+    np.testing.assert_allclose(lit, 1.0, atol=1e-9)
 
 
 def _degenerate_stages(tmp_path):

@@ -12,13 +12,19 @@
 //
 // Algorithm.
 // 1. Order the profiles by first b (scratch.order; sorted only if needed) and
-//    group them into clusters whose b-ranges overlap (first b < the running
-//    max of last b; merely touching ranges do not overlap).
+//    group them into clusters whose b-ranges overlap or touch (first b <= the
+//    running max of last b + the placement's rounding, `junction`): grooves
+//    laid edge to edge meet without a ridge between them whichever way the
+//    rounding of their placement falls (a gap of a few ulps would otherwise
+//    leave a knife-edge ridge of full wall height that masks and casts a
+//    shadow, an overlap none); the geometry method welds them likewise.
 // 2. A cluster of one profile (the common case) is copied as it is, with a
 //    ground facet from the previous end: no envelope work.
 // 3. An overlap cluster is swept over its distinct vertex b's v_0 < v_1 < ...
 //    (scratch.breaks). On an open vertex interval (v_k, v_k+1) every groove
-//    either covers it entirely or not at all, and each covering groove is one
+//    either covers it entirely or not at all (an interval no groove covers
+//    is a junction gap below the rounding: skipped, the facets on either
+//    side meet across it), and each covering groove is one
 //    linear facet there (scratch.lines, heights y0, y1 at the two ends). H is
 //    then linear between the interval's breakpoints: the zero crossings of
 //    the lines and their pairwise crossings (scratch.sub, as fractions s of
@@ -197,14 +203,7 @@ void emitCluster(const PlacedProfile* profiles, int k0, int k1, UnifiedSection& 
     }
     const int nl = int(sc.lines.size());
     const Line* L = sc.lines.data();
-    if (nl == 0) {
-      // Cannot happen inside a cluster (its ranges overlap); ground for safety.
-      startPiece(va, 0.0, kGround, -1, 0.0, true);
-      pendB = vb;
-      pendW = 0.0;
-      pendScale = 0.0;
-      continue;
-    }
+    if (nl == 0) continue;  // a junction gap: the pending facet reaches across
     // Breakpoints of H inside the interval, as fractions s in (0, 1).
     sc.sub.clear();
     for (int a = 0; a < nl; ++a) {
@@ -322,11 +321,13 @@ void unifySection(const PlacedProfile* profiles, int count, double bMin, double 
     });
 
   out.points.push_back({lo, 0.0});
+  // Placement c + scale * b rounds to ~eps of the section's extent.
+  const double junction = 16 * kEps * std::max(std::fabs(lo), std::fabs(hi));
   const int n = int(sc.order.size());
   for (int k = 0; k < n;) {
     double end = lastB(profiles[sc.order[k]]);
     int e = k + 1;
-    while (e < n && firstB(profiles[sc.order[e]]) < end) {
+    while (e < n && firstB(profiles[sc.order[e]]) <= end + junction) {
       end = std::max(end, lastB(profiles[sc.order[e]]));
       ++e;
     }
