@@ -11,8 +11,9 @@ Render a USD stage with the furrow groove renderer.
 
 The camera and resolution default to the stage's UsdRenderSettings prim,
 else the first UsdGeomCamera and 512x512. --spp 1 traces one ray through
-the pixel centre whose footprint is the whole pixel; larger counts are
-stratified over the pixel (box filter). Outputs: .exr is linear 32-bit
+the pixel centre whose footprint is the whole pixel (pixels on silhouettes
+get --edge-spp strata); larger counts are stratified over the pixel (box
+filter). Outputs: .exr is linear 32-bit
 float RGBA, .png an sRGB 8-bit preview; every file is written to a
 temporary name and renamed when complete."""
 
@@ -39,6 +40,10 @@ def _add_render_parser(sub):
     p.add_argument("--adaptive", action="store_true",
                    help="the paper's baseline: refine pixels whose samples differ, up to --spp "
                    "(a first pass of at most 4 samples; pixels above 5%% contrast get all)")
+    p.add_argument("--edge-spp", type=int, default=16, metavar="N",
+                   help="at --spp 1, pixels on a coverage edge (their centre ray meets another "
+                   "mesh, or the background, than a neighbour's: silhouettes) are re-sampled "
+                   "with N strata (default 16; 1 = off). Counted in --stats as edge_pixels")
     p.add_argument("--chordal-tolerance", type=float, metavar="UV", default=None,
                    help="--method geometry: Bezier and periodic paths are tessellated to this "
                    "chordal tolerance in UV units (default: the render settings' "
@@ -65,7 +70,7 @@ def _run_render(args) -> int:
         resolution=tuple(args.res) if args.res else None, spp=args.spp, frame=args.frame,
         threads=args.threads, seed=args.seed, method=args.method, stats=args.stats,
         progress=sys.stderr.isatty(), effects=effects, adaptive=args.adaptive,
-        chordal_tolerance=args.chordal_tolerance)
+        chordal_tolerance=args.chordal_tolerance, edge_spp=args.edge_spp)
     outcome = render(req)
     st = outcome.stats
     print(f"furrow render: {', '.join(args.output)} ({st['resolution'][0]}x"

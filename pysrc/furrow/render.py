@@ -37,6 +37,7 @@ class RenderRequest:
     effects: dict = field(default_factory=dict)  # effect name -> on/off override
     adaptive: bool = False  # refine pixels whose first samples differ, up to spp
     chordal_tolerance: Optional[float] = None  # geometry method; None = render settings'
+    edge_spp: int = 16  # at spp 1: strata for pixels on coverage edges (1 = off)
 
 
 @dataclass
@@ -75,6 +76,8 @@ def render(req: RenderRequest) -> RenderOutcome:
         raise FurrowError("--chordal-tolerance must be > 0 (UV units)")
     if req.spp < 1:
         raise FurrowError("--spp must be at least 1")
+    if not 1 <= req.edge_spp <= 65536:
+        raise FurrowError("--edge-spp must be between 1 and 65536")
     _check_outputs(req.outputs)
     t0 = time.perf_counter()
     stage = open_stage(req.stage)
@@ -92,7 +95,8 @@ def render(req: RenderRequest) -> RenderOutcome:
     w, h = scene.resolution
     image, core_stats = _core.render(scene.core, w, h, spp=req.spp, seed=req.seed,
                                      threads=req.threads, progress=req.progress,
-                                     adaptive=req.adaptive, jitter=scene.jitter)
+                                     adaptive=req.adaptive, jitter=scene.jitter,
+                                     edge_spp=req.edge_spp)
     stats = {
         "render_seconds": core_stats["render_seconds"],
         "load_seconds": load_seconds,
@@ -105,6 +109,7 @@ def render(req: RenderRequest) -> RenderOutcome:
         "counters": core_stats["counters"],
         "memory_bytes": core_stats["memory_bytes"],
         "adaptive": req.adaptive,
+        "edge_spp": req.edge_spp if req.spp == 1 and not req.adaptive else None,
     }
     if req.method == "geometry":
         stats["geometry"] = {

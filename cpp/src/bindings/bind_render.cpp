@@ -18,6 +18,7 @@ py::dict countersDict(const RenderResult& r) {
   c["hits"] = r.counters.hits;
   c["shadow_rays"] = r.counters.shadowRays;
   c["refined_pixels"] = r.counters.refinedPixels;
+  c["edge_pixels"] = r.counters.edgePixels;
   c["footprints_shaded"] = g.footprints;
   c["footprints_with_grooves"] = g.footprintsWithGrooves;
   c["mean_grooves_per_footprint"] = withGrooves > 0 ? double(g.grooves) / withGrooves : 0.0;
@@ -49,10 +50,12 @@ void bindRender(py::module_& m) {
   m.def(
       "render",
       [](const Scene& scene, int width, int height, int spp, uint64_t seed, int threads,
-         bool progress, bool adaptive, double adaptiveContrast, bool jitter) {
+         bool progress, bool adaptive, double adaptiveContrast, bool jitter, int edgeSpp) {
         if (width <= 0 || height <= 0 || width > 65536 || height > 65536)
           throw py::value_error("resolution must be between 1 and 65536 pixels per side");
         if (spp <= 0 || spp > 65536) throw py::value_error("spp must be between 1 and 65536");
+        if (edgeSpp <= 0 || edgeSpp > 65536)
+          throw py::value_error("edge spp must be between 1 and 65536");
         RenderSettings s;
         s.width = width;
         s.height = height;
@@ -63,6 +66,7 @@ void bindRender(py::module_& m) {
         s.progress = progress;
         s.adaptive = adaptive;
         s.adaptiveContrast = adaptiveContrast;
+        s.edgeSpp = edgeSpp;
         RenderResult r;
         {
           py::gil_scoped_release release;
@@ -85,10 +89,11 @@ void bindRender(py::module_& m) {
       py::arg("scene"), py::arg("width"), py::arg("height"), py::arg("spp") = 1,
       py::arg("seed") = 0, py::arg("threads") = 0, py::arg("progress") = false,
       py::arg("adaptive") = false, py::arg("adaptive_contrast") = 0.05,
-      py::arg("jitter") = false,
+      py::arg("jitter") = false, py::arg("edge_spp") = 16,
       "Render; returns (rgba float32 array of shape (H, W, 4), stats dict). jitter: jitter "
       "samples within their strata (for point-sampled geometry; the groove kernel integrates "
-      "each stratum and samples its centre)");
+      "each stratum and samples its centre). edge_spp: at spp 1, pixels on a coverage edge "
+      "(their centre ray meets other geometry than a neighbour's) get this many strata; 1 = off");
   m.def(
       "write_image",
       [](const std::string& path, const FloatArray& rgba) {

@@ -30,8 +30,11 @@ struct TileContext {
   const RenderSettings& settings;
   PixelSampler sampler;       // the full spp
   PixelSampler firstPass;     // adaptive: the first, coarse pass
+  PixelSampler edgeSampler;   // coverage edges at spp 1
   EffectPlan plan;
 };
+
+constexpr int kMiss = -1;
 
 // Per-thread working memory: grown by the first footprints, then reused by
 // every sample of every tile the thread renders (no allocation per sample).
@@ -42,9 +45,10 @@ struct TileScratch {
   GrooveCounters grooveCounters;
 };
 
-// Radiance and coverage of one pixel sample at screen position (sx, sy) in pixels.
+// Radiance of one pixel sample at screen position (sx, sy) in pixels; geom:
+// the geometry it meets, kMiss for the background.
 Rgb traceSample(const TileContext& tc, const PixelSampler& sampler, double sx, double sy,
-                TileScratch& ts, bool& hit) {
+                TileScratch& ts, int& geom) {
   RenderCounters& c = ts.counters;
   const Scene& scene = tc.scene;
   const double W = tc.settings.width, H = tc.settings.height;
@@ -55,8 +59,8 @@ Rgb traceSample(const TileContext& tc, const PixelSampler& sampler, double sx, d
   RTCRayHit rh = toEmbree(ray);
   ++c.primaryRays;
   rtcIntersect1(tc.rtc, &ctx, &rh);
-  hit = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
-  if (!hit) return {};
+  geom = rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? kMiss : int(rh.hit.geomID);
+  if (geom == kMiss) return {};
   ++c.hits;
   SurfaceInteraction si = makeInteraction(scene, rh, ray.dir);
   computeDifferentials(si, scene.camera.generate((sx + h.x) / W, sy / H),
@@ -73,6 +77,7 @@ struct PixelValue {
   Rgb sum;
   int covered = 0;
   float minLum = INFINITY, maxLum = 0;
+  int firstGeom = kMiss;  // what the first sample met (the centre at spp 1)
 };
 
 // All samples of one sampler in one pixel (box filter).
@@ -82,8 +87,10 @@ PixelValue samplePixel(const TileContext& tc, const PixelSampler& sampler, int x
   PixelValue v;
   for (int i = 0; i < sampler.count(); ++i) {
     const Vec2d o = sampler.offset(i, rng);
-    bool hit = false;
-    const Rgb L = traceSample(tc, sampler, x + o.x, y + o.y, ts, hit);
+    int geom = kMiss;
+    const Rgb L = traceSample(tc, sampler, x + o.x, y + o.y, ts, geom);
+    const bool hit = geom != kMiss;
+    if (i == 0) v.firstGeom = geom;
     const float lum = 0.2126f * L.x + 0.7152f * L.y + 0.0722f * L.z;
     v.sum += L;
     v.covered += hit;
@@ -93,8 +100,40 @@ PixelValue samplePixel(const TileContext& tc, const PixelSampler& sampler, int x
   return v;
 }
 
+void writePixel(const RenderSettings& s, int x, int y, const PixelValue& v, int count,
+                float* rgba) {
+  const float inv = 1.0f / float(count);
+  float* px = rgba + (size_t(y) * size_t(s.width) + size_t(x)) * 4;
+  px[0] = v.sum.x * inv;
+  px[1] = v.sum.y * inv;
+  px[2] = v.sum.z * inv;
+  px[3] = float(v.covered) * inv;
+}
+
+// Coverage-edge antialiasing of one tile rendered at spp 1, once every
+// pixel's centre-ray geometry id is known (`centres`, the whole image): a
+// pixel that meets other geometry than one of its 8 neighbours is
+// re-sampled with the edge sampler. The decision depends on the pixel grid
+// only, never on the tiling or the threads.
+void refineCoverageEdges(const TileContext& tc, const std::vector<int>& centres, int x0, int x1,
+                         int y0, int y1, float* rgba, TileScratch& ts) {
+  const RenderSettings& s = tc.settings;
+  auto at = [&](int x, int y) { return centres[size_t(y) * size_t(s.width) + size_t(x)]; };
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x) {
+      bool edge = false;
+      for (int ny = std::max(0, y - 1); ny <= std::min(s.height - 1, y + 1) && !edge; ++ny)
+        for (int nx = std::max(0, x - 1); nx <= std::min(s.width - 1, x + 1) && !edge; ++nx)
+          edge = at(nx, ny) != at(x, y);
+      if (!edge) continue;
+      writePixel(s, x, y, samplePixel(tc, tc.edgeSampler, x, y, ts), tc.edgeSampler.count(), rgba);
+      ++ts.counters.edgePixels;
+    }
+}
+
+// centres: when not empty, receives each pixel's first-sample geometry id.
 void renderTile(const TileContext& tc, int x0, int x1, int y0, int y1, float* rgba,
-                TileScratch& ts) {
+                std::vector<int>& centres, TileScratch& ts) {
   const RenderSettings& s = tc.settings;
   for (int y = y0; y < y1; ++y)
     for (int x = x0; x < x1; ++x) {
@@ -109,13 +148,23 @@ void renderTile(const TileContext& tc, int x0, int x1, int y0, int y1, float* rg
           ++ts.counters.refinedPixels;
         }
       }
-      const float inv = 1.0f / float(used->count());
-      float* px = rgba + (size_t(y) * size_t(s.width) + size_t(x)) * 4;
-      px[0] = v.sum.x * inv;
-      px[1] = v.sum.y * inv;
-      px[2] = v.sum.z * inv;
-      px[3] = float(v.covered) * inv;
+      writePixel(s, x, y, v, used->count(), rgba);
+      if (!centres.empty()) centres[size_t(y) * size_t(s.width) + size_t(x)] = v.firstGeom;
     }
+}
+
+// Calls tile(x0, x1, y0, y1, scratch) for every tile, in parallel.
+template <class Tile>
+void forEachTile(const RenderSettings& s, tbb::enumerable_thread_specific<TileScratch>& scratch,
+                 Tile&& tile) {
+  const int tilesX = (s.width + kTile - 1) / kTile, tilesY = (s.height + kTile - 1) / kTile;
+  tbb::parallel_for(tbb::blocked_range2d<int>(0, tilesY, 1, 0, tilesX, 1),
+                    [&](const tbb::blocked_range2d<int>& r) {
+                      for (int ty = r.rows().begin(); ty < r.rows().end(); ++ty)
+                        for (int tx = r.cols().begin(); tx < r.cols().end(); ++tx)
+                          tile(tx * kTile, std::min(s.width, (tx + 1) * kTile), ty * kTile,
+                               std::min(s.height, (ty + 1) * kTile), scratch.local());
+                    });
 }
 
 }  // namespace
@@ -135,25 +184,27 @@ RenderResult render(const Scene& scene, const RenderSettings& settings) {
   const size_t lightCount = scene.distantLights.size() + scene.pointLights.size();
   TileContext tc{scene, accel.handle(), settings, PixelSampler(settings.spp, settings.jitter),
                  PixelSampler(std::min(settings.spp, 4), settings.jitter),
+                 PixelSampler(std::max(1, settings.edgeSpp), settings.jitter),
                  planEffects(scene.grooveSurfaces, lightCount, scene.grooveSettings)};
-  const int tilesX = (settings.width + kTile - 1) / kTile;
-  const int tilesY = (settings.height + kTile - 1) / kTile;
-  Progress progress(settings.progress, long(tilesX) * tilesY);
+  const bool edges = settings.spp == 1 && !settings.adaptive && tc.edgeSampler.count() > 1;
+  const long tiles = long((settings.width + kTile - 1) / kTile) *
+                     long((settings.height + kTile - 1) / kTile);
+  Progress progress(settings.progress, edges ? 2 * tiles : tiles);
   tbb::enumerable_thread_specific<TileScratch> scratch([lightCount] {
     TileScratch ts;
     ts.lights.resize(lightCount + 1);
     return ts;
   });
-  tbb::parallel_for(tbb::blocked_range2d<int>(0, tilesY, 1, 0, tilesX, 1),
-                    [&](const tbb::blocked_range2d<int>& r) {
-                      for (int ty = r.rows().begin(); ty < r.rows().end(); ++ty)
-                        for (int tx = r.cols().begin(); tx < r.cols().end(); ++tx) {
-                          renderTile(tc, tx * kTile, std::min(settings.width, (tx + 1) * kTile),
-                                     ty * kTile, std::min(settings.height, (ty + 1) * kTile),
-                                     out.rgba.data(), scratch.local());
-                          progress.tick();
-                        }
-                    });
+  std::vector<int> centres(edges ? size_t(settings.width) * size_t(settings.height) : 0, kMiss);
+  forEachTile(settings, scratch, [&](int x0, int x1, int y0, int y1, TileScratch& ts) {
+    renderTile(tc, x0, x1, y0, y1, out.rgba.data(), centres, ts);
+    progress.tick();
+  });
+  if (edges)  // a second pass: edges need the neighbours' centres, across tiles
+    forEachTile(settings, scratch, [&](int x0, int x1, int y0, int y1, TileScratch& ts) {
+      refineCoverageEdges(tc, centres, x0, x1, y0, y1, out.rgba.data(), ts);
+      progress.tick();
+    });
   out.renderSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // Sums of per-thread counters: the same totals whatever the scheduling.
   scratch.combine_each([&](const TileScratch& ts) {
@@ -161,6 +212,7 @@ RenderResult render(const Scene& scene, const RenderSettings& settings) {
     out.counters.hits += ts.counters.hits;
     out.counters.shadowRays += ts.counters.shadowRays;
     out.counters.refinedPixels += ts.counters.refinedPixels;
+    out.counters.edgePixels += ts.counters.edgePixels;
     out.grooveCounters.add(ts.grooveCounters);
   });
   out.effects = tc.plan;

@@ -21,6 +21,12 @@ struct RenderSettings {
   // `adaptiveContrast` ((max - min) / (max + min)) are re-sampled with spp.
   bool adaptive = false;
   double adaptiveContrast = 0.05;
+  // Coverage-edge antialiasing at spp = 1: a pixel whose centre ray meets a
+  // different mesh (or the background) than one of its 8 neighbours' is
+  // re-sampled with edgeSpp strata (1 = off). The per-footprint methods
+  // integrate a pixel only over the surface its centre hits; at silhouettes
+  // the pixel's coverage is fractional and needs samples.
+  int edgeSpp = 16;
 };
 
 struct RenderCounters {
@@ -28,6 +34,7 @@ struct RenderCounters {
   uint64_t hits = 0;
   uint64_t shadowRays = 0;
   uint64_t refinedPixels = 0;  // adaptive: pixels re-sampled at full spp
+  uint64_t edgePixels = 0;     // coverage edges re-sampled with edgeSpp
 };
 
 struct RenderResult {
