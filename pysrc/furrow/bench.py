@@ -75,10 +75,11 @@ def add_bench_parser(sub):
                    help="output folder (created; default ./bench-accuracy)")
     p.add_argument("--res", nargs=2, type=int, metavar=("W", "H"),
                    help="resolution (default: the stage's render settings, else 512x512)")
-    p.add_argument("--reference-spp", type=int, default=1024, metavar="N",
-                   help="samples per pixel of the geometry reference (default 1024)")
-    p.add_argument("--max-spp", type=int, default=256, metavar="N",
-                   help="largest geometry spp of the sweep (default 256)")
+    p.add_argument("--reference-spp", type=int, default=4096, metavar="N",
+                   help="samples per pixel of the geometry reference (default 4096, four "
+                   "times the sweep's largest)")
+    p.add_argument("--max-spp", type=int, default=1024, metavar="N",
+                   help="largest geometry spp of the sweep (default 1024)")
     p.add_argument("--reference-chordal-tolerance", type=float, default=1e-5, metavar="UV",
                    help="chordal tolerance of Bezier paths in the reference and the geometry "
                    "sweep (default 1e-5 UV units)")
@@ -155,10 +156,24 @@ def _translate(stage, method, camera, resolution, chordal_tolerance=None):
     return delegate, scene, time.perf_counter() - t0
 
 
+# Renders shorter than this are repeated (QUICK_REPEATS in all) and the
+# fastest counts: a 0.07 s render varies by ~20% from run to run, as much
+# as the settings being compared. Renders are deterministic, so the image
+# is the same each time.
+QUICK_SECONDS, QUICK_REPEATS = 1.0, 3
+
+
 def _render(core, scene, spp, seed, threads, adaptive=False):
     w, h = scene.resolution
-    return core.render(scene.core, w, h, spp=spp, seed=seed, threads=threads,
-                       adaptive=adaptive, jitter=scene.jitter)
+
+    def once():
+        return core.render(scene.core, w, h, spp=spp, seed=seed, threads=threads,
+                           adaptive=adaptive, jitter=scene.jitter)
+    image, stats = once()
+    if stats["render_seconds"] < QUICK_SECONDS:
+        stats["render_seconds"] = min([stats["render_seconds"]] + [
+            once()[1]["render_seconds"] for _ in range(QUICK_REPEATS - 1)])
+    return image, stats
 
 
 def _memory(stats, method):
@@ -184,7 +199,7 @@ def _has_bezier(stage):
                for p in stage.Traverse())
 
 
-def run_accuracy(stage_path, out_dir, resolution=None, reference_spp=1024, max_spp=256,
+def run_accuracy(stage_path, out_dir, resolution=None, reference_spp=4096, max_spp=1024,
                  threads=0, camera=None, progress=False, log=print,
                  reference_tolerance=1e-5):
     from . import _core
