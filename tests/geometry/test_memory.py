@@ -12,14 +12,14 @@ from furrow.render import RenderRequest, render
 FIG14 = pathlib.Path(__file__).resolve().parents[2] / "stages" / "fig14.usda"
 
 
-def _total(method, tmp_path):
+def _memory_bytes(method, tmp_path):
     out = render(RenderRequest(stage=str(FIG14), outputs=[str(tmp_path / f"{method}.exr")],
                                resolution=(16, 9), method=method, threads=1))
     return out.stats["memory_bytes"]
 
 
 def test_fig14_memory_gain_is_at_least_40x(tmp_path):
-    grooves, geometry = _total("grooves", tmp_path), _total("geometry", tmp_path)
+    grooves, geometry = _memory_bytes("grooves", tmp_path), _memory_bytes("geometry", tmp_path)
     assert grooves["grooves"] > 0 and geometry["grooves"] == 0
     gain = sum(geometry.values()) / sum(grooves.values())
     assert gain >= 40, (grooves, geometry)
