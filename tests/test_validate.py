@@ -19,7 +19,7 @@ from typing import Callable, Optional
 import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
-from pxr import Sdf, Usd, UsdGeom, UsdShade, UsdValidation, Vt
+from pxr import Gf, Sdf, Usd, UsdGeom, UsdLux, UsdShade, UsdValidation, Vt
 
 import furrow
 import stagekit
@@ -154,6 +154,33 @@ def apply_to_xform(api, with_st=False):
     return plant
 
 
+def camera(name, value=None, transform=None):
+    """Plant a camera with attribute `name` = value (and an xformOp:transform)."""
+    def plant(stage):
+        cam = UsdGeom.Camera.Define(stage, "/Cam")
+        if name:
+            cam.GetPrim().GetAttribute(name).Set(value)
+        if transform is not None:
+            cam.AddTransformOp().Set(transform)
+    return plant
+
+
+def light(kind, name, value, time=None):
+    """Plant a UsdLux light of `kind` with attribute `name` = value (at `time`)."""
+    def plant(stage):
+        prim = getattr(UsdLux, kind).Define(stage, "/Light").GetPrim()
+        attr = prim.GetAttribute(name)
+        attr.Set(value) if time is None else attr.Set(value, time)
+    return plant
+
+
+def xform_op(value, time=None):
+    def plant(stage):
+        op = UsdGeom.Xform.Define(stage, "/Other").AddTranslateOp()
+        op.Set(value) if time is None else op.Set(value, time)
+    return plant
+
+
 P, S, M, R = "/Profiles/V", "/Sets/S", "/Plane", "/Render/Settings"
 BEZIER, PERIODIC_BEZIER = ("bezier", "nonperiodic"), ("bezier", "periodic")
 
@@ -222,6 +249,41 @@ DEFECTS = [
            attr(R, "groove:maxOversampling", 0)),
     Defect("furrow:ChordalTolerance", R, "groove:chordalTolerance",
            attr(R, "groove:chordalTolerance", -0.001)),
+    Defect("furrow:GridResolution", M, "groove:gridResolution",
+           attr(M, "groove:gridResolution", Gf.Vec2i(100000, 100000))),
+    Defect("furrow:GridResolution", M, "groove:gridResolution",
+           attr(M, "groove:gridResolution", Gf.Vec2i(-1, 4))),
+    Defect("furrow:RenderSettingsResolution", R, "resolution",
+           attr(R, "resolution", Gf.Vec2i(0, 10))),
+    Defect("furrow:CameraValues", "/Cam", "focalLength", camera("focalLength", NAN)),
+    Defect("furrow:CameraValues", "/Cam", "focalLength", camera("focalLength", INF)),
+    Defect("furrow:CameraValues", "/Cam", "horizontalAperture",
+           camera("horizontalAperture", 0.0)),
+    Defect("furrow:CameraValues", "/Cam", "verticalApertureOffset",
+           camera("verticalApertureOffset", NAN)),
+    Defect("furrow:CameraValues", "/Cam", "clippingRange",
+           camera("clippingRange", Gf.Vec2f(100, 1))),
+    Defect("furrow:CameraValues", "/Cam", "clippingRange",
+           camera("clippingRange", Gf.Vec2f(NAN, 1))),
+    Defect("furrow:CameraValues", "/Cam", None, camera(None, transform=Gf.Matrix4d(0))),
+    Defect("furrow:LightValues", "/Light", "inputs:intensity",
+           light("DistantLight", "inputs:intensity", NAN)),
+    Defect("furrow:LightValues", "/Light", "inputs:intensity",
+           light("SphereLight", "inputs:intensity", -1.0, time=3)),
+    Defect("furrow:LightValues", "/Light", "inputs:exposure",
+           light("DistantLight", "inputs:exposure", INF)),
+    Defect("furrow:LightValues", "/Light", "inputs:intensity",
+           light("DistantLight", "inputs:exposure", 127.0)),
+    Defect("furrow:LightValues", "/Light", "inputs:color",
+           light("SphereLight", "inputs:color", Gf.Vec3f(1, -1, 1))),
+    Defect("furrow:LightValues", "/Light", "inputs:angle",
+           light("DistantLight", "inputs:angle", 400.0)),
+    Defect("furrow:LightValues", "/Light", "inputs:radius",
+           light("SphereLight", "inputs:radius", NAN)),
+    Defect("furrow:FiniteTransform", "/Other", "xformOp:translate",
+           xform_op(Gf.Vec3d(0, NAN, 0))),
+    Defect("furrow:FiniteTransform", "/Other", "xformOp:translate",
+           xform_op(Gf.Vec3d(INF, 0, 0), time=2)),
 ]
 
 

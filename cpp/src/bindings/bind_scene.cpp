@@ -4,6 +4,7 @@
 
 #include "bindings/bindings.h"
 #include "scene/scene.h"
+#include "scene/scene_checks.h"
 
 namespace py = pybind11;
 
@@ -87,16 +88,21 @@ void bindScene(py::module_& m) {
       .def("add_distant_light",
            [](Scene& s, const std::vector<double>& toLight, const std::vector<double>& irradiance,
               float diffuse, float specular) {
-             s.distantLights.push_back({normalize(vec3(toLight, "to_light")),
-                                        rgb(irradiance, "irradiance"), diffuse, specular});
+             const Vec3d dir = vec3(toLight, "to_light");
+             const Rgb e = rgb(irradiance, "irradiance");
+             if (const char* err = lightError(dir, e, diffuse, specular)) throw py::value_error(err);
+             if (!(length(dir) > 0)) throw py::value_error("to_light: zero direction");
+             s.distantLights.push_back({normalize(dir), e, diffuse, specular});
            },
            py::arg("to_light"), py::arg("irradiance"), py::arg("diffuse") = 1.0f,
            py::arg("specular") = 1.0f)
       .def("add_point_light",
            [](Scene& s, const std::vector<double>& position, const std::vector<double>& intensity,
               float diffuse, float specular) {
-             s.pointLights.push_back({vec3(position, "position"), rgb(intensity, "intensity"),
-                                      diffuse, specular});
+             const Vec3d p = vec3(position, "position");
+             const Rgb e = rgb(intensity, "intensity");
+             if (const char* err = lightError(p, e, diffuse, specular)) throw py::value_error(err);
+             s.pointLights.push_back({p, e, diffuse, specular});
            },
            py::arg("position"), py::arg("intensity"), py::arg("diffuse") = 1.0f,
            py::arg("specular") = 1.0f)
@@ -105,7 +111,7 @@ void bindScene(py::module_& m) {
               const std::vector<double>& window, double clipNear, double clipFar) {
              if (camToWorld.size() != 4 || window.size() != 4)
                throw py::value_error("set_camera: expected a 4x4 matrix and 4 window values");
-             Camera& c = s.camera;
+             Camera c;
              for (int i = 0; i < 4; ++i) {
                if (camToWorld[size_t(i)].size() != 4) throw py::value_error("set_camera: 4x4");
                for (int j = 0; j < 4; ++j) c.camToWorld.m[i][j] = camToWorld[size_t(i)][size_t(j)];
@@ -114,6 +120,8 @@ void bindScene(py::module_& m) {
              c.left = window[0]; c.right = window[1]; c.bottom = window[2]; c.top = window[3];
              c.clipNear = clipNear;
              c.clipFar = clipFar;
+             if (const char* err = cameraError(c)) throw py::value_error(err);
+             s.camera = c;
            },
            py::arg("cam_to_world"), py::arg("orthographic"), py::arg("window"),
            py::arg("near"), py::arg("far"),

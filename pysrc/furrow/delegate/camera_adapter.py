@@ -11,6 +11,8 @@ from dataclasses import dataclass
 
 from pxr import Gf, UsdGeom
 
+from ..validation.scene_checks import camera_findings, refuse
+
 
 @dataclass
 class CameraData:
@@ -35,6 +37,8 @@ def conform_window(window: Gf.Range2d, aspect: float) -> Gf.Range2d:
 
 
 def translate_camera(camera: UsdGeom.Camera, time, width: int, height: int) -> CameraData:
+    """Raises FurrowError for values outside furrow:CameraValues' ranges at `time`."""
+    refuse(camera.GetPrim(), camera_findings(camera.GetPrim(), [time]))
     gf_cam = camera.GetCamera(time)
     frustum = gf_cam.frustum
     frustum.SetWindow(conform_window(frustum.GetWindow(), width / height))

@@ -16,22 +16,23 @@ Conventions (docs/conventions.md):
 """
 import math
 
-import numpy as np
 from pxr import Gf, UsdLux
+
+from ..validation.scene_checks import light_emission, light_findings, refuse
 
 
 def _emission(light: UsdLux.LightAPI, time):
-    color = np.array(light.GetColorAttr().Get(time) or (1, 1, 1), dtype=np.float64)
-    intensity = light.GetIntensityAttr().Get(time)
-    exposure = light.GetExposureAttr().Get(time)
-    lum = (1.0 if intensity is None else intensity) * 2.0 ** (exposure or 0.0) * color
+    """Raises FurrowError for values outside furrow:LightValues' ranges."""
+    refuse(light.GetPrim(), light_findings(light.GetPrim(), [time]))
+    lum = light_emission(light, time)
     diffuse = light.GetDiffuseAttr().Get(time)
     specular = light.GetSpecularAttr().Get(time)
     normalize = bool(light.GetNormalizeAttr().Get(time))
     return lum, (1.0 if diffuse is None else diffuse), (1.0 if specular is None else specular), normalize
 
 
-def add_distant_light(core_scene, prim, time, xform_cache):
+# Each adapter adds one light to the core scene and returns whether it emits.
+def add_distant_light(core_scene, prim, time, xform_cache) -> bool:
     light = UsdLux.DistantLight(prim)
     lum, kd, ks, normalize = _emission(UsdLux.LightAPI(prim), time)
     angle = light.GetAngleAttr().Get(time) or 0.0
@@ -40,9 +41,10 @@ def add_distant_light(core_scene, prim, time, xform_cache):
     m = xform_cache.GetLocalToWorldTransform(prim)
     to_light = m.TransformDir(Gf.Vec3d(0, 0, 1)).GetNormalized()
     core_scene.add_distant_light(list(to_light), list(lum), kd, ks)
+    return _emits(lum, kd, ks)
 
 
-def add_sphere_light(core_scene, prim, time, xform_cache):
+def add_sphere_light(core_scene, prim, time, xform_cache) -> bool:
     light = UsdLux.SphereLight(prim)
     lum, kd, ks, normalize = _emission(UsdLux.LightAPI(prim), time)
     m = xform_cache.GetLocalToWorldTransform(prim)
@@ -53,6 +55,12 @@ def add_sphere_light(core_scene, prim, time, xform_cache):
         lum = lum / 4 if normalize else lum * math.pi * radius * radius
     position = m.Transform(Gf.Vec3d(0, 0, 0))
     core_scene.add_point_light(list(position), list(lum), kd, ks)
+    return _emits(lum, kd, ks)
+
+
+def _emits(lum, kd, ks) -> bool:
+    """Whether a light can brighten any surface (for the black-image warning)."""
+    return bool(lum.max() > 0 and max(kd, ks) > 0)
 
 
 ADAPTERS = {"DistantLight": add_distant_light, "SphereLight": add_sphere_light}

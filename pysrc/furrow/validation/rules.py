@@ -17,6 +17,7 @@ from ..delegate.render_settings_adapter import EFFECTS
 from .checks import (array_length, bad_targets, index_range, name_entries,
                      non_finite, plural, read_array, show, target_count)
 from .finding import Finding
+from . import scene_checks
 
 PREFIX = "furrow:"
 
@@ -281,6 +282,12 @@ def lower_bound(name: str, bound: float,
     return check
 
 
+def at_stage_times(check, attrs=()) -> Callable[[Usd.Prim], list[Finding]]:
+    """A scene check (scene_checks.py) at the default time and every authored
+    time sample of `attrs` and of the prim's xformOps."""
+    return lambda prim: check(prim, scene_checks.stage_times(prim, attrs))
+
+
 PROFILE, SET = ("GrooveProfile",), ("GrooveSet",)
 SURFACE, RENDER = ("GrooveSurfaceAPI",), ("GrooveRenderSettingsAPI",)
 
@@ -367,6 +374,33 @@ RULES = (
          "groove:chordalTolerance is finite and > 0.",
          "set groove:chordalTolerance > 0 (default 0.001)",
          lower_bound("groove:chordalTolerance", 0, strict=True)),
+    Rule("GridResolution", SURFACE, "OutOfRange",
+         "groove:gridResolution has both counts in [0, 65536] (0 = automatic).",
+         "set groove:gridResolution to (0, 0) (automatic) or counts <= 65536",
+         at_stage_times(scene_checks.grid_findings, ("groove:gridResolution",))),
+    # What the renderer reads besides groove data (docs/input-contract.md).
+    Rule("CameraValues", ("Camera",), "OutOfRange",
+         "A camera's focalLength and apertures are finite and > 0, its aperture offsets "
+         "finite, its clippingRange finite with 0 <= near < far and its world transform "
+         "invertible, at every authored time.",
+         "author finite values in the allowed range (see the message)",
+         at_stage_times(scene_checks.camera_findings, scene_checks.CAMERA_ATTRS)),
+    Rule("LightValues", ("DistantLight", "SphereLight"), "OutOfRange",
+         "A light's intensity, diffuse and specular are finite and >= 0, exposure in "
+         "[-128, 128], color components finite and >= 0 with intensity * 2^exposure * color "
+         "within float range, a DistantLight's angle in [0, 180] degrees, a SphereLight's "
+         "radius >= 0, and its world transform invertible, at every authored time.",
+         "author finite values in the allowed range (see the message)",
+         at_stage_times(scene_checks.light_findings, scene_checks.LIGHT_ATTRS)),
+    Rule("FiniteTransform", ("Xformable",), "NonFiniteTransform",
+         "Every xformOp of a prim holds finite values at every authored time, and so does "
+         "their product.",
+         "replace NaN and infinite xformOp values with finite numbers",
+         at_stage_times(scene_checks.local_transform_findings)),
+    Rule("RenderSettingsResolution", ("RenderSettings",), "OutOfRange",
+         "A RenderSettings resolution has both sides in [1, 65536] pixels.",
+         "set resolution to (width, height) with 1 <= each <= 65536",
+         at_stage_times(scene_checks.resolution_findings, ("resolution",))),
 )
 
 RULES_BY_ID = {rule.id: rule for rule in RULES}

@@ -1,0 +1,219 @@
+"""Range checks of what the renderer reads besides groove data: cameras,
+lights, transforms and render settings (docs/input-contract.md).
+
+Each check takes the times to read at. The validators (rules.py) check the
+default value and every authored time sample; the scene delegate checks
+the one time it renders, so `furrow validate` and `furrow render` apply
+the same ranges. Messages follow one form: "is VALUE (at time T); allowed
+RANGE".
+"""
+import math
+
+import numpy as np
+from pxr import Usd, UsdGeom, UsdLux
+
+from ..contract import MAX_PIXELS_PER_SIDE, range_text
+from ..errors import FurrowError
+from .checks import show
+from .finding import Finding
+
+INF = math.inf
+FLOAT_MAX = float(np.finfo(np.float32).max)  # the core stores radiance as float
+
+
+def _at(time) -> str:
+    if time.IsDefault():
+        return ""
+    return " at the earliest time" if time.IsEarliestTime() else f" at time {time.GetValue():g}"
+
+
+def refuse(prim: Usd.Prim, findings: list) -> None:
+    """Raise the first finding as a FurrowError naming the prim (the render's
+    check at its own time; the file is added by the caller)."""
+    if findings:
+        raise FurrowError(findings[0].message, prim=str(prim.GetPath()),
+                          prop=findings[0].property)
+
+
+def stage_times(prim: Usd.Prim, attr_names) -> list:
+    """Default time plus every time sample of the named attributes and of
+    the prim's own xformOps: where the prim's values can change."""
+    times = set()
+    attrs = [prim.GetAttribute(n) for n in attr_names]
+    attrs += UsdGeom.Xformable(prim).GetOrderedXformOps() if prim.IsA(UsdGeom.Xformable) else []
+    for attr in attrs:
+        if attr:
+            times.update(attr.GetTimeSamples())
+    return [Usd.TimeCode.Default()] + [Usd.TimeCode(t) for t in sorted(times)]
+
+
+def _scalar(prim, name, times, lo, hi, lo_open=False) -> list:
+    """A finding when attribute `name` is non-finite or outside [lo, hi]
+    ((lo, hi] if lo_open) at one of `times` (the first such time)."""
+    attr = prim.GetAttribute(name)
+    if not attr:
+        return []
+    for time in times:
+        value = attr.Get(time)
+        if value is None:
+            continue
+        value = float(value)
+        inside = (value > lo if lo_open else value >= lo) and value <= hi
+        if not (math.isfinite(value) and inside):
+            return [Finding(name, f"is {show(value)}{_at(time)}; allowed range "
+                                  f"{range_text(lo, hi, lo_open)}")]
+    return []
+
+
+def _components(prim, name, times, lo, hi) -> list:
+    """As _scalar for every component of a vector attribute (color, range)."""
+    attr = prim.GetAttribute(name)
+    if not attr:
+        return []
+    for time in times:
+        value = attr.Get(time)
+        if value is None:
+            continue
+        v = np.asarray(value, np.float64).reshape(-1)
+        if not (np.isfinite(v).all() and (v >= lo).all() and (v <= hi).all()):
+            return [Finding(name, f"is {show(v)}{_at(time)}; allowed: every component in "
+                                  f"{range_text(lo, hi)}")]
+    return []
+
+
+def _finite_matrix(m) -> bool:
+    return bool(np.isfinite(np.array(m, np.float64)).all())
+
+
+def local_transform_findings(prim: Usd.Prim, times) -> list:
+    """Every xformOp of the prim holds finite values, and so does their product."""
+    xf = UsdGeom.Xformable(prim)
+    for op in xf.GetOrderedXformOps():
+        for time in times:
+            value = op.Get(time)
+            if value is not None and not np.isfinite(np.asarray(value, np.float64)).all():
+                return [Finding(op.GetName(), f"is {show(np.asarray(value, np.float64))}"
+                                              f"{_at(time)}; allowed: finite values")]
+    for time in times:
+        if not _finite_matrix(xf.GetLocalTransformation(time)):
+            return [Finding("xformOpOrder", f"the ops compose to a non-finite transform"
+                                            f"{_at(time)}; allowed: finite values")]
+    return []
+
+
+def world_transform_findings(prim: Usd.Prim, times) -> list:
+    """The prim's world transform is finite and invertible (a camera or a
+    light needs a frame). A non-finite op is reported on the prim that has
+    it (local_transform_findings), so only an overflowing product of finite
+    transforms is reported here."""
+    xf = UsdGeom.Xformable(prim)
+    for time in times:
+        m = np.array(xf.ComputeLocalToWorldTransform(time), np.float64)
+        if not np.isfinite(m).all():
+            chain = [p for p in _self_and_ancestors(prim) if p.IsA(UsdGeom.Xformable)]
+            if all(_finite_matrix(UsdGeom.Xformable(p).GetLocalTransformation(time))
+                   for p in chain):
+                return [Finding(None, f"the world transform{_at(time)} overflows to "
+                                      "non-finite values; allowed: finite values")]
+            return []
+        det = float(np.linalg.det(m[:3, :3]))
+        if not (math.isfinite(det) and det != 0):
+            return [Finding(None, f"the world transform{_at(time)} is singular (determinant "
+                                  f"{show(det)}); allowed: an invertible transform")]
+    return []
+
+
+def _self_and_ancestors(prim):
+    while prim and not prim.IsPseudoRoot():
+        yield prim
+        prim = prim.GetParent()
+
+
+# --- cameras ---------------------------------------------------------------
+
+CAMERA_ATTRS = ("focalLength", "horizontalAperture", "verticalAperture",
+                "horizontalApertureOffset", "verticalApertureOffset", "clippingRange")
+
+
+def camera_findings(prim: Usd.Prim, times) -> list:
+    """focalLength and apertures finite and > 0, offsets finite, clippingRange
+    finite with 0 <= near < far, an invertible world transform."""
+    findings = (_scalar(prim, "focalLength", times, 0, INF, lo_open=True)
+                + _scalar(prim, "horizontalAperture", times, 0, INF, lo_open=True)
+                + _scalar(prim, "verticalAperture", times, 0, INF, lo_open=True)
+                + _scalar(prim, "horizontalApertureOffset", times, -INF, INF)
+                + _scalar(prim, "verticalApertureOffset", times, -INF, INF))
+    clip = prim.GetAttribute("clippingRange")
+    for time in times if clip else ():
+        value = clip.Get(time)
+        if value is None:
+            continue
+        near, far = float(value[0]), float(value[1])
+        if not (math.isfinite(near) and math.isfinite(far) and 0 <= near < far):
+            findings.append(Finding("clippingRange", f"is ({show(near)}, {show(far)})"
+                                                     f"{_at(time)}; allowed: finite "
+                                                     "0 <= near < far"))
+            break
+    return findings + world_transform_findings(prim, times)
+
+
+# --- lights ----------------------------------------------------------------
+
+LIGHT_ATTRS = ("inputs:intensity", "inputs:exposure", "inputs:color", "inputs:diffuse",
+               "inputs:specular", "inputs:angle", "inputs:radius")
+# 2^128 is already beyond float: no finite emission needs a larger exposure.
+EXPOSURE_RANGE = (-128.0, 128.0)
+
+
+def light_findings(prim: Usd.Prim, times) -> list:
+    """intensity, diffuse, specular finite and >= 0, exposure in [-128, 128],
+    color components finite and >= 0, their emission intensity * 2^exposure *
+    color within float range, DistantLight angle in [0, 180] degrees,
+    SphereLight radius >= 0, an invertible world transform."""
+    findings = (_scalar(prim, "inputs:intensity", times, 0, INF)
+                + _scalar(prim, "inputs:exposure", times, *EXPOSURE_RANGE)
+                + _components(prim, "inputs:color", times, 0, INF)
+                + _scalar(prim, "inputs:diffuse", times, 0, INF)
+                + _scalar(prim, "inputs:specular", times, 0, INF))
+    if prim.IsA(UsdLux.DistantLight):
+        findings += _scalar(prim, "inputs:angle", times, 0, 180)
+    if prim.IsA(UsdLux.SphereLight):
+        findings += _scalar(prim, "inputs:radius", times, 0, INF)
+    if not findings:
+        findings = _emission_range(prim, times)
+    return findings + world_transform_findings(prim, times)
+
+
+def light_emission(light: UsdLux.LightAPI, time) -> np.ndarray:
+    """intensity * 2^exposure * color, with UsdLux's fallbacks (in float64)."""
+    color = light.GetColorAttr().Get(time)
+    intensity = light.GetIntensityAttr().Get(time)
+    exposure = light.GetExposureAttr().Get(time)
+    return ((1.0 if intensity is None else float(intensity)) * 2.0 ** float(exposure or 0.0)
+            * np.array((1, 1, 1) if color is None else color, np.float64))
+
+
+def _emission_range(prim, times) -> list:
+    light = UsdLux.LightAPI(prim)
+    for time in times:
+        peak = float(light_emission(light, time).max())
+        if peak > FLOAT_MAX:
+            return [Finding("inputs:intensity", f"intensity * 2^exposure * color = {show(peak)}"
+                                                f"{_at(time)}; allowed: at most "
+                                                f"{show(FLOAT_MAX)} (float range)")]
+    return []
+
+
+# --- render settings, groove grid --------------------------------------------
+
+def resolution_findings(prim: Usd.Prim, times) -> list:
+    """UsdRenderSettings resolution: both sides in [1, 65536] pixels."""
+    return _components(prim, "resolution", times, 1, MAX_PIXELS_PER_SIDE)
+
+
+MAX_GRID_PER_SIDE = 65536  # cells; the memory budget (resources.py) bounds the product
+
+
+def grid_findings(prim: Usd.Prim, times) -> list:
+    """groove:gridResolution: both in [0, 65536] cells (0 = automatic)."""
+    return _components(prim, "groove:gridResolution", times, 0, MAX_GRID_PER_SIDE)
