@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .errors import FurrowError
+from .outputs import publish_image
 
 GEOMETRY_SPP = (1, 4, 16, 64, 256, 1024)
 GROOVES_SPP = (1, 4, 16)
@@ -279,8 +280,8 @@ def run_accuracy(stage_path, out_dir, resolution=None, reference_spp=4096, max_s
     bench_seconds = time.perf_counter() - t_start
 
     w, h = g_scene.resolution
-    _core.write_image(str(out / "reference.png"), reference)
-    _core.write_image(str(out / "grooves.png"), first_grooves)
+    publish_image(out / "reference.png", reference)
+    publish_image(out / "grooves.png", first_grooves)
     summary = _summary(runs, configs[0][0], ref_stats)
     summary.update(stage=str(stage_path), resolution=(w, h), reference_spp=reference_spp,
                    triangles=triangles, chordal_tolerance=chordal, bench_seconds=bench_seconds,
@@ -423,14 +424,13 @@ def _write_md(path, runs, s):
 
 
 def _write_png(path, runs, s):
-    from . import _core
     from .bench_plot import loglog_plot
     labels = list(dict.fromkeys(r.label for r in runs))
     series = [(label, [(r.render_seconds, r.rel_rmse) for r in runs if r.label == label])
               for label in labels]
     title = f"{pathlib.Path(s['stage']).name} {s['resolution'][0]}x{s['resolution'][1]}"
     img = loglog_plot(series, "render seconds", "relative RMSE", title)
-    _core.write_image(str(path), img)
+    publish_image(path, img)
 
 
 def _run_accuracy(args) -> int:

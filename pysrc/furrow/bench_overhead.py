@@ -16,7 +16,8 @@ from pxr import Usd
 from . import _core
 from .delegate import SceneDelegate
 from .errors import FurrowError
-from .stage_io import open_stage, write_json_atomic
+from .outputs import publish_json
+from .stage_io import open_stage
 
 
 def _without_grooves(stage: Usd.Stage) -> int:
@@ -99,5 +100,5 @@ def _run_overhead(args) -> int:
           f"  Embree primary rays (no shading) {r['embree_primary_rays_per_second'] / 1e6:.1f} M/s"
           f"\n  groove kernel {r['kernel_footprints_per_second'] / 1e6:.2f} M footprints/s")
     if args.json:
-        write_json_atomic(args.json, r)
+        publish_json(args.json, r)
     return 0

@@ -1,9 +1,13 @@
 """The furrow command line: render, validate, author (in the spirit of
 usdrecord / husk). Every error is one line on stderr and an exit code:
-0 success, 1 invalid data or arguments, 2 a file that cannot be read."""
+0 success, 1 invalid data or arguments, 2 a file that cannot be read or
+written, 130 / 143 interrupted by SIGINT / SIGTERM (docs/input-contract.md)."""
 import argparse
+import math
 import sys
 
+from .contract import (EXIT_CODES_HELP, MAX_PIXELS_PER_SIDE, MAX_SEED, MAX_SPP, MAX_THREADS,
+                       integer, real)
 from .errors import EXIT_INVALID, FurrowError
 
 _RENDER_HELP = """\
@@ -14,8 +18,14 @@ else the first UsdGeomCamera and 512x512. --spp 1 traces one ray through
 the pixel centre whose footprint is the whole pixel (pixels on silhouettes
 get --edge-spp strata); larger counts are stratified over the pixel (box
 filter). Outputs: .exr is linear 32-bit
-float RGBA, .png an sRGB 8-bit preview; every file is written to a
-temporary name and renamed when complete."""
+float RGBA, .png an sRGB 8-bit preview. Outputs are checked before any
+work (extension, folder, permission); all of them (images and --stats) are
+written to hidden temporaries in their folders and renamed into place
+together when complete, or not at all. Memory is estimated before it is
+allocated and refused above FURROW_MAX_MEMORY (default: half the physical
+memory).
+
+""" + EXIT_CODES_HELP
 
 
 def _add_render_parser(sub):
@@ -27,12 +37,17 @@ def _add_render_parser(sub):
                    help="output image (.exr or .png); repeat for several formats")
     p.add_argument("--camera", metavar="PRIM_PATH", help="camera prim (default: settings, "
                    "else the first camera)")
-    p.add_argument("--res", nargs=2, type=int, metavar=("W", "H"), help="resolution in pixels")
-    p.add_argument("--spp", type=int, default=1, help="samples per pixel (default 1)")
-    p.add_argument("--frame", type=float, metavar="TIME",
-                   help="time code to render (default: the stage's earliest time)")
-    p.add_argument("--threads", type=int, default=0, help="worker threads (default: all cores)")
-    p.add_argument("--seed", type=int, default=0, help="random seed (default 0); renders are "
+    p.add_argument("--res", nargs=2, type=integer(1, MAX_PIXELS_PER_SIDE), metavar=("W", "H"),
+                   help=f"resolution in pixels, 1 to {MAX_PIXELS_PER_SIDE} per side")
+    p.add_argument("--spp", type=integer(1, MAX_SPP), default=1,
+                   help=f"samples per pixel, 1 to {MAX_SPP} (default 1)")
+    p.add_argument("--frame", type=real(), metavar="TIME",
+                   help="time code to render, a finite number (default: the stage's earliest "
+                   "time)")
+    p.add_argument("--threads", type=integer(0, MAX_THREADS), default=0,
+                   help=f"worker threads, 0 to {MAX_THREADS} (default 0: all cores)")
+    p.add_argument("--seed", type=integer(0, MAX_SEED), default=0,
+                   help="random seed, 0 to 2^64-1 (default 0); renders are "
                    "identical for a given seed whatever the thread count")
     p.add_argument("--method", choices=["grooves", "geometry"], default="grooves",
                    help="grooves: the paper's per-footprint algorithm (default); geometry: "
@@ -40,16 +55,18 @@ def _add_render_parser(sub):
     p.add_argument("--adaptive", action="store_true",
                    help="the paper's baseline: refine pixels whose samples differ, up to --spp "
                    "(a first pass of at most 4 samples; pixels above 5%% contrast get all)")
-    p.add_argument("--edge-spp", type=int, default=16, metavar="N",
+    p.add_argument("--edge-spp", type=integer(1, MAX_SPP), default=16, metavar="N",
                    help="at --spp 1, pixels on a coverage edge (their centre ray meets another "
                    "mesh, or the background, than a neighbour's: silhouettes) are re-sampled "
                    "with N strata (default 16; 1 = off). Counted in --stats as edge_pixels")
-    p.add_argument("--chordal-tolerance", type=float, metavar="UV", default=None,
+    p.add_argument("--chordal-tolerance", type=real(0, math.inf, lo_open=True), metavar="UV",
+                   default=None,
                    help="--method geometry: Bezier and periodic paths are tessellated to this "
                    "chordal tolerance in UV units (default: the render settings' "
                    "groove:chordalTolerance, else 1e-3); reported in --stats")
     p.add_argument("--stats", metavar="FILE.json", help="write render statistics as JSON: "
-                   "timings, the effects simulated and why, work counters, memory")
+                   "timings, the effects simulated and why, work counters, memory (measured "
+                   "and estimated), warnings")
     p.add_argument("--effects", metavar="LIST", default="",
                    help="override the render settings' groove effects, e.g. "
                    "'masking=off,shadowing=off'; effects: masking, shadowing, peaks, "
@@ -73,6 +90,8 @@ def _run_render(args) -> int:
         chordal_tolerance=args.chordal_tolerance, edge_spp=args.edge_spp)
     outcome = render(req)
     st = outcome.stats
+    for warning in st["warnings"]:
+        print(f"furrow render: warning: {warning}", file=sys.stderr)
     print(f"furrow render: {', '.join(args.output)} ({st['resolution'][0]}x"
           f"{st['resolution'][1]}, {st['spp']} spp, {st['render_seconds']:.3f} s)",
           file=sys.stderr)
@@ -84,8 +103,7 @@ class _Parser(argparse.ArgumentParser):
     which furrow reserves for unreadable files)."""
 
     def error(self, message):
-        self.print_usage(sys.stderr)
-        print(f"{self.prog}: error: {message}", file=sys.stderr)
+        print(f"{self.prog}: error: {message} (see {self.prog} --help)", file=sys.stderr)
         sys.exit(EXIT_INVALID)
 
 
@@ -106,16 +124,26 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
+    from .interrupts import Interrupted, raise_on_signals
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
-        return args.func(args)
+        with raise_on_signals():
+            return args.func(args)
     except FurrowError as e:
         print(f"furrow {args.command}: error: {e}", file=sys.stderr)
         return e.exit_code
+    except Interrupted as e:
+        print(f"furrow {args.command}: interrupted ({e}); no output written", file=sys.stderr)
+        return e.exit_code
     except KeyboardInterrupt:
-        print(f"furrow {args.command}: interrupted", file=sys.stderr)
+        print(f"furrow {args.command}: interrupted (SIGINT); no output written", file=sys.stderr)
         return 130
+    except MemoryError:
+        print(f"furrow {args.command}: error: out of memory (lower the resolution or the data "
+              "size, or lower FURROW_MAX_MEMORY so that the estimate refuses it)",
+              file=sys.stderr)
+        return EXIT_INVALID
     except (ValueError, RuntimeError, OSError) as e:  # from the core or the file system
         print(f"furrow {args.command}: error: {e}", file=sys.stderr)
         return EXIT_INVALID

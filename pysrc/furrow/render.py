@@ -1,24 +1,26 @@
 """furrow render: stage in, image files and statistics out.
 
-Pipeline: open the stage, translate it with the scene delegate (load
-seconds), render in the C++ core (render seconds: from the start of the
-BVH and groove data build to the finished image in memory), then write
-every output atomically.
+Pipeline: check the request and every output (outputs.OutputSet: extension,
+folder, permission) before the stage is opened, open the stage, translate
+it with the scene delegate (load seconds; every big allocation is first
+counted in the delegate's MemoryBudget), render in the C++ core (render
+seconds: from the start of the BVH and groove data build to the finished
+image in memory) in a worker thread that SIGINT/SIGTERM cancel, write every
+output to its hidden temporary and publish them together.
 """
-import pathlib
-import sys
+import math
 import time
 from dataclasses import dataclass, field
 from typing import Optional
 
 from pxr import Usd
 
-from . import _core
+from . import _core, contract
 from .delegate import SceneDelegate
 from .errors import EXIT_UNREADABLE, FurrowError
-from .stage_io import open_stage, write_json_atomic
-
-IMAGE_EXTENSIONS = {".exr", ".png", ".jpg", ".jpeg", ".tif", ".tiff"}
+from .interrupts import run_interruptible
+from .outputs import IMAGE_EXTENSIONS, OutputSet, write_json
+from .stage_io import open_stage
 
 
 @dataclass
@@ -46,17 +48,6 @@ class RenderOutcome:
     stats: dict = field(default_factory=dict)
 
 
-def _check_outputs(outputs):
-    for out in outputs:
-        p = pathlib.Path(out)
-        if p.suffix.lower() not in IMAGE_EXTENSIONS:
-            raise FurrowError(f"unsupported image format '{p.suffix}' (use .exr or .png)",
-                              file=out)
-        if not p.parent.is_dir() and str(p.parent) not in ("", "."):
-            raise FurrowError("output folder does not exist", file=out,
-                              exit_code=EXIT_UNREADABLE)
-
-
 def _refuse_invalid(stage, label):
     """Groove data that `furrow validate` rejects is refused here too, with
     the same rule and fix, before any work is done."""
@@ -69,34 +60,70 @@ def _refuse_invalid(stage, label):
                           file=first.file, prim=first.prim, prop=first.property)
 
 
-def render(req: RenderRequest) -> RenderOutcome:
+def _check_request(req: RenderRequest) -> None:
+    """The library's side of the input contract (the command line's types
+    check the same ranges while parsing)."""
     if req.method not in ("grooves", "geometry"):
         raise FurrowError(f"unknown method '{req.method}' (grooves or geometry)")
-    if req.chordal_tolerance is not None and not req.chordal_tolerance > 0:
-        raise FurrowError("--chordal-tolerance must be > 0 (UV units)")
-    if req.spp < 1:
-        raise FurrowError("--spp must be at least 1")
-    if not 1 <= req.edge_spp <= 65536:
-        raise FurrowError("--edge-spp must be between 1 and 65536")
-    _check_outputs(req.outputs)
-    t0 = time.perf_counter()
-    stage = open_stage(req.stage)
-    tc = Usd.TimeCode(req.frame) if req.frame is not None else Usd.TimeCode.EarliestTime()
-    try:
-        _refuse_invalid(stage, req.stage)
-        delegate = SceneDelegate(stage, tc, method=req.method)
-        if req.chordal_tolerance is not None:  # the command line over the render settings
-            delegate.settings.grooves.chordal_tolerance = req.chordal_tolerance
-        scene = delegate.translate(req.camera, req.resolution, req.effects)
-    except FurrowError as e:
-        e.file = e.file or req.stage
-        raise
-    load_seconds = time.perf_counter() - t0
+    if req.chordal_tolerance is not None:
+        contract.check("--chordal-tolerance", req.chordal_tolerance, 0, math.inf,
+                       lo_open=True)
+    contract.check("--spp", req.spp, 1, contract.MAX_SPP)
+    contract.check("--edge-spp", req.edge_spp, 1, contract.MAX_SPP)
+    contract.check("--threads", req.threads, 0, contract.MAX_THREADS)
+    contract.check("--seed", req.seed, 0, contract.MAX_SEED)
+    if req.frame is not None:
+        contract.check("--frame", float(req.frame), -math.inf, math.inf)
+
+
+def render(req: RenderRequest) -> RenderOutcome:
+    _check_request(req)
+    files = {out: IMAGE_EXTENSIONS for out in req.outputs}
+    if req.stats:
+        files[req.stats] = {".json"}
+    with OutputSet(files) as outputs:  # before any work: a bad output fails at once
+        t0 = time.perf_counter()
+        stage = open_stage(req.stage)
+        tc = Usd.TimeCode(req.frame) if req.frame is not None else Usd.TimeCode.EarliestTime()
+        try:
+            _refuse_invalid(stage, req.stage)
+            delegate = SceneDelegate(stage, tc, method=req.method)
+            if req.chordal_tolerance is not None:  # the command line over the render settings
+                delegate.settings.grooves.chordal_tolerance = req.chordal_tolerance
+            scene = delegate.translate(req.camera, req.resolution, req.effects)
+        except FurrowError as e:
+            e.file = e.file or req.stage
+            raise
+        load_seconds = time.perf_counter() - t0
+        w, h = scene.resolution
+        image, core_stats = run_interruptible(
+            _core.render, scene.core, w, h, spp=req.spp, seed=req.seed, threads=req.threads,
+            progress=req.progress, adaptive=req.adaptive, jitter=scene.jitter,
+            edge_spp=req.edge_spp)
+        stats = _stats(req, scene, delegate, core_stats, load_seconds)
+        for out in req.outputs:
+            try:
+                _core.write_image(outputs.temporary(out), image)
+            except RuntimeError as e:  # OpenImageIO's message names the temporary
+                raise FurrowError(f"cannot be written ({_tail(e)})", file=out,
+                                  exit_code=EXIT_UNREADABLE) from None
+        if req.stats:
+            try:
+                write_json(outputs.temporary(req.stats), stats)
+            except OSError as e:
+                raise FurrowError(f"cannot be written ({e.strerror})", file=req.stats,
+                                  exit_code=EXIT_UNREADABLE) from None
+        outputs.publish()
+    return RenderOutcome(image, stats)
+
+
+def _tail(err: Exception) -> str:
+    """OpenImageIO's reason without the temporary's path in front of it."""
+    return " ".join(str(err).split(": ", 1)[-1].split())
+
+
+def _stats(req, scene, delegate, core_stats, load_seconds) -> dict:
     w, h = scene.resolution
-    image, core_stats = _core.render(scene.core, w, h, spp=req.spp, seed=req.seed,
-                                     threads=req.threads, progress=req.progress,
-                                     adaptive=req.adaptive, jitter=scene.jitter,
-                                     edge_spp=req.edge_spp)
     stats = {
         "render_seconds": core_stats["render_seconds"],
         "load_seconds": load_seconds,
@@ -108,8 +135,10 @@ def render(req: RenderRequest) -> RenderOutcome:
         "effects": core_stats["effects"],
         "counters": core_stats["counters"],
         "memory_bytes": core_stats["memory_bytes"],
+        "memory_estimate_bytes": delegate.budget.total,
         "adaptive": req.adaptive,
         "edge_spp": req.edge_spp if req.spp == 1 and not req.adaptive else None,
+        "warnings": scene.warnings,
     }
     if req.method == "geometry":
         stats["geometry"] = {
@@ -118,11 +147,4 @@ def render(req: RenderRequest) -> RenderOutcome:
             "chordal_tolerance": delegate.chordal_tolerance,
             "grooved_meshes": len(delegate.geometry_info),
         }
-    for out in req.outputs:
-        try:
-            _core.write_image(out, image)
-        except RuntimeError as e:
-            raise FurrowError(str(e), file=out, exit_code=EXIT_UNREADABLE) from None
-    if req.stats:
-        write_json_atomic(req.stats, stats)
-    return RenderOutcome(image, stats)
+    return stats

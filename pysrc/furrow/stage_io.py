@@ -1,8 +1,5 @@
-"""Opening stages and writing small files, with errors users can act on."""
-import json
-import os
+"""Opening stages, with errors users can act on."""
 import pathlib
-import tempfile
 
 from pxr import Sdf, Tf, Usd
 
@@ -31,18 +28,3 @@ def _parser_message(err: Exception) -> str:
     text = " ".join(str(err).split())
     tail = text.rsplit(" : ", 1)[-1].strip("' ")
     return tail or text
-
-
-def write_json_atomic(path, data) -> None:
-    """Write JSON to a sibling temporary file, then rename it into place."""
-    path = pathlib.Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent or ".")
-    try:
-        with os.fdopen(fd, "w") as f:
-            json.dump(data, f, indent=2, sort_keys=True)
-            f.write("\n")
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise

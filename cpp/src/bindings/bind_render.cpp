@@ -1,5 +1,7 @@
 #include <pybind11/stl.h>
 
+#include <atomic>
+
 #include "bindings/bindings.h"
 #include "io/image_output.h"
 #include "render/renderer.h"
@@ -9,6 +11,13 @@ namespace py = pybind11;
 namespace furrow {
 
 namespace {
+
+// One render's stop request: Python's signal handling cancels it from the
+// main thread while a worker thread renders with the GIL released
+// (furrow.interrupts.run_interruptible).
+struct CancelToken {
+  std::atomic<bool> flag{false};
+};
 
 py::dict countersDict(const RenderResult& r) {
   const GrooveCounters& g = r.grooveCounters;
@@ -47,15 +56,23 @@ py::dict effectsDict(const EffectPlan& plan) {
 }  // namespace
 
 void bindRender(py::module_& m) {
+  py::class_<CancelToken>(m, "CancelToken")
+      .def(py::init<>())
+      .def("cancel", [](CancelToken& t) { t.flag = true; },
+           "Stop the render using this token (from any thread)")
+      .def_property_readonly("cancelled", [](const CancelToken& t) { return t.flag.load(); });
   m.def(
       "render",
       [](const Scene& scene, int width, int height, int spp, uint64_t seed, int threads,
-         bool progress, bool adaptive, double adaptiveContrast, bool jitter, int edgeSpp) {
+         bool progress, bool adaptive, double adaptiveContrast, bool jitter, int edgeSpp,
+         CancelToken* cancel) {
         if (width <= 0 || height <= 0 || width > 65536 || height > 65536)
           throw py::value_error("resolution must be between 1 and 65536 pixels per side");
         if (spp <= 0 || spp > 65536) throw py::value_error("spp must be between 1 and 65536");
         if (edgeSpp <= 0 || edgeSpp > 65536)
           throw py::value_error("edge spp must be between 1 and 65536");
+        if (threads < 0 || threads > 4096)
+          throw py::value_error("threads must be between 0 (all cores) and 4096");
         RenderSettings s;
         s.width = width;
         s.height = height;
@@ -67,10 +84,15 @@ void bindRender(py::module_& m) {
         s.adaptive = adaptive;
         s.adaptiveContrast = adaptiveContrast;
         s.edgeSpp = edgeSpp;
+        s.cancel = cancel ? &cancel->flag : nullptr;
         RenderResult r;
         {
           py::gil_scoped_release release;
           r = render(scene, s);
+        }
+        if (r.cancelled) {
+          PyErr_SetString(PyExc_KeyboardInterrupt, "render cancelled");
+          throw py::error_already_set();
         }
         py::array_t<float> img({height, width, 4});
         std::copy(r.rgba.begin(), r.rgba.end(), img.mutable_data());
@@ -89,11 +111,13 @@ void bindRender(py::module_& m) {
       py::arg("scene"), py::arg("width"), py::arg("height"), py::arg("spp") = 1,
       py::arg("seed") = 0, py::arg("threads") = 0, py::arg("progress") = false,
       py::arg("adaptive") = false, py::arg("adaptive_contrast") = 0.05,
-      py::arg("jitter") = false, py::arg("edge_spp") = 16,
+      py::arg("jitter") = false, py::arg("edge_spp") = 16, py::arg("cancel") = nullptr,
       "Render; returns (rgba float32 array of shape (H, W, 4), stats dict). jitter: jitter "
       "samples within their strata (for point-sampled geometry; the groove kernel integrates "
       "each stratum and samples its centre). edge_spp: at spp 1, pixels on a coverage edge "
-      "(their centre ray meets other geometry than a neighbour's) get this many strata; 1 = off");
+      "(their centre ray meets other geometry than a neighbour's) get this many strata; 1 = off. "
+      "cancel: a CancelToken; once cancelled, tiles not yet started are skipped and render "
+      "raises KeyboardInterrupt");
   m.def(
       "write_image",
       [](const std::string& path, const FloatArray& rgba) {
@@ -104,7 +128,8 @@ void bindRender(py::module_& m) {
         writeImage(path, rgba.data(), w, h);
       },
       py::arg("path"), py::arg("rgba"),
-      "Write .exr (float RGBA) or .png (sRGB 8-bit) atomically");
+      "Write .exr (float RGBA) or .png (sRGB 8-bit) to exactly this path (a failed write "
+      "removes it); furrow.outputs publishes files atomically");
 }
 
 }  // namespace furrow

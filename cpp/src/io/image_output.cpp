@@ -1,7 +1,6 @@
 #include "io/image_output.h"
 
 #include <OpenImageIO/imageio.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -22,24 +21,19 @@ std::string extensionOf(const std::string& path) {
   return e;
 }
 
-// Temporary sibling that keeps the extension, so OIIO picks the same format.
-std::string temporaryName(const std::string& path, const std::string& ext) {
-  return path.substr(0, path.size() - ext.size()) + ".tmp" + std::to_string(::getpid()) + ext;
-}
-
 float linearToSrgb(float c) {
   if (!(c > 0.0f)) return 0.0f;  // also maps NaN to black in the preview
   c = std::min(c, 1.0f);
   return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
 }
 
-void writeWith(const std::string& tmp, const OIIO::ImageSpec& spec, const void* data) {
-  auto out = OIIO::ImageOutput::create(tmp);
-  if (!out) throw std::runtime_error(tmp + ": " + OIIO::geterror());
-  if (!out->open(tmp, spec) || !out->write_image(spec.format, data) || !out->close()) {
+void writeWith(const std::string& path, const OIIO::ImageSpec& spec, const void* data) {
+  auto out = OIIO::ImageOutput::create(path);
+  if (!out) throw std::runtime_error(path + ": " + OIIO::geterror());
+  if (!out->open(path, spec) || !out->write_image(spec.format, data) || !out->close()) {
     const std::string err = out->geterror();
-    std::remove(tmp.c_str());
-    throw std::runtime_error(tmp + ": " + err);
+    std::remove(path.c_str());
+    throw std::runtime_error(path + ": " + err);
   }
 }
 
@@ -47,14 +41,14 @@ void writeWith(const std::string& tmp, const OIIO::ImageSpec& spec, const void* 
 
 void writeImage(const std::string& path, const float* rgba, int width, int height) {
   const std::string ext = extensionOf(path);
-  if (ext.empty()) throw std::runtime_error(path + ": no file extension to choose a format");
-  const std::string tmp = temporaryName(path, ext);
+  if (ext != ".exr" && ext != ".png")
+    throw std::runtime_error(path + ": unsupported image format (use .exr or .png)");
   if (ext == ".exr") {
     OIIO::ImageSpec spec(width, height, 4, OIIO::TypeDesc::FLOAT);
     spec.channelnames = {"R", "G", "B", "A"};
     spec.alpha_channel = 3;
     spec.attribute("compression", "zip");
-    writeWith(tmp, spec, rgba);
+    writeWith(path, spec, rgba);
   } else {
     std::vector<unsigned char> rgb(size_t(width) * size_t(height) * 3);
     for (size_t i = 0; i < size_t(width) * size_t(height); ++i)
@@ -63,11 +57,7 @@ void writeImage(const std::string& path, const float* rgba, int width, int heigh
             (unsigned char)std::lround(255.0f * linearToSrgb(rgba[i * 4 + size_t(c)]));
     OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::UINT8);
     spec.attribute("oiio:ColorSpace", "sRGB");
-    writeWith(tmp, spec, rgb.data());
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error(path + ": cannot rename the finished image into place");
+    writeWith(path, spec, rgb.data());
   }
 }
 

@@ -73,6 +73,11 @@ Rgb traceSample(const TileContext& tc, const PixelSampler& sampler, double sx, d
   return shadePlain(scene.material(mesh.materialOf(size_t(si.triangle))), si, ts.lights.data(), n);
 }
 
+// Polled per pixel row: a row of a tile is well under a millisecond of work.
+bool cancelled(const RenderSettings& s) {
+  return s.cancel && s.cancel->load(std::memory_order_relaxed);
+}
+
 struct PixelValue {
   Rgb sum;
   int covered = 0;
@@ -119,7 +124,7 @@ void refineCoverageEdges(const TileContext& tc, const std::vector<int>& centres,
                          int y0, int y1, float* rgba, TileScratch& ts) {
   const RenderSettings& s = tc.settings;
   auto at = [&](int x, int y) { return centres[size_t(y) * size_t(s.width) + size_t(x)]; };
-  for (int y = y0; y < y1; ++y)
+  for (int y = y0; y < y1 && !cancelled(s); ++y)
     for (int x = x0; x < x1; ++x) {
       bool edge = false;
       for (int ny = std::max(0, y - 1); ny <= std::min(s.height - 1, y + 1) && !edge; ++ny)
@@ -135,7 +140,7 @@ void refineCoverageEdges(const TileContext& tc, const std::vector<int>& centres,
 void renderTile(const TileContext& tc, int x0, int x1, int y0, int y1, float* rgba,
                 std::vector<int>& centres, TileScratch& ts) {
   const RenderSettings& s = tc.settings;
-  for (int y = y0; y < y1; ++y)
+  for (int y = y0; y < y1 && !cancelled(s); ++y)
     for (int x = x0; x < x1; ++x) {
       const PixelSampler* used = s.adaptive ? &tc.firstPass : &tc.sampler;
       PixelValue v = samplePixel(tc, *used, x, y, ts);
@@ -153,7 +158,8 @@ void renderTile(const TileContext& tc, int x0, int x1, int y0, int y1, float* rg
     }
 }
 
-// Calls tile(x0, x1, y0, y1, scratch) for every tile, in parallel.
+// Calls tile(x0, x1, y0, y1, scratch) for every tile, in parallel, until
+// the render is cancelled.
 template <class Tile>
 void forEachTile(const RenderSettings& s, tbb::enumerable_thread_specific<TileScratch>& scratch,
                  Tile&& tile) {
@@ -161,9 +167,11 @@ void forEachTile(const RenderSettings& s, tbb::enumerable_thread_specific<TileSc
   tbb::parallel_for(tbb::blocked_range2d<int>(0, tilesY, 1, 0, tilesX, 1),
                     [&](const tbb::blocked_range2d<int>& r) {
                       for (int ty = r.rows().begin(); ty < r.rows().end(); ++ty)
-                        for (int tx = r.cols().begin(); tx < r.cols().end(); ++tx)
+                        for (int tx = r.cols().begin(); tx < r.cols().end(); ++tx) {
+                          if (cancelled(s)) return;
                           tile(tx * kTile, std::min(s.width, (tx + 1) * kTile), ty * kTile,
                                std::min(s.height, (ty + 1) * kTile), scratch.local());
+                        }
                     });
 }
 
@@ -200,11 +208,13 @@ RenderResult render(const Scene& scene, const RenderSettings& settings) {
     renderTile(tc, x0, x1, y0, y1, out.rgba.data(), centres, ts);
     progress.tick();
   });
-  if (edges)  // a second pass: edges need the neighbours' centres, across tiles
+  // A second pass: edges need the neighbours' centres, across tiles.
+  if (edges && !cancelled(settings))
     forEachTile(settings, scratch, [&](int x0, int x1, int y0, int y1, TileScratch& ts) {
       refineCoverageEdges(tc, centres, x0, x1, y0, y1, out.rgba.data(), ts);
       progress.tick();
     });
+  out.cancelled = cancelled(settings);
   out.renderSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // Sums of per-thread counters: the same totals whatever the scheduling.
   scratch.combine_each([&](const TileScratch& ts) {

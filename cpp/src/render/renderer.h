@@ -1,5 +1,6 @@
 // Parallel tiled rendering of a Scene: primary rays, footprints, shading.
 #pragma once
+#include <atomic>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -27,6 +28,10 @@ struct RenderSettings {
   // integrate a pixel only over the surface its centre hits; at silhouettes
   // the pixel's coverage is fractional and needs samples.
   int edgeSpp = 16;
+  // Set (from a signal handler's thread) to stop early: tiles not yet
+  // started are skipped and the result is marked cancelled. Polled once per
+  // tile, i.e. every few milliseconds of work per thread.
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 struct RenderCounters {
@@ -46,6 +51,7 @@ struct RenderResult {
   double renderSeconds = 0;  // scene build (BVH) to finished image
   size_t sceneBytes = 0, bvhBytes = 0, grooveBytes = 0;
   int threads = 0;
+  bool cancelled = false;  // settings.cancel was set: the image is incomplete
 };
 
 RenderResult render(const Scene& scene, const RenderSettings& settings);

@@ -15,6 +15,7 @@ from pxr import Usd, UsdShade
 from .. import _core
 from ..errors import FurrowError
 from ..usd_arrays import array_length, read_array
+from ..resources import BYTES_PER_GRID_CELL, BYTES_PER_PATH_VERTEX, MemoryBudget
 from .limits import Limits
 from .material_adapter import MaterialTable
 
@@ -76,8 +77,10 @@ class GrooveSurfaceData:
 
 
 def read_groove_surface(stage: Usd.Stage, mesh_prim, materials: MaterialTable,
-                        surface_material: int) -> Optional[GrooveSurfaceData]:
-    """The grooves of one mesh, or None when it has no groove paths."""
+                        surface_material: int, budget: MemoryBudget
+                        ) -> Optional[GrooveSurfaceData]:
+    """The grooves of one mesh, or None when it has no groove paths. The
+    path data and the grid are counted in `budget` before they are built."""
     limits = Limits.from_env()
     profiles = _Profiles(stage, materials, surface_material, limits)
     path_points, path_counts, path_profiles, path_scales, cubic, periodic = [], [], [], [], [], []
@@ -88,6 +91,8 @@ def read_groove_surface(stage: Usd.Stage, mesh_prim, materials: MaterialTable,
                      "curveVertexCounts")
         vertices += array_length(gset, "points")
         limits.check("path_vertices", vertices, gset, "points")
+        budget.add(array_length(gset, "points") * BYTES_PER_PATH_VERTEX,
+                   "the set's groove paths", prim=str(gset.GetPath()), prop="points")
         counts = read_array(gset, "curveVertexCounts", np.int64)
         if len(counts) == 0:
             continue
@@ -114,6 +119,9 @@ def read_groove_surface(stage: Usd.Stage, mesh_prim, materials: MaterialTable,
         return None
     grid_attr = mesh_prim.GetAttribute("groove:gridResolution")
     grid = tuple(grid_attr.Get()) if grid_attr and grid_attr.HasValue() else (0, 0)
+    budget.add(float(grid[0]) * float(grid[1]) * BYTES_PER_GRID_CELL,
+               f"a {grid[0]}x{grid[1]} groove grid", prim=str(mesh_prim.GetPath()),
+               prop="groove:gridResolution")
     wrap_attr = mesh_prim.GetAttribute("groove:uvWrap")
     return GrooveSurfaceData(
         profile_points=np.concatenate(profiles.points),

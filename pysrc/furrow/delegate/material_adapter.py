@@ -58,13 +58,16 @@ class MaterialTable:
     def __init__(self, core_scene):
         self._core = core_scene
         self._ids = {}
+        self.any_emissive = False  # some translated material emits light
 
     def index_of(self, material: UsdShade.Material) -> int:
         if not material:
             return -1
         key = str(material.GetPath())
         if key not in self._ids:
-            self._ids[key] = self._core.add_material(preview_surface(material))
+            surface = preview_surface(material)
+            self.any_emissive |= max(surface.emissive_color) > 0
+            self._ids[key] = self._core.add_material(surface)
         return self._ids[key]
 
     def bound_to(self, prim) -> int:
