@@ -13,8 +13,6 @@ import time
 import numpy as np
 from pxr import Usd
 
-from . import _core
-from .delegate import SceneDelegate
 from .errors import FurrowError
 from .outputs import publish_json
 from .stage_io import open_stage
@@ -32,6 +30,7 @@ def _without_grooves(stage: Usd.Stage) -> int:
 
 def _best_render(scene, res, threads, repeats) -> dict:
     """The statistics of the fastest of `repeats` renders."""
+    from . import _core  # here, not at the top: every command's parser imports this module
     runs = [_core.render(scene.core, *res, threads=threads)[1] for _ in range(repeats)]
     return min(runs, key=lambda st: st["render_seconds"])
 
@@ -39,6 +38,7 @@ def _best_render(scene, res, threads, repeats) -> dict:
 def _kernel_rate(scene, res, threads):
     """Footprints/s of the kernel alone: one pixel-sized footprint per pixel
     over UV [0, 1]^2, seen 60 degrees from the normal, one light."""
+    from . import _core
     w, h = res
     u, v = np.meshgrid((np.arange(w) + 0.5) / w, (np.arange(h) + 0.5) / h)
     fp = np.zeros((w * h, 6))
@@ -51,6 +51,8 @@ def _kernel_rate(scene, res, threads):
 
 
 def overhead(stage_path, res=(1024, 1024), threads=0, repeats=3) -> dict:
+    from . import _core
+    from .delegate import SceneDelegate
     plain_stage = open_stage(stage_path)
     if _without_grooves(plain_stage) == 0:
         raise FurrowError("no mesh has GrooveSurfaceAPI", file=str(stage_path))

@@ -5,8 +5,11 @@
 writes grooves.usda, which sublayers scene.usda (never modified) and adds a
 GrooveSet and its GrooveProfile under --root, with GrooveSurfaceAPI applied
 to the mesh. Exit codes: 0 success, 1 bad arguments or data, 2 a file cannot
-be read or written. Errors are one line on stderr:
-``furrow author: error: <file>: <prim>: <message>``.
+be read or written, 130/143 interrupted. Errors are one line on stderr:
+``furrow author: error: <file>: <prim>: <message>``. A pattern is sized
+before it is built: more paths than `furrow render` accepts in one set
+(FURROW_MAX_PATHS_PER_SET), or more memory than the limit
+(FURROW_MAX_MEMORY), is refused at once with the estimate.
 """
 from __future__ import annotations
 
@@ -19,14 +22,25 @@ from pxr import Usd, UsdGeom
 
 from . import patterns
 from .authoring import _prim_path, apply_groove_surface, author_over, save_layer
-from .errors import EXIT_INVALID, EXIT_UNREADABLE
+from .contract import MAX_GRID_PER_SIDE, MAX_SEED, integer, real
+from .delegate.limits import Limits
+from .errors import EXIT_INVALID, EXIT_UNREADABLE, FurrowError
+from .resources import BYTES_PER_AUTHORED_VERTEX, MemoryBudget, format_bytes
 
 PROG = "furrow author"
+
+# Counts are bounded by the render limits in _check_size (with the memory
+# estimate); the type only keeps them positive and of sane magnitude. Lengths
+# are checked by furrow.patterns, whose messages name the prim.
+MAX_COUNT = 2 ** 62
+COUNT = integer(1, MAX_COUNT)
 _DESCRIPTION = (
     "Engrave a groove pattern on a mesh. The grooves (a GrooveSet, its GrooveProfile and "
     "GrooveSurfaceAPI on the mesh) go into a new layer, -o, that sublayers STAGE; STAGE is "
     "never modified. Lengths are in UV units of the mesh's texture coordinates. Exit status: "
-    "0 success, 1 bad arguments or data, 2 a file that cannot be read or written.")
+    "0 success, 1 bad arguments or data, 2 a file that cannot be read or written, 130/143 "
+    "interrupted. Patterns larger than furrow render accepts (FURROW_MAX_PATHS_PER_SET, "
+    "FURROW_MAX_PATH_VERTICES, FURROW_MAX_MEMORY) are refused before they are built.")
 
 PROFILES: dict = {
     "v": lambda a: patterns.v_profile(a.width, a.depth),
@@ -49,11 +63,11 @@ def add_author_parser(subparsers: argparse._SubParsersAction) -> argparse.Argume
     verbs = author.add_subparsers(dest="pattern", metavar="PATTERN", required=True,
                                   parser_class=_ArgumentParser)
     common = _common_parser()
-    for name, (summary, add_arguments, build) in _PATTERNS.items():
+    for name, (summary, add_arguments, build, size) in _PATTERNS.items():
         parser = verbs.add_parser(name, parents=[common], help=summary,
                                   description=f"{summary}. {_DESCRIPTION}")
         add_arguments(parser)
-        parser.set_defaults(func=functools.partial(_run, build=build))
+        parser.set_defaults(func=functools.partial(_run, build=build, size=size))
     return author
 
 
@@ -69,7 +83,12 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
 # Running a sub-command
 # --------------------------------------------------------------------------
 
-def _run(args: argparse.Namespace, build: Callable[[argparse.Namespace], patterns.Pattern]) -> int:
+def _run(args: argparse.Namespace, build: Callable[[argparse.Namespace], patterns.Pattern],
+         size: Callable[[argparse.Namespace], tuple]) -> int:
+    try:
+        _check_size(args, *size(args))
+    except FurrowError as exc:
+        return _fail(str(exc), exc.exit_code)
     try:
         stage = author_over(args.stage, args.output)
     except OSError as exc:
@@ -90,6 +109,23 @@ def _run(args: argparse.Namespace, build: Callable[[argparse.Namespace], pattern
     print(f"{PROG}: wrote {args.output}: {count} grooves in {groove_set.GetPath()} on {mesh.GetPath()}",
           file=sys.stderr)
     return 0
+
+
+def _check_size(args: argparse.Namespace, paths: int, vertices: int) -> None:
+    """Refuse a pattern that furrow render would refuse (the same limits),
+    or whose layer would not fit in memory, before building anything."""
+    limits = Limits.from_env()
+    estimate = vertices * BYTES_PER_AUTHORED_VERTEX
+    for what, size, limit, var in (
+            ("paths", paths, limits.paths_per_set, "FURROW_MAX_PATHS_PER_SET"),
+            ("path vertices", vertices, limits.path_vertices, "FURROW_MAX_PATH_VERTICES")):
+        if size > limit:
+            raise FurrowError(f"the {args.pattern} pattern would have {size} {what}, over the "
+                              f"limit of {limit} that furrow render accepts (raise {var} to "
+                              f"allow more); its layer needs an estimated "
+                              f"{format_bytes(estimate)}")
+    MemoryBudget().add(estimate, f"the {args.pattern} pattern's {paths} paths ({vertices} "
+                                 "vertices)")
 
 
 def _default_root(stage: Usd.Stage) -> str:
@@ -195,21 +231,22 @@ def _common_parser() -> argparse.ArgumentParser:
                         help="none: grooves exist where their paths are; repeat: the pattern "
                              "repeats with period 1 in u and v (default: the mesh's current "
                              "groove:uvWrap, else none)")
-    common.add_argument("--grid", type=int, nargs=2, metavar=("NU", "NV"),
+    common.add_argument("--grid", type=integer(0, MAX_GRID_PER_SIDE), nargs=2,
+                        metavar=("NU", "NV"),
                         help="cells of the groove acceleration grid, 0 0 = automatic "
                              "(default: the mesh's current groove:gridResolution, else 0 0)")
     return common
 
 
 def _add_bounds(parser: argparse.ArgumentParser, what: str) -> None:
-    parser.add_argument("--bounds", type=float, nargs=4, default=(0.0, 0.0, 1.0, 1.0),
+    parser.add_argument("--bounds", type=real(), nargs=4, default=(0.0, 0.0, 1.0, 1.0),
                         metavar=("U0", "V0", "U1", "V1"),
                         help=f"UV rectangle {what} (default: 0 0 1 1, the unit square)")
 
 
 def _parallel_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--count", type=int, default=16, help="number of grooves (default: 16)")
-    parser.add_argument("--angle", type=float, default=0.0, metavar="DEG",
+    parser.add_argument("--count", type=COUNT, default=16, help="number of grooves (default: 16)")
+    parser.add_argument("--angle", type=real(), default=0.0, metavar="DEG",
                         help="direction of the grooves, degrees counter-clockwise from +u (default: 0)")
     parser.add_argument("--spacing", type=float, metavar="UV",
                         help="distance between neighbouring grooves, UV units "
@@ -221,8 +258,8 @@ def _parallel_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _tiles_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--nu", type=int, default=4, help="tiles along u (default: 4)")
-    parser.add_argument("--nv", type=int, default=8, help="tiles along v (default: 8)")
+    parser.add_argument("--nu", type=COUNT, default=4, help="tiles along u (default: 4)")
+    parser.add_argument("--nv", type=COUNT, default=8, help="tiles along v (default: 8)")
     parser.add_argument("--brick-offset", type=float, default=0.0, metavar="FRACTION",
                         help="shift of the vertical joints of odd rows, in tile widths, "
                              "0 <= FRACTION < 1; 0.5 = running bond (default: 0, a grid)")
@@ -232,27 +269,30 @@ def _tiles_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _circles_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--count", type=int, default=20, help="number of circles (default: 20)")
+    parser.add_argument("--count", type=COUNT, default=20, help="number of circles (default: 20)")
     parser.add_argument("--r-min", type=float, default=0.1, metavar="UV",
                         help="radius of the innermost circle, UV units (default: 0.1)")
     parser.add_argument("--r-max", type=float, default=0.45, metavar="UV",
                         help="radius of the outermost circle, UV units (default: 0.45)")
-    parser.add_argument("--center", type=float, nargs=2, default=(0.5, 0.5), metavar=("U", "V"),
+    parser.add_argument("--center", type=real(), nargs=2, default=(0.5, 0.5), metavar=("U", "V"),
                         help="centre of the circles, UV (default: 0.5 0.5)")
-    parser.add_argument("--segments", type=int, metavar="N",
+    parser.add_argument("--segments", type=integer(3, MAX_COUNT), metavar="N",
                         help="make each circle a polyline of N >= 3 vertices "
                              "(default: an exact-ish periodic Bezier of 4 arcs)")
 
 
 def _scratches_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--count", type=int, default=50, help="number of scratches (default: 50)")
-    parser.add_argument("--seed", type=int, default=0,
+    parser.add_argument("--count", type=COUNT, default=50,
+                        help="number of scratches (default: 50)")
+    parser.add_argument("--seed", type=integer(0, MAX_SEED), default=0,
                         help="random seed, integer >= 0; equal seeds give equal scratches (default: 0)")
-    parser.add_argument("--length", type=float, nargs=2, default=(0.05, 0.3), metavar=("MIN", "MAX"),
+    parser.add_argument("--length", type=float, nargs=2, default=(0.05, 0.3),
+                        metavar=("MIN", "MAX"),
                         help="range of scratch lengths, UV units (default: 0.05 0.3)")
-    parser.add_argument("--bends", type=int, nargs=2, default=(0, 3), metavar=("MIN", "MAX"),
+    parser.add_argument("--bends", type=integer(0, MAX_COUNT), nargs=2, default=(0, 3),
+                        metavar=("MIN", "MAX"),
                         help="range of bends per scratch (default: 0 3)")
-    parser.add_argument("--max-bend", type=float, default=20.0, metavar="DEG",
+    parser.add_argument("--max-bend", type=real(0, 180), default=20.0, metavar="DEG",
                         help="largest turn at a bend, degrees, 0 <= DEG < 180 (default: 20)")
     _add_bounds(parser, "where scratches start")
 
@@ -262,27 +302,40 @@ def _bounds(args: argparse.Namespace):
     return (u0, v0), (u1, v1)
 
 
+def _tiles_size(a: argparse.Namespace) -> tuple:
+    """Paths and vertices of patterns.tiles, at most: the joints across the
+    rectangle (and the outline), plus one short vertical joint per tile of
+    a brick bond."""
+    paths = a.nu + a.nv + 2 + (a.nu * a.nv if a.brick_offset else 0)
+    return paths, 2 * paths
+
+
+# name -> (summary, add_arguments, build(args) -> Pattern, size(args) -> (paths, vertices))
 _PATTERNS = {
     "parallel": (
         "evenly spaced straight grooves at an angle",
         _parallel_arguments,
         lambda a: patterns.parallel(a.count, a.angle, spacing=a.spacing, length=a.length,
                                     bounds=_bounds(a)),
+        lambda a: (a.count, 2 * a.count),
     ),
     "tiles": (
         "joints of a grid of tiles, optionally a brick bond",
         _tiles_arguments,
         lambda a: patterns.tiles(a.nu, a.nv, a.brick_offset, bounds=_bounds(a), border=a.border),
+        _tiles_size,
     ),
     "circles": (
         "concentric closed grooves (vinyl-like)",
         _circles_arguments,
         lambda a: patterns.circles(a.count, a.r_min, a.r_max, center=a.center, segments=a.segments),
+        lambda a: (a.count, a.count * (a.segments or 12)),  # 4 periodic Bezier arcs: 12
     ),
     "scratches": (
         "random bent scratches, deterministic per seed",
         _scratches_arguments,
         lambda a: patterns.scratches(a.count, a.seed, length=a.length, bends=a.bends,
                                      max_bend_deg=a.max_bend, bounds=_bounds(a)),
+        lambda a: (a.count, a.count * (max(a.bends) + 2)),
     ),
 }

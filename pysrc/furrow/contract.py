@@ -13,6 +13,7 @@ MAX_PIXELS_PER_SIDE = 65536   # the core's image buffers index rows with int
 MAX_SPP = 65536
 MAX_THREADS = 4096
 MAX_SEED = 2 ** 64 - 1        # the core's counter-based RNG takes a uint64 seed
+MAX_GRID_PER_SIDE = 65536     # groove grid cells; the memory budget bounds the product
 
 EXIT_CODES_HELP = ("Exit status: 0 success, 1 invalid arguments or scene data (one line "
                    "naming the file, prim, attribute or flag, the value and the allowed "
@@ -60,7 +61,7 @@ def integer(lo: int, hi: int):
         try:
             value = int(text, 10)
         except ValueError:
-            raise argparse.ArgumentTypeError(f"'{text}' is not an integer") from None
+            raise argparse.ArgumentTypeError(f"invalid int value: '{text}'") from None
         message = out_of_range(value, lo, hi)
         if message:
             raise argparse.ArgumentTypeError(message)
@@ -76,7 +77,7 @@ def real(lo: float = -math.inf, hi: float = math.inf, lo_open: bool = False):
         try:
             value = float(text)
         except ValueError:
-            raise argparse.ArgumentTypeError(f"'{text}' is not a number") from None
+            raise argparse.ArgumentTypeError(f"invalid float value: '{text}'") from None
         message = out_of_range(value, lo, hi, lo_open)
         if message:
             raise argparse.ArgumentTypeError(message)

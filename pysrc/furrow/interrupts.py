@@ -13,8 +13,6 @@ import contextlib
 import signal
 import threading
 
-from . import _core
-
 SIGNALS = (signal.SIGINT, signal.SIGTERM)
 
 
@@ -70,6 +68,7 @@ def run_interruptible(core_call, *args, **kwargs):
     release the GIL), returning its result. Any exception in the main thread
     while it runs (Interrupted, KeyboardInterrupt) cancels the token and waits
     for the core to return before propagating."""
+    from . import _core  # loaded by the commands that render only (it takes ~0.3 s)
     token = _core.CancelToken()
     if threading.current_thread() is not threading.main_thread():
         return core_call(*args, cancel=token, **kwargs)  # signals cannot reach this thread

@@ -405,5 +405,6 @@ def _bounds(bounds: Bounds) -> Tuple[np.ndarray, np.ndarray]:
         raise ValueError(f"bounds must be ((u0, v0), (u1, v1)), got {bounds!r}") from exc
     lo, hi = _point(lo_value, "bounds min"), _point(hi_value, "bounds max")
     if (hi <= lo).any():
-        raise ValueError(f"bounds max {tuple(hi)} must exceed bounds min {tuple(lo)} in u and v")
+        raise ValueError(f"bounds max ({hi[0]:g}, {hi[1]:g}) must exceed bounds min "
+                         f"({lo[0]:g}, {lo[1]:g}) in u and v")
     return lo, hi

@@ -12,7 +12,7 @@ import math
 import numpy as np
 from pxr import Usd, UsdGeom, UsdLux
 
-from ..contract import MAX_PIXELS_PER_SIDE, range_text
+from ..contract import MAX_GRID_PER_SIDE, MAX_PIXELS_PER_SIDE, range_text
 from ..errors import FurrowError
 from .checks import show
 from .finding import Finding
@@ -209,9 +209,6 @@ def _emission_range(prim, times) -> list:
 def resolution_findings(prim: Usd.Prim, times) -> list:
     """UsdRenderSettings resolution: both sides in [1, 65536] pixels."""
     return _components(prim, "resolution", times, 1, MAX_PIXELS_PER_SIDE)
-
-
-MAX_GRID_PER_SIDE = 65536  # cells; the memory budget (resources.py) bounds the product
 
 
 def grid_findings(prim: Usd.Prim, times) -> list:
