@@ -104,8 +104,8 @@ def _run(args: argparse.Namespace, build: Callable[[argparse.Namespace], pattern
                      EXIT_INVALID)
     try:
         save_layer(stage.GetRootLayer())
-    except OSError as exc:
-        return _fail(f"{exc.filename}: {exc.strerror}", EXIT_UNREADABLE)
+    except OSError as exc:  # exc.filename may be save_layer's hidden temporary
+        return _fail(f"{args.output}: cannot be written ({exc.strerror})", EXIT_UNREADABLE)
     print(f"{PROG}: wrote {args.output}: {count} grooves in {groove_set.GetPath()} on {mesh.GetPath()}",
           file=sys.stderr)
     return 0

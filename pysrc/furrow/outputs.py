@@ -29,6 +29,9 @@ class OutputSet:
         seen = {}
         for path, extensions in outputs.items():
             p = pathlib.Path(path)
+            if p.is_dir():
+                raise FurrowError("is a folder, not a file name", file=str(path),
+                                  exit_code=EXIT_UNREADABLE)
             if p.suffix.lower() not in extensions:
                 raise FurrowError(f"unsupported file extension '{p.suffix}' (use "
                                   f"{' or '.join(sorted(extensions))})", file=str(path))
@@ -36,9 +39,6 @@ class OutputSet:
             if key in seen:
                 raise FurrowError(f"is given twice (also as {seen[key]})", file=str(path))
             seen[key] = str(path)
-            if p.is_dir():
-                raise FurrowError("is a folder, not a file name", file=str(path),
-                                  exit_code=EXIT_UNREADABLE)
         try:
             for path in outputs:
                 self._temporaries[str(path)] = _create_temporary(pathlib.Path(path))

@@ -88,8 +88,8 @@ class MemoryBudget:
         FurrowError(exit 1) naming where (file, prim, prop) when over."""
         self.total += nbytes
         if self.total > self.limit:
-            raise FurrowError(f"{what} need an estimated {format_bytes(nbytes)}"
+            raise FurrowError(f"estimated memory {format_bytes(nbytes)} for {what}"
                               + (f" ({format_bytes(self.total)} in all)"
                                  if self.total != nbytes else "")
-                              + f", over the memory limit of {format_bytes(self.limit)} "
+                              + f" exceeds the memory limit of {format_bytes(self.limit)} "
                               f"({self.source})", **where)

@@ -1,5 +1,9 @@
 """Opening stages, with errors users can act on."""
+import contextlib
+import os
 import pathlib
+import sys
+import tempfile
 
 from pxr import Sdf, Tf, Usd
 
@@ -13,14 +17,39 @@ def open_stage(path) -> Usd.Stage:
         raise FurrowError("no such file" if not p.exists() else "not a file", file=str(path),
                           exit_code=EXIT_UNREADABLE)
     try:
-        layer = Sdf.Layer.FindOrOpen(str(p))
-        stage = Usd.Stage.Open(layer) if layer else None
+        with _usd_warnings_silenced():
+            layer = Sdf.Layer.FindOrOpen(str(p))
+            stage = Usd.Stage.Open(layer) if layer else None
     except Tf.ErrorException as e:
         raise FurrowError(f"cannot be parsed as USD ({_parser_message(e)})",
                           file=str(path), exit_code=EXIT_UNREADABLE) from None
     if stage is None:
         raise FurrowError("cannot be opened as USD", file=str(path), exit_code=EXIT_UNREADABLE)
+    errors = stage.GetCompositionErrors()
+    if errors:  # cycles of sublayers or references, missing layers and assets
+        more = f" (and {len(errors) - 1} more)" if len(errors) > 1 else ""
+        raise FurrowError(f"cannot be composed: {' '.join(str(errors[0]).split())}{more}",
+                          file=str(path), exit_code=EXIT_UNREADABLE)
     return stage
+
+
+@contextlib.contextmanager
+def _usd_warnings_silenced():
+    """USD prints composition problems to stderr as multi-line warnings while
+    a stage opens; furrow reports them itself, in one line, from
+    GetCompositionErrors. So stderr (fd 2, where USD's C++ writes) goes to
+    a scratch file for the duration."""
+    sys.stderr.flush()
+    saved = os.dup(2)
+    try:
+        with tempfile.TemporaryFile() as scratch:
+            os.dup2(scratch.fileno(), 2)
+            try:
+                yield
+            finally:
+                os.dup2(saved, 2)
+    finally:
+        os.close(saved)
 
 
 def _parser_message(err: Exception) -> str:

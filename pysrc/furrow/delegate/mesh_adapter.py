@@ -55,6 +55,16 @@ def _expand(values, interpolation, tri_fv, tri_face, fvi, what, prim):
     return values[idx]
 
 
+def _numbers(value, dtype, prim, what) -> np.ndarray:
+    """An attribute's value as a numpy array, or FurrowError when it is not
+    numbers (an attribute authored with a foreign type)."""
+    try:
+        return np.asarray(value, dtype=dtype)
+    except (TypeError, ValueError):
+        raise FurrowError(f"holds {type(value).__name__} {str(value)[:40]!r}; expected "
+                          "numbers", prim=prim, prop=what) from None
+
+
 def _world(matrix: Gf.Matrix4d):
     m = np.array(matrix, dtype=np.float64)  # row-vector convention: p' = p @ m
     return m[:3, :3], m[3, :3]
@@ -70,9 +80,9 @@ def translate_mesh(mesh: UsdGeom.Mesh, time, xform_cache, uv_primvar="st") -> Me
     if pts is None or counts is None or fvi is None:
         raise FurrowError("mesh needs points, faceVertexCounts and faceVertexIndices",
                           prim=path)
-    pts = np.asarray(pts, dtype=np.float64).reshape(-1, 3)
-    counts = np.asarray(counts, dtype=np.int64)
-    fvi = np.asarray(fvi, dtype=np.int64)
+    pts = _numbers(pts, np.float64, path, "points").reshape(-1, 3)
+    counts = _numbers(counts, np.int64, path, "faceVertexCounts")
+    fvi = _numbers(fvi, np.int64, path, "faceVertexIndices")
     if counts.sum() != len(fvi) or (counts < 0).any():
         raise FurrowError("faceVertexCounts does not match faceVertexIndices", prim=path,
                           prop="faceVertexCounts")
@@ -84,6 +94,11 @@ def translate_mesh(mesh: UsdGeom.Mesh, time, xform_cache, uv_primvar="st") -> Me
     tri_fv, tri_face = _fan(counts)
     rot, trans = _world(xform_cache.GetLocalToWorldTransform(prim))
     world = pts @ rot + trans
+    with np.errstate(over="ignore"):  # the core stores float: overflow is what we look for
+        in_float_range = np.isfinite(world.astype(np.float32)).all()
+    if not in_float_range:
+        raise FurrowError("points leave the float range under the world transform",
+                          prim=path, prop="points")
     indices = fvi[tri_fv].astype(np.uint32)
 
     normals = np.zeros((0,), np.float32)
@@ -95,6 +110,8 @@ def translate_mesh(mesh: UsdGeom.Mesh, time, xform_cache, uv_primvar="st") -> Me
         nvals, ninterp = mesh.GetNormalsAttr().Get(time), mesh.GetNormalsInterpolation()
     if nvals is not None and len(nvals):
         n = _expand(nvals, ninterp, tri_fv, tri_face, fvi, "normals", path)
+        if not np.isfinite(n).all():
+            raise FurrowError("non-finite normals", prim=path, prop="normals")
         inv_t = np.linalg.inv(rot).T  # normals transform by the inverse transpose
         normals = (n @ inv_t).astype(np.float32)
 
@@ -105,6 +122,9 @@ def translate_mesh(mesh: UsdGeom.Mesh, time, xform_cache, uv_primvar="st") -> Me
                      fvi, f"primvars:{uv_primvar}", path)
         if uv.shape[-1] != 2:
             raise FurrowError("UV primvar must have 2 components", prim=path,
+                              prop=f"primvars:{uv_primvar}")
+        if not np.isfinite(uv).all():
+            raise FurrowError("non-finite texture coordinates", prim=path,
                               prop=f"primvars:{uv_primvar}")
         uvs = uv.astype(np.float32)
     return MeshData(world.astype(np.float32), indices, normals, uvs)

@@ -57,6 +57,9 @@ def _scalar(prim, name, times, lo, hi, lo_open=False) -> list:
         value = attr.Get(time)
         if value is None:
             continue
+        if isinstance(value, str) or not np.isscalar(value):
+            return [Finding(name, f"holds {attr.GetTypeName()} {value!r}{_at(time)}; "
+                                  "expected a number")]
         value = float(value)
         inside = (value > lo if lo_open else value >= lo) and value <= hi
         if not (math.isfinite(value) and inside):
@@ -116,7 +119,8 @@ def world_transform_findings(prim: Usd.Prim, times) -> list:
                 return [Finding(None, f"the world transform{_at(time)} overflows to "
                                       "non-finite values; allowed: finite values")]
             return []
-        det = float(np.linalg.det(m[:3, :3]))
+        with np.errstate(over="ignore", invalid="ignore"):  # a huge transform: det = inf
+            det = float(np.linalg.det(m[:3, :3]))
         if not (math.isfinite(det) and det != 0):
             return [Finding(None, f"the world transform{_at(time)} is singular (determinant "
                                   f"{show(det)}); allowed: an invertible transform")]
@@ -132,17 +136,26 @@ def _self_and_ancestors(prim):
 # --- cameras ---------------------------------------------------------------
 
 CAMERA_ATTRS = ("focalLength", "horizontalAperture", "verticalAperture",
-                "horizontalApertureOffset", "verticalApertureOffset", "clippingRange")
+                "horizontalApertureOffset", "verticalApertureOffset", "clippingRange",
+                "projection")
 
 
 def camera_findings(prim: Usd.Prim, times) -> list:
-    """focalLength and apertures finite and > 0, offsets finite, clippingRange
-    finite with 0 <= near < far, an invertible world transform."""
+    """focalLength and apertures finite and > 0, offsets finite, projection
+    perspective or orthographic, clippingRange finite with 0 <= near < far,
+    an invertible world transform."""
     findings = (_scalar(prim, "focalLength", times, 0, INF, lo_open=True)
                 + _scalar(prim, "horizontalAperture", times, 0, INF, lo_open=True)
                 + _scalar(prim, "verticalAperture", times, 0, INF, lo_open=True)
                 + _scalar(prim, "horizontalApertureOffset", times, -INF, INF)
                 + _scalar(prim, "verticalApertureOffset", times, -INF, INF))
+    projection = prim.GetAttribute("projection")
+    for time in times if projection else ():
+        value = projection.Get(time)
+        if value not in (UsdGeom.Tokens.perspective, UsdGeom.Tokens.orthographic):
+            findings.append(Finding("projection", f"is '{value}'{_at(time)}; allowed: "
+                                                  "perspective, orthographic"))
+            break
     clip = prim.GetAttribute("clippingRange")
     for time in times if clip else ():
         value = clip.Get(time)
@@ -198,9 +211,9 @@ def _emission_range(prim, times) -> list:
     for time in times:
         peak = float(light_emission(light, time).max())
         if peak > FLOAT_MAX:
-            return [Finding("inputs:intensity", f"intensity * 2^exposure * color = {show(peak)}"
-                                                f"{_at(time)}; allowed: at most "
-                                                f"{show(FLOAT_MAX)} (float range)")]
+            return [Finding("inputs:exposure", f"gives intensity * 2^exposure * color = "
+                                               f"{show(peak)}{_at(time)}; allowed: at most "
+                                               f"{show(FLOAT_MAX)} (float range)")]
     return []
 
 
