@@ -174,6 +174,15 @@ def light(kind, name, value, time=None):
     return plant
 
 
+def preview_input(name, type_name, value):
+    """Plant a UsdPreviewSurface shader input on /Looks/Metal."""
+    def plant(stage):
+        shader = UsdShade.Shader.Define(stage, "/Looks/Metal/Surface")
+        shader.CreateIdAttr("UsdPreviewSurface")
+        shader.CreateInput(name, type_name).Set(value)
+    return plant
+
+
 def xform_op(value, time=None):
     def plant(stage):
         op = UsdGeom.Xform.Define(stage, "/Other").AddTranslateOp()
@@ -272,7 +281,7 @@ DEFECTS = [
            light("SphereLight", "inputs:intensity", -1.0, time=3)),
     Defect("furrow:LightValues", "/Light", "inputs:exposure",
            light("DistantLight", "inputs:exposure", INF)),
-    Defect("furrow:LightValues", "/Light", "inputs:intensity",
+    Defect("furrow:LightValues", "/Light", "inputs:exposure",
            light("DistantLight", "inputs:exposure", 127.0)),
     Defect("furrow:LightValues", "/Light", "inputs:color",
            light("SphereLight", "inputs:color", Gf.Vec3f(1, -1, 1))),
@@ -280,6 +289,10 @@ DEFECTS = [
            light("DistantLight", "inputs:angle", 400.0)),
     Defect("furrow:LightValues", "/Light", "inputs:radius",
            light("SphereLight", "inputs:radius", NAN)),
+    Defect("furrow:PreviewSurfaceValues", "/Looks/Metal/Surface", "inputs:roughness",
+           preview_input("roughness", Sdf.ValueTypeNames.Float, 1.5)),
+    Defect("furrow:PreviewSurfaceValues", "/Looks/Metal/Surface", "inputs:diffuseColor",
+           preview_input("diffuseColor", Sdf.ValueTypeNames.Color3f, Gf.Vec3f(NAN, 0, 0))),
     Defect("furrow:FiniteTransform", "/Other", "xformOp:translate",
            xform_op(Gf.Vec3d(0, NAN, 0))),
     Defect("furrow:FiniteTransform", "/Other", "xformOp:translate",

@@ -4,6 +4,7 @@ usdrecord / husk). Every error is one line on stderr and an exit code:
 written, 130 / 143 interrupted by SIGINT / SIGTERM (docs/input-contract.md)."""
 import argparse
 import math
+import os
 import sys
 
 from .contract import (EXIT_CODES_HELP, MAX_PIXELS_PER_SIDE, MAX_SEED, MAX_SPP, MAX_THREADS,
@@ -149,5 +150,18 @@ def main(argv=None) -> int:
         return EXIT_INVALID
 
 
+def run():
+    """The `furrow` command: main(), and after an interrupt a prompt exit
+    without the interpreter's teardown (unloading USD and TBB can take
+    longer than the 0.5 s in which a stopped render must be gone; every
+    temporary is already removed and the streams are flushed here)."""
+    code = main()
+    if code in (130, 143):
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(code)
+    sys.exit(code)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    run()

@@ -1,7 +1,8 @@
 """`furrow validate FILE... [--format text|json]`: check scenes against
 furrow's rules (run through USD's UsdValidation framework).
 
-Exit status: 0 no errors, 1 errors found, 2 a file cannot be opened or parsed.
+Exit status: 0 no errors, 1 errors found, 2 a file cannot be opened or parsed,
+130 / 143 interrupted (SIGINT / SIGTERM).
 """
 import argparse
 import sys

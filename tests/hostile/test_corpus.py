@@ -289,6 +289,18 @@ CASES = [
     Case("no-lights", 0, ("warning", "no DistantLight or SphereLight", "can only be black"),
          edit=remove(SUN)),
     Case("light-exposure-tiny", 0, (), edit=set_attr(SUN, "inputs:exposure", -128.0)),
+    # --- materials ----------------------------------------------------------
+    Case("material-diffuse-nan", 1, ("/World/Mat/Surface.inputs:diffuseColor", "nan"),
+         edit=set_attr("/World/Mat/Surface", "inputs:diffuseColor", Gf.Vec3f(NAN, 0.5, 0.5)),
+         rule="furrow:PreviewSurfaceValues"),
+    Case("material-roughness-2", 1, ("inputs:roughness", "[0, 1]"),
+         edit=lambda stage: stage.GetPrimAtPath("/World/Mat/Surface").CreateAttribute(
+             "inputs:roughness", Sdf.ValueTypeNames.Float).Set(2.0),
+         rule="furrow:PreviewSurfaceValues"),
+    Case("material-emissive-inf", 1, ("inputs:emissiveColor", "inf"),
+         edit=lambda stage: stage.GetPrimAtPath("/World/Mat/Surface").CreateAttribute(
+             "inputs:emissiveColor", Sdf.ValueTypeNames.Color3f).Set(Gf.Vec3f(INF, 0, 0)),
+         rule="furrow:PreviewSurfaceValues"),
     # --- transforms, meshes, primvars ---------------------------------------
     Case("mesh-translate-nan", 1, (PLANE, "xformOp:translate", "nan"),
          edit=xform(PLANE, "translate", Gf.Vec3d(0, NAN, 0)), rule="furrow:FiniteTransform"),

@@ -392,6 +392,12 @@ RULES = (
          "radius >= 0, and its world transform invertible, at every authored time.",
          "author finite values in the allowed range (see the message)",
          at_stage_times(scene_checks.light_findings, scene_checks.LIGHT_ATTRS)),
+    Rule("PreviewSurfaceValues", ("Shader",), "OutOfRange",
+         "A UsdPreviewSurface's diffuseColor, emissiveColor and specularColor are finite and "
+         ">= 0, its roughness, metallic and opacity in [0, 1], its ior finite and >= 0.",
+         "author finite values in the allowed range (see the message)",
+         at_stage_times(scene_checks.preview_surface_findings,
+                        tuple(scene_checks.PREVIEW_SURFACE_RANGES))),
     Rule("FiniteTransform", ("Xformable",), "NonFiniteTransform",
          "Every xformOp of a prim holds finite values at every authored time, and so does "
          "their product.",

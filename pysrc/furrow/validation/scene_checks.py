@@ -77,7 +77,11 @@ def _components(prim, name, times, lo, hi) -> list:
         value = attr.Get(time)
         if value is None:
             continue
-        v = np.asarray(value, np.float64).reshape(-1)
+        try:
+            v = np.asarray(value, np.float64).reshape(-1)
+        except (TypeError, ValueError):
+            return [Finding(name, f"holds {attr.GetTypeName()} {value!r}{_at(time)}; "
+                                  "expected numbers")]
         if not (np.isfinite(v).all() and (v >= lo).all() and (v <= hi).all()):
             return [Finding(name, f"is {show(v)}{_at(time)}; allowed: every component in "
                                   f"{range_text(lo, hi)}")]
@@ -215,6 +219,25 @@ def _emission_range(prim, times) -> list:
                                                f"{show(peak)}{_at(time)}; allowed: at most "
                                                f"{show(FLOAT_MAX)} (float range)")]
     return []
+
+
+# --- materials ---------------------------------------------------------------
+
+# UsdPreviewSurface inputs the core reads (material_adapter.py) and their ranges.
+PREVIEW_SURFACE_RANGES = {
+    "inputs:diffuseColor": (0, INF), "inputs:emissiveColor": (0, INF),
+    "inputs:specularColor": (0, INF), "inputs:roughness": (0, 1), "inputs:metallic": (0, 1),
+    "inputs:opacity": (0, 1), "inputs:ior": (0, INF),
+}
+
+
+def preview_surface_findings(prim: Usd.Prim, times) -> list:
+    """A UsdPreviewSurface's colors finite and >= 0, roughness, metallic and
+    opacity in [0, 1], ior finite and >= 0 (other shaders are not read)."""
+    if prim.GetAttribute("info:id").Get() != "UsdPreviewSurface":
+        return []
+    return [f for name, (lo, hi) in PREVIEW_SURFACE_RANGES.items()
+            for f in _components(prim, name, times, lo, hi)]
 
 
 # --- render settings, groove grid --------------------------------------------
