@@ -15,6 +15,12 @@
 // exact 0 and -0, subnormals, 1e-300 .. FLT_MAX (the schema stores float32,
 // so data never exceeds it), footprints down to 0 and up to 1e30.
 //
+// The same bytes also make a camera and a light of any values, NaN and
+// infinities included (issue 13): whatever the render core's own checks
+// (scene/scene_checks.h) accept must give finite rays with tnear <= tfar
+// at every screen position (what Embree asserts on) and finite light
+// values.
+//
 // Build and run (docs/numerics.md): make fuzz
 //   FUZZ_RUNS=1000000 make fuzz     (the default; -runs= of libFuzzer)
 #include <algorithm>
@@ -28,6 +34,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "scene/scene_checks.h"
 #include "grooves/build_groove_surface.h"
 #include "grooves/effect_plan.h"
 #include "grooves/footprint_kernel.h"
@@ -88,6 +95,15 @@ struct Reader {
   }
 };
 
+// Anything a USD attribute can hold: NaN, infinities, huge and tiny values.
+double wild(Reader& r) {
+  static const double kWild[] = {std::numeric_limits<double>::quiet_NaN(),
+                                 std::numeric_limits<double>::infinity(),
+                                 -std::numeric_limits<double>::infinity(), 1e300, -1e300, 1e-310};
+  const uint8_t k = r.byte();
+  return k < 12 ? kWild[k % 6] : r.real();
+}
+
 [[noreturn]] void fail(const char* what, double v) {
   std::fprintf(stderr, "fuzz_footprint: %s (%.17g)\n", what, v);
   std::abort();
@@ -130,7 +146,48 @@ void dump(const GrooveSurfaceInput& in, const GrooveQuery& q, const GrooveSurfac
 
 }  // namespace
 
+// A camera and a light decoded from the input: accepted values must be safe
+// for Embree and the shading code.
+void fuzzCameraAndLight(Reader r) {
+  Camera c;
+  const uint8_t kind = r.byte();
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j)
+      if (kind & 1) c.camToWorld.m[i][j] = (kind & 2) ? wild(r) : r.real();
+      else if (i == j && (kind & 2)) c.camToWorld.m[i][j] = r.real();  // a scale
+  c.orthographic = kind & 4;
+  c.left = wild(r);
+  c.right = (kind & 8) ? wild(r) : c.left + std::fabs(r.real());
+  c.bottom = wild(r);
+  c.top = (kind & 16) ? wild(r) : c.bottom + std::fabs(r.real());
+  c.clipNear = (kind & 32) ? wild(r) : std::fabs(r.real());
+  c.clipFar = (kind & 64) ? wild(r) : c.clipNear + std::fabs(r.real());
+  if (!cameraError(c))
+    for (int k = 0; k < 8; ++k) {
+      const double sx = double(r.u16()) / 65535.0, sy = double(r.u16()) / 65535.0;
+      const Ray ray = c.generate(sx, sy);
+      check(finiteVec(ray.org) && finiteVec(ray.dir), "accepted camera: non-finite ray", sx);
+      check(std::fabs(length(ray.dir) - 1) < 1e-6, "accepted camera: ray direction", sx);
+      check(std::isfinite(ray.tnear) && std::isfinite(ray.tfar) && ray.tnear >= 0 &&
+                ray.tnear <= ray.tfar,
+            "accepted camera: ray interval", ray.tnear);
+    }
+  // Beyond float range a value is inf, as the binding's conversion makes it
+  // (spelled out: an out-of-range double-to-float cast is undefined).
+  auto toFloat = [](double v) {
+    return std::fabs(v) > double(FLT_MAX) ? std::copysign(INFINITY, float(v > 0 ? 1 : -1))
+                                           : float(v);
+  };
+  const Vec3d where{wild(r), wild(r), wild(r)};
+  const Rgb emission{toFloat(wild(r)), toFloat(wild(r)), toFloat(wild(r))};
+  const float kd = toFloat(wild(r)), ks = toFloat(wild(r));
+  if (!lightError(where, emission, kd, ks))
+    for (const float v : {emission.x, emission.y, emission.z, kd, ks})
+      check(finiteVec(where) && std::isfinite(v) && v >= 0, "accepted light: bad value", v);
+}
+
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  fuzzCameraAndLight(Reader{data, size});
   Reader r{data, size};
   const uint8_t mode = r.byte();
   const bool valid = (mode & 1) == 0;  // data the validation rules accept

@@ -127,27 +127,39 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv=None) -> int:
     from .interrupts import Interrupted, raise_on_signals
     parser = build_parser()
-    args = parser.parse_args(argv)
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as e:  # --help (0) or a usage error (1, already printed)
+        return e.code
     try:
         with raise_on_signals():
             return args.func(args)
     except FurrowError as e:
-        print(f"furrow {args.command}: error: {e}", file=sys.stderr)
+        print(f"furrow {args.command}: error: {_one_line(e)}", file=sys.stderr)
         return e.exit_code
     except Interrupted as e:
-        print(f"furrow {args.command}: interrupted ({e}); no output written", file=sys.stderr)
+        print(f"furrow {args.command}: interrupted ({e})", file=sys.stderr)
         return e.exit_code
     except KeyboardInterrupt:
-        print(f"furrow {args.command}: interrupted (SIGINT); no output written", file=sys.stderr)
+        print(f"furrow {args.command}: interrupted (SIGINT)", file=sys.stderr)
         return 130
     except MemoryError:
         print(f"furrow {args.command}: error: out of memory (lower the resolution or the data "
               "size, or lower FURROW_MAX_MEMORY so that the estimate refuses it)",
               file=sys.stderr)
         return EXIT_INVALID
-    except (ValueError, RuntimeError, OSError) as e:  # from the core or the file system
-        print(f"furrow {args.command}: error: {e}", file=sys.stderr)
+    except (ValueError, RuntimeError, OSError) as e:  # from the core, USD or the file system
+        print(f"furrow {args.command}: error: {_one_line(e)}", file=sys.stderr)
         return EXIT_INVALID
+    except Exception as e:  # noqa: BLE001 - the contract: one line, never a traceback
+        print(f"furrow {args.command}: error: unexpected {type(e).__name__}: {_one_line(e)}",
+              file=sys.stderr)
+        return EXIT_INVALID
+
+
+def _one_line(err: Exception) -> str:
+    """An exception's message on one line (USD's errors span several)."""
+    return " ".join(str(err).split())
 
 
 def run():

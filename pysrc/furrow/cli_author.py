@@ -105,7 +105,7 @@ def _run(args: argparse.Namespace, build: Callable[[argparse.Namespace], pattern
     try:
         save_layer(stage.GetRootLayer())
     except OSError as exc:  # exc.filename may be save_layer's hidden temporary
-        return _fail(f"{args.output}: cannot be written ({exc.strerror})", EXIT_UNREADABLE)
+        return _fail(f"{args.output}: {exc.strerror}", EXIT_UNREADABLE)
     print(f"{PROG}: wrote {args.output}: {count} grooves in {groove_set.GetPath()} on {mesh.GetPath()}",
           file=sys.stderr)
     return 0

@@ -493,7 +493,7 @@ def test_author_to_read_only_folder(tmp_path, read_only_folder):
     stage = base_stage(tmp_path / "scene.usda")
     res = kit.run(["author", "parallel", stage, "-o", read_only_folder / "g.usda"],
                   cwd=tmp_path)
-    kit.check(res, 2, ["g.usda: cannot be written"], out_dir=read_only_folder, before={})
+    kit.check(res, 2, ["g.usda: Read-only file system"], out_dir=read_only_folder, before={})
 
 
 def test_concurrent_renders_to_one_output(tmp_path):
@@ -536,15 +536,44 @@ def test_author_count_10_8_refuses_in_under_a_second(tmp_path):
     assert not (tmp_path / "g.usda").exists()
 
 
-@pytest.mark.slow
-def test_a_million_prims(tmp_path):
-    """10^6 prims (authored as text: the fastest USD reads): rendered within
-    the memory limit, in bounded time."""
+@pytest.mark.parametrize("count", [
+    10 ** 5,
+    pytest.param(10 ** 6, marks=[pytest.mark.slow, pytest.mark.skipif(
+        not os.environ.get("FURROW_SLOW_TESTS"),
+        reason="10^6 prims take ~40 s and 1.4 GB inside USD; FURROW_SLOW_TESTS=1 runs it")]),
+])
+def test_many_prims(tmp_path, count):
+    """`count` prims (authored as text, the fastest for USD to read) over the
+    base stage: rendered within the memory limit."""
     stage = base_stage(tmp_path / "scene.usda")
     big = tmp_path / "many.usda"
     big.write_text('#usda 1.0\n(\n    subLayers = [@scene.usda@]\n)\ndef "Many" {\n'
-                   + "".join(f'    def "P{i}" {{}}\n' for i in range(10 ** 6)) + "}\n")
+                   + "".join(f'    def "P{i}" {{}}\n' for i in range(count)) + "}\n")
     out = tmp_path / "out"
     out.mkdir()
-    res = kit.run(["render", big, "-o", out / "o.exr"], cwd=out)
+    res = kit.run(["render", big, "-o", out / "o.exr"], cwd=out, timeout=600)
     kit.check(res, 0, out_dir=out, before={}, produced=["o.exr"])
+
+
+@pytest.mark.parametrize("command", [["render"], ["validate"], ["author", "parallel"]])
+def test_help_documents_exit_codes(command, capsys):
+    from furrow import cli
+    assert cli.main([*command, "--help"]) == 0
+    text = " ".join(capsys.readouterr().out.split())
+    for code in ("0 ", "1 ", "2 ", "130", "143"):
+        assert code in text, (command, code)
+
+
+def test_stats_are_readable_like_the_images_and_reasons_read_well(tmp_path):
+    """The --stats JSON gets the images' mode (it was 0600), and an effect's
+    reason counts in good English ('1 surface has', was '1 surfaces have')."""
+    import json
+    stage = base_stage(tmp_path / "scene.usda")
+    out = tmp_path / "out"
+    out.mkdir()
+    res = kit.run(["render", stage, "-o", out / "o.png", "--stats", out / "s.json"], cwd=out)
+    kit.check(res, 0, out_dir=out, before={}, produced=["o.png", "s.json"])
+    assert (out / "s.json").stat().st_mode == (out / "o.png").stat().st_mode
+    stats = json.loads((out / "s.json").read_text())
+    assert stats["effects"]["ends"]["reason"].startswith("1 surface has paths with ends")
+    assert stats["warnings"] == [] and stats["memory_estimate_bytes"] > 0

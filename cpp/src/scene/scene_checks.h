@@ -18,12 +18,13 @@ inline bool finiteVec(const Vec3d& v) {
   return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
 
+// What Embree needs of a ray: finite origin, unit direction, 0 <= tnear <= tfar.
 inline bool finiteRay(const Ray& r) {
   return finiteVec(r.org) && finiteVec(r.dir) && length(r.dir) > 0.5 && std::isfinite(r.tnear) &&
-         std::isfinite(r.tfar) && r.tnear >= 0 && r.tnear < r.tfar;
+         std::isfinite(r.tfar) && r.tnear >= 0 && r.tnear <= r.tfar;
 }
 
-// nullptr when the camera generates finite rays with 0 <= tnear < tfar
+// nullptr when the camera generates finite rays with 0 <= tnear <= tfar
 // everywhere on the screen, else what is wrong. The ray direction is
 // affine in the screen position before normalisation, so its length is
 // largest at a corner and smallest near the centre: checking the corners

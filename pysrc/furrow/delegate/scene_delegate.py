@@ -73,8 +73,7 @@ class SceneDelegate:
             raise FurrowError("the stage has no camera; add a UsdGeomCamera or pass --camera")
         return prim
 
-    def resolution(self, resolution=None):
-        """The image size: `resolution`, else the render settings', else 512x512."""
+    def _resolution(self, resolution):
         res = tuple(resolution or self.settings.resolution or DEFAULT_RESOLUTION)
         if len(res) != 2 or not all(1 <= n <= MAX_PIXELS_PER_SIDE for n in res):
             raise FurrowError(f"resolution {' x '.join(map(str, res))} is outside the allowed "
@@ -96,7 +95,7 @@ class SceneDelegate:
                                   max_oversampling=gs.max_oversampling,
                                   footprint_filter=gs.footprint_filter)
         self.chordal_tolerance = gs.chordal_tolerance
-        res = self.resolution(resolution)
+        res = self._resolution(resolution)
         source = "--res" if resolution else "the render settings' resolution"
         self.budget.add(res[0] * res[1] * BYTES_PER_PIXEL,
                         f"{res[0]}x{res[1]} image buffers ({source})")
