@@ -8,7 +8,7 @@ import os
 import sys
 
 from .contract import (EXIT_CODES_HELP, MAX_PIXELS_PER_SIDE, MAX_SEED, MAX_SPP, MAX_THREADS,
-                       integer, real)
+                       MIN_CHORDAL_TOLERANCE, integer, real)
 from .errors import EXIT_INVALID, FurrowError
 
 _RENDER_HELP = """\
@@ -60,10 +60,11 @@ def _add_render_parser(sub):
                    help="at --spp 1, pixels on a coverage edge (their centre ray meets another "
                    "mesh, or the background, than a neighbour's: silhouettes) are re-sampled "
                    "with N strata (default 16; 1 = off). Counted in --stats as edge_pixels")
-    p.add_argument("--chordal-tolerance", type=real(0, math.inf, lo_open=True), metavar="UV",
+    p.add_argument("--chordal-tolerance", type=real(MIN_CHORDAL_TOLERANCE, math.inf),
+                   metavar="UV",
                    default=None,
                    help="--method geometry: Bezier and periodic paths are tessellated to this "
-                   "chordal tolerance in UV units (default: the render settings' "
+                   "chordal tolerance in UV units, >= 1e-7 (default: the render settings' "
                    "groove:chordalTolerance, else 1e-3); reported in --stats")
     p.add_argument("--stats", metavar="FILE.json", help="write render statistics as JSON: "
                    "timings, the effects simulated and why, work counters, memory (measured "

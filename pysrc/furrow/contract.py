@@ -14,6 +14,9 @@ MAX_SPP = 65536
 MAX_THREADS = 4096
 MAX_SEED = 2 ** 64 - 1        # the core's counter-based RNG takes a uint64 seed
 MAX_GRID_PER_SIDE = 65536     # groove grid cells; the memory budget bounds the product
+# Paths are stored as float32 (~6e-8 apart near 1): a finer chordal
+# tolerance means nothing, and tessellating to it exhausts memory first.
+MIN_CHORDAL_TOLERANCE = 1e-7
 
 EXIT_CODES_HELP = ("Exit status: 0 success, 1 invalid arguments or scene data (one line "
                    "naming the file, prim, attribute or flag, the value and the allowed "

@@ -66,8 +66,8 @@ def _check_request(req: RenderRequest) -> None:
     if req.method not in ("grooves", "geometry"):
         raise FurrowError(f"unknown method '{req.method}' (grooves or geometry)")
     if req.chordal_tolerance is not None:
-        contract.check("--chordal-tolerance", req.chordal_tolerance, 0, math.inf,
-                       lo_open=True)
+        contract.check("--chordal-tolerance", req.chordal_tolerance,
+                       contract.MIN_CHORDAL_TOLERANCE, math.inf)
     contract.check("--spp", req.spp, 1, contract.MAX_SPP)
     contract.check("--edge-spp", req.edge_spp, 1, contract.MAX_SPP)
     contract.check("--threads", req.threads, 0, contract.MAX_THREADS)

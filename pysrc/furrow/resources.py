@@ -32,6 +32,10 @@ BYTES_PER_FACE_VERTEX = 192
 # A groove path vertex: the adapter's float64 arrays, the core's float32
 # copy, its pieces and bounds.
 BYTES_PER_PATH_VERTEX = 128
+# A straight groove piece of the geometry method (furrow.geometry): its wall
+# strips, cells and triangles in Python and the core (measured ~130 KB on
+# stages/curved.usda, about 70 triangles a piece).
+BYTES_PER_GEOMETRY_PIECE = 128 * 1024
 # An authored groove path vertex: numpy pattern arrays, the Vt arrays and the
 # layer's text while it is exported (measured ~150 on `author parallel`).
 BYTES_PER_AUTHORED_VERTEX = 256
@@ -89,7 +93,7 @@ class MemoryBudget:
         self.total += nbytes
         if self.total > self.limit:
             raise FurrowError(f"estimated memory {format_bytes(nbytes)} for {what}"
-                              + (f" ({format_bytes(self.total)} in all)"
-                                 if self.total != nbytes else "")
+                              + (f" ({format_bytes(self.total)} with what came before)"
+                                 if self.total > 1.01 * nbytes else "")
                               + f" exceeds the memory limit of {format_bytes(self.limit)} "
                               f"({self.source})", **where)

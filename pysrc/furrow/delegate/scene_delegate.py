@@ -148,7 +148,12 @@ class SceneDelegate:
             core.add_mesh(data.points, data.indices, data.normals, data.uvs, material=material)
         elif self.method == "geometry":
             from ..geometry import build_groove_geometry
-            geo = build_groove_geometry(data, gdata, self.chordal_tolerance)
+            try:
+                geo = build_groove_geometry(data, gdata, self.chordal_tolerance,
+                                            budget=self.budget)
+            except FurrowError as e:
+                e.prim = e.prim or str(prim.GetPath())
+                raise
             self.geometry_info.append(geo.info)
             core.add_mesh(geo.points, geo.indices, geo.normals, geo.uvs, material=material,
                           triangle_materials=geo.triangle_materials)

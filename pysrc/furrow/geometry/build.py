@@ -28,6 +28,7 @@ from .lift import Lifted, cell_heights, triangulate, weld
 from .pieces import repeat_copies, straight_pieces
 from .quadtree import subdivide
 from .resolve import resolve
+from ..resources import BYTES_PER_GEOMETRY_PIECE
 from .strip import piece_strips
 from .walls import build_walls, split_twisting_jumps
 
@@ -57,15 +58,22 @@ def _reach(pieces, profiles):
     return 2.0 * width[pieces.profile] * np.maximum(pieces.s0, pieces.s1)
 
 
-def build_groove_geometry(mesh, gdata, chordal_tolerance=1e-3, keep_uvs=False) -> GrooveGeometry:
+def build_groove_geometry(mesh, gdata, chordal_tolerance=1e-3, keep_uvs=False,
+                          budget=None) -> GrooveGeometry:
     """Triangles of the grooved surface of `mesh` (MeshData) with grooves
     `gdata` (GrooveSurfaceData). keep_uvs: also return corner UVs (the
-    renderer does not need them: materials are constant per triangle)."""
+    renderer does not need them: materials are constant per triangle).
+    budget: a resources.MemoryBudget that the straight pieces are counted in
+    before the triangles are built (a tiny tolerance multiplies them)."""
     if not chordal_tolerance > 0:
         raise ValueError("chordal tolerance must be > 0 (UV units)")
     base = BaseMesh(mesh)
     profiles = _profiles(gdata)
     pieces = straight_pieces(gdata, chordal_tolerance)
+    if budget is not None:
+        budget.add(len(pieces) * BYTES_PER_GEOMETRY_PIECE,
+                   f"{len(pieces)} straight groove pieces (chordal tolerance "
+                   f"{chordal_tolerance:g})")
     valid = np.nonzero(base.valid)[0]
     uv_valid = base.uv[valid].reshape(-1, 2)
     if gdata.repeat and len(valid):

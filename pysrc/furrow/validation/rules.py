@@ -13,6 +13,7 @@ from typing import Callable
 import numpy as np
 from pxr import Tf, Usd, UsdGeom
 
+from ..contract import MIN_CHORDAL_TOLERANCE
 from ..delegate.render_settings_adapter import EFFECTS
 from .checks import (array_length, bad_targets, index_range, name_entries,
                      non_finite, plural, read_array, show, target_count)
@@ -371,9 +372,9 @@ RULES = (
          "set groove:maxOversampling >= 1 (default 4)",
          lower_bound("groove:maxOversampling", 1, strict=False)),
     Rule("ChordalTolerance", RENDER, "OutOfRange",
-         "groove:chordalTolerance is finite and > 0.",
-         "set groove:chordalTolerance > 0 (default 0.001)",
-         lower_bound("groove:chordalTolerance", 0, strict=True)),
+         "groove:chordalTolerance is finite and >= 1e-7 (paths are stored as float).",
+         "set groove:chordalTolerance >= 1e-7 (default 0.001)",
+         lower_bound("groove:chordalTolerance", MIN_CHORDAL_TOLERANCE, strict=False)),
     Rule("GridResolution", SURFACE, "OutOfRange",
          "groove:gridResolution has both counts in [0, 65536] (0 = automatic).",
          "set groove:gridResolution to (0, 0) (automatic) or counts <= 65536",
