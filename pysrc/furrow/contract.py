@@ -9,6 +9,8 @@ again) and what the memory limits (resources.py) can then bound.
 import argparse
 import math
 
+from .errors import FurrowError
+
 MAX_PIXELS_PER_SIDE = 65536   # the core's image buffers index rows with int
 MAX_SPP = 65536
 MAX_THREADS = 4096
@@ -54,7 +56,6 @@ def check(name: str, value, lo, hi, lo_open=False) -> None:
     the library's own check of what the command line's types parse."""
     message = out_of_range(value, lo, hi, lo_open)
     if message:
-        from .errors import FurrowError
         raise FurrowError(f"{name}: {message}")
 
 
