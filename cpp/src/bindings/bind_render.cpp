@@ -30,6 +30,19 @@ py::dict countersDict(const RenderResult& r) {
   c["peak_enlargements"] = g.peakEnlargements;
   c["oversampled_footprints"] = g.oversampledFootprints;
   c["sub_footprints"] = g.subFootprints;
+  // Section 5: footprints on the polygon path and the work done there.
+  c["section5_footprints"] = g.section5Footprints;
+  c["section5_fallbacks"] = g.section5Fallbacks;
+  c["crossings"] = g.crossings;
+  c["intersected_ends"] = g.intersectedEnds;
+  c["isolated_ends"] = g.isolatedEnds;
+  c["corners"] = g.corners;
+  c["sections_subtracted"] = g.sectionsSubtracted;
+  c["polygon_clips"] = g.polygonClips;
+  c["line_sections"] = g.lineSections;
+  c["wall_faces"] = g.wallFaces;
+  c["polygon_maskings"] = g.polygonMaskings;
+  c["polygon_shadowings"] = g.polygonShadowings;
   return c;
 }
 

@@ -20,6 +20,14 @@ void decide(EffectPlan& plan, const GrooveSettings& st, Effect e, bool needed,
   }
 }
 
+// "1 surface has", "2 surfaces have": one grammar for every reason.
+std::string count(size_t n, const char* one, const char* many) {
+  return std::to_string(n) + " " + (n == 1 ? one : many);
+}
+std::string surfaces_have(size_t n, const char* what) {
+  return count(n, "surface", "surfaces") + (n == 1 ? " has " : " have ") + what;
+}
+
 }  // namespace
 
 EffectPlan planEffects(const std::vector<GrooveSurface>& surfaces, size_t lightCount,
@@ -37,29 +45,31 @@ EffectPlan planEffects(const std::vector<GrooveSurface>& surfaces, size_t lightC
     curved += s.curved || s.varyingScale;
   }
   EffectPlan plan;
-  const std::string nProfiles = std::to_string(relief) + " of " + std::to_string(profiles) +
-                                " profiles have relief";
+  const std::string nProfiles = std::to_string(relief) + " of " +
+                                count(profiles, "profile", "profiles") +
+                                (relief == 1 ? " has relief" : " have relief");
   decide(plan, st, Effect::Masking, relief > 0 && paths > 0, nProfiles,
          paths == 0 ? "no grooves in the scene" : "every profile is flat: nothing can be masked");
   decide(plan, st, Effect::Shadowing, relief > 0 && paths > 0 && lightCount > 0,
-         nProfiles + " and the scene has " + std::to_string(lightCount) + " lights",
+         nProfiles + " and the scene has " + count(lightCount, "light", "lights"),
          lightCount == 0 ? "the scene has no lights" : "no profile can cast a shadow");
   decide(plan, st, Effect::Peaks, peaks > 0,
-         std::to_string(peaks) + " profiles protrude (w > 0): boxes grow by h tan(theta)",
+         count(peaks, "profile", "profiles") + (peaks == 1 ? " protrudes" : " protrude") +
+             " (w > 0): boxes grow by h tan(theta)",
          "no profile protrudes above the surface");
   decide(plan, st, Effect::Oversampling, curved > 0,
-         std::to_string(curved) + " surfaces have curved paths or varying scales",
+         surfaces_have(curved, "curved paths or varying scales"),
          "all paths are straight with constant scale");
-  // Section 5 and 6 are not implemented yet: say so, and count the
-  // footprints that would need them.
-  const std::string pending = ": section 5 is not implemented, such footprints are shaded as "
-                              "independent grooves and counted";
-  plan.reason[size_t(Effect::Intersections)] =
-      crossing ? std::to_string(crossing) + " surfaces have non-parallel grooves" + pending
-               : "all grooves of each surface are parallel";
-  plan.reason[size_t(Effect::Ends)] =
-      ends ? std::to_string(ends) + " surfaces have paths with ends" + pending
-           : "every path is a closed loop";
+  // Section 5: only where a surface has crossings (non-parallel pieces,
+  // bends) or open paths; per footprint only where they are in its region.
+  decide(plan, st, Effect::Intersections, crossing > 0,
+         surfaces_have(crossing, "non-parallel grooves (crossings, bends)") +
+             ": footprints holding them are evaluated as polygons (section 5)",
+         "all grooves of each surface are parallel");
+  decide(plan, st, Effect::Ends, ends > 0,
+         surfaces_have(ends, "paths with ends") +
+             ": footprints holding an end are evaluated as polygons (section 5)",
+         "every path is a closed loop");
   plan.reason[size_t(Effect::Indirect)] = "section 6 (inter-reflections) is not implemented";
   plan.reason[size_t(Effect::Transmission)] = "section 6 (transmission) is not implemented";
   return plan;

@@ -30,6 +30,18 @@ void GrooveCounters::add(const GrooveCounters& o) {
   peakEnlargements += o.peakEnlargements;
   oversampledFootprints += o.oversampledFootprints;
   subFootprints += o.subFootprints;
+  section5Footprints += o.section5Footprints;
+  section5Fallbacks += o.section5Fallbacks;
+  crossings += o.crossings;
+  intersectedEnds += o.intersectedEnds;
+  isolatedEnds += o.isolatedEnds;
+  corners += o.corners;
+  sectionsSubtracted += o.sectionsSubtracted;
+  polygonClips += o.polygonClips;
+  lineSections += o.lineSections;
+  wallFaces += o.wallFaces;
+  polygonMaskings += o.polygonMaskings;
+  polygonShadowings += o.polygonShadowings;
 }
 
 }  // namespace furrow

@@ -54,6 +54,19 @@ struct GrooveCounters {
   uint64_t peakEnlargements = 0;      // boxes enlarged by h tan(theta)
   uint64_t oversampledFootprints = 0; // footprints split into k x k
   uint64_t subFootprints = 0;         // sub-footprints evaluated
+  // Section 5 (intersections and ends), per footprint that takes that path.
+  uint64_t section5Footprints = 0;    // evaluated with polygons
+  uint64_t section5Fallbacks = 0;     // too many strips: evaluated as in section 4
+  uint64_t crossings = 0;             // pairs of non-parallel strips, summed
+  uint64_t intersectedEnds = 0;       // ends inside another groove (5.1 distance test)
+  uint64_t isolatedEnds = 0;
+  uint64_t corners = 0;               // ends meeting ends
+  uint64_t sectionsSubtracted = 0;    // 5.3: other grooves' sections cut from a facet
+  uint64_t polygonClips = 0;          // convex clips and splits
+  uint64_t lineSections = 0;          // heightfield sections along wall lines
+  uint64_t wallFaces = 0;             // vertical faces built
+  uint64_t polygonMaskings = 0;       // 5.4: faces subtracted for the view
+  uint64_t polygonShadowings = 0;     // 5.4: shadows subtracted for a light
   void add(const GrooveCounters& o);
 };
 

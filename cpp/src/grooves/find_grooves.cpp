@@ -47,6 +47,20 @@ void findGrooves(const GrooveSurface& surface, const EffectPlan& plan, const Gro
     for (int k = 0; k < q.lightCount; ++k) enlargeTowards(q.L[k], surface.h, limit, lo, hi);
     ++counters.peakEnlargements;
   }
+  // 5.1: where grooves cross or end, a penetrating facet far from its path
+  // may be seen through the crossing (w'_E = d tan(theta_r), against the
+  // view) and a crossing groove may break a shadow (w_L = (h + d)
+  // tan(theta_i), towards each light).
+  const bool section5 = (plan.enabled(Effect::Intersections) && surface.anyNonParallel) ||
+                        (plan.enabled(Effect::Ends) && surface.anyEnds);
+  if (section5 && surface.d > 0) {
+    const Vec2d cells = surface.grid.cellSize();
+    const double limit = std::max(cells.x * surface.grid.resU(), cells.y * surface.grid.resV());
+    enlargeTowards(Vec3d{-q.E.x, -q.E.y, q.E.z}, surface.d, limit, lo, hi);
+    for (int k = 0; k < q.lightCount; ++k) enlargeTowards(q.L[k], surface.h + surface.d, limit, lo, hi);
+  }
+  const Vec2d boxCentre = (lo + hi) * 0.5;
+  const double reach2 = 0.25 * dot(hi - lo, hi - lo);
   const uint32_t stamp = s.stamp;
   surface.grid.visitBoxBoundary(lo, hi, [&](uint32_t piece, Vec2d shift) {
     const uint32_t path = surface.pathOfPiece(piece);
@@ -71,6 +85,13 @@ void findGrooves(const GrooveSurface& surface, const EffectPlan& plan, const Gro
     }
     FoundGroove& g = s.found[size_t(slot)];  // keep the piece nearest to F
     g.end = g.end || end;
+    // A bend of the path in the box (polyline joint, loop) crosses itself
+    // as two grooves would (5.1).
+    if (!g.bend && std::abs(cross(at.T, g.at.T)) > kParallelSin) {
+      const Vec2d dc = at.P - (boxCentre - shift);
+      const Vec2d dg = g.at.P - (boxCentre - g.shift);
+      g.bend = dot(dc, dc) <= reach2 && dot(dg, dg) <= reach2;
+    }
     if (at.distance2 < g.at.distance2) {
       g.at = at;
       g.shift = shift;

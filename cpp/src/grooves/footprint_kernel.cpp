@@ -1,7 +1,6 @@
-// Paper section 4: the per-footprint algorithm over the grooves found in
-// 4.1. Parallel grooves share one cross-section plane (4.2); grooves that
-// are not parallel (intersections) are, until section 5, evaluated as
-// independent groups whose coverages are composited.
+// The per-footprint algorithm over the grooves found in 4.1: parallel
+// grooves share one cross-section plane (section 4.2); footprints holding
+// crossings or ends take the polygon path of section 5 (intersections.h).
 #include <algorithm>
 #include <cmath>
 
@@ -10,11 +9,10 @@
 namespace furrow {
 namespace {
 
-// Grooves whose tangents differ by less than ~1.1 degrees at their nearest
-// points share one cross-section plane (4.2): concentric or gently diverging
-// paths are parallel within a footprint, and treating them as crossing would
-// composite them as independent (see evaluateSingle).
-constexpr double kParallelSin = 0.02;
+// The polygon path's cost grows with the square of the faces; beyond this
+// many strips in one footprint's region (far views of dense tilings) the
+// footprint is evaluated by groups as in section 4 and counted.
+constexpr int kMaxSection5Strips = 48;
 
 // 4.2: place each groove of a group on the common cross-section plane of
 // the reference groove: scale, mirror when its tangent opposes T0, and
@@ -151,8 +149,7 @@ double evaluateGroup(const GrooveSurface& surf, const GrooveSettings& settings,
     if (!any) continue;
     if (src.groove >= 0) coverage += rView[i];
     // Facets that share normal and material (the same profile facet of
-    // several parallel grooves, or every ground facet) are merged, so the
-    // BRDF is evaluated once per distinct facet (4.4).
+    // several parallel grooves, or every ground facet) are merged.
     int64_t key = -1;
     int32_t material = surf.surfaceMaterial;
     if (src.groove >= 0) {
@@ -163,41 +160,43 @@ double evaluateGroup(const GrooveSurface& surf, const GrooveSettings& settings,
       const bool mirrored = dot(g.at.T, T0) < 0;  // as placed by placeGroup
       key = (int64_t(profile) * 2 + (mirrored ? 1 : 0)) * (int64_t(1) << 32) + src.facet;
     }
-    // Pieces of one facet merge only when their normals agree: a sliver left
-    // by rounding where two grooves touch (a few ulps long) has a meaningless
-    // direction and must not lend it to the whole facet (docs/numerics.md).
     const Vec3d normal = key < 0 ? Vec3d{0, 0, 1} : sectionNormal(sec, i, B0);
-    size_t slot = firstOfGroup;
-    while (slot < s.facets.size() &&
-           !(s.facets[slot].key == key && dot(s.facets[slot].normal - normal,
-                                              s.facets[slot].normal - normal) <= 1e-12))
-      ++slot;
-    if (slot == s.facets.size()) {
-      FacetContribution fc;
-      fc.key = key;
-      fc.ground = key < 0;
-      fc.material = material;
-      fc.normal = normal;
-      fc.litOffset = int32_t(s.rLit.size());
-      s.rLit.resize(s.rLit.size() + size_t(q.lightCount), 0.0);
-      s.facets.push_back(fc);
-    }
-    FacetContribution& fc = s.facets[slot];
-    fc.rView += rView[i] * weight;
-    for (int k = 0; k < q.lightCount; ++k)
-      s.rLit[size_t(fc.litOffset + k)] += rView[size_t(nf) * size_t(k + 1) + size_t(i)] * weight;
+    accumulateFacet(s, firstOfGroup, key, normal, material, rView[i], rView + nf + i,
+                    q.lightCount, weight, size_t(nf));
   }
   return coverage;
 }
 
-// Split the found grooves into groups of mutually parallel ones and
-// evaluate each; returns false when no groove reaches the footprint.
-// Until section 5 lands, groups of non-parallel grooves (intersections) are
-// independent: composited as if their coverages c_g were uncorrelated, the
-// ground keeps prod(1 - c_g) and the grooves share the rest.
+bool evaluateSection5(const GrooveSurface& surf, const EffectPlan& plan, const GrooveQuery& q,
+                      double weight, GrooveScratch& s, GrooveCounters& counters);
+
+// 5.1: does the footprint hold non-parallel grooves (crossings, bends of a
+// path) or a path end, and is the effect switched on? Counted either way.
+bool wantsSection5(const EffectPlan& plan, const GrooveScratch& s, GrooveCounters& counters) {
+  bool end = false, crossing = false;
+  const size_t n = s.found.size();
+  for (size_t i = 0; i < n; ++i) {
+    end = end || s.found[i].end;
+    crossing = crossing || s.found[i].bend;
+    for (size_t j = i + 1; j < n && !crossing; ++j)
+      crossing = std::abs(cross(s.found[i].at.T, s.found[j].at.T)) > kParallelSin;
+  }
+  if (end || crossing) ++counters.intersectionOrEnd;
+  return (crossing && plan.enabled(Effect::Intersections)) || (end && plan.enabled(Effect::Ends));
+}
+
+// A footprint: by polygons (section 5) where it holds crossings or ends,
+// else grouped into parallel grooves, each group evaluated on its unified
+// cross-section (section 4). Returns false when no groove reaches it.
+// Where section 5 is switched off or the footprint holds more strips than
+// the polygon path takes, groups of non-parallel grooves are independent:
+// composited as if their coverages c_g were uncorrelated, the ground keeps
+// prod(1 - c_g) and the grooves share the rest.
 bool evaluateSingle(const GrooveSurface& surf, const GrooveSettings& settings,
                     const EffectPlan& plan, const GrooveQuery& q,
                     double weight, GrooveScratch& s, GrooveCounters& counters) {
+  if (wantsSection5(plan, s, counters) && evaluateSection5(surf, plan, q, weight, s, counters))
+    return true;
   const size_t nFound = s.found.size(), firstFacet = s.facets.size();
   s.grouped.assign(nFound, 0);
   double groundKeep = 1.0, coverageSum = 0.0;
@@ -221,7 +220,6 @@ bool evaluateSingle(const GrooveSurface& surf, const GrooveSettings& settings,
     coverageSum += c;
   }
   if (groups > 1 && coverageSum > 0) {
-    ++counters.intersectionOrEnd;
     double ground = 0;
     for (size_t f = firstFacet; f < s.facets.size(); ++f)
       if (s.facets[f].ground) ground += s.facets[f].rView;
@@ -237,7 +235,101 @@ bool evaluateSingle(const GrooveSurface& surf, const GrooveSettings& settings,
   return groups > 0;
 }
 
+// 5: the polygon path for one footprint holding crossings or ends. Returns
+// false when the strips found make it a plain section-4 footprint after all
+// (no crossing, no end in its region) or too many for polygons.
+bool evaluateSection5(const GrooveSurface& surf, const EffectPlan& plan, const GrooveQuery& q,
+                      double weight, GrooveScratch& s, GrooveCounters& counters) {
+  IntersectionScratch& x = s.section5;
+  // The footprint polygon (5.2): the pixel's projected quadrilateral, exact
+  // for the box filter (the paper approximates it by a rhombus).
+  ConvexPolygon foot;
+  foot.push(q.A1 * -1.0 - q.A2);
+  foot.push(q.A1 - q.A2);
+  foot.push(q.A1 + q.A2);
+  foot.push(q.A2 - q.A1);
+  if (cross(foot.v[1] - foot.v[0], foot.v[2] - foot.v[0]) < 0) std::reverse(foot.v, foot.v + 4);
+  if (!(foot.area() > 0)) return false;
+  // The region whose faces can be seen in the footprint or shadow what is
+  // seen: points at heights z in [-d, h] seen through it lie at p + z e,
+  // their shadowers up to (h + d) further towards each light (5.1: w'_E
+  // against the view, w_L towards the lights).
+  Vec2d lo, hi;
+  foot.bounds(lo, hi);
+  const Vec2d cells = surf.grid.cellSize();
+  const double limit = std::max(cells.x * surf.grid.resU(), cells.y * surf.grid.resV());
+  auto extend = [&](const Vec3d& d, double z0, double z1) {
+    if (!(d.z > 0)) return;
+    // Displacements clamped to the grid's extent: beyond it a grazing
+    // direction finds nothing new (as in 4.1).
+    auto shift = [&](double k, double z) { return std::clamp(k * z, -limit, limit); };
+    const double kx = d.x / d.z, ky = d.y / d.z;
+    lo = {lo.x + std::min(shift(kx, z0), shift(kx, z1)), lo.y + std::min(shift(ky, z0), shift(ky, z1))};
+    hi = {hi.x + std::max(shift(kx, z0), shift(kx, z1)), hi.y + std::max(shift(ky, z0), shift(ky, z1))};
+  };
+  extend(q.E, -surf.d, surf.h);
+  const Vec2d vlo = lo, vhi = hi;
+  for (int k = 0; k < q.lightCount; ++k) {
+    Vec2d l2 = vlo, h2 = vhi;
+    std::swap(lo, l2);
+    std::swap(hi, h2);
+    extend(q.L[k], 0.0, surf.h + surf.d);
+    lo = {std::min(lo.x, l2.x), std::min(lo.y, l2.y)};
+    hi = {std::max(hi.x, h2.x), std::max(hi.y, h2.y)};
+  }
+  const Section5Kinds kinds = findStrips(surf, q, lo, hi, x);
+  const bool crossing = kinds.crossings > 0 && plan.enabled(Effect::Intersections);
+  const bool ends = kinds.intersectedEnds + kinds.isolatedEnds + kinds.corners > 0 &&
+                    plan.enabled(Effect::Ends);
+  if (!crossing && !ends) return false;
+  if (x.strips.size() > size_t(kMaxSection5Strips)) {
+    ++counters.section5Fallbacks;
+    return false;
+  }
+  ++counters.section5Footprints;
+  counters.crossings += uint64_t(kinds.crossings);
+  counters.intersectedEnds += uint64_t(kinds.intersectedEnds);
+  counters.isolatedEnds += uint64_t(kinds.isolatedEnds);
+  counters.corners += uint64_t(kinds.corners);
+  ConvexPolygon region;
+  region.push(lo);
+  region.push({hi.x, lo.y});
+  region.push(hi);
+  region.push({lo.x, hi.y});
+  buildFaces(surf, region, x, counters);
+  counters.facets += x.faces.size();
+  polygonRatios(surf, plan, q, foot, weight, x, s, counters);
+  return true;
+}
+
 }  // namespace
+
+void accumulateFacet(GrooveScratch& s, size_t first, int64_t key, const Vec3d& normal,
+                     int32_t material, double rView, const double* rLit, int lightCount,
+                     double weight, size_t litStride) {
+  // Pieces of one facet merge only when their normals agree: a sliver left
+  // by rounding where two grooves touch (a few ulps long) has a meaningless
+  // direction and must not lend it to the whole facet (docs/numerics.md).
+  size_t slot = first;
+  while (slot < s.facets.size() &&
+         !(s.facets[slot].key == key &&
+           dot(s.facets[slot].normal - normal, s.facets[slot].normal - normal) <= 1e-12))
+    ++slot;
+  if (slot == s.facets.size()) {
+    FacetContribution fc;
+    fc.key = key;
+    fc.ground = key == -1;
+    fc.material = material;
+    fc.normal = normal;
+    fc.litOffset = int32_t(s.rLit.size());
+    s.rLit.resize(s.rLit.size() + size_t(lightCount), 0.0);
+    s.facets.push_back(fc);
+  }
+  FacetContribution& fc = s.facets[slot];
+  fc.rView += rView * weight;
+  for (int k = 0; k < lightCount; ++k)
+    s.rLit[size_t(fc.litOffset + k)] += rLit[size_t(k) * litStride] * weight;
+}
 
 bool evaluateFootprint(const GrooveSurface& surf, const GrooveSettings& settings,
                        const EffectPlan& plan, const GrooveQuery& q, GrooveScratch& s,
@@ -249,9 +341,6 @@ bool evaluateFootprint(const GrooveSurface& surf, const GrooveSettings& settings
   if (s.found.empty()) return false;
   ++counters.footprintsWithGrooves;
   counters.grooves += s.found.size();
-  bool endOrCrossing = false;
-  for (const FoundGroove& g : s.found) endOrCrossing = endOrCrossing || g.end;
-  if (endOrCrossing) ++counters.intersectionOrEnd;
 
   // 4.2: oversample where the straight, constant-scale approximation is
   // poor: curvature x footprint size, or relative scale change across it.

@@ -10,12 +10,18 @@
 #include "grooves/cross_section.h"
 #include "grooves/effects.h"
 #include "grooves/groove_data.h"
+#include "grooves/intersections.h"
 #include "grooves/path_geometry.h"
 #include "grooves/section_kernel.h"
 
 namespace furrow {
 
 constexpr int kMaxKernelLights = 64;
+
+// Grooves whose tangents differ by less than ~1.1 degrees at their nearest
+// points share one cross-section plane (4.2): concentric or gently diverging
+// paths are parallel within a footprint; others cross (5.1).
+constexpr double kParallelSin = 0.02;
 
 struct GrooveQuery {
   Vec2d F;         // footprint centre, UV
@@ -40,7 +46,8 @@ struct FoundGroove {
   int32_t path = -1;
   Vec2d shift;     // UV tile offset of the path (repeat)
   PathPoint at;    // nearest point, tangent, scale
-  bool end = false;
+  bool end = false;   // a path end point lies in the enlarged box
+  bool bend = false;  // another piece of the path, not parallel, is near too
 };
 
 struct GrooveScratch {
@@ -60,7 +67,16 @@ struct GrooveScratch {
   UnifiedSection section;
   std::vector<FacetInterval> visible, lit;
   std::vector<double> ratios;
+  IntersectionScratch section5;
 };
+
+// Adds one facet's ratios (r_view, and r_lit per light) times `weight` to
+// the contributions from index `first` on, merged with an earlier one of
+// the same key and normal so that the BRDF is evaluated once per distinct
+// facet (4.4). Used by the segment (4.2) and the polygon (5.5) paths.
+void accumulateFacet(GrooveScratch& s, size_t first, int64_t key, const Vec3d& normal,
+                     int32_t material, double rView, const double* rLit, int lightCount,
+                     double weight, size_t litStride = 1);
 
 // Returns false when no groove affects the footprint (the caller shades
 // the base surface). Otherwise scratch.facets / scratch.rLit hold every

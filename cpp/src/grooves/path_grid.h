@@ -42,9 +42,11 @@ class PathGrid {
   // All cells of the box are visited when it is at most two cells wide, or
   // when it reaches past the grid (paths may then lie wholly inside it).
   // With repeat, cells outside the tile wrap and shift is the tile's UV
-  // offset. A piece may be visited more than once.
+  // offset. A piece may be visited more than once. wholeBox visits every
+  // cell of the box: section 5 needs the short pieces (scratches, joints)
+  // that lie wholly inside it.
   template <class Visit>
-  void visitBoxBoundary(Vec2d lo, Vec2d hi, Visit&& visit) const;
+  void visitBoxBoundary(Vec2d lo, Vec2d hi, Visit&& visit, bool wholeBox = false) const;
 
   size_t memoryBytes() const {
     return cellStart_.size() * sizeof(uint32_t) + items_.size() * sizeof(uint32_t);
@@ -77,7 +79,7 @@ void PathGrid::visitCell(long i, long j, Visit& visit) const {
 }
 
 template <class Visit>
-void PathGrid::visitBoxBoundary(Vec2d lo, Vec2d hi, Visit&& visit) const {
+void PathGrid::visitBoxBoundary(Vec2d lo, Vec2d hi, Visit&& visit, bool wholeBox) const {
   if (nu_ == 0 || nv_ == 0) return;
   // Clamped before the conversion to long: a box far off the grid (huge
   // footprints at grazing, large UV offsets) would overflow it (undefined
@@ -95,7 +97,7 @@ void PathGrid::visitBoxBoundary(Vec2d lo, Vec2d hi, Visit&& visit) const {
     i0 = std::max(i0, 0L); j0 = std::max(j0, 0L);
     i1 = std::min(i1, long(nu_) - 1); j1 = std::min(j1, long(nv_) - 1);
   }
-  if (clipped || i1 - i0 < 2 || j1 - j0 < 2) {
+  if (wholeBox || clipped || i1 - i0 < 2 || j1 - j0 < 2) {
     for (long j = j0; j <= j1; ++j)
       for (long i = i0; i <= i1; ++i) visitCell(i, j, visit);
     return;

@@ -1,0 +1,129 @@
+// Paper section 5: footprints that hold non-parallel grooves (intersections,
+// T-junctions, corners) or path ends. The surface there is the heightfield
+// of docs/grooves.md over the straight strips that reach the footprint; it
+// is built as exact convex faces (top facets clipped by the heightfield
+// rule, vertical walls where it jumps) and the footprint polygon is clipped,
+// masked and shadowed against them by polygon operations. One step per file:
+//   find_strips.cpp          5.1 detection and the strips in the enlarged box
+//   line_section.cpp         the heightfield along a line (for walls)
+//   intersecting_facets.cpp  5.2-5.3 faces of the surface: facets clipped by
+//                            the other grooves' sections, walls, ends
+//   polygon_occlusion.cpp    5.4-5.5 masking, shadowing, ratio by area
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "grooves/convex_polygon.h"
+#include "grooves/cross_section.h"
+#include "grooves/effects.h"
+#include "grooves/groove_data.h"
+
+namespace furrow {
+
+struct GrooveQuery;
+struct GrooveScratch;
+
+// One straight groove piece near the footprint (5.1), in coordinates
+// relative to the footprint centre: the profile is placed at b = B.(X - O),
+// l = T.(X - O) runs along the piece over [l0, l1]; an end with a wall at
+// l0 / l1 when end0 / end1 (straight ends, perpendicular to the piece,
+// docs/grooves.md), else the strip runs on beyond the region of interest.
+struct Strip {
+  Vec2d O, T, B;
+  double l0 = 0, l1 = 0;
+  bool end0 = false, end1 = false;  // a path end (not a joint) at l0 / l1
+  double scale = 1;
+  int32_t profile = -1;
+  int32_t path = -1;
+};
+
+// A planar convex face of the surface in 3-D texture space relative to the
+// footprint centre: n . X = c, outward normal n.
+struct Face {
+  Vec3d v[ConvexPolygon::kMaxVertices];
+  int n = 0;
+  Vec3d normal;
+  double c = 0;
+  int32_t material = -1;
+  int64_t key = -1;  // merge key as FacetContribution::key (-1 ground)
+  bool ground = false;
+};
+
+// Section-5 classification of one footprint (counted in --stats).
+struct Section5Kinds {
+  int crossings = 0;        // pairs of non-parallel strips
+  int intersectedEnds = 0;  // an end within the other groove (distance test)
+  int isolatedEnds = 0;
+  int corners = 0;          // two ends meeting
+};
+
+struct IntersectionScratch {
+  std::vector<Strip> strips;
+  struct PieceKey {
+    uint32_t piece;
+    Vec2d shift;  // UV tile offset (repeat)
+  };
+  std::vector<PieceKey> pieceKeys;  // (piece, tile) pairs found, deduplicated
+  // Candidate top facets (5.3): a strip facet or the ground over its region.
+  struct Candidate {
+    ConvexPolygon region;  // UV, relative to the footprint centre
+    double ax = 0, ay = 0, az = 0;  // height z = ax x + ay y + az
+    int cls = 0;                    // -1 penetrating, 0 zero height, +1 protruding
+    int32_t strip = -1, facet = -1; // -1 strip: ground
+    int32_t material = -1;
+    int64_t key = -1;
+  };
+  std::vector<Candidate> candidates;
+  FragmentSet fragments;
+  std::vector<Face> faces;
+  // Walls: lines already processed (to build each wall once).
+  struct WallLine {
+    Vec2d a, m;
+    double s0, s1;
+  };
+  std::vector<WallLine> wallLines;
+  std::vector<Vec2d> placedPoints;
+  std::vector<int32_t> placedFacet;  // original facet per placed facet, -1 artificial
+  std::vector<PlacedProfile> placed;
+  std::vector<int32_t> placedStrip;
+  struct Span {
+    size_t first, n;
+  };
+  std::vector<Span> placedSpans;  // points of each placed profile
+  UnifiedSection sectionA, sectionB;  // the two sides of a wall line
+  std::vector<double> breaks;
+  // Occlusion (5.4): per face its view projection and state.
+  std::vector<ConvexPolygon> viewProj, lightProj;
+  std::vector<int32_t> targets, shadowers;
+  FragmentSet lit;
+};
+
+// 5.1: strips of every piece reaching the enlarged box of the footprint
+// (all pieces, also joints of polylines and several passes of one path);
+// returns the footprint's classification.
+Section5Kinds findStrips(const GrooveSurface& surf, const GrooveQuery& q, const Vec2d& lo,
+                         const Vec2d& hi, IntersectionScratch& s);
+
+// The heightfield along the line a + s m, s in [s0, s1] (m unit), evaluated
+// on the side `side` (+1 left of m, -1 right) where the line runs on a jump:
+// the unified section of every strip's restriction to the line. out.sources
+// name (strip, original facet) or (-1, -1) for ground / strip ends.
+void lineSection(const GrooveSurface& surf, const Strip* strips, int count, const Vec2d& a,
+                 const Vec2d& m, int side, double s0, double s1, IntersectionScratch& s,
+                 UnifiedSection& out);
+
+// 5.2-5.3: the faces of the surface over the region `region` (UV, relative
+// to the footprint centre): top facets as the heightfield rule leaves them
+// (each facet minus the parts other grooves cut away or cover), the ground,
+// and the vertical walls (profile walls, straight ends, cuts of protrusions).
+void buildFaces(const GrooveSurface& surf, const ConvexPolygon& region, IntersectionScratch& s,
+                GrooveCounters& counters);
+
+// 5.4-5.5: each face's share of the footprint polygon `foot` (UV, relative
+// to the centre), visible from E (masking) and lit by each light
+// (shadowing), appended to scratch.facets / rLit with `weight`.
+void polygonRatios(const GrooveSurface& surf, const EffectPlan& plan, const GrooveQuery& q,
+                   const ConvexPolygon& foot, double weight, IntersectionScratch& s,
+                   GrooveScratch& out, GrooveCounters& counters);
+
+}  // namespace furrow

@@ -1,0 +1,150 @@
+// Paper 5.4-5.5: masking and shadowing with polygons, ratios by area. The
+// paper projects the footprint onto each facet and the blocking facets and
+// prolongations onto it; equivalently, and with one convention for every
+// face, everything is projected along the view onto the UV plane, where the
+// footprint polygon lives: a face's share is its projection, clipped to the
+// footprint, minus the projections of the faces in front of it (masking),
+// minus the shadows of the faces between it and each light, carried from
+// the light's projection to the view's through the face's own plane
+// (shadowing). Only faces turned towards the view can hide others and only
+// faces turned towards a light can shadow (a ray that enters the solid
+// leaves it through such a face), so back faces are never projected.
+#include <algorithm>
+#include <cmath>
+
+#include "grooves/footprint_kernel.h"
+#include "grooves/intersections.h"
+
+namespace furrow {
+namespace {
+
+// Parallel projection along d (towards the viewer or a light, d.z > 0) onto
+// the plane z = 0: X -> X_uv - X_z * k, k = d_uv / d_z.
+struct Projector {
+  Vec2d k;
+  explicit Projector(const Vec3d& d) {
+    const double z = std::max(d.z, 1e-12);  // grazing: finite, see numerics.md
+    k = {d.x / z, d.y / z};
+  }
+  Vec2d operator()(const Vec3d& X) const { return {X.x - X.z * k.x, X.y - X.z * k.y}; }
+  // Height at which the ray through ground point p meets the face's plane.
+  double height(const Face& f, const Vec2d& p) const {
+    const double den = f.normal.x * k.x + f.normal.y * k.y + f.normal.z;
+    return (f.c - f.normal.x * p.x - f.normal.y * p.y) / den;
+  }
+};
+
+ConvexPolygon project(const Face& f, const Projector& P) {
+  ConvexPolygon out;
+  for (int i = 0; i < f.n; ++i) out.push(P(f.v[i]));
+  double a = 0;
+  for (int i = 1; i + 1 < out.n; ++i) a += cross(out.v[i] - out.v[0], out.v[i + 1] - out.v[0]);
+  if (a < 0) std::reverse(out.v, out.v + out.n);
+  if (!(std::abs(a) > 0)) out.n = 0;  // seen edge-on
+  return out;
+}
+
+bool boxesMeet(const ConvexPolygon& a, const ConvexPolygon& b) {
+  Vec2d alo, ahi, blo, bhi;
+  a.bounds(alo, ahi);
+  b.bounds(blo, bhi);
+  return !(ahi.x <= blo.x || alo.x >= bhi.x || ahi.y <= blo.y || alo.y >= bhi.y);
+}
+
+}  // namespace
+
+void polygonRatios(const GrooveSurface& surf, const EffectPlan& plan, const GrooveQuery& q,
+                   const ConvexPolygon& foot, double weight, IntersectionScratch& s,
+                   GrooveScratch& out, GrooveCounters& counters) {
+  const double footArea = foot.area();
+  if (!(footArea > 0)) return;
+  const size_t nf = s.faces.size();
+  const Projector view(q.E);
+  const double tolZ = 1e-12 * std::max(surf.h + surf.d, 1e-300);
+  const double tolA = 1e-14 * footArea;
+  s.viewProj.resize(nf);
+  s.targets.clear();
+  for (size_t i = 0; i < nf; ++i) {
+    const Face& f = s.faces[i];
+    s.viewProj[i].n = 0;
+    if (!(dot(f.normal, q.E) > 0)) continue;  // self-masked or edge-on (5.2)
+    s.viewProj[i] = project(f, view);
+    if (!s.viewProj[i].empty() && boxesMeet(s.viewProj[i], foot)) s.targets.push_back(int32_t(i));
+  }
+  const bool masking = plan.enabled(Effect::Masking), shadowing = plan.enabled(Effect::Shadowing);
+  const size_t firstFacet = out.facets.size();
+  double totalView = 0;
+  for (int32_t ti : s.targets) {
+    const Face& f = s.faces[size_t(ti)];
+    const ConvexPolygon C = intersect(s.viewProj[size_t(ti)], foot);
+    ++counters.polygonClips;
+    if (C.empty() || !(C.area() > tolA)) continue;
+    s.fragments.items.clear();
+    s.fragments.items.push_back(C);
+    if (masking) {
+      for (int32_t gi : s.targets) {
+        if (gi == ti || !boxesMeet(s.viewProj[size_t(gi)], C)) continue;
+        const ConvexPolygon Q = intersect(s.viewProj[size_t(gi)], C);
+        ++counters.polygonClips;
+        if (Q.empty() || !(Q.area() > tolA)) continue;
+        const Vec2d c = Q.centroid();
+        if (view.height(s.faces[size_t(gi)], c) > view.height(f, c) + tolZ) {
+          s.fragments.subtract(Q);
+          ++counters.polygonMaskings;
+        }
+      }
+    }
+    const double rView = std::min(s.fragments.area() / footArea, 1.0);
+    if (!(rView > 0)) continue;
+    totalView += rView;
+    double rLit[kMaxKernelLights];
+    for (int k = 0; k < q.lightCount; ++k) {
+      rLit[k] = 0;
+      const Vec3d& L = q.L[k];
+      if (!(L.z > 0) || !(dot(f.normal, L) > 0)) continue;  // below, or self-shadowed
+      s.lit.items = s.fragments.items;
+      if (shadowing) {
+        const Projector light(L);
+        const ConvexPolygon Pf = project(f, light);
+        for (size_t gi = 0; gi < nf && !Pf.empty(); ++gi) {
+          const Face& g = s.faces[gi];
+          if (gi == size_t(ti) || !(dot(g.normal, L) > 0)) continue;
+          const ConvexPolygon Pg = project(g, light);
+          if (Pg.empty() || !boxesMeet(Pg, Pf)) continue;
+          const ConvexPolygon Q = intersect(Pg, Pf);
+          ++counters.polygonClips;
+          if (Q.empty() || !(Q.area() > 1e-14 * std::max(Pf.area(), 1e-300))) continue;
+          const Vec2d c = Q.centroid();
+          if (!(light.height(g, c) > light.height(f, c) + tolZ)) continue;
+          // The shadow on f's plane, seen from the view.
+          ConvexPolygon onView;
+          for (int v = 0; v < Q.n; ++v) {
+            const double z = light.height(f, Q.v[v]);
+            onView.push(view(Vec3d{Q.v[v].x + light.k.x * z, Q.v[v].y + light.k.y * z, z}));
+          }
+          double a = 0;
+          for (int v = 1; v + 1 < onView.n; ++v)
+            a += cross(onView.v[v] - onView.v[0], onView.v[v + 1] - onView.v[0]);
+          if (a < 0) std::reverse(onView.v, onView.v + onView.n);
+          s.lit.subtract(onView);
+          ++counters.polygonShadowings;
+        }
+      }
+      rLit[k] = std::min(s.lit.area() / footArea, rView);
+    }
+    accumulateFacet(out, firstFacet, f.ground ? -1 : f.key, f.ground ? Vec3d{0, 0, 1} : f.normal,
+                    f.material, rView, rLit, q.lightCount, weight);
+  }
+  // The faces partition the footprint; rounding may leave the sum a few ulps
+  // above 1, which must not brighten the pixel.
+  if (totalView > 1.0) {
+    const double k = 1.0 / totalView;
+    for (size_t i = firstFacet; i < out.facets.size(); ++i) {
+      FacetContribution& fc = out.facets[i];
+      fc.rView *= k;
+      for (int l = 0; l < q.lightCount; ++l) out.rLit[size_t(fc.litOffset + l)] *= k;
+    }
+  }
+}
+
+}  // namespace furrow
