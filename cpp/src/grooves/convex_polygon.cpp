@@ -65,20 +65,39 @@ HalfPlane edgeHalfPlane(const ConvexPolygon& p, int i) {
   return {e.y, -e.x, -(e.y * a.x - e.x * a.y)};
 }
 
-ConvexPolygon intersect(const ConvexPolygon& in, const ConvexPolygon& other) {
+ConvexPolygon withoutNearDuplicates(const ConvexPolygon& p) {
+  Vec2d lo, hi;
+  p.bounds(lo, hi);
+  const double extent = std::max(hi.x - lo.x, hi.y - lo.y);
+  // Vertices a clip put within rounding of each other (a vertex on the
+  // clipping line) are one: the edge between them has no direction, and a
+  // half-plane from its rounding noise would cut anywhere.
+  const double merge2 = 1e-18 * extent * extent;
+  ConvexPolygon q;
+  for (int i = 0; i < p.n; ++i) {
+    const Vec2d d = q.n > 0 ? p.v[i] - q.v[q.n - 1] : Vec2d{1, 1};
+    if (q.n == 0 || dot(d, d) > merge2) q.push(p.v[i]);
+  }
+  while (q.n > 1 && dot(q.v[q.n - 1] - q.v[0], q.v[q.n - 1] - q.v[0]) <= merge2) --q.n;
+  return q;
+}
+
+ConvexPolygon intersect(const ConvexPolygon& in, const ConvexPolygon& otherIn) {
+  const ConvexPolygon other = withoutNearDuplicates(otherIn);
+  if (other.empty()) return ConvexPolygon{};
   ConvexPolygon r = in;
   for (int i = 0; i < other.n && !r.empty(); ++i) r = clip(r, edgeHalfPlane(other, i));
   return r;
 }
 
-int FragmentSet::subtract(const ConvexPolygon& q) {
-  if (q.empty() || items.empty()) return 0;
+int FragmentSet::subtract(const ConvexPolygon& qIn) {
+  if (qIn.empty() || items.empty()) return 0;
+  const ConvexPolygon q = withoutNearDuplicates(qIn);
   Vec2d qlo, qhi;
   q.bounds(qlo, qhi);
-  // A sliver (rounding where faces meet) removes nothing, and its
-  // near-zero edges give no usable half-planes: skip it.
   const double extent = std::max(qhi.x - qlo.x, qhi.y - qlo.y);
-  if (!(q.area() > 1e-24 * extent * extent) || !(extent > 0)) return 0;
+  // A sliver (rounding where faces meet) removes nothing: skip it.
+  if (q.empty() || !(q.area() > 1e-24 * extent * extent)) return 0;
   next.clear();
   int cut = 0;
   for (const ConvexPolygon& f : items) {
@@ -93,9 +112,6 @@ int FragmentSet::subtract(const ConvexPolygon& q) {
     ConvexPolygon rest = f;
     for (int i = 0; i < q.n && !rest.empty(); ++i) {
       const HalfPlane in = edgeHalfPlane(q, i);
-      // A repeated vertex is no edge: its half-plane would be everything
-      // on both sides and the fragment would be kept twice.
-      if (!(std::abs(in.a) + std::abs(in.b) > 1e-15 * extent)) continue;
       const HalfPlane out{-in.a, -in.b, -in.c};
       ConvexPolygon outside = clip(rest, out);
       if (!outside.empty() && outside.area() > 0) next.push_back(outside);

@@ -40,6 +40,10 @@ struct HalfPlane {
 // h.eval <= 0. Exact for convex input up to rounding of the crossing points.
 ConvexPolygon clip(const ConvexPolygon& in, const HalfPlane& h);
 
+// p with vertices closer than ~1e-9 of its extent merged (their edge
+// would give a half-plane of rounding noise).
+ConvexPolygon withoutNearDuplicates(const ConvexPolygon& p);
+
 // in ∩ other (both convex, counter-clockwise).
 ConvexPolygon intersect(const ConvexPolygon& in, const ConvexPolygon& other);
 
@@ -56,7 +60,7 @@ struct FragmentSet {
   std::vector<ConvexPolygon> items;
   std::vector<ConvexPolygon> next;  // working buffer
   // Returns the number of fragments Q cut (for the kernel's counters).
-  int subtract(const ConvexPolygon& q);
+  int subtract(const ConvexPolygon& q);  // q: convex, counter-clockwise
   double area() const;
   // Bound on the fragments one footprint may hold; beyond it a subtraction
   // is skipped (counted by the caller), so pathological inputs cannot grow

@@ -67,20 +67,24 @@ void findGrooves(const GrooveSurface& surface, const EffectPlan& plan, const Gro
     const PathPiece pc = surface.piece(piece, surface.cubic(path));
     const Vec2d F = q.F - shift;
     const PathPoint at = nearestPoint(pc, F);
-    bool end = false;
+    bool end = false, beyond = false;
     if (!surface.periodic(path)) {
-      // Straight ends (until section 5 lands): a footprint centre beyond an
-      // end of its path, along the end tangent, is not in that groove.
+      // A footprint centre beyond an end of its path, along the end tangent:
+      // without section 5 (ends switched off) it is not in that groove (a
+      // straight end at footprint resolution); with it, the groove is kept
+      // so that the polygon path sees the end (its facets may still be seen
+      // through the footprint).
       const bool first = surface.startsPath(path, piece), last = surface.endsPath(path, piece);
       const double along = dot(F - at.P, at.T);
-      if ((first && at.t == 0.0 && along < 0) || (last && at.t == 1.0 && along > 0)) return;
+      beyond = (first && at.t == 0.0 && along < 0) || (last && at.t == 1.0 && along > 0);
+      if (beyond && !plan.enabled(Effect::Ends)) return;
       end = pieceEndInBox(pc, first, last, lo - shift, hi - shift);
     }
     int32_t& slot = s.pathSlot[path];
     if (s.pathStamp[path] != stamp) {  // first piece of this path
       s.pathStamp[path] = stamp;
       slot = int32_t(s.found.size());
-      s.found.push_back({int32_t(path), shift, at, end});
+      s.found.push_back({int32_t(path), shift, at, end, false, beyond});
       return;
     }
     FoundGroove& g = s.found[size_t(slot)];  // keep the piece nearest to F
@@ -95,6 +99,7 @@ void findGrooves(const GrooveSurface& surface, const EffectPlan& plan, const Gro
     if (at.distance2 < g.at.distance2) {
       g.at = at;
       g.shift = shift;
+      g.beyondEnd = beyond;
     }
   });
 }

@@ -91,13 +91,17 @@ Section5Kinds findStrips(const GrooveSurface& surf, const GrooveQuery& q, const 
   for (size_t i = 0; i < n; ++i)
     for (size_t j = i + 1; j < n; ++j)
       if (std::abs(cross(s.strips[i].T, s.strips[j].T)) > kParallelSin) ++k.crossings;
-  auto inBox = [&](const Vec2d& p) { return p.x >= lo.x && p.x <= hi.x && p.y >= lo.y && p.y <= hi.y; };
+  // An end matters where its end wall (the end line, a half-width either
+  // side of the end point) reaches the region.
+  auto inBox = [&](const Vec2d& p, double r) {
+    return p.x >= lo.x - r && p.x <= hi.x + r && p.y >= lo.y - r && p.y <= hi.y + r;
+  };
   for (size_t i = 0; i < n; ++i) {
     const Strip& a = s.strips[i];
     for (int e = 0; e < 2; ++e) {
       if (!(e == 0 ? a.end0 : a.end1)) continue;
       const Vec2d p = a.O + a.T * (e == 0 ? a.l0 : a.l1);
-      if (!std::isfinite(p.x) || !inBox(p)) continue;
+      if (!std::isfinite(p.x) || !inBox(p, halfWidth(surf, a))) continue;
       // The paper's test: an end within the sum of the widths of another
       // groove's path intersects it; two such ends make a corner.
       bool intersected = false, corner = false;

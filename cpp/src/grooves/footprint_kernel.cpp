@@ -197,6 +197,10 @@ bool evaluateSingle(const GrooveSurface& surf, const GrooveSettings& settings,
                     double weight, GrooveScratch& s, GrooveCounters& counters) {
   if (wantsSection5(plan, s, counters) && evaluateSection5(surf, plan, q, weight, s, counters))
     return true;
+  // Section 4 ends grooves at footprint resolution: none past its end.
+  s.found.erase(std::remove_if(s.found.begin(), s.found.end(),
+                               [](const FoundGroove& g) { return g.beyondEnd; }),
+                s.found.end());
   const size_t nFound = s.found.size(), firstFacet = s.facets.size();
   s.grouped.assign(nFound, 0);
   double groundKeep = 1.0, coverageSum = 0.0;
@@ -235,9 +239,22 @@ bool evaluateSingle(const GrooveSurface& surf, const GrooveSettings& settings,
   return groups > 0;
 }
 
+// The plain surface over a footprint (or part of one) with `weight`.
+void addPlainGround(const GrooveSurface& surf, GrooveScratch& s, const GrooveQuery& q,
+                    double weight) {
+  FacetContribution fc;
+  fc.normal = {0, 0, 1};
+  fc.material = surf.surfaceMaterial;
+  fc.ground = true;
+  fc.rView = weight;
+  fc.litOffset = int32_t(s.rLit.size());
+  for (int l = 0; l < q.lightCount; ++l) s.rLit.push_back(q.L[l].z > 0 ? weight : 0.0);
+  s.facets.push_back(fc);
+}
+
 // 5: the polygon path for one footprint holding crossings or ends. Returns
-// false when the strips found make it a plain section-4 footprint after all
-// (no crossing, no end in its region) or too many for polygons.
+// false when its region holds too many strips for polygons (the caller
+// then evaluates it by groups, as in section 4).
 bool evaluateSection5(const GrooveSurface& surf, const EffectPlan& plan, const GrooveQuery& q,
                       double weight, GrooveScratch& s, GrooveCounters& counters) {
   IntersectionScratch& x = s.section5;
@@ -277,11 +294,10 @@ bool evaluateSection5(const GrooveSurface& surf, const EffectPlan& plan, const G
     lo = {std::min(lo.x, l2.x), std::min(lo.y, l2.y)};
     hi = {std::max(hi.x, h2.x), std::max(hi.y, h2.y)};
   }
+  // The polygon path is exact for whatever strips reach the region, even
+  // when none of them cross or end there after all (the box of 5.1 is a
+  // conservative test), so it is kept once chosen.
   const Section5Kinds kinds = findStrips(surf, q, lo, hi, x);
-  const bool crossing = kinds.crossings > 0 && plan.enabled(Effect::Intersections);
-  const bool ends = kinds.intersectedEnds + kinds.isolatedEnds + kinds.corners > 0 &&
-                    plan.enabled(Effect::Ends);
-  if (!crossing && !ends) return false;
   if (x.strips.size() > size_t(kMaxSection5Strips)) {
     ++counters.section5Fallbacks;
     return false;
@@ -291,6 +307,10 @@ bool evaluateSection5(const GrooveSurface& surf, const EffectPlan& plan, const G
   counters.intersectedEnds += uint64_t(kinds.intersectedEnds);
   counters.isolatedEnds += uint64_t(kinds.isolatedEnds);
   counters.corners += uint64_t(kinds.corners);
+  if (x.strips.empty()) {  // no groove reaches the region: the plain ground
+    addPlainGround(surf, s, q, weight);
+    return true;
+  }
   ConvexPolygon region;
   region.push(lo);
   region.push({hi.x, lo.y});
@@ -374,18 +394,11 @@ bool evaluateFootprint(const GrooveSurface& surf, const GrooveSettings& settings
       GrooveCounters scratchCounters;  // sub-footprints are not footprints
       findGrooves(surf, plan, sub, s, scratchCounters);
       counters.peakEnlargements += scratchCounters.peakEnlargements;
-      if (s.found.empty()) {  // this part of the footprint sees the plain surface
-        FacetContribution fc;
-        fc.normal = {0, 0, 1};
-        fc.material = surf.surfaceMaterial;
-        fc.ground = true;
-        fc.rView = w;
-        fc.litOffset = int32_t(s.rLit.size());
-        for (int l = 0; l < q.lightCount; ++l) s.rLit.push_back(q.L[l].z > 0 ? w : 0.0);
-        s.facets.push_back(fc);
+      if (!s.found.empty() && evaluateSingle(surf, settings, plan, sub, w, s, counters)) {
+        any = true;
         continue;
       }
-      any = evaluateSingle(surf, settings, plan, sub, w, s, counters) || any;
+      addPlainGround(surf, s, sub, w);  // this part of the footprint sees the plain surface
     }
   return any || !s.facets.empty();
 }

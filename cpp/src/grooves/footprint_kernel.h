@@ -48,6 +48,7 @@ struct FoundGroove {
   PathPoint at;    // nearest point, tangent, scale
   bool end = false;   // a path end point lies in the enlarged box
   bool bend = false;  // another piece of the path, not parallel, is near too
+  bool beyondEnd = false;  // the footprint centre lies past the path's end
 };
 
 struct GrooveScratch {
