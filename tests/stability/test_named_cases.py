@@ -128,8 +128,11 @@ def test_light_below_the_horizon(tmp_path, name):
 def test_view_exactly_along_the_groove_direction(tmp_path, name):
     """theta'_r = 0: a view in the plane of T and W sees the cross-section
     without parallax, exactly as from overhead (equation 3 alone), whatever
-    its angle from the normal, up to exactly grazing along the groove."""
-    scene, idx = many(PROFILES[name])
+    its angle from the normal, up to exactly grazing along the groove.
+    The grooves run far beyond the footprint: at 89.9 degrees a view ray
+    travels ~600 depths along the groove, and a groove ending within that
+    reach shows its end wall (section 5, tests/grooves/test_section5.py)."""
+    scene, idx = kit.Surface([PROFILES[name]], kit.parallel_paths(20, 0.3, 0.7, -40.0, 41.0)).build()
     over = kit.evaluate(scene, idx, (0.5, 0.5), [0.01, 0], [0, 0.01], [0, 0, 1], [])
     for theta in (10.0, 60.0, 89.9, 89.9999, 90.0):
         for sign in (1, -1):
@@ -330,9 +333,11 @@ def test_grooves_1e3_uv_units_wide(tmp_path):
     """A V groove 2000 UV units wide (slope 0.1) along v at u = 0.5, seen
     along v (no parallax: the groove is 100 UV units deep): the whole plane
     is two facets, so every pixel is a blend a * left + (1 - a) * right of
-    the two facets' shading, pure away from u = 0.5."""
+    the two facets' shading, pure away from u = 0.5. The groove runs far
+    beyond the view's reach (100 deep x tan 30 degrees): a groove ending
+    within it would show its end wall (section 5)."""
     prof = np.array([(-1000.0, 0.0), (0.0, -100.0), (1000.0, 0.0)])
-    case = kit.RenderCase(prof, [np.array([(0.5, -10.0), (0.5, 11.0)])], view=(30, 90),
+    case = kit.RenderCase(prof, [np.array([(0.5, -1e4), (0.5, 1e4)])], view=(30, 90),
                           light=(50, 170), frame=1.5, res=(16, 16))
     img, _ = case.check(tmp_path, "wide")
     n = np.array([0.1, 0.0, 1.0]) / math.sqrt(1.01)      # facet at u < 0.5 (b > 0)
@@ -456,15 +461,18 @@ def test_footprint_smaller_than_float_precision_of_its_uv_coordinates(tmp_path):
 
 
 def test_footprint_covering_the_whole_grooved_region(tmp_path):
-    """A footprint larger than all the grooves: conserving; the grooves' share
-    is their total width over the footprint segment."""
+    """A footprint larger than all the grooves: conserving; seen from above
+    the grooves' share is their total area (20 grooves 0.02 wide, 1.2 long,
+    with their ends inside the footprint: section 5) over the footprint's."""
     scene, idx = kit.Surface([V], kit.parallel_paths(20, 0.25, 0.75)).build()  # not touching
     for a in (2.0, 1e3, 1e8):
         for E in angles_near([0.0, 60.0, 89.99]):
             res = kit.evaluate(scene, idx, (0.5, 0.5), [a, 0], [0, a], E, [kit.direction(40, 0)])
             kit.check_footprint(res, 1, conserving=True)
             if E[2] == 1.0:
-                assert kit.groove_coverage(res) == pytest.approx(20 * 0.02 / (2 * a), rel=1e-9)
+                length = float(np.diff(kit.as_stored([-0.1, 1.1]))[0])  # as stored, float32
+                assert kit.groove_coverage(res) == pytest.approx(
+                    20 * 0.02 * length / (2 * a) ** 2, rel=1e-9)
     # In a render: the whole plane inside one pixel (its centre on the plane).
     img, _ = kit.RenderCase(V, kit.parallel_paths(20, 0.3, 0.7), view=(20, 0), frame=200.0,
                             res=(1, 1)).check(tmp_path, "far")

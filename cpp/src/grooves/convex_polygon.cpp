@@ -72,7 +72,7 @@ ConvexPolygon withoutNearDuplicates(const ConvexPolygon& p) {
   // Vertices a clip put within rounding of each other (a vertex on the
   // clipping line) are one: the edge between them has no direction, and a
   // half-plane from its rounding noise would cut anywhere.
-  const double merge2 = 1e-18 * extent * extent;
+  const double merge2 = 1e-24 * extent * extent;
   ConvexPolygon q;
   for (int i = 0; i < p.n; ++i) {
     const Vec2d d = q.n > 0 ? p.v[i] - q.v[q.n - 1] : Vec2d{1, 1};

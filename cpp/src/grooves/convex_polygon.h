@@ -40,7 +40,7 @@ struct HalfPlane {
 // h.eval <= 0. Exact for convex input up to rounding of the crossing points.
 ConvexPolygon clip(const ConvexPolygon& in, const HalfPlane& h);
 
-// p with vertices closer than ~1e-9 of its extent merged (their edge
+// p with vertices closer than ~1e-12 of its extent merged (their edge
 // would give a half-plane of rounding noise).
 ConvexPolygon withoutNearDuplicates(const ConvexPolygon& p);
 

@@ -56,7 +56,7 @@ struct GrooveCounters {
   uint64_t subFootprints = 0;         // sub-footprints evaluated
   // Section 5 (intersections and ends), per footprint that takes that path.
   uint64_t section5Footprints = 0;    // evaluated with polygons
-  uint64_t section5Fallbacks = 0;     // too many strips: evaluated as in section 4
+  uint64_t section5Fallbacks = 0;     // too many strips or grazing: evaluated as in section 4
   uint64_t crossings = 0;             // pairs of non-parallel strips, summed
   uint64_t intersectedEnds = 0;       // ends inside another groove (5.1 distance test)
   uint64_t isolatedEnds = 0;

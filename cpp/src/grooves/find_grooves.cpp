@@ -47,18 +47,6 @@ void findGrooves(const GrooveSurface& surface, const EffectPlan& plan, const Gro
     for (int k = 0; k < q.lightCount; ++k) enlargeTowards(q.L[k], surface.h, limit, lo, hi);
     ++counters.peakEnlargements;
   }
-  // 5.1: where grooves cross or end, a penetrating facet far from its path
-  // may be seen through the crossing (w'_E = d tan(theta_r), against the
-  // view) and a crossing groove may break a shadow (w_L = (h + d)
-  // tan(theta_i), towards each light).
-  const bool section5 = (plan.enabled(Effect::Intersections) && surface.anyNonParallel) ||
-                        (plan.enabled(Effect::Ends) && surface.anyEnds);
-  if (section5 && surface.d > 0) {
-    const Vec2d cells = surface.grid.cellSize();
-    const double limit = std::max(cells.x * surface.grid.resU(), cells.y * surface.grid.resV());
-    enlargeTowards(Vec3d{-q.E.x, -q.E.y, q.E.z}, surface.d, limit, lo, hi);
-    for (int k = 0; k < q.lightCount; ++k) enlargeTowards(q.L[k], surface.h + surface.d, limit, lo, hi);
-  }
   const Vec2d boxCentre = (lo + hi) * 0.5;
   const double reach2 = 0.25 * dot(hi - lo, hi - lo);
   const uint32_t stamp = s.stamp;
@@ -67,24 +55,21 @@ void findGrooves(const GrooveSurface& surface, const EffectPlan& plan, const Gro
     const PathPiece pc = surface.piece(piece, surface.cubic(path));
     const Vec2d F = q.F - shift;
     const PathPoint at = nearestPoint(pc, F);
-    bool end = false, beyond = false;
+    bool end = false;
     if (!surface.periodic(path)) {
-      // A footprint centre beyond an end of its path, along the end tangent:
-      // without section 5 (ends switched off) it is not in that groove (a
-      // straight end at footprint resolution); with it, the groove is kept
-      // so that the polygon path sees the end (its facets may still be seen
-      // through the footprint).
+      // Section 4 ends a groove at footprint resolution: a footprint centre
+      // beyond an end of its path, along the end tangent, is not in that
+      // groove (section 5 renders the end exactly where it is in reach).
       const bool first = surface.startsPath(path, piece), last = surface.endsPath(path, piece);
       const double along = dot(F - at.P, at.T);
-      beyond = (first && at.t == 0.0 && along < 0) || (last && at.t == 1.0 && along > 0);
-      if (beyond && !plan.enabled(Effect::Ends)) return;
+      if ((first && at.t == 0.0 && along < 0) || (last && at.t == 1.0 && along > 0)) return;
       end = pieceEndInBox(pc, first, last, lo - shift, hi - shift);
     }
     int32_t& slot = s.pathSlot[path];
     if (s.pathStamp[path] != stamp) {  // first piece of this path
       s.pathStamp[path] = stamp;
       slot = int32_t(s.found.size());
-      s.found.push_back({int32_t(path), shift, at, end, false, beyond});
+      s.found.push_back({int32_t(path), shift, at, end, false});
       return;
     }
     FoundGroove& g = s.found[size_t(slot)];  // keep the piece nearest to F
@@ -99,8 +84,43 @@ void findGrooves(const GrooveSurface& surface, const EffectPlan& plan, const Gro
     if (at.distance2 < g.at.distance2) {
       g.at = at;
       g.shift = shift;
-      g.beyondEnd = beyond;
     }
+  });
+
+  // 5.1: where grooves cross or end, a penetrating facet far from its path
+  // may be seen through the crossing (w'_E = d tan(theta_r), against the
+  // view) and a crossing groove may break a shadow (w_L = (h + d)
+  // tan(theta_i), towards each light). The grooves of section 4 stay those
+  // of its own box; this larger box only decides whether the footprint
+  // takes the polygon path (which finds its strips itself).
+  s.nearEnd = s.nearCrossing = false;
+  const bool section5 = (plan.enabled(Effect::Intersections) && surface.anyNonParallel) ||
+                        (plan.enabled(Effect::Ends) && surface.anyEnds);
+  if (!section5) return;
+  const Vec2d cells = surface.grid.cellSize();
+  const double limit = std::max(cells.x * surface.grid.resU(), cells.y * surface.grid.resV());
+  Vec2d lo5 = lo, hi5 = hi;
+  enlargeTowards(Vec3d{-q.E.x, -q.E.y, q.E.z}, surface.d, limit, lo5, hi5);
+  for (int k = 0; k < q.lightCount; ++k) enlargeTowards(q.L[k], surface.h + surface.d, limit, lo5, hi5);
+  const Vec2d centre5 = (lo5 + hi5) * 0.5;
+  const double reach5 = std::sqrt(0.25 * dot(hi5 - lo5, hi5 - lo5));
+  bool haveT = false;
+  Vec2d T0;
+  surface.grid.visitBoxBoundary(lo5, hi5, [&](uint32_t piece, Vec2d shift) {
+    if (s.nearEnd && s.nearCrossing) return;
+    const uint32_t path = surface.pathOfPiece(piece);
+    const PathPiece pc = surface.piece(piece, surface.cubic(path));
+    const PathPoint at = nearestPoint(pc, centre5 - shift);
+    if (at.distance2 > reach5 * reach5) return;  // listed in a cell, not in the box
+    if (!surface.periodic(path))
+      s.nearEnd = s.nearEnd || pieceEndInBox(pc, surface.startsPath(path, piece),
+                                             surface.endsPath(path, piece), lo5 - shift,
+                                             hi5 - shift);
+    if (!haveT) {
+      T0 = at.T;
+      haveT = true;
+    }
+    s.nearCrossing = s.nearCrossing || std::abs(cross(T0, at.T)) > kParallelSin;
   });
 }
 

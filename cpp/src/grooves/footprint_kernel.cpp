@@ -13,6 +13,7 @@ namespace {
 // many strips in one footprint's region (far views of dense tilings) the
 // footprint is evaluated by groups as in section 4 and counted.
 constexpr int kMaxSection5Strips = 48;
+constexpr double kMaxSection5Slope = 1e3;
 
 // 4.2: place each groove of a group on the common cross-section plane of
 // the reference groove: scale, mirror when its tangent opposes T0, and
@@ -173,7 +174,7 @@ bool evaluateSection5(const GrooveSurface& surf, const EffectPlan& plan, const G
 // 5.1: does the footprint hold non-parallel grooves (crossings, bends of a
 // path) or a path end, and is the effect switched on? Counted either way.
 bool wantsSection5(const EffectPlan& plan, const GrooveScratch& s, GrooveCounters& counters) {
-  bool end = false, crossing = false;
+  bool end = s.nearEnd, crossing = s.nearCrossing;
   const size_t n = s.found.size();
   for (size_t i = 0; i < n; ++i) {
     end = end || s.found[i].end;
@@ -197,10 +198,6 @@ bool evaluateSingle(const GrooveSurface& surf, const GrooveSettings& settings,
                     double weight, GrooveScratch& s, GrooveCounters& counters) {
   if (wantsSection5(plan, s, counters) && evaluateSection5(surf, plan, q, weight, s, counters))
     return true;
-  // Section 4 ends grooves at footprint resolution: none past its end.
-  s.found.erase(std::remove_if(s.found.begin(), s.found.end(),
-                               [](const FoundGroove& g) { return g.beyondEnd; }),
-                s.found.end());
   const size_t nFound = s.found.size(), firstFacet = s.facets.size();
   s.grouped.assign(nFound, 0);
   double groundKeep = 1.0, coverageSum = 0.0;
@@ -258,6 +255,17 @@ void addPlainGround(const GrooveSurface& surf, GrooveScratch& s, const GrooveQue
 bool evaluateSection5(const GrooveSurface& surf, const EffectPlan& plan, const GrooveQuery& q,
                       double weight, GrooveScratch& s, GrooveCounters& counters) {
   IntersectionScratch& x = s.section5;
+  // Within ~0.06 degrees of grazing (tan > 1e3) the projections onto the
+  // UV plane stretch the faces by more than 1e3 against the footprint and
+  // the polygons lose the precision the section-4 sweeps keep: such a
+  // footprint is evaluated by groups and counted (docs/numerics.md).
+  auto grazing = [](const Vec3d& d) { return !(d.z * kMaxSection5Slope > std::hypot(d.x, d.y)); };
+  bool steep = grazing(q.E);
+  for (int k = 0; k < q.lightCount; ++k) steep = steep || (q.L[k].z > 0 && grazing(q.L[k]));
+  if (steep) {
+    ++counters.section5Fallbacks;
+    return false;
+  }
   // The footprint polygon (5.2): the pixel's projected quadrilateral, exact
   // for the box filter (the paper approximates it by a rhombus).
   ConvexPolygon foot;
@@ -273,30 +281,37 @@ bool evaluateSection5(const GrooveSurface& surf, const EffectPlan& plan, const G
   // against the view, w_L towards the lights).
   Vec2d lo, hi;
   foot.bounds(lo, hi);
-  const Vec2d cells = surf.grid.cellSize();
-  const double limit = std::max(cells.x * surf.grid.resU(), cells.y * surf.grid.resV());
+  const Vec2d footLo = lo, footHi = hi;
+  // Finite: steeper directions took the fallback above.
   auto extend = [&](const Vec3d& d, double z0, double z1) {
-    if (!(d.z > 0)) return;
-    // Displacements clamped to the grid's extent: beyond it a grazing
-    // direction finds nothing new (as in 4.1).
-    auto shift = [&](double k, double z) { return std::clamp(k * z, -limit, limit); };
+    if (!(d.z > 0)) return 0.0;
     const double kx = d.x / d.z, ky = d.y / d.z;
-    lo = {lo.x + std::min(shift(kx, z0), shift(kx, z1)), lo.y + std::min(shift(ky, z0), shift(ky, z1))};
-    hi = {hi.x + std::max(shift(kx, z0), shift(kx, z1)), hi.y + std::max(shift(ky, z0), shift(ky, z1))};
+    lo = {lo.x + std::min(kx * z0, kx * z1), lo.y + std::min(ky * z0, ky * z1)};
+    hi = {hi.x + std::max(kx * z0, kx * z1), hi.y + std::max(ky * z0, ky * z1)};
+    return std::hypot(kx, ky) * std::max(std::abs(z0), std::abs(z1));
   };
   extend(q.E, -surf.d, surf.h);
   const Vec2d vlo = lo, vhi = hi;
+  double lightReach = 0;
   for (int k = 0; k < q.lightCount; ++k) {
     Vec2d l2 = vlo, h2 = vhi;
     std::swap(lo, l2);
     std::swap(hi, h2);
-    extend(q.L[k], 0.0, surf.h + surf.d);
+    lightReach = std::max(lightReach, extend(q.L[k], 0.0, surf.h + surf.d));
     lo = {std::min(lo.x, l2.x), std::min(lo.y, l2.y)};
     hi = {std::max(hi.x, h2.x), std::max(hi.y, h2.y)};
   }
-  // The polygon path is exact for whatever strips reach the region, even
-  // when none of them cross or end there after all (the box of 5.1 is a
-  // conservative test), so it is kept once chosen.
+  if (!surf.repeat) {
+    // Nothing but ground lies beyond the grooves, and of that only the
+    // strip a shadow ray needs to leave the solid: the region ends there.
+    const Vec2d cells = surf.grid.cellSize();
+    const double m = surf.w + lightReach;
+    const Vec2d glo = surf.grid.origin() - q.F - Vec2d{m, m};
+    const Vec2d ghi = surf.grid.origin() - q.F +
+                      Vec2d{cells.x * surf.grid.resU() + m, cells.y * surf.grid.resV() + m};
+    lo = {std::min(std::max(lo.x, glo.x), footLo.x), std::min(std::max(lo.y, glo.y), footLo.y)};
+    hi = {std::max(std::min(hi.x, ghi.x), footHi.x), std::max(std::min(hi.y, ghi.y), footHi.y)};
+  }
   const Section5Kinds kinds = findStrips(surf, q, lo, hi, x);
   if (x.strips.size() > size_t(kMaxSection5Strips)) {
     ++counters.section5Fallbacks;
@@ -316,7 +331,7 @@ bool evaluateSection5(const GrooveSurface& surf, const EffectPlan& plan, const G
   region.push({hi.x, lo.y});
   region.push(hi);
   region.push({lo.x, hi.y});
-  buildFaces(surf, region, x, counters);
+  buildFaces(surf, region, foot.area(), x, counters);
   counters.facets += x.faces.size();
   polygonRatios(surf, plan, q, foot, weight, x, s, counters);
   return true;
@@ -358,7 +373,7 @@ bool evaluateFootprint(const GrooveSurface& surf, const GrooveSettings& settings
   s.facets.clear();
   s.rLit.clear();
   findGrooves(surf, plan, q, s, counters);
-  if (s.found.empty()) return false;
+  if (s.found.empty() && !s.nearEnd && !s.nearCrossing) return false;
   ++counters.footprintsWithGrooves;
   counters.grooves += s.found.size();
 
@@ -394,7 +409,8 @@ bool evaluateFootprint(const GrooveSurface& surf, const GrooveSettings& settings
       GrooveCounters scratchCounters;  // sub-footprints are not footprints
       findGrooves(surf, plan, sub, s, scratchCounters);
       counters.peakEnlargements += scratchCounters.peakEnlargements;
-      if (!s.found.empty() && evaluateSingle(surf, settings, plan, sub, w, s, counters)) {
+      if ((!s.found.empty() || s.nearEnd || s.nearCrossing) &&
+          evaluateSingle(surf, settings, plan, sub, w, s, counters)) {
         any = true;
         continue;
       }

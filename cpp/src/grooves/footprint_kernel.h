@@ -48,7 +48,6 @@ struct FoundGroove {
   PathPoint at;    // nearest point, tangent, scale
   bool end = false;   // a path end point lies in the enlarged box
   bool bend = false;  // another piece of the path, not parallel, is near too
-  bool beyondEnd = false;  // the footprint centre lies past the path's end
 };
 
 struct GrooveScratch {
@@ -57,6 +56,7 @@ struct GrooveScratch {
   std::vector<double> rLit;
   // internal, reused between footprints
   std::vector<FoundGroove> found;
+  bool nearEnd = false, nearCrossing = false;  // 5.1, in the enlarged box
   std::vector<uint32_t> pathStamp;
   std::vector<int32_t> pathSlot;
   uint32_t stamp = 0;

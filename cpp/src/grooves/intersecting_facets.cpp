@@ -211,8 +211,8 @@ int freshIntervals(const IntersectionScratch& s, const Vec2d& a, const Vec2d& m,
 
 }  // namespace
 
-void buildFaces(const GrooveSurface& surf, const ConvexPolygon& region, IntersectionScratch& s,
-                GrooveCounters& counters) {
+void buildFaces(const GrooveSurface& surf, const ConvexPolygon& region, double minArea,
+                IntersectionScratch& s, GrooveCounters& counters) {
   s.candidates.clear();
   s.faces.clear();
   s.wallLines.clear();
@@ -286,9 +286,10 @@ void buildFaces(const GrooveSurface& surf, const ConvexPolygon& region, Intersec
       counters.sectionsSubtracted += 1;
       counters.polygonClips += uint64_t(s.fragments.subtract(won));
     }
-    // Slivers where fragments meet up to rounding carry no area: dropped.
+    // Slivers where fragments meet up to rounding carry no area: dropped
+    // (measured against the footprint: the region may be far larger).
     for (const ConvexPolygon& frag : s.fragments.items)
-      if (frag.area() > 1e-12 * extent * extent) addFace(frag, f, s.faces);
+      if (frag.area() > 1e-12 * minArea) addFace(frag, f, s.faces);
   }
 
   // Walls where the surface jumps.

@@ -116,8 +116,9 @@ void lineSection(const GrooveSurface& surf, const Strip* strips, int count, cons
 // to the footprint centre): top facets as the heightfield rule leaves them
 // (each facet minus the parts other grooves cut away or cover), the ground,
 // and the vertical walls (profile walls, straight ends, cuts of protrusions).
-void buildFaces(const GrooveSurface& surf, const ConvexPolygon& region, IntersectionScratch& s,
-                GrooveCounters& counters);
+// minArea: the footprint's area, the scale below which slivers are dropped.
+void buildFaces(const GrooveSurface& surf, const ConvexPolygon& region, double minArea,
+                IntersectionScratch& s, GrooveCounters& counters);
 
 // 5.4-5.5: each face's share of the footprint polygon `foot` (UV, relative
 // to the centre), visible from E (masking) and lit by each light
