@@ -264,17 +264,34 @@ void buildFaces(const GrooveSurface& surf, const ConvexPolygon& region, double m
     }
   }
 
-  // Top facets: each candidate minus where another wins.
+  // Top facets: each candidate minus where another wins. The ground loses
+  // to every groove facet, so it is the region minus each strip's whole
+  // extent (one subtraction per strip, not per facet); facets of one strip
+  // meet only along their breaklines, so they never subtract each other.
   const int nc = int(s.candidates.size());
   for (int fi = 0; fi < nc; ++fi) {
     const Candidate& f = s.candidates[size_t(fi)];
     s.fragments.items.clear();
     s.fragments.items.push_back(f.region);
+    if (f.strip < 0) {
+      for (const Strip& st : s.strips) {
+        const GrooveProfileData& pr = surf.profiles[size_t(st.profile)];
+        const ConvexPolygon whole =
+            stripFacetRegion(region, st, st.scale * pr.bMin, st.scale * pr.bMax);
+        if (whole.empty()) continue;
+        counters.sectionsSubtracted += 1;
+        counters.polygonClips += uint64_t(s.fragments.subtract(whole));
+      }
+      for (const ConvexPolygon& frag : s.fragments.items)
+        if (frag.area() > 1e-12 * minArea) addFace(frag, f, s.faces);
+      continue;
+    }
     Vec2d flo, fhi;
     f.region.bounds(flo, fhi);
     for (int ji = 0; ji < nc && !s.fragments.items.empty(); ++ji) {
       if (ji == fi) continue;
       const Candidate& j = s.candidates[size_t(ji)];
+      if (j.strip == f.strip) continue;
       Vec2d jlo, jhi;
       j.region.bounds(jlo, jhi);
       if (jhi.x <= flo.x || jlo.x >= fhi.x || jhi.y <= flo.y || jlo.y >= fhi.y) continue;

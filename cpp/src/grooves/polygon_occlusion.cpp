@@ -74,6 +74,7 @@ void polygonRatios(const GrooveSurface& surf, const EffectPlan& plan, const Groo
   const bool masking = plan.enabled(Effect::Masking), shadowing = plan.enabled(Effect::Shadowing);
   const size_t firstFacet = out.facets.size();
   double totalView = 0;
+  bool lightProjected[kMaxKernelLights] = {};
   for (int32_t ti : s.targets) {
     const Face& f = s.faces[size_t(ti)];
     const ConvexPolygon C = intersect(s.viewProj[size_t(ti)], foot);
@@ -105,12 +106,22 @@ void polygonRatios(const GrooveSurface& surf, const EffectPlan& plan, const Groo
       s.lit.items = s.fragments.items;
       if (shadowing) {
         const Projector light(L);
-        const ConvexPolygon Pf = project(f, light);
+        // Every face's projection towards this light, once per footprint
+        // (empty for faces turned away from it: they cannot shadow).
+        const size_t base = size_t(k) * nf;
+        if (s.lightProj.size() < base + nf) s.lightProj.resize(base + nf);
+        if (!lightProjected[k]) {
+          for (size_t gi = 0; gi < nf; ++gi) {
+            s.lightProj[base + gi].n = 0;
+            if (dot(s.faces[gi].normal, L) > 0) s.lightProj[base + gi] = project(s.faces[gi], light);
+          }
+          lightProjected[k] = true;
+        }
+        const ConvexPolygon& Pf = s.lightProj[base + size_t(ti)];
         for (size_t gi = 0; gi < nf && !Pf.empty(); ++gi) {
           const Face& g = s.faces[gi];
-          if (gi == size_t(ti) || !(dot(g.normal, L) > 0)) continue;
-          const ConvexPolygon Pg = project(g, light);
-          if (Pg.empty() || !boxesMeet(Pg, Pf)) continue;
+          const ConvexPolygon& Pg = s.lightProj[base + gi];
+          if (gi == size_t(ti) || Pg.empty() || !boxesMeet(Pg, Pf)) continue;
           const ConvexPolygon Q = intersect(Pg, Pf);
           ++counters.polygonClips;
           if (Q.empty() || !(Q.area() > 1e-14 * std::max(Pf.area(), 1e-300))) continue;

@@ -162,8 +162,73 @@ def default(path):
     return stage
 
 
+def fig15(path):
+    """The paper's figure 15: a floor of square tiles (crossing joints, 0.01
+    UV wide and 0.004 deep) from near to far, under a low sun."""
+    stage = _stage(path)
+    floor = plane(stage, "/World/Floor", size=1.0)
+    bind(floor, preview_material(stage, "/World/Looks/Tile", diffuseColor=(0.72, 0.7, 0.66),
+                                 roughness=0.35))
+    grout = preview_material(stage, "/World/Looks/Grout", diffuseColor=(0.3, 0.28, 0.26),
+                             roughness=0.9)
+    joint = authoring.define_profile(stage, "/World/Grooves/Joint",
+                                     patterns.u_profile(0.01, 0.004, n=6),
+                                     materials=[grout.GetPath()])
+    tset = authoring.define_groove_set(stage, "/World/Grooves/Tiles",
+                                       patterns.tiles(24, 24).paths, [joint])
+    authoring.apply_groove_surface(floor.GetPrim(), [tset])
+    _shot(stage, (0.15, -1.25, 0.22), (640, 360), sun=(28.0, 125.0, 2.5, 0.5),
+          target=(0.0, 0.6, -0.1), focal=24.0)
+    return stage
+
+
+def fig16(path):
+    """The paper's figure 16: bricks (running bond: T-junctions) with square
+    joints under two point lights close to the wall."""
+    stage = _stage(path)
+    floor = plane(stage, "/World/Floor", size=1.0)
+    bind(floor, preview_material(stage, "/World/Looks/Brick", diffuseColor=(0.62, 0.32, 0.22),
+                                 roughness=0.6))
+    mortar = preview_material(stage, "/World/Looks/Mortar", diffuseColor=(0.55, 0.53, 0.5),
+                              roughness=0.95)
+    joint = authoring.define_profile(stage, "/World/Grooves/Joint",
+                                     patterns.square_profile(0.012, 0.005),
+                                     materials=[mortar.GetPath()])
+    bricks = patterns.tiles(8, 16, brick_offset=0.5)
+    bset = authoring.define_groove_set(stage, "/World/Grooves/Bricks", bricks.paths, [joint])
+    authoring.apply_groove_surface(floor.GetPrim(), [bset])
+    cam = perspective_camera(stage, "/World/Camera", eye=(0.3, -1.3, 0.9),
+                             target=(0.0, 0.1, 0.0), focal=30.0)
+    sphere_light(stage, "/World/LampLeft", position=(-0.7, 0.2, 0.35), intensity=1.5)
+    sphere_light(stage, "/World/LampRight", position=(0.6, -0.3, 0.25), intensity=1.0)
+    _render_settings(stage, cam, (640, 400))
+    return stage
+
+
+def scratches(path):
+    """A scratched steel plate: random polyline scratches (ends, bends,
+    crossings, T-junctions) of two depths under a sun and a lamp."""
+    stage = _stage(path)
+    floor = plane(stage, "/World/Plate", size=1.0)
+    bind(floor, preview_material(stage, "/World/Looks/Steel", diffuseColor=(0.5, 0.5, 0.52),
+                                 roughness=0.3, metallic=0.7))
+    deep = authoring.define_profile(stage, "/World/Grooves/Deep", patterns.v_profile(0.008, 0.004))
+    fine = authoring.define_profile(stage, "/World/Grooves/Fine", patterns.v_profile(0.004, 0.001))
+    marks = patterns.scratches(60, seed=7, length=(0.1, 0.5), bends=(0, 3), max_bend_deg=35.0,
+                               bounds=((0.1, 0.1), (0.9, 0.9)))
+    sset = authoring.define_groove_set(stage, "/World/Grooves/Scratches", marks.paths,
+                                       [deep, fine],
+                                       profile_indices=np.arange(len(marks.paths)) % 2)
+    authoring.apply_groove_surface(floor.GetPrim(), [sset])
+    _shot(stage, (0.1, -1.5, 1.0), (640, 400), sun=(40.0, 110.0, 2.5, 1.0),
+          target=(0.0, 0.1, 0.0), focal=32.0)
+    sphere_light(stage, "/World/Lamp", position=(-0.9, -0.4, 0.8), intensity=2.0)
+    return stage
+
+
 BUILDERS = {"default": default, "fig14": fig14, "vinyl": vinyl, "curved": curved,
-            "facet_materials": facet_materials}
+            "facet_materials": facet_materials, "fig15": fig15, "fig16": fig16,
+            "scratches": scratches}
 
 
 def build_all(out_dir) -> list:
