@@ -76,14 +76,16 @@ def _normals(gd, hits, direction, eps):
     wall = (np.abs(hu) > 1e3 * eps) | (np.abs(hv) > 1e3 * eps)
     wall |= surface_height(gd, back) < hits[:, 2] - 1e-9
     wall &= np.abs(h0 - hits[:, 2]) > 1e-9
-    dirs = np.array([[1, 0], [-1, 0], [0, 1], [0, -1]], float)
+    # On a wall the air side is an arc of the small circle around the hit
+    # (a half-circle, or less at a corner); its mid direction is the normal.
+    ang = np.linspace(0.0, 2 * np.pi, 720, endpoint=False)
+    circle = np.stack([np.cos(ang), np.sin(ang)], 1)
     wn = np.zeros((len(uv), 3))
-    best = np.full(len(uv), -np.inf)
-    for d in dirs:  # the side where the surface is lower faces out
-        lower = hits[:, 2] - surface_height(gd, uv + d * eps)
-        take = lower > best
-        wn[take, :2] = d
-        best = np.where(take, lower, best)
+    for i in np.nonzero(wall)[0]:
+        air = surface_height(gd, uv[i] + circle * eps) < hits[i, 2] - 1e-12
+        if air.any():
+            d = circle[air].sum(0)
+            wn[i, :2] = d / max(np.hypot(*d), 1e-300)
     n = np.where(wall[:, None], wn, n)
     return n / np.linalg.norm(n, axis=1, keepdims=True)
 
