@@ -1,16 +1,28 @@
-"""The furrow command line: render, validate, author (in the spirit of
+"""The furrow command line: render, farm, validate, author (in the spirit of
 usdrecord / husk). Every error is one line on stderr and an exit code:
 0 success, 1 invalid data or arguments, 2 a file that cannot be read."""
 import argparse
 import sys
 
+from . import __version__
 from .errors import EXIT_INVALID, FurrowError
+
+EXIT_CODES = """exit codes:
+  0    success
+  1    invalid data or arguments (a validation error, a bad option)
+  2    a file that cannot be read (a missing or unparsable stage, an
+       output folder that does not exist)
+  130  interrupted"""
 
 _RENDER_HELP = """\
 Render a USD stage with the furrow groove renderer.
 
-The camera and resolution default to the stage's UsdRenderSettings prim,
-else the first UsdGeomCamera and 512x512. --spp 1 traces one ray through
+The camera and resolution default to the stage's UsdRenderSettings prim
+(--settings, else the renderSettingsPrimPath metadata, else the only one),
+else the first UsdGeomCamera and 512x512. Without -o the outputs are the
+settings' RenderProducts: one multi-channel OpenEXR per product, its
+RenderVars as channels (docs/pipeline.md). --frames renders a sequence;
+output names take $F4 / #### frame tokens. --spp 1 traces one ray through
 the pixel centre whose footprint is the whole pixel (pixels on silhouettes
 get --edge-spp strata); larger counts are stratified over the pixel (box
 filter). Outputs: .exr is linear 32-bit
@@ -20,17 +32,38 @@ temporary name and renamed when complete."""
 
 def _add_render_parser(sub):
     p = sub.add_parser("render", help="render a stage to .exr/.png",
-                       description=_RENDER_HELP,
+                       description=_RENDER_HELP, epilog=EXIT_CODES,
                        formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("stage", metavar="STAGE", help="USD stage to render (.usda/.usdc/.usd)")
-    p.add_argument("-o", "--output", action="append", required=True, metavar="OUT",
-                   help="output image (.exr or .png); repeat for several formats")
+    p.add_argument("-o", "--output", action="append", metavar="OUT",
+                   help="output image (.exr or .png); repeat for several formats (default: "
+                   "the render settings' RenderProducts)")
+    add_frame_options(p)
+    add_verbosity_options(p)
+    p.set_defaults(func=_run_render)
+
+
+def add_verbosity_options(p):
+    p.add_argument("-v", "--verbose", action="count", default=0,
+                   help="say more: every output written, with its channels")
+    p.add_argument("-q", "--quiet", action="store_true",
+                   help="errors only (no progress, no summary line)")
+
+
+def add_frame_options(p):
+    """The options of one frame's render, shared by render and farm."""
+    p.add_argument("--settings", metavar="PRIM_PATH",
+                   help="RenderSettings prim (default: the stage's renderSettingsPrimPath, "
+                   "else the only RenderSettings)")
     p.add_argument("--camera", metavar="PRIM_PATH", help="camera prim (default: settings, "
                    "else the first camera)")
     p.add_argument("--res", nargs=2, type=int, metavar=("W", "H"), help="resolution in pixels")
     p.add_argument("--spp", type=int, default=1, help="samples per pixel (default 1)")
-    p.add_argument("--frame", type=float, metavar="TIME",
-                   help="time code to render (default: the stage's earliest time)")
+    when = p.add_mutually_exclusive_group()
+    when.add_argument("--frame", type=float, metavar="TIME",
+                      help="time code to render (default: the stage's earliest time)")
+    when.add_argument("--frames", metavar="RANGE",
+                      help="frames to render: 1-240, 1-240x2 (every 2nd), lists 1-10,20")
     p.add_argument("--threads", type=int, default=0, help="worker threads (default: all cores)")
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0); renders are "
                    "identical for a given seed whatever the thread count")
@@ -55,27 +88,69 @@ def _add_render_parser(sub):
                    "'masking=off,shadowing=off'; effects: masking, shadowing, peaks, "
                    "intersections, ends, oversampling, indirect, transmission. An effect that "
                    "is on is still only simulated where the scene calls for it")
-    p.set_defaults(func=_run_render)
 
 
-def _run_render(args) -> int:
+def request_from_args(args):
+    """The RenderRequest of the shared frame options (frame left unset)."""
     from .delegate.render_settings_adapter import parse_effects
-    from .render import RenderRequest, render
+    from .render import RenderRequest
     try:
         effects = parse_effects(args.effects)
     except ValueError as e:
         raise FurrowError(f"--effects: {e}") from None
-    req = RenderRequest(
-        stage=args.stage, outputs=args.output, camera=args.camera,
+    quiet = getattr(args, "quiet", False)
+    return RenderRequest(
+        stage=args.stage, outputs=args.output or [], products=not args.output, camera=args.camera,
         resolution=tuple(args.res) if args.res else None, spp=args.spp, frame=args.frame,
         threads=args.threads, seed=args.seed, method=args.method, stats=args.stats,
-        progress=sys.stderr.isatty(), effects=effects, adaptive=args.adaptive,
-        chordal_tolerance=args.chordal_tolerance, edge_spp=args.edge_spp)
-    outcome = render(req)
-    st = outcome.stats
-    print(f"furrow render: {', '.join(args.output)} ({st['resolution'][0]}x"
-          f"{st['resolution'][1]}, {st['spp']} spp, {st['render_seconds']:.3f} s)",
-          file=sys.stderr)
+        progress=not quiet and sys.stderr.isatty(),
+        alf_progress=not quiet and not sys.stderr.isatty(), effects=effects,
+        adaptive=args.adaptive, chordal_tolerance=args.chordal_tolerance,
+        edge_spp=args.edge_spp, settings=args.settings)
+
+
+def frames_of(args) -> list:
+    """--frames as a list of time codes, else [--frame] (None: earliest)."""
+    from .frames import parse_frames
+    return parse_frames(args.frames) if args.frames else [args.frame]
+
+
+def check_sequence_names(req, frames):
+    """A sequence needs a frame token in each -o and --stats name (else every
+    frame would overwrite the last); products are checked as they are read."""
+    from .frames import has_frame_token
+    if len(frames) > 1:
+        for out in req.outputs + ([req.stats] if req.stats else []):
+            if not has_frame_token(out):
+                raise FurrowError("several frames need a frame token in the output name "
+                                  "($F4 or ####)", file=out)
+
+
+def summary_line(stats, frame=None) -> str:
+    outs = ", ".join(o for p in stats["products"] for o in p["outputs"])
+    w, h = stats["resolution"]
+    at = "" if frame is None else f"frame {frame:g}: "
+    return (f"{at}{outs} ({w}x{h}, {stats['spp']} spp, load {stats['load_seconds']:.3f} s, "
+            f"render {stats['render_seconds']:.3f} s)")
+
+
+def _run_render(args) -> int:
+    import dataclasses
+
+    from .render import render
+    base = request_from_args(args)
+    frames = frames_of(args)
+    check_sequence_names(base, frames)
+    for frame in frames:
+        stats = render(dataclasses.replace(base, frame=frame)).stats
+        if not args.quiet:
+            print(f"furrow render: {summary_line(stats, frame if args.frames else None)}",
+                  file=sys.stderr)
+        if args.verbose:
+            for product in stats["products"]:
+                print(f"  {', '.join(product['outputs'])}: {product['resolution'][0]}x"
+                      f"{product['resolution'][1]}, camera {product['camera']}, channels "
+                      f"{' '.join(product['channels'])}", file=sys.stderr)
     return 0
 
 
@@ -93,12 +168,14 @@ def build_parser() -> argparse.ArgumentParser:
     from .cli_author import add_author_parser
     from .cli_validate import add_validate_parser
     parser = _Parser(
-        prog="furrow",
+        prog="furrow", epilog=EXIT_CODES, formatter_class=argparse.RawDescriptionHelpFormatter,
         description="Grooves, scratches, tiles and engravings that render correctly at every "
                     "scale, straight from USD (Bosch et al.).")
+    parser.add_argument("--version", action="version", version=f"furrow {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND",
                                 parser_class=_Parser)
     _add_render_parser(sub)
+    from .cli_farm import add_farm_parser; add_farm_parser(sub)  # noqa: E702
     add_validate_parser(sub)
     add_author_parser(sub)
     from .bench import add_bench_parser; add_bench_parser(sub)  # noqa: E702

@@ -3,19 +3,25 @@
 Pipeline: open the stage, translate it with the scene delegate (load
 seconds), render in the C++ core (render seconds: from the start of the
 BVH and groove data build to the finished image in memory), then write
-every output atomically.
+every output atomically. The outputs are the command line's -o files, else
+the RenderProducts of the render settings (furrow.render_products), each
+rendered with its own camera framing from the one translated scene.
 """
+import json
+import os
 import pathlib
-import sys
 import time
 from dataclasses import dataclass, field
 from typing import Optional
 
-from pxr import Usd
+from pxr import Usd, UsdRender
 
-from . import _core
+from . import __version__, _core
 from .delegate import SceneDelegate
 from .errors import EXIT_UNREADABLE, FurrowError
+from .frames import expand_frame_tokens, has_frame_token
+from .render_products import (ProductSpec, assemble_channels, beauty_vars, camera_metadata,
+                              crop_window, data_window_pixels, read_products)
 from .stage_io import open_stage, write_json_atomic
 
 IMAGE_EXTENSIONS = {".exr", ".png", ".jpg", ".jpeg", ".tif", ".tiff"}
@@ -38,6 +44,12 @@ class RenderRequest:
     adaptive: bool = False  # refine pixels whose first samples differ, up to spp
     chordal_tolerance: Optional[float] = None  # geometry method; None = render settings'
     edge_spp: int = 16  # at spp 1: strata for pixels on coverage edges (1 = off)
+    settings: Optional[str] = None  # RenderSettings prim (default: the stage's)
+    alf_progress: bool = False  # "ALF_PROGRESS n%" lines (farm log parsers) instead of a bar
+    # Write the render settings' RenderProducts (the CLI without -o); else
+    # the beauty goes to `outputs`, which may be empty (an in-memory render).
+    products: bool = False
+    base_dir: Optional[str] = None  # relative productNames resolve here (default: cwd)
 
 
 @dataclass
@@ -48,6 +60,8 @@ class RenderOutcome:
 
 def _check_outputs(outputs):
     for out in outputs:
+        if has_frame_token(out):
+            raise FurrowError("has a frame token ($F4, ####) left after expansion", file=out)
         p = pathlib.Path(out)
         if p.suffix.lower() not in IMAGE_EXTENSIONS:
             raise FurrowError(f"unsupported image format '{p.suffix}' (use .exr or .png)",
@@ -69,7 +83,79 @@ def _refuse_invalid(stage, label):
                           file=first.file, prim=first.prim, prop=first.property)
 
 
+def _products(req: RenderRequest, stage, settings) -> list:
+    """(ProductSpec, output paths) of this frame: the RenderProducts of
+    `settings` (RenderSettingsData; --camera and --res still override
+    theirs) when req.products, else the -o files as one RGBA product."""
+    frame = req.frame
+    expand = (lambda n: n) if frame is None else (lambda n: expand_frame_tokens(n, frame))
+    if not req.products:
+        spec = ProductSpec(name="", camera=req.camera, resolution=req.resolution,
+                           vars=beauty_vars())
+        return [(spec, [expand(o) for o in req.outputs])]
+    products = read_products(stage, UsdRender.Settings(settings.prim)) if settings.prim else []
+    if not products:
+        raise FurrowError("no outputs: pass -o OUT.exr, or give the render settings "
+                          "RenderProducts")
+    for spec in products:
+        spec.camera = req.camera or spec.camera
+        spec.resolution = tuple(req.resolution) if req.resolution else spec.resolution
+    return [(spec, [os.path.join(req.base_dir or "", expand(spec.name))]) for spec in products]
+
+
+def _metadata(req, stage_path, spec, cam, cam_path, mesh_paths, seconds) -> dict:
+    """Render metadata for the EXR header (furrow:* and OpenEXR's camera)."""
+    meta = {
+        "software": f"furrow {__version__}",
+        "furrow:version": __version__,
+        "furrow:stage": stage_path,
+        "furrow:camera": cam_path,
+        "furrow:method": req.method,
+        "furrow:spp": req.spp,
+        "furrow:seed": req.seed,
+        "furrow:renderSeconds": float(seconds["render"]),
+        "furrow:loadSeconds": float(seconds["load"]),
+        "PixelAspectRatio": float(spec.pixel_aspect),
+    }
+    if req.frame is not None:
+        meta["furrow:frame"] = float(req.frame)
+    if spec.prim:
+        meta["furrow:product"] = spec.prim
+    if any(v.source == "primId" for v in spec.vars):
+        meta["furrow:primIds"] = json.dumps(mesh_paths)  # primId n is mesh_paths[n]
+    meta.update(camera_metadata(cam))
+    return meta
+
+
+def _write(path, spec, pixels, rgba, rect, res, meta):
+    try:
+        if path.lower().endswith(".exr"):
+            _core.write_exr(path, pixels, spec.channels, origin=(rect[0], rect[1]),
+                            display=tuple(res), attributes=meta)
+        else:  # an 8-bit preview of the beauty (-o OUT.png)
+            _core.write_image(path, rgba)
+    except RuntimeError as e:
+        raise FurrowError(str(e), file=path, exit_code=EXIT_UNREADABLE) from None
+
+
+def planned_outputs(req: RenderRequest, stage) -> list:
+    """What render(req) will write, without rendering: one dict per file
+    with its path, channels (EXR) and pixel size, for sequence checks and
+    the farm's --resume. Resolution as the delegate resolves it."""
+    from .delegate.render_settings_adapter import find_render_settings
+    from .delegate.scene_delegate import DEFAULT_RESOLUTION
+    settings = find_render_settings(stage, req.settings)
+    planned = []
+    for spec, paths in _products(req, stage, settings):
+        res = spec.resolution or settings.resolution or DEFAULT_RESOLUTION
+        x0, y0, x1, y1 = data_window_pixels(spec.data_window, *res)
+        planned += [{"path": p, "channels": spec.channels, "size": (x1 - x0, y1 - y0)}
+                    for p in paths]
+    return planned
+
+
 def render(req: RenderRequest) -> RenderOutcome:
+    """Render one frame of every output (the -o files or the products)."""
     if req.method not in ("grooves", "geometry"):
         raise FurrowError(f"unknown method '{req.method}' (grooves or geometry)")
     if req.chordal_tolerance is not None and not req.chordal_tolerance > 0:
@@ -78,25 +164,68 @@ def render(req: RenderRequest) -> RenderOutcome:
         raise FurrowError("--spp must be at least 1")
     if not 1 <= req.edge_spp <= 65536:
         raise FurrowError("--edge-spp must be between 1 and 65536")
-    _check_outputs(req.outputs)
+    if req.products and req.outputs:
+        raise FurrowError("-o replaces the RenderProducts: give one or the other")
+    if req.outputs:
+        _check_outputs(req.outputs if req.frame is None else
+                       [expand_frame_tokens(o, req.frame) for o in req.outputs])
     t0 = time.perf_counter()
     stage = open_stage(req.stage)
     tc = Usd.TimeCode(req.frame) if req.frame is not None else Usd.TimeCode.EarliestTime()
     try:
         _refuse_invalid(stage, req.stage)
-        delegate = SceneDelegate(stage, tc, method=req.method)
+        delegate = SceneDelegate(stage, tc, method=req.method, settings_path=req.settings)
         if req.chordal_tolerance is not None:  # the command line over the render settings
             delegate.settings.grooves.chordal_tolerance = req.chordal_tolerance
-        scene = delegate.translate(req.camera, req.resolution, req.effects)
+        products = _products(req, stage, delegate.settings)
+        if req.products:
+            _check_outputs([p for _, paths in products for p in paths])
+        first = products[0][0]
+        scene = delegate.translate(first.camera, first.resolution, req.effects)
+        if req.method == "geometry" and any(v.source.startswith("groove:")
+                                            for spec, _ in products for v in spec.vars):
+            raise FurrowError("groove AOVs need --method grooves (geometry has no grooves, "
+                              "only triangles)")
     except FurrowError as e:
         e.file = e.file or req.stage
         raise
     load_seconds = time.perf_counter() - t0
-    w, h = scene.resolution
-    image, core_stats = _core.render(scene.core, w, h, spp=req.spp, seed=req.seed,
-                                     threads=req.threads, progress=req.progress,
-                                     adaptive=req.adaptive, jitter=scene.jitter,
-                                     edge_spp=req.edge_spp)
+    stage_path = os.path.abspath(req.stage)
+    image, stats, written = None, None, []
+    for spec, paths in products:
+        cam, cam_path, res = delegate.frame_camera(spec.camera, spec.resolution,
+                                                   spec.pixel_aspect, spec.policy)
+        rect = data_window_pixels(spec.data_window, *res)
+        scene.core.set_camera(cam.cam_to_world, cam.orthographic,
+                              crop_window(cam.window, rect, *res), cam.near, cam.far)
+        w, h = rect[2] - rect[0], rect[3] - rect[1]
+        rgba, core_stats = _core.render(scene.core, w, h, spp=req.spp, seed=req.seed,
+                                        threads=req.threads, progress=req.progress,
+                                        alf_progress=req.alf_progress, adaptive=req.adaptive,
+                                        jitter=scene.jitter, edge_spp=req.edge_spp,
+                                        aovs=spec.needs_aovs)
+        pixels = assemble_channels(spec, rgba, core_stats.get("aovs"))
+        meta = _metadata(req, stage_path, spec, cam, cam_path, scene.mesh_paths,
+                         {"render": core_stats["render_seconds"], "load": load_seconds})
+        for path in paths:
+            _write(path, spec, pixels, rgba, rect, res, meta)
+        product = {"outputs": paths, "resolution": [w, h], "camera": cam_path,
+                   "channels": spec.channels, "render_seconds": core_stats["render_seconds"]}
+        written.append(product)
+        if stats is None:
+            image, stats = rgba, _stats(req, delegate, core_stats, load_seconds, w, h, cam_path)
+        else:
+            stats["render_seconds"] += core_stats["render_seconds"]
+    stats["products"] = written
+    if req.frame is not None:
+        stats["frame"] = req.frame
+    if req.stats:
+        write_json_atomic(expand_frame_tokens(req.stats, req.frame)
+                          if req.frame is not None else req.stats, stats)
+    return RenderOutcome(image, stats)
+
+
+def _stats(req, delegate, core_stats, load_seconds, w, h, cam_path) -> dict:
     stats = {
         "render_seconds": core_stats["render_seconds"],
         "load_seconds": load_seconds,
@@ -104,7 +233,7 @@ def render(req: RenderRequest) -> RenderOutcome:
         "spp": req.spp,
         "resolution": [w, h],
         "method": req.method,
-        "camera": scene.camera_path,
+        "camera": cam_path,
         "effects": core_stats["effects"],
         "counters": core_stats["counters"],
         "memory_bytes": core_stats["memory_bytes"],
@@ -118,11 +247,4 @@ def render(req: RenderRequest) -> RenderOutcome:
             "chordal_tolerance": delegate.chordal_tolerance,
             "grooved_meshes": len(delegate.geometry_info),
         }
-    for out in req.outputs:
-        try:
-            _core.write_image(out, image)
-        except RuntimeError as e:
-            raise FurrowError(str(e), file=out, exit_code=EXIT_UNREADABLE) from None
-    if req.stats:
-        write_json_atomic(req.stats, stats)
-    return RenderOutcome(image, stats)
+    return stats

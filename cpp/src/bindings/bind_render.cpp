@@ -44,13 +44,59 @@ py::dict effectsDict(const EffectPlan& plan) {
   return d;
 }
 
+// An AOV buffer as an (H, W) or (H, W, k) float32 array.
+py::array_t<float> aovArray(const std::vector<float>& v, int width, int height) {
+  const py::ssize_t k = py::ssize_t(v.size()) / (py::ssize_t(width) * height);
+  py::array_t<float> a = k == 1 ? py::array_t<float>({height, width})
+                                : py::array_t<float>({py::ssize_t(height), py::ssize_t(width), k});
+  std::copy(v.begin(), v.end(), a.mutable_data());
+  return a;
+}
+
+// Python values -> EXR header attributes: str, int, float, or 16 numbers
+// (a 4x4 matrix, rows).
+std::vector<ExrAttribute> exrAttributes(const py::dict& attrs) {
+  std::vector<ExrAttribute> out;
+  for (const auto& item : attrs) {
+    ExrAttribute a;
+    a.name = py::cast<std::string>(item.first);
+    py::handle v = item.second;
+    if (py::isinstance<py::str>(v)) {
+      a.text = py::cast<std::string>(v);
+    } else if (py::isinstance<py::bool_>(v) || py::isinstance<py::int_>(v)) {
+      a.kind = ExrAttribute::Kind::Int;
+      a.number = double(py::cast<long long>(v));
+    } else if (py::isinstance<py::float_>(v)) {
+      a.kind = ExrAttribute::Kind::Float;
+      a.number = py::cast<double>(v);
+    } else {
+      const auto m = py::cast<std::vector<double>>(v);
+      if (m.size() != 16)
+        throw py::value_error("EXR attribute " + a.name + ": a matrix needs 16 numbers");
+      a.kind = ExrAttribute::Kind::Matrix;
+      for (int i = 0; i < 16; ++i) a.matrix[i] = float(m[size_t(i)]);
+    }
+    out.push_back(a);
+  }
+  return out;
+}
+
+py::object attributeValue(const ExrAttribute& a) {
+  switch (a.kind) {
+    case ExrAttribute::Kind::Float: return py::float_(a.number);
+    case ExrAttribute::Kind::Int: return py::int_(static_cast<long long>(a.number));
+    case ExrAttribute::Kind::Matrix: return py::cast(std::vector<float>(a.matrix, a.matrix + 16));
+    default: return py::str(a.text);
+  }
+}
+
 }  // namespace
 
 void bindRender(py::module_& m) {
   m.def(
       "render",
       [](const Scene& scene, int width, int height, int spp, uint64_t seed, int threads,
-         bool progress, bool adaptive, double adaptiveContrast, bool jitter, int edgeSpp) {
+         bool progress, bool adaptive, double adaptiveContrast, bool jitter, int edgeSpp, bool aovs, bool alfProgress) {
         if (width <= 0 || height <= 0 || width > 65536 || height > 65536)
           throw py::value_error("resolution must be between 1 and 65536 pixels per side");
         if (spp <= 0 || spp > 65536) throw py::value_error("spp must be between 1 and 65536");
@@ -67,6 +113,8 @@ void bindRender(py::module_& m) {
         s.adaptive = adaptive;
         s.adaptiveContrast = adaptiveContrast;
         s.edgeSpp = edgeSpp;
+        s.aovs = aovs;
+        s.alfProgress = alfProgress;
         RenderResult r;
         {
           py::gil_scoped_release release;
@@ -84,16 +132,31 @@ void bindRender(py::module_& m) {
         mem["meshes"] = r.sceneBytes;
         mem["bvh"] = r.bvhBytes;
         stats["memory_bytes"] = mem;
+        if (aovs) {
+          const AovBuffers& a = r.aovs;
+          py::dict d;
+          d["depth"] = aovArray(a.depth, width, height);
+          d["normal"] = aovArray(a.normal, width, height);
+          d["st"] = aovArray(a.st, width, height);
+          d["primId"] = aovArray(a.primId, width, height);
+          d["groove:coverage"] = aovArray(a.grooveCoverage, width, height);
+          d["groove:facetId"] = aovArray(a.grooveFacet, width, height);
+          d["groove:id"] = aovArray(a.grooveId, width, height);
+          stats["aovs"] = d;
+        }
         return py::make_tuple(img, stats);
       },
       py::arg("scene"), py::arg("width"), py::arg("height"), py::arg("spp") = 1,
       py::arg("seed") = 0, py::arg("threads") = 0, py::arg("progress") = false,
       py::arg("adaptive") = false, py::arg("adaptive_contrast") = 0.05,
-      py::arg("jitter") = false, py::arg("edge_spp") = 16,
+      py::arg("jitter") = false, py::arg("edge_spp") = 16, py::arg("aovs") = false,
+      py::arg("alf_progress") = false,
       "Render; returns (rgba float32 array of shape (H, W, 4), stats dict). jitter: jitter "
       "samples within their strata (for point-sampled geometry; the groove kernel integrates "
       "each stratum and samples its centre). edge_spp: at spp 1, pixels on a coverage edge "
-      "(their centre ray meets other geometry than a neighbour's) get this many strata; 1 = off");
+      "(their centre ray meets other geometry than a neighbour's) get this many strata; 1 = off. "
+      "aovs: also stats['aovs'], per-pixel arrays from each pixel's centre ray (unfiltered): "
+      "depth, normal, st, primId, groove:coverage, groove:facetId, groove:id");
   m.def(
       "write_image",
       [](const std::string& path, const FloatArray& rgba) {
@@ -105,6 +168,54 @@ void bindRender(py::module_& m) {
       },
       py::arg("path"), py::arg("rgba"),
       "Write .exr (float RGBA) or .png (sRGB 8-bit) atomically");
+  m.def(
+      "write_exr",
+      [](const std::string& path, const FloatArray& pixels, const std::vector<std::string>& channels,
+         std::pair<int, int> origin, std::pair<int, int> display, const py::dict& attributes) {
+        if (pixels.ndim() != 3 || size_t(pixels.shape(2)) != channels.size())
+          throw py::value_error("write_exr: expected an (H, W, channels) array");
+        ExrImage img;
+        img.height = int(pixels.shape(0));
+        img.width = int(pixels.shape(1));
+        img.x = origin.first;
+        img.y = origin.second;
+        img.fullWidth = display.first;
+        img.fullHeight = display.second;
+        img.channels = channels;
+        img.pixels.assign(pixels.data(), pixels.data() + pixels.size());
+        img.attributes = exrAttributes(attributes);
+        py::gil_scoped_release release;
+        writeExr(path, img);
+      },
+      py::arg("path"), py::arg("pixels"), py::arg("channels"), py::arg("origin"),
+      py::arg("display"), py::arg("attributes"),
+      "Write a multi-channel float EXR atomically: pixels (H, W, C) over the data window at "
+      "origin (x, y) inside a display window (width, height); attributes: str, int, float or "
+      "16-number matrices");
+  m.def(
+      "read_image",
+      [](const std::string& path) {
+        ExrImage img;
+        {
+          py::gil_scoped_release release;
+          img = readExr(path);
+        }
+        const py::ssize_t nc = py::ssize_t(img.channels.size());
+        py::array_t<float> px({py::ssize_t(img.height), py::ssize_t(img.width), nc});
+        std::copy(img.pixels.begin(), img.pixels.end(), px.mutable_data());
+        py::dict attrs;
+        for (const ExrAttribute& a : img.attributes) attrs[py::str(a.name)] = attributeValue(a);
+        py::dict d;
+        d["pixels"] = px;
+        d["channels"] = img.channels;
+        d["origin"] = py::make_tuple(img.x, img.y);
+        d["display"] = py::make_tuple(img.fullWidth, img.fullHeight);
+        d["attributes"] = attrs;
+        return d;
+      },
+      py::arg("path"),
+      "Read every channel of an image (any OpenImageIO format) as float: {pixels (H, W, C), channels, origin, display, "
+      "attributes}; fails on a truncated file");
 }
 
 }  // namespace furrow

@@ -43,6 +43,14 @@ void writeWith(const std::string& tmp, const OIIO::ImageSpec& spec, const void* 
   }
 }
 
+// Renames the finished temporary over the target (atomic on one file system).
+void moveIntoPlace(const std::string& tmp, const std::string& path) {
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error(path + ": cannot rename the finished image into place");
+  }
+}
+
 }  // namespace
 
 void writeImage(const std::string& path, const float* rgba, int width, int height) {
@@ -65,10 +73,73 @@ void writeImage(const std::string& path, const float* rgba, int width, int heigh
     spec.attribute("oiio:ColorSpace", "sRGB");
     writeWith(tmp, spec, rgb.data());
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error(path + ": cannot rename the finished image into place");
+  moveIntoPlace(tmp, path);
+}
+
+void writeExr(const std::string& path, const ExrImage& image) {
+  if (extensionOf(path) != ".exr")
+    throw std::runtime_error(path + ": multi-channel outputs are OpenEXR (.exr)");
+  const int nc = int(image.channels.size());
+  if (nc == 0 || image.pixels.size() != size_t(image.width) * size_t(image.height) * size_t(nc))
+    throw std::runtime_error(path + ": pixel data does not match the channels");
+  OIIO::ImageSpec spec(image.width, image.height, nc, OIIO::TypeDesc::FLOAT);
+  spec.x = image.x;
+  spec.y = image.y;
+  spec.full_x = spec.full_y = 0;
+  spec.full_width = image.fullWidth;
+  spec.full_height = image.fullHeight;
+  spec.channelnames = image.channels;
+  spec.alpha_channel = -1;
+  for (int c = 0; c < nc; ++c)
+    if (image.channels[size_t(c)] == "A") spec.alpha_channel = c;
+  spec.attribute("compression", "zip");
+  for (const ExrAttribute& a : image.attributes) switch (a.kind) {
+      case ExrAttribute::Kind::String: spec.attribute(a.name, a.text); break;
+      case ExrAttribute::Kind::Float: spec.attribute(a.name, float(a.number)); break;
+      case ExrAttribute::Kind::Int: spec.attribute(a.name, int(a.number)); break;
+      case ExrAttribute::Kind::Matrix:
+        spec.attribute(a.name, OIIO::TypeDesc::TypeMatrix44, a.matrix);
+        break;
+    }
+  const std::string tmp = temporaryName(path, ".exr");
+  writeWith(tmp, spec, image.pixels.data());
+  moveIntoPlace(tmp, path);
+}
+
+ExrImage readExr(const std::string& path) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) throw std::runtime_error(path + ": " + OIIO::geterror());
+  const OIIO::ImageSpec& spec = in->spec();
+  ExrImage img;
+  img.width = spec.width;
+  img.height = spec.height;
+  img.x = spec.x;
+  img.y = spec.y;
+  img.fullWidth = spec.full_width;
+  img.fullHeight = spec.full_height;
+  img.channels = spec.channelnames;
+  img.pixels.resize(size_t(spec.width) * size_t(spec.height) * size_t(spec.nchannels));
+  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, img.pixels.data()))
+    throw std::runtime_error(path + ": " + in->geterror());
+  for (const OIIO::ParamValue& p : spec.extra_attribs) {
+    ExrAttribute a;
+    a.name = p.name().string();
+    if (p.type() == OIIO::TypeDesc::TypeMatrix44) {
+      a.kind = ExrAttribute::Kind::Matrix;
+      std::copy_n(static_cast<const float*>(p.data()), 16, a.matrix);
+    } else if (p.type() == OIIO::TypeDesc::TypeFloat) {
+      a.kind = ExrAttribute::Kind::Float;
+      a.number = p.get_float();
+    } else if (p.type() == OIIO::TypeDesc::TypeInt) {
+      a.kind = ExrAttribute::Kind::Int;
+      a.number = p.get_int();
+    } else {
+      a.text = p.get_string(1 << 20);
+    }
+    img.attributes.push_back(a);
   }
+  in->close();
+  return img;
 }
 
 }  // namespace furrow

@@ -2,6 +2,7 @@
 // in the target's folder, renamed over the target only once complete.
 #pragma once
 #include <string>
+#include <vector>
 
 namespace furrow {
 
@@ -9,5 +10,32 @@ namespace furrow {
 // .exr -> 32-bit float RGBA; any 8-bit format (.png, .jpg, ...) -> sRGB RGB.
 // Throws std::runtime_error with the path and OIIO's message on failure.
 void writeImage(const std::string& path, const float* rgba, int width, int height);
+
+// A header attribute of a multi-channel EXR (render metadata).
+struct ExrAttribute {
+  enum class Kind { String, Float, Int, Matrix } kind = Kind::String;
+  std::string name;
+  std::string text;
+  double number = 0;
+  float matrix[16] = {};  // row-major, USD's row-vector convention
+};
+
+// A multi-channel EXR (a render product): `pixels` interleaves `channels`
+// per pixel over the data window (width x height at (x, y)) inside the
+// display window (fullWidth x fullHeight at 0, 0).
+struct ExrImage {
+  int width = 0, height = 0, x = 0, y = 0, fullWidth = 0, fullHeight = 0;
+  std::vector<std::string> channels;
+  std::vector<float> pixels;
+  std::vector<ExrAttribute> attributes;
+};
+
+// Written atomically as writeImage; float32 channels, zip compression.
+void writeExr(const std::string& path, const ExrImage& image);
+
+// Reads every channel of an EXR as float (also: the check that a file is
+// complete - a truncated file fails to read). Attributes come back as
+// strings, numbers or matrices. Throws std::runtime_error on failure.
+ExrImage readExr(const std::string& path);
 
 }  // namespace furrow

@@ -40,6 +40,16 @@ struct TextureFrame {
   }
 };
 
+// The footprint of a hit in texture space, seen from the viewer (no lights).
+GrooveQuery viewQuery(const SurfaceInteraction& si, const TextureFrame& frame) {
+  GrooveQuery q;
+  q.F = si.uv;
+  q.A1 = si.duvdx;
+  q.A2 = si.duvdy;
+  q.E = frame.toTexture(si.wo);
+  return q;
+}
+
 }  // namespace
 
 Rgb shadeGrooved(const Scene& scene, const GrooveSurface& surface, const EffectPlan& plan,
@@ -51,11 +61,7 @@ Rgb shadeGrooved(const Scene& scene, const GrooveSurface& surface, const EffectP
   Vec3d L[kMaxKernelLights];
   const int nl = std::min(n, kMaxKernelLights);
   for (int k = 0; k < nl; ++k) L[k] = frame.toTexture(lights[k].wi);
-  GrooveQuery q;
-  q.F = si.uv;
-  q.A1 = si.duvdx;
-  q.A2 = si.duvdy;
-  q.E = frame.toTexture(si.wo);
+  GrooveQuery q = viewQuery(si, frame);
   q.L = L;
   q.lightCount = nl;
   if (!evaluateFootprint(surface, scene.grooveSettings, plan, q, scratch, counters))
@@ -75,6 +81,33 @@ Rgb shadeGrooved(const Scene& scene, const GrooveSurface& surface, const EffectP
     }
   }
   return radiance;
+}
+
+GrooveAov grooveAov(const Scene& scene, const GrooveSurface& surface, const EffectPlan& plan,
+                    const SurfaceInteraction& si, GrooveScratch& scratch,
+                    GrooveCounters& counters) {
+  GrooveAov out;
+  const TextureFrame frame(si);
+  if (!frame.valid) return out;
+  if (!evaluateFootprint(surface, scene.grooveSettings, plan, viewQuery(si, frame), scratch,
+                         counters))
+    return out;
+  double best = 0;
+  for (const FacetContribution& f : scratch.facets) {
+    if (f.ground) continue;
+    out.coverage += f.rView;
+    if (f.rView > best) {  // ties keep the first facet: the kernel's order is deterministic
+      best = f.rView;
+      out.facet = int(f.key & 0xffffffff);  // key = (profile, mirrored) << 32 | facet
+    }
+  }
+  double nearest = INFINITY;
+  for (const FoundGroove& g : scratch.found)
+    if (g.at.distance2 < nearest) {
+      nearest = g.at.distance2;
+      out.path = g.path;
+    }
+  return out;
 }
 
 }  // namespace furrow

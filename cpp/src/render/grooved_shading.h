@@ -14,4 +14,14 @@ Rgb shadeGrooved(const Scene& scene, const GrooveSurface& surface, const EffectP
                  const SurfaceInteraction& si, const LightSample* lights, int n,
                  GrooveScratch& scratch, GrooveCounters& counters);
 
+// The groove AOVs of a footprint, seen from the viewer (no lights).
+struct GrooveAov {
+  double coverage = 0;  // sum of the visible ratios of groove (not ground) facets
+  int facet = -1;       // profile facet index with the largest visible ratio
+  int path = -1;        // the found groove whose nearest point is closest to the centre
+};
+GrooveAov grooveAov(const Scene& scene, const GrooveSurface& surface, const EffectPlan& plan,
+                    const SurfaceInteraction& si, GrooveScratch& scratch,
+                    GrooveCounters& counters);
+
 }  // namespace furrow

@@ -45,14 +45,12 @@ struct TileScratch {
   GrooveCounters grooveCounters;
 };
 
-// Radiance of one pixel sample at screen position (sx, sy) in pixels; geom:
-// the geometry it meets, kMiss for the background.
-Rgb traceSample(const TileContext& tc, const PixelSampler& sampler, double sx, double sy,
-                TileScratch& ts, int& geom) {
-  RenderCounters& c = ts.counters;
+// The primary ray through screen position (sx, sy) in pixels, with a
+// footprint of half-axes h pixels; false (geom = kMiss) for the background.
+bool primaryHit(const TileContext& tc, double sx, double sy, const Vec2d& h, RenderCounters& c,
+                SurfaceInteraction& si, int& geom) {
   const Scene& scene = tc.scene;
   const double W = tc.settings.width, H = tc.settings.height;
-  const Vec2d h = sampler.footprintHalfAxes();
   const Ray ray = scene.camera.generate(sx / W, sy / H);
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
@@ -60,13 +58,23 @@ Rgb traceSample(const TileContext& tc, const PixelSampler& sampler, double sx, d
   ++c.primaryRays;
   rtcIntersect1(tc.rtc, &ctx, &rh);
   geom = rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? kMiss : int(rh.hit.geomID);
-  if (geom == kMiss) return {};
+  if (geom == kMiss) return false;
   ++c.hits;
-  SurfaceInteraction si = makeInteraction(scene, rh, ray.dir);
+  si = makeInteraction(scene, rh, ray.dir);
   computeDifferentials(si, scene.camera.generate((sx + h.x) / W, sy / H),
                        scene.camera.generate(sx / W, (sy + h.y) / H));
+  return true;
+}
+
+// Radiance of one pixel sample at screen position (sx, sy) in pixels; geom:
+// the geometry it meets, kMiss for the background.
+Rgb traceSample(const TileContext& tc, const PixelSampler& sampler, double sx, double sy,
+                TileScratch& ts, int& geom) {
+  const Scene& scene = tc.scene;
+  SurfaceInteraction si;
+  if (!primaryHit(tc, sx, sy, sampler.footprintHalfAxes(), ts.counters, si, geom)) return {};
   const Mesh& mesh = scene.meshes[size_t(si.mesh)];
-  const int n = sampleLights(scene, tc.rtc, si, ts.lights.data(), c.shadowRays);
+  const int n = sampleLights(scene, tc.rtc, si, ts.lights.data(), ts.counters.shadowRays);
   if (mesh.grooveSurface >= 0 && si.hasUV)
     return shadeGrooved(scene, scene.grooveSurfaces[size_t(mesh.grooveSurface)], tc.plan, si,
                         ts.lights.data(), n, ts.grooves, ts.grooveCounters);
@@ -153,6 +161,37 @@ void renderTile(const TileContext& tc, int x0, int x1, int y0, int y1, float* rg
     }
 }
 
+// The AOVs of one tile (AovBuffers): the centre ray of each pixel with the
+// whole pixel as its footprint, so groove coverage is the kernel's exact
+// integral over the pixel. No lights are sampled: nothing here is shaded.
+void renderAovTile(const TileContext& tc, int x0, int x1, int y0, int y1, AovBuffers& a,
+                   TileScratch& ts) {
+  const Scene& scene = tc.scene;
+  const Vec3d eye = scene.camera.camToWorld.point({0.0, 0.0, 0.0});
+  const Vec3d axis = normalize(scene.camera.camToWorld.vector({0.0, 0.0, -1.0}));
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x) {
+      SurfaceInteraction si;
+      int geom = kMiss;
+      if (!primaryHit(tc, x + 0.5, y + 0.5, {0.5, 0.5}, ts.counters, si, geom)) continue;
+      const size_t i = size_t(y) * size_t(tc.settings.width) + size_t(x);
+      a.depth[i] = float(dot(si.p - eye, axis));
+      a.normal[i * 3] = float(si.ns.x);
+      a.normal[i * 3 + 1] = float(si.ns.y);
+      a.normal[i * 3 + 2] = float(si.ns.z);
+      a.st[i * 2] = float(si.uv.x);
+      a.st[i * 2 + 1] = float(si.uv.y);
+      a.primId[i] = float(si.mesh);
+      const Mesh& mesh = scene.meshes[size_t(si.mesh)];
+      if (mesh.grooveSurface < 0 || !si.hasUV) continue;
+      const GrooveAov g = grooveAov(scene, scene.grooveSurfaces[size_t(mesh.grooveSurface)],
+                                    tc.plan, si, ts.grooves, ts.grooveCounters);
+      a.grooveCoverage[i] = float(g.coverage);
+      a.grooveFacet[i] = float(g.facet);
+      a.grooveId[i] = float(g.path);
+    }
+}
+
 // Calls tile(x0, x1, y0, y1, scratch) for every tile, in parallel.
 template <class Tile>
 void forEachTile(const RenderSettings& s, tbb::enumerable_thread_specific<TileScratch>& scratch,
@@ -189,7 +228,7 @@ RenderResult render(const Scene& scene, const RenderSettings& settings) {
   const bool edges = settings.spp == 1 && !settings.adaptive && tc.edgeSampler.count() > 1;
   const long tiles = long((settings.width + kTile - 1) / kTile) *
                      long((settings.height + kTile - 1) / kTile);
-  Progress progress(settings.progress, edges ? 2 * tiles : tiles);
+  Progress progress(settings.progress, settings.alfProgress, edges ? 2 * tiles : tiles);
   tbb::enumerable_thread_specific<TileScratch> scratch([lightCount] {
     TileScratch ts;
     ts.lights.resize(lightCount + 1);
@@ -205,6 +244,20 @@ RenderResult render(const Scene& scene, const RenderSettings& settings) {
       refineCoverageEdges(tc, centres, x0, x1, y0, y1, out.rgba.data(), ts);
       progress.tick();
     });
+  if (settings.aovs) {
+    const size_t n = size_t(settings.width) * size_t(settings.height);
+    AovBuffers& a = out.aovs;
+    a.depth.assign(n, INFINITY);
+    a.normal.assign(n * 3, 0.0f);
+    a.st.assign(n * 2, 0.0f);
+    a.primId.assign(n, -1.0f);
+    a.grooveCoverage.assign(n, 0.0f);
+    a.grooveFacet.assign(n, -1.0f);
+    a.grooveId.assign(n, -1.0f);
+    forEachTile(settings, scratch, [&](int x0, int x1, int y0, int y1, TileScratch& ts) {
+      renderAovTile(tc, x0, x1, y0, y1, a, ts);
+    });
+  }
   out.renderSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // Sums of per-thread counters: the same totals whatever the scheduling.
   scratch.combine_each([&](const TileScratch& ts) {

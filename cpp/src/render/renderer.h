@@ -15,7 +15,8 @@ struct RenderSettings {
   bool jitter = false;  // jitter samples in their strata (point-sampling methods)
   uint64_t seed = 0;
   int threads = 0;      // 0 = all cores
-  bool progress = false;
+  bool progress = false;     // a progress bar on stderr
+  bool alfProgress = false;  // "ALF_PROGRESS n%" lines on stderr instead
   // Adaptive supersampling (the paper's geometry baseline): a first pass of
   // min(spp, 4) samples; pixels whose sample luminances differ by more than
   // `adaptiveContrast` ((max - min) / (max + min)) are re-sampled with spp.
@@ -27,6 +28,22 @@ struct RenderSettings {
   // integrate a pixel only over the surface its centre hits; at silhouettes
   // the pixel's coverage is fractional and needs samples.
   int edgeSpp = 16;
+  // Fill RenderResult::aovs (a separate pass; the beauty is unchanged).
+  bool aovs = false;
+};
+
+// Per-pixel data for render products' AOVs, from one ray through each pixel
+// centre whose footprint is the whole pixel: unfiltered (ids and coverage
+// must never be averaged across surfaces), whatever --spp the beauty uses.
+// Row-major from the top-left pixel; background pixels keep the defaults.
+struct AovBuffers {
+  std::vector<float> depth;           // along the camera's view axis, world units; +inf
+  std::vector<float> normal;          // 3 per pixel: world shading normal, facing the camera
+  std::vector<float> st;              // 2 per pixel: texture coordinates
+  std::vector<float> primId;          // mesh index (scene order); -1
+  std::vector<float> grooveCoverage;  // sum of the groove facets' visible ratios; 0
+  std::vector<float> grooveFacet;     // profile facet with the largest visible ratio; -1
+  std::vector<float> grooveId;        // path nearest the pixel centre (surface's index); -1
 };
 
 struct RenderCounters {
@@ -46,6 +63,7 @@ struct RenderResult {
   double renderSeconds = 0;  // scene build (BVH) to finished image
   size_t sceneBytes = 0, bvhBytes = 0, grooveBytes = 0;
   int threads = 0;
+  AovBuffers aovs;  // empty unless RenderSettings::aovs
 };
 
 RenderResult render(const Scene& scene, const RenderSettings& settings);

@@ -27,18 +27,20 @@ def _targets(prim, rel_name):
 class _Profiles:
     """Profiles of one surface, numbered in first-use order."""
 
-    def __init__(self, stage, materials: MaterialTable, surface_material: int, limits: Limits):
+    def __init__(self, stage, materials: MaterialTable, surface_material: int, limits: Limits,
+                 time):
         self.stage, self.materials, self.surface_material = stage, materials, surface_material
-        self.limits = limits
+        self.limits, self.time = limits, time
         self.index, self.points, self.counts, self.facet_materials = {}, [], [], []
 
     def index_of(self, path) -> int:
         if path not in self.index:
             prim = self.stage.GetPrimAtPath(path)
-            self.limits.check("profile_points", array_length(prim, "points"), prim, "points")
-            pts = read_array(prim, "points", np.float64, 2)
+            t = self.time
+            self.limits.check("profile_points", array_length(prim, "points", t), prim, "points")
+            pts = read_array(prim, "points", np.float64, 2, t)
             nfacets = len(pts) - 1
-            fmi = read_array(prim, "facetMaterialIndices", np.int64)
+            fmi = read_array(prim, "facetMaterialIndices", np.int64, time=t)
             if len(fmi) == 0:
                 fmi = np.full(nfacets, -1)
             mats = [self.materials.index_of(UsdShade.Material(self.stage.GetPrimAtPath(t)))
@@ -76,34 +78,36 @@ class GrooveSurfaceData:
 
 
 def read_groove_surface(stage: Usd.Stage, mesh_prim, materials: MaterialTable,
-                        surface_material: int) -> Optional[GrooveSurfaceData]:
-    """The grooves of one mesh, or None when it has no groove paths."""
+                        surface_material: int, time=Usd.TimeCode.Default()
+                        ) -> Optional[GrooveSurfaceData]:
+    """The grooves of one mesh at `time` (profiles, paths and scales may be
+    time-sampled), or None when it has no groove paths."""
     limits = Limits.from_env()
-    profiles = _Profiles(stage, materials, surface_material, limits)
+    profiles = _Profiles(stage, materials, surface_material, limits, time)
     path_points, path_counts, path_profiles, path_scales, cubic, periodic = [], [], [], [], [], []
     vertices = 0
     for set_path in _targets(mesh_prim, "groove:sets"):
         gset = stage.GetPrimAtPath(set_path)
-        limits.check("paths_per_set", array_length(gset, "curveVertexCounts"), gset,
+        limits.check("paths_per_set", array_length(gset, "curveVertexCounts", time), gset,
                      "curveVertexCounts")
-        vertices += array_length(gset, "points")
+        vertices += array_length(gset, "points", time)
         limits.check("path_vertices", vertices, gset, "points")
-        counts = read_array(gset, "curveVertexCounts", np.int64)
+        counts = read_array(gset, "curveVertexCounts", np.int64, time=time)
         if len(counts) == 0:
             continue
-        points = read_array(gset, "points", np.float64, 2)
+        points = read_array(gset, "points", np.float64, 2, time)
         prof_paths = _targets(gset, "profiles")
         prof_ids = np.array([profiles.index_of(p) for p in prof_paths], dtype=np.int32)
-        idx = read_array(gset, "profileIndices", np.int64)
+        idx = read_array(gset, "profileIndices", np.int64, time=time)
         if len(idx) == 0:
             idx = np.zeros(len(counts), np.int64)
         elif len(idx) == 1:
             idx = np.full(len(counts), idx[0])
-        scales = read_array(gset, "scales", np.float64)
+        scales = read_array(gset, "scales", np.float64, time=time)
         if len(scales) == 0:
             scales = np.ones(len(points))
-        is_cubic = gset.GetAttribute("type").Get() == "bezier"
-        is_periodic = gset.GetAttribute("wrap").Get() == "periodic"
+        is_cubic = gset.GetAttribute("type").Get(time) == "bezier"
+        is_periodic = gset.GetAttribute("wrap").Get(time) == "periodic"
         path_points.append(points)
         path_counts.append(counts)
         path_profiles.append(prof_ids[idx])

@@ -9,6 +9,8 @@ from typing import Optional
 
 from pxr import UsdRender
 
+from ..errors import FurrowError
+
 EFFECTS = ("masking", "shadowing", "peaks", "intersections", "ends", "oversampling",
            "indirect", "transmission")
 
@@ -55,12 +57,30 @@ def _groove_settings(prim) -> GrooveSettingsData:
     return data
 
 
-def find_render_settings(stage) -> RenderSettingsData:
-    """The stage's renderSettingsPrimPath settings, else the first found."""
+def select_render_settings(stage, path=None):
+    """The RenderSettings prim of a render (husk -s, usdrecord
+    --renderSettingsPrimPath): `path` when given, else the stage's
+    renderSettingsPrimPath metadata, else the only RenderSettings prim.
+    None when the stage has none; several without a choice is an error."""
+    if path:
+        prim = stage.GetPrimAtPath(path) if path.startswith("/") else None
+        if not prim or not prim.IsA(UsdRender.Settings):
+            raise FurrowError("is not a RenderSettings prim (--settings)", prim=path)
+        return UsdRender.Settings(prim)
     settings = UsdRender.Settings.GetStageRenderSettings(stage)
-    if not settings:
-        settings = next((UsdRender.Settings(p) for p in stage.Traverse()
-                         if p.IsA(UsdRender.Settings)), None)
+    if settings:
+        return settings
+    found = [p for p in stage.Traverse() if p.IsA(UsdRender.Settings)]
+    if len(found) > 1:
+        raise FurrowError(f"{len(found)} RenderSettings prims and no renderSettingsPrimPath "
+                          f"metadata: choose one with --settings "
+                          f"({', '.join(str(p.GetPath()) for p in found[:3])})")
+    return UsdRender.Settings(found[0]) if found else None
+
+
+def find_render_settings(stage, path=None) -> RenderSettingsData:
+    """The camera, resolution and groove settings of select_render_settings."""
+    settings = select_render_settings(stage, path)
     if not settings:
         return RenderSettingsData()
     targets = settings.GetCameraRel().GetForwardedTargets()

@@ -39,14 +39,15 @@ class SceneDelegate:
     algorithm; "geometry" builds the same grooved surface as triangles
     (furrow.geometry), the reference for the grooves method."""
 
-    def __init__(self, stage: Usd.Stage, time=Usd.TimeCode.EarliestTime(), method="grooves"):
+    def __init__(self, stage: Usd.Stage, time=Usd.TimeCode.EarliestTime(), method="grooves",
+                 settings_path=None):
         self.stage = stage
         self.time = time
         self.method = method
         self.chordal_tolerance = 1e-3
         self.geometry_info = []  # method "geometry": furrow.geometry info per grooved mesh
         self.xform_cache = UsdGeom.XformCache(time)
-        self.settings = find_render_settings(stage)
+        self.settings = find_render_settings(stage, settings_path)
 
     # -- camera and resolution -------------------------------------------------
     def _camera_prim(self, camera_path):
@@ -67,6 +68,15 @@ class SceneDelegate:
             raise FurrowError(f"invalid resolution {res}")
         return res
 
+    def frame_camera(self, camera_path=None, resolution=None, pixel_aspect=1.0,
+                     policy="expandAperture"):
+        """(CameraData, camera prim path, resolution) of one image: a render
+        product frames the same translated scene with its own camera."""
+        res = self._resolution(resolution)
+        cam_prim = self._camera_prim(camera_path)
+        cam = translate_camera(UsdGeom.Camera(cam_prim), self.time, *res, pixel_aspect, policy)
+        return cam, str(cam_prim.GetPath()), res
+
     # -- geometry, lights, materials -------------------------------------------
     def _renderable(self, prim) -> bool:
         img = UsdGeom.Imageable(prim)
@@ -82,12 +92,9 @@ class SceneDelegate:
                                   max_oversampling=gs.max_oversampling,
                                   footprint_filter=gs.footprint_filter)
         self.chordal_tolerance = gs.chordal_tolerance
-        res = self._resolution(resolution)
-        cam_prim = self._camera_prim(camera_path)
-        cam = translate_camera(UsdGeom.Camera(cam_prim), self.time, *res)
+        cam, cam_path, res = self.frame_camera(camera_path, resolution)
         core.set_camera(cam.cam_to_world, cam.orthographic, list(cam.window), cam.near, cam.far)
-        out = TranslatedScene(core, cam, str(cam_prim.GetPath()), res,
-                              jitter=self.method == "geometry")
+        out = TranslatedScene(core, cam, cam_path, res, jitter=self.method == "geometry")
         materials = MaterialTable(core)
         for prim in self.stage.Traverse():
             if prim.IsA(UsdGeom.Mesh):
@@ -110,7 +117,7 @@ class SceneDelegate:
         material = materials.bound_to(prim)
         gdata = None
         if prim.HasAPI("GrooveSurfaceAPI") and len(data.uvs):
-            gdata = read_groove_surface(self.stage, prim, materials, material)
+            gdata = read_groove_surface(self.stage, prim, materials, material, self.time)
         if gdata is None:
             core.add_mesh(data.points, data.indices, data.normals, data.uvs, material=material)
         elif self.method == "geometry":

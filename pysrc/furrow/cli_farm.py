@@ -1,0 +1,248 @@
+"""furrow farm: the frames of a sequence as tasks on Dask distributed.
+
+The client (this command) resolves every frame's outputs, skips the
+complete ones with --resume, and submits one task per remaining frame to a
+Dask scheduler: a LocalCluster of single-threaded worker processes on this
+machine by default, any running scheduler with --scheduler (dask-jobqueue,
+Kubernetes, `dask scheduler` + `dask worker` by hand). A task renders its
+frame from the stage path exactly as `furrow render --frame F` does (renders
+are deterministic), writes its outputs atomically and returns its timings.
+Dask reschedules the tasks of a worker that dies; a task that raises is
+retried (--retries); invalid data (a FurrowError) is not retried, since it
+fails the same way everywhere.
+"""
+import argparse
+import dataclasses
+import os
+import pathlib
+import re
+import socket
+import statistics
+import sys
+import time
+import uuid
+
+from .errors import EXIT_INVALID, FurrowError
+
+_HELP = """\
+Render frames of a stage as tasks on a Dask cluster.
+
+Takes the options of `furrow render` (outputs from -o with frame tokens, or
+from the stage's RenderProducts). Every worker must see the stage and the
+output folders at the same paths (a shared file system) and have furrow
+installed. Outputs are written atomically; --resume skips frames whose
+outputs exist and are complete (readable to the last pixel, with the
+expected size, channels and frame)."""
+
+
+def add_farm_parser(sub):
+    from .cli import EXIT_CODES, add_frame_options, add_verbosity_options
+    p = sub.add_parser("farm", help="render a frame range on Dask distributed",
+                       description=_HELP, epilog=EXIT_CODES,
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("stage", metavar="STAGE", help="USD stage to render")
+    p.add_argument("-o", "--output", action="append", metavar="OUT",
+                   help="output image with a frame token ($F4, ####); default: the render "
+                   "settings' RenderProducts")
+    add_frame_options(p)
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="a running Dask scheduler (tcp://host:8786); default: a LocalCluster "
+                   "on this machine")
+    p.add_argument("--workers", type=int, default=0, metavar="N",
+                   help="LocalCluster worker processes (default: one per core)")
+    p.add_argument("--resume", action="store_true",
+                   help="skip frames whose outputs exist and are complete")
+    p.add_argument("--retries", type=int, default=2, metavar="N",
+                   help="re-run a failed task up to N times (default 2)")
+    p.add_argument("--summary", metavar="FILE.json",
+                   help="write per-frame timings, workers and the frames skipped as JSON")
+    add_verbosity_options(p)
+    p.set_defaults(func=run_farm)
+
+
+def render_task(request: dict) -> dict:
+    """One frame on a worker. Invalid data comes back as a result, not an
+    exception, so that Dask does not retry what cannot succeed."""
+    from .render import RenderRequest, render
+    started = time.time()
+    try:
+        stats = render(RenderRequest(**request)).stats
+    except FurrowError as e:
+        return {"frame": request["frame"], "error": str(e), "exit_code": e.exit_code}
+    return {"frame": request["frame"], "render_seconds": stats["render_seconds"],
+            "load_seconds": stats["load_seconds"], "task_seconds": time.time() - started,
+            "outputs": [o for p in stats["products"] for o in p["outputs"]],
+            "worker": f"{socket.gethostname()}:{os.getpid()}"}
+
+
+def output_complete(planned: dict, frame) -> bool:
+    """Whether an output exists and is whole: every pixel reads back, with
+    the planned size (and for EXR the channels and the frame it is of)."""
+    from . import _core
+    if not os.path.isfile(planned["path"]):
+        return False
+    try:
+        image = _core.read_image(planned["path"])
+    except (RuntimeError, ValueError):
+        return False
+    h, w = image["pixels"].shape[:2]
+    if (w, h) != tuple(planned["size"]):
+        return False
+    if not planned["path"].lower().endswith(".exr"):
+        return True
+    attrs = image["attributes"]
+    return image["channels"] == planned["channels"] and (
+        frame is None or attrs.get("furrow:frame") == float(frame))
+
+
+_TEMPORARY = re.compile(r"\.tmp\d+")
+
+
+def remove_stale_temporaries(paths):
+    """Temporaries of killed tasks (name.tmpPID.ext beside name.ext, see
+    io/image_output.cpp) once the farm is over: nothing writes them any more."""
+    for path in map(pathlib.Path, paths):
+        for tmp in path.parent.glob(f"{path.stem}.tmp*{path.suffix}"):
+            if _TEMPORARY.fullmatch(tmp.stem[len(path.stem):]):
+                tmp.unlink(missing_ok=True)
+
+
+class _ProgressReport:
+    """Frames done and the ETA: a bar on a terminal, ALF_PROGRESS lines
+    (which farm log parsers read) otherwise; nothing with -q."""
+
+    def __init__(self, total, quiet):
+        self.total, self.done, self.t0 = total, 0, time.perf_counter()
+        self.tty, self.quiet = sys.stderr.isatty(), quiet
+
+    def tick(self):
+        self.done += 1
+        if self.quiet or not self.total:
+            return
+        pct = 100 * self.done // self.total
+        if not self.tty:
+            print(f"ALF_PROGRESS {pct}%", file=sys.stderr, flush=True)
+            return
+        elapsed = time.perf_counter() - self.t0
+        eta = elapsed / self.done * (self.total - self.done)
+        bar = "#" * (pct * 30 // 100)
+        print(f"\rfarm [{bar:<30}] {self.done}/{self.total} frames, ETA {eta:.0f} s",
+              end="\n" if self.done == self.total else "", file=sys.stderr, flush=True)
+
+
+def _client(args, log):
+    try:
+        from dask.distributed import Client, LocalCluster
+    except ImportError:
+        raise FurrowError("furrow farm needs Dask: pip install 'dask[distributed]'") from None
+    if args.scheduler:
+        try:
+            return Client(args.scheduler, timeout="20s"), None
+        except (OSError, TimeoutError) as e:
+            raise FurrowError(f"cannot reach the Dask scheduler {args.scheduler} ({e})") from None
+    workers = args.workers or os.cpu_count() or 1
+    # One single-threaded process per worker: a frame's TBB threads are set
+    # by --threads, and processes keep USD's and TBB's globals apart.
+    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                           dashboard_address=":0", silence_logs=40)
+    log(f"LocalCluster of {workers} workers")
+    return Client(cluster), cluster
+
+
+def _dashboard(client) -> str:
+    services = client.scheduler_info().get("services", {})
+    if "dashboard" not in services:
+        return "no dashboard (install bokeh for Dask's)"
+    return f"dashboard {client.dashboard_link}"
+
+
+def run_farm(args) -> int:
+    from .cli import check_sequence_names, frames_of, request_from_args
+    from .render import planned_outputs
+    from .stage_io import open_stage
+    log = (lambda *a: None) if args.quiet else (
+        lambda msg: print(f"furrow farm: {msg}", file=sys.stderr, flush=True))
+    if args.retries < 0:
+        raise FurrowError("--retries must be >= 0")
+    if args.workers < 0:
+        raise FurrowError("--workers must be >= 0")
+    base = request_from_args(args)
+    # Paths as this machine sees them: workers run elsewhere, in other folders.
+    base = dataclasses.replace(
+        base, stage=os.path.abspath(base.stage), progress=False, alf_progress=False,
+        outputs=[os.path.abspath(o) for o in base.outputs], base_dir=os.getcwd(),
+        stats=os.path.abspath(base.stats) if base.stats else None,
+        threads=base.threads or (1 if not args.scheduler else 0))
+    frames = frames_of(args)
+    check_sequence_names(base, frames)
+    stage = open_stage(base.stage)
+    plans = {f: planned_outputs(dataclasses.replace(base, frame=f), stage) for f in frames}
+    del stage
+    all_paths = [p["path"] for ps in plans.values() for p in ps]
+    if len(set(all_paths)) != len(all_paths):
+        raise FurrowError("two frames write the same file: give the outputs a frame token "
+                          "($F4 or ####)", file=next(p for p in all_paths
+                                                    if all_paths.count(p) > 1))
+    skipped = [f for f in frames
+               if args.resume and all(output_complete(p, f) for p in plans[f])]
+    todo = [f for f in frames if f not in skipped]
+    if skipped:
+        log(f"--resume: {len(skipped)} of {len(frames)} frames complete, skipped")
+    results, wall0 = [], time.perf_counter()
+    if todo:
+        results = _run_tasks(args, base, todo, log)
+    wall = time.perf_counter() - wall0
+    remove_stale_temporaries(all_paths)
+    failed = [r for r in results if "error" in r]
+    done = sorted((r for r in results if "error" not in r), key=lambda r: r["frame"])
+    _report(args, log, frames, skipped, done, failed, wall)
+    if failed:
+        first = failed[0]
+        raise FurrowError(f"{len(failed)} of {len(todo)} frames failed; frame "
+                          f"{first['frame']:g}: {first['error']}",
+                          exit_code=first.get("exit_code", EXIT_INVALID))
+    return 0
+
+
+def _run_tasks(args, base, todo, log) -> list:
+    from dask.distributed import as_completed
+    client, cluster = _client(args, log)
+    try:
+        workers = len(client.scheduler_info().get("workers", {}))
+        log(f"scheduler {client.scheduler.address}, {workers} workers, {_dashboard(client)}")
+        run = uuid.uuid4().hex[:8]  # task keys readable on the dashboard, unique per run
+        futures = [client.submit(render_task, dataclasses.asdict(
+                       dataclasses.replace(base, frame=f)), key=f"furrow-frame-{f:g}-{run}",
+                       retries=args.retries) for f in todo]
+        progress, results = _ProgressReport(len(todo), args.quiet), []
+        for future in as_completed(futures):
+            try:
+                results.append(future.result())
+            except Exception as e:  # a task out of retries, or its worker died too often
+                frame = todo[futures.index(future)]
+                results.append({"frame": frame, "error": f"{type(e).__name__}: {e}".strip()})
+            progress.tick()
+        return results
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def _report(args, log, frames, skipped, done, failed, wall):
+    seconds = [r["render_seconds"] for r in done]
+    if args.verbose:
+        for r in done:
+            log(f"frame {r['frame']:g}: {', '.join(r['outputs'])} on {r['worker']}, load "
+                f"{r['load_seconds']:.3f} s, render {r['render_seconds']:.3f} s")
+    if seconds:
+        log(f"{len(done)} frames rendered, {len(skipped)} skipped, {len(failed)} failed in "
+            f"{wall:.2f} s wall; render seconds per frame min {min(seconds):.3f} median "
+            f"{statistics.median(seconds):.3f} max {max(seconds):.3f}, sum {sum(seconds):.2f}")
+    elif not failed:
+        log(f"nothing to render: all {len(frames)} frames complete")
+    if args.summary:
+        from .stage_io import write_json_atomic
+        write_json_atomic(args.summary, {
+            "frames": frames, "skipped": skipped, "rendered": done, "failed": failed,
+            "wall_seconds": wall, "render_seconds_sum": sum(seconds)})
