@@ -2,10 +2,13 @@
 usdrecord / husk). Every error is one line on stderr and an exit code:
 0 success, 1 invalid data or arguments, 2 a file that cannot be read."""
 import argparse
+import collections
+import dataclasses
 import sys
 
 from . import __version__
 from .errors import EXIT_INVALID, FurrowError
+from .frames import has_frame_token
 
 EXIT_CODES = """exit codes:
   0    success
@@ -115,15 +118,21 @@ def frames_of(args) -> list:
     return parse_frames(args.frames) if args.frames else [args.frame]
 
 
-def check_sequence_names(req, frames):
-    """A sequence needs a frame token in each -o and --stats name (else every
-    frame would overwrite the last); products are checked as they are read."""
-    from .frames import has_frame_token
-    if len(frames) > 1:
-        for out in req.outputs + ([req.stats] if req.stats else []):
-            if not has_frame_token(out):
-                raise FurrowError("several frames need a frame token in the output name "
-                                  "($F4 or ####)", file=out)
+def plan_sequence(req, frames) -> dict:
+    """frame -> the outputs render() will write (render.planned_outputs);
+    refuses a sequence whose frames would overwrite each other's files."""
+    from .render import planned_outputs
+    from .stage_io import open_stage
+    stage = open_stage(req.stage)
+    plans = {f: planned_outputs(dataclasses.replace(req, frame=f), stage) for f in frames}
+    paths = [p["path"] for ps in plans.values() for p in ps]
+    if req.stats and len(frames) > 1 and not has_frame_token(req.stats):
+        paths += [req.stats, req.stats]  # every frame would write the one --stats file
+    dup = next((p for p, n in collections.Counter(paths).items() if n > 1), None)
+    if dup:
+        raise FurrowError("several frames write this same file: give the output name a "
+                          "frame token ($F4 or ####)", file=dup)
+    return plans
 
 
 def summary_line(stats, frame=None) -> str:
@@ -135,12 +144,11 @@ def summary_line(stats, frame=None) -> str:
 
 
 def _run_render(args) -> int:
-    import dataclasses
-
     from .render import render
     base = request_from_args(args)
     frames = frames_of(args)
-    check_sequence_names(base, frames)
+    if len(frames) > 1:
+        plan_sequence(base, frames)
     for frame in frames:
         stats = render(dataclasses.replace(base, frame=frame)).stats
         if not args.quiet:

@@ -157,9 +157,7 @@ def _dashboard(client) -> str:
 
 
 def run_farm(args) -> int:
-    from .cli import check_sequence_names, frames_of, request_from_args
-    from .render import planned_outputs
-    from .stage_io import open_stage
+    from .cli import frames_of, plan_sequence, request_from_args
     log = (lambda *a: None) if args.quiet else (
         lambda msg: print(f"furrow farm: {msg}", file=sys.stderr, flush=True))
     if args.retries < 0:
@@ -174,15 +172,8 @@ def run_farm(args) -> int:
         stats=os.path.abspath(base.stats) if base.stats else None,
         threads=base.threads or (1 if not args.scheduler else 0))
     frames = frames_of(args)
-    check_sequence_names(base, frames)
-    stage = open_stage(base.stage)
-    plans = {f: planned_outputs(dataclasses.replace(base, frame=f), stage) for f in frames}
-    del stage
+    plans = plan_sequence(base, frames)
     all_paths = [p["path"] for ps in plans.values() for p in ps]
-    if len(set(all_paths)) != len(all_paths):
-        raise FurrowError("two frames write the same file: give the outputs a frame token "
-                          "($F4 or ####)", file=next(p for p in all_paths
-                                                    if all_paths.count(p) > 1))
     skipped = [f for f in frames
                if args.resume and all(output_complete(p, f) for p in plans[f])]
     todo = [f for f in frames if f not in skipped]
