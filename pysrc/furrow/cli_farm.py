@@ -32,7 +32,9 @@ from the stage's RenderProducts). Every worker must see the stage and the
 output folders at the same paths (a shared file system) and have furrow
 installed. Outputs are written atomically; --resume skips frames whose
 outputs exist and are complete (readable to the last pixel, with the
-expected size, channels and frame)."""
+expected size, channels and frame). --threads is per frame: default 1 on the
+LocalCluster (one worker process per core), all the worker machine's cores
+with --scheduler (start those workers with --nthreads 1)."""
 
 
 def add_farm_parser(sub):
@@ -179,14 +181,11 @@ def run_farm(args) -> int:
     todo = [f for f in frames if f not in skipped]
     if skipped:
         log(f"--resume: {len(skipped)} of {len(frames)} frames complete, skipped")
-    results, wall0 = [], time.perf_counter()
-    if todo:
-        results = _run_tasks(args, base, todo, log)
-    wall = time.perf_counter() - wall0
+    results, timing = _run_tasks(args, base, todo, log) if todo else ([], {})
     remove_stale_temporaries(all_paths)
     failed = [r for r in results if "error" in r]
     done = sorted((r for r in results if "error" not in r), key=lambda r: r["frame"])
-    _report(args, log, frames, skipped, done, failed, wall)
+    _report(args, log, frames, skipped, done, failed, timing)
     if failed:
         first = failed[0]
         raise FurrowError(f"{len(failed)} of {len(todo)} frames failed; frame "
@@ -195,10 +194,15 @@ def run_farm(args) -> int:
     return 0
 
 
-def _run_tasks(args, base, todo, log) -> list:
+def _run_tasks(args, base, todo, log):
+    """(results, timing): timing has the cluster start-up (connect) seconds
+    and the wall seconds from the first submit to the last result."""
     from dask.distributed import as_completed
+    t0 = time.perf_counter()
     client, cluster = _client(args, log)
     try:
+        timing = {"cluster_seconds": time.perf_counter() - t0}
+        t1 = time.perf_counter()
         workers = len(client.scheduler_info().get("workers", {}))
         log(f"scheduler {client.scheduler.address}, {workers} workers, {_dashboard(client)}")
         run = uuid.uuid4().hex[:8]  # task keys readable on the dashboard, unique per run
@@ -213,15 +217,17 @@ def _run_tasks(args, base, todo, log) -> list:
                 frame = todo[futures.index(future)]
                 results.append({"frame": frame, "error": f"{type(e).__name__}: {e}".strip()})
             progress.tick()
-        return results
+        timing.update(wall_seconds=time.perf_counter() - t1, workers=workers)
+        return results, timing
     finally:
         client.close()
         if cluster is not None:
             cluster.close()
 
 
-def _report(args, log, frames, skipped, done, failed, wall):
+def _report(args, log, frames, skipped, done, failed, timing):
     seconds = [r["render_seconds"] for r in done]
+    wall = timing.get("wall_seconds", 0.0)
     if args.verbose:
         for r in done:
             log(f"frame {r['frame']:g}: {', '.join(r['outputs'])} on {r['worker']}, load "
@@ -236,4 +242,5 @@ def _report(args, log, frames, skipped, done, failed, wall):
         from .stage_io import write_json_atomic
         write_json_atomic(args.summary, {
             "frames": frames, "skipped": skipped, "rendered": done, "failed": failed,
-            "wall_seconds": wall, "render_seconds_sum": sum(seconds)})
+            "render_seconds_sum": sum(seconds),
+            "load_seconds_sum": sum(r["load_seconds"] for r in done), **timing})

@@ -1,0 +1,79 @@
+"""furrow bench farm: farm throughput against single-frame renders.
+
+First every frame is rendered here, one after the other, with all cores
+(`furrow render --frame F`): the sum of their render seconds is the work.
+Then `furrow farm` renders the same frames on a LocalCluster (one
+single-threaded worker per core, the default) and the farm's wall time,
+from the first task submitted to the last result, is compared with that
+sum. The overheads are reported beside it: cluster start-up, each task's
+stage load (open, validate, translate), and what is left (Dask, writing).
+"""
+import dataclasses
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+from .errors import FurrowError
+
+
+def add_farm_bench_parser(kinds):
+    p = kinds.add_parser("farm", help="farm wall time vs the sum of single-frame renders",
+                         description=__doc__.split("\n\n", 1)[1])
+    p.add_argument("stage", metavar="STAGE", help="USD stage")
+    p.add_argument("--frames", default="1-24", metavar="RANGE", help="frames (default 1-24)")
+    p.add_argument("--res", nargs=2, type=int, default=(640, 360), metavar=("W", "H"),
+                   help="resolution (default 640 360)")
+    p.add_argument("--workers", type=int, default=0, metavar="N",
+                   help="LocalCluster workers (default: one per core)")
+    p.add_argument("--out", metavar="FILE.json", help="write the figures as JSON")
+    p.set_defaults(func=_run_farm_bench)
+
+
+def _run_farm_bench(args) -> int:
+    from .frames import parse_frames
+    from .render import RenderRequest, render
+    frames = parse_frames(args.frames)
+    with tempfile.TemporaryDirectory(prefix="furrow-bench-farm-") as tmp:
+        base = RenderRequest(stage=args.stage, outputs=[os.path.join(tmp, "local.$F4.exr")],
+                             resolution=tuple(args.res))
+        local = [render(dataclasses.replace(base, frame=f)).stats for f in frames]
+        summary = os.path.join(tmp, "summary.json")
+        t0 = time.perf_counter()
+        r = subprocess.run([sys.executable, "-m", "furrow.cli", "farm", args.stage, "-q",
+                            "--frames", args.frames, "--res", *map(str, args.res),
+                            "--workers", str(args.workers), "--summary", summary,
+                            "-o", os.path.join(tmp, "farm.$F4.exr")],
+                           capture_output=True, text=True)
+        command_seconds = time.perf_counter() - t0
+        if r.returncode != 0:
+            raise FurrowError(f"furrow farm failed: {r.stderr.strip()}")
+        with open(summary) as f:
+            farm = json.load(f)
+    work = sum(s["render_seconds"] for s in local)
+    result = {
+        "stage": args.stage, "frames": len(frames), "resolution": list(args.res),
+        "workers": farm["workers"],
+        "local_render_seconds_sum": work,
+        "local_load_seconds_sum": sum(s["load_seconds"] for s in local),
+        "farm_wall_seconds": farm["wall_seconds"],
+        "farm_cluster_startup_seconds": farm["cluster_seconds"],
+        "farm_command_seconds": command_seconds,
+        "farm_task_render_seconds_sum": farm["render_seconds_sum"],
+        "farm_task_load_seconds_sum": farm["load_seconds_sum"],
+        "ratio": farm["wall_seconds"] / work,
+    }
+    print(f"{len(frames)} frames at {args.res[0]}x{args.res[1]}: single-frame renders "
+          f"{work:.2f} s (sum of render seconds; loads {result['local_load_seconds_sum']:.2f} s "
+          f"more); farm on {farm['workers']} workers {farm['wall_seconds']:.2f} s wall = "
+          f"{result['ratio']:.2f}x")
+    print(f"farm overheads: cluster start-up {farm['cluster_seconds']:.2f} s (not in the "
+          f"wall time), task loads {farm['load_seconds_sum']:.2f} s and task renders "
+          f"{farm['render_seconds_sum']:.2f} s summed over workers; whole command "
+          f"{command_seconds:.2f} s")
+    if args.out:
+        from .stage_io import write_json_atomic
+        write_json_atomic(args.out, result)
+    return 0
