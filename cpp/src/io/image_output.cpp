@@ -56,23 +56,24 @@ void moveIntoPlace(const std::string& tmp, const std::string& path) {
 void writeImage(const std::string& path, const float* rgba, int width, int height) {
   const std::string ext = extensionOf(path);
   if (ext.empty()) throw std::runtime_error(path + ": no file extension to choose a format");
-  const std::string tmp = temporaryName(path, ext);
   if (ext == ".exr") {
-    OIIO::ImageSpec spec(width, height, 4, OIIO::TypeDesc::FLOAT);
-    spec.channelnames = {"R", "G", "B", "A"};
-    spec.alpha_channel = 3;
-    spec.attribute("compression", "zip");
-    writeWith(tmp, spec, rgba);
-  } else {
-    std::vector<unsigned char> rgb(size_t(width) * size_t(height) * 3);
-    for (size_t i = 0; i < size_t(width) * size_t(height); ++i)
-      for (int c = 0; c < 3; ++c)
-        rgb[i * 3 + size_t(c)] =
-            (unsigned char)std::lround(255.0f * linearToSrgb(rgba[i * 4 + size_t(c)]));
-    OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::UINT8);
-    spec.attribute("oiio:ColorSpace", "sRGB");
-    writeWith(tmp, spec, rgb.data());
+    ExrImage img;
+    img.width = img.fullWidth = width;
+    img.height = img.fullHeight = height;
+    img.channels = {"R", "G", "B", "A"};
+    img.pixels.assign(rgba, rgba + size_t(width) * size_t(height) * 4);
+    writeExr(path, img);
+    return;
   }
+  std::vector<unsigned char> rgb(size_t(width) * size_t(height) * 3);
+  for (size_t i = 0; i < size_t(width) * size_t(height); ++i)
+    for (int c = 0; c < 3; ++c)
+      rgb[i * 3 + size_t(c)] =
+          (unsigned char)std::lround(255.0f * linearToSrgb(rgba[i * 4 + size_t(c)]));
+  OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::UINT8);
+  spec.attribute("oiio:ColorSpace", "sRGB");
+  const std::string tmp = temporaryName(path, ext);
+  writeWith(tmp, spec, rgb.data());
   moveIntoPlace(tmp, path);
 }
 
