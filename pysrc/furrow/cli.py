@@ -67,6 +67,10 @@ def add_frame_options(p):
                       help="time code to render (default: the stage's earliest time)")
     when.add_argument("--frames", metavar="RANGE",
                       help="frames to render: 1-240, 1-240x2 (every 2nd), lists 1-10,20")
+    p.add_argument("--motion-samples", type=int, default=1, metavar="N",
+                   help="motion blur: average N renders at times spread over the camera's "
+                   "shutter:open..shutter:close around the frame (default 1: the instant; "
+                   "off where the settings say disableMotionBlur)")
     p.add_argument("--threads", type=int, default=0, help="worker threads (default: all cores)")
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0); renders are "
                    "identical for a given seed whatever the thread count")
@@ -109,7 +113,7 @@ def request_from_args(args):
         progress=not quiet and sys.stderr.isatty(),
         alf_progress=not quiet and not sys.stderr.isatty(), effects=effects,
         adaptive=args.adaptive, chordal_tolerance=args.chordal_tolerance,
-        edge_spp=args.edge_spp, settings=args.settings)
+        edge_spp=args.edge_spp, settings=args.settings, motion_samples=args.motion_samples)
 
 
 def frames_of(args) -> list:

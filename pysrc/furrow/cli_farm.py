@@ -77,6 +77,13 @@ def render_task(request: dict) -> dict:
             "worker": f"{socket.gethostname()}:{os.getpid()}"}
 
 
+def warm_up() -> str:
+    """Run on every worker before the first frame: importing pxr and the
+    core takes seconds, a start-up cost rather than a frame's."""
+    from . import render  # noqa: F401
+    return socket.gethostname()
+
+
 def output_complete(planned: dict, frame) -> bool:
     """Whether an output exists and is whole: every pixel reads back, with
     the planned size (and for EXR the channels and the frame it is of)."""
@@ -195,16 +202,19 @@ def run_farm(args) -> int:
 
 
 def _run_tasks(args, base, todo, log):
-    """(results, timing): timing has the cluster start-up (connect) seconds
-    and the wall seconds from the first submit to the last result."""
+    """(results, timing): timing has the cluster start-up seconds (connect,
+    warm the workers up), the number of machines, and the wall seconds from
+    the first submit to the last result."""
     from dask.distributed import as_completed
     t0 = time.perf_counter()
     client, cluster = _client(args, log)
     try:
-        timing = {"cluster_seconds": time.perf_counter() - t0}
+        hosts = set(client.run(warm_up).values())
+        timing = {"cluster_seconds": time.perf_counter() - t0, "hosts": len(hosts)}
         t1 = time.perf_counter()
         workers = len(client.scheduler_info().get("workers", {}))
-        log(f"scheduler {client.scheduler.address}, {workers} workers, {_dashboard(client)}")
+        log(f"scheduler {client.scheduler.address}, {workers} workers on {len(hosts)} "
+            f"machine(s), {_dashboard(client)}")
         run = uuid.uuid4().hex[:8]  # task keys readable on the dashboard, unique per run
         futures = [client.submit(render_task, dataclasses.asdict(
                        dataclasses.replace(base, frame=f)), key=f"furrow-frame-{f:g}-{run}",

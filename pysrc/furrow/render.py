@@ -14,14 +14,16 @@ import time
 from dataclasses import dataclass, field
 from typing import Optional
 
-from pxr import Usd, UsdRender
+import numpy as np
+from pxr import Usd, UsdGeom, UsdRender
 
 from . import __version__, _core
 from .delegate import SceneDelegate
 from .errors import EXIT_UNREADABLE, FurrowError
 from .frames import expand_frame_tokens, has_frame_token
 from .render_products import (ProductSpec, assemble_channels, beauty_vars, camera_metadata,
-                              crop_window, data_window_pixels, read_products)
+                              crop_window, data_window_pixels, motion_blur_allowed,
+                              read_products)
 from .stage_io import open_stage, write_json_atomic
 
 IMAGE_EXTENSIONS = {".exr", ".png", ".jpg", ".jpeg", ".tif", ".tiff"}
@@ -50,6 +52,9 @@ class RenderRequest:
     # the beauty goes to `outputs`, which may be empty (an in-memory render).
     products: bool = False
     base_dir: Optional[str] = None  # relative productNames resolve here (default: cwd)
+    # Shutter samples: the beauty is the mean of renders at this many times
+    # spread over the camera's [shutter:open, shutter:close] (1 = the instant).
+    motion_samples: int = 1
 
 
 @dataclass
@@ -91,7 +96,8 @@ def _products(req: RenderRequest, stage, settings) -> list:
     expand = (lambda n: n) if frame is None else (lambda n: expand_frame_tokens(n, frame))
     if not req.products:
         spec = ProductSpec(name="", camera=req.camera, resolution=req.resolution,
-                           vars=beauty_vars())
+                           vars=beauty_vars(), motion_blur=not settings.prim or
+                           motion_blur_allowed((UsdRender.Settings(settings.prim),)))
         return [(spec, [expand(o) for o in req.outputs])]
     products = read_products(stage, UsdRender.Settings(settings.prim)) if settings.prim else []
     if not products:
@@ -164,6 +170,11 @@ def render(req: RenderRequest) -> RenderOutcome:
         raise FurrowError("--spp must be at least 1")
     if not 1 <= req.edge_spp <= 65536:
         raise FurrowError("--edge-spp must be between 1 and 65536")
+    if not 1 <= req.motion_samples <= 1024:
+        raise FurrowError("--motion-samples must be between 1 and 1024")
+    if req.motion_samples > 1 and req.frame is None:
+        raise FurrowError("--motion-samples needs --frame or --frames (the shutter opens "
+                          "relative to a frame)")
     if req.products and req.outputs:
         raise FurrowError("-o replaces the RenderProducts: give one or the other")
     if req.outputs:
@@ -192,30 +203,48 @@ def render(req: RenderRequest) -> RenderOutcome:
     load_seconds = time.perf_counter() - t0
     stage_path = os.path.abspath(req.stage)
     image, stats, written = None, None, []
+    shutter_scenes = {}  # time -> (delegate, scene), shared by the products
     for spec, paths in products:
         cam, cam_path, res = delegate.frame_camera(spec.camera, spec.resolution,
                                                    spec.pixel_aspect, spec.policy)
         rect = data_window_pixels(spec.data_window, *res)
-        scene.core.set_camera(cam.cam_to_world, cam.orthographic,
-                              crop_window(cam.window, rect, *res), cam.near, cam.far)
+        times = shutter_times(req, stage, cam_path, spec)
+        rgba, core_stats, render_seconds = None, None, 0.0
+        if spec.needs_aovs or not times:  # AOVs are of the frame's instant, unblurred
+            rgba, core_stats = _render_view(req, delegate, scene, spec, aovs=spec.needs_aovs)
+            render_seconds = core_stats["render_seconds"]
+        if times:
+            t1 = time.perf_counter()
+            for t in times:
+                if t not in shutter_scenes:
+                    d = SceneDelegate(stage, Usd.TimeCode(t), method=req.method,
+                                      settings_path=req.settings)
+                    d.settings.grooves = delegate.settings.grooves
+                    shutter_scenes[t] = d, d.translate(spec.camera, spec.resolution,
+                                                       req.effects)
+            load_seconds += time.perf_counter() - t1
+            # Summed in shutter order: the same bits on every machine.
+            views = [_render_view(req, *shutter_scenes[t], spec, aovs=False) for t in times]
+            rgba = (sum(v[0].astype(np.float64) for v in views) / len(views)).astype(np.float32)
+            render_seconds += sum(v[1]["render_seconds"] for v in views)
+            core_stats = core_stats or views[0][1]
         w, h = rect[2] - rect[0], rect[3] - rect[1]
-        rgba, core_stats = _core.render(scene.core, w, h, spp=req.spp, seed=req.seed,
-                                        threads=req.threads, progress=req.progress,
-                                        alf_progress=req.alf_progress, adaptive=req.adaptive,
-                                        jitter=scene.jitter, edge_spp=req.edge_spp,
-                                        aovs=spec.needs_aovs)
         pixels = assemble_channels(spec, rgba, core_stats.get("aovs"))
         meta = _metadata(req, stage_path, spec, cam, cam_path, scene.mesh_paths,
-                         {"render": core_stats["render_seconds"], "load": load_seconds})
+                         {"render": render_seconds, "load": load_seconds})
+        if times:
+            meta["furrow:shutterTimes"] = json.dumps(times)
         for path in paths:
             _write(path, spec, pixels, rgba, rect, res, meta)
         product = {"outputs": paths, "resolution": [w, h], "camera": cam_path,
-                   "channels": spec.channels, "render_seconds": core_stats["render_seconds"]}
+                   "channels": spec.channels, "render_seconds": render_seconds,
+                   "shutter_times": times}
         written.append(product)
         if stats is None:
             image, stats = rgba, _stats(req, delegate, core_stats, load_seconds, w, h, cam_path)
+            stats["render_seconds"] = render_seconds
         else:
-            stats["render_seconds"] += core_stats["render_seconds"]
+            stats["render_seconds"] += render_seconds
     stats["products"] = written
     if req.frame is not None:
         stats["frame"] = req.frame
@@ -223,6 +252,36 @@ def render(req: RenderRequest) -> RenderOutcome:
         write_json_atomic(expand_frame_tokens(req.stats, req.frame)
                           if req.frame is not None else req.stats, stats)
     return RenderOutcome(image, stats)
+
+
+def _render_view(req, delegate, scene, spec, aovs):
+    """Render one product's framing of a translated scene: (rgba, stats)."""
+    cam, cam_path, res = delegate.frame_camera(spec.camera, spec.resolution,
+                                               spec.pixel_aspect, spec.policy)
+    rect = data_window_pixels(spec.data_window, *res)
+    scene.core.set_camera(cam.cam_to_world, cam.orthographic,
+                          crop_window(cam.window, rect, *res), cam.near, cam.far)
+    w, h = rect[2] - rect[0], rect[3] - rect[1]
+    rgba, core_stats = _core.render(scene.core, w, h, spp=req.spp, seed=req.seed,
+                                    threads=req.threads, progress=req.progress,
+                                    alf_progress=req.alf_progress, adaptive=req.adaptive,
+                                    jitter=scene.jitter, edge_spp=req.edge_spp, aovs=aovs)
+    return rgba, core_stats
+
+
+def shutter_times(req, stage, cam_path, spec) -> list:
+    """The times of the shutter samples, [] for an instantaneous frame: the
+    centres of motion_samples equal strata of [frame + shutter:open,
+    frame + shutter:close] (UsdGeomCamera's offsets, in frames)."""
+    if req.motion_samples <= 1 or req.frame is None or not spec.motion_blur:
+        return []
+    camera = UsdGeom.Camera(stage.GetPrimAtPath(cam_path))
+    tc = Usd.TimeCode(req.frame)
+    t_open, t_close = camera.GetShutterOpenAttr().Get(tc), camera.GetShutterCloseAttr().Get(tc)
+    if not t_close > t_open:
+        return []
+    n = req.motion_samples
+    return [req.frame + t_open + (i + 0.5) * (t_close - t_open) / n for i in range(n)]
 
 
 def _stats(req, delegate, core_stats, load_seconds, w, h, cam_path) -> dict:

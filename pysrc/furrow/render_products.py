@@ -68,6 +68,7 @@ class ProductSpec:
     policy: str = "expandAperture"
     data_window: tuple = (0.0, 0.0, 1.0, 1.0)  # NDC xmin, ymin, xmax, ymax (y up)
     vars: list = field(default_factory=list)
+    motion_blur: bool = True  # False: disableMotionBlur / instantaneousShutter authored
 
     @property
     def needs_aovs(self) -> bool:
@@ -86,6 +87,12 @@ def _value(prim_schemas, getter):
         if attr.HasAuthoredValue():
             return attr.Get()
     return getattr(prim_schemas[-1], getter)().Get()
+
+
+def motion_blur_allowed(chain) -> bool:
+    """UsdRenderSettingsBase's switches, product over settings."""
+    return not (_value(chain, "GetDisableMotionBlurAttr") or
+                _value(chain, "GetInstantaneousShutterAttr"))
 
 
 def _read_var(stage, path) -> VarSpec:
@@ -145,7 +152,7 @@ def read_products(stage, settings: UsdRender.Settings) -> list:
         vars_ = [_read_var(stage, v) for v in product.GetOrderedVarsRel().GetForwardedTargets()]
         spec = ProductSpec(name, str(path), str(cams[0]) if cams else None,
                            (int(res[0]), int(res[1])), par, policy, window,
-                           vars_ or beauty_vars())
+                           vars_ or beauty_vars(), motion_blur_allowed(chain))
         _check_unique_channels(spec)
         products.append(spec)
     return products

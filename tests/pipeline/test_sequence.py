@@ -83,3 +83,37 @@ def test_products_without_frame_token_refused_for_sequences(tmp_path):
     r = furrow("render", "anim.usda", "--frames", "1-3", cwd=tmp_path)
     assert r.returncode == 1 and "same file" in r.stderr and "Traceback" not in r.stderr
     assert not (tmp_path / "still.exr").exists()
+
+
+def test_motion_blur_averages_the_shutter(tmp_path):
+    """--motion-samples N: the beauty is the mean of the renders at the N
+    stratum centres of [frame + shutter:open, frame + shutter:close]; the
+    camera slides, so the blurred frame differs from the instant."""
+    from pxr import Usd, UsdGeom, UsdRender
+
+    from furrow.render import RenderRequest, render
+    path = make_animated(tmp_path)
+    stage = Usd.Stage.Open(str(path))
+    cam = UsdGeom.Camera(stage.GetPrimAtPath("/World/Cam"))
+    cam.CreateShutterOpenAttr(-0.5)
+    cam.CreateShutterCloseAttr(0.5)
+    stage.Save()
+    r = furrow("render", path.name, "--frame", 10, "--motion-samples", 4, "-o", "mb.exr",
+               cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    blurred = _core.read_image(str(tmp_path / "mb.exr"))
+    times = [9.625, 9.875, 10.125, 10.375]
+    assert blurred["attributes"]["furrow:shutterTimes"] == str(times)
+
+    def beauty(frame, samples=1):
+        return render(RenderRequest(stage=str(path), outputs=[], frame=frame,
+                                    resolution=(32, 32), motion_samples=samples)).image
+    instants = [beauty(t) for t in times]
+    mean = (sum(i.astype(np.float64) for i in instants) / 4).astype(np.float32)
+    rgba = np.stack([blurred["pixels"][..., blurred["channels"].index(c)] for c in "RGBA"], -1)
+    assert np.array_equal(rgba, mean)
+    assert np.array_equal(beauty(10, 4), mean) and not np.array_equal(mean, beauty(10))
+    # disableMotionBlur on the settings turns it off.
+    UsdRender.Settings(stage.GetPrimAtPath("/Render/Settings")).CreateDisableMotionBlurAttr(True)
+    stage.Save()
+    assert np.array_equal(beauty(10, 4), beauty(10))
