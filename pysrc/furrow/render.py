@@ -22,8 +22,7 @@ from .delegate import SceneDelegate
 from .errors import EXIT_UNREADABLE, FurrowError
 from .frames import expand_frame_tokens, has_frame_token
 from .render_products import (ProductSpec, assemble_channels, beauty_vars, camera_metadata,
-                              crop_window, data_window_pixels, motion_blur_allowed,
-                              read_products)
+                              data_window_pixels, motion_blur_allowed, read_products)
 from .stage_io import open_stage, write_json_atomic
 
 IMAGE_EXTENSIONS = {".exr", ".png", ".jpg", ".jpeg", ".tif", ".tiff"}
@@ -259,10 +258,9 @@ def _render_view(req, delegate, scene, spec, aovs):
     cam, cam_path, res = delegate.frame_camera(spec.camera, spec.resolution,
                                                spec.pixel_aspect, spec.policy)
     rect = data_window_pixels(spec.data_window, *res)
-    scene.core.set_camera(cam.cam_to_world, cam.orthographic,
-                          crop_window(cam.window, rect, *res), cam.near, cam.far)
-    w, h = rect[2] - rect[0], rect[3] - rect[1]
-    rgba, core_stats = _core.render(scene.core, w, h, spp=req.spp, seed=req.seed,
+    scene.core.set_camera(cam.cam_to_world, cam.orthographic, list(cam.window), cam.near,
+                          cam.far)
+    rgba, core_stats = _core.render(scene.core, *res, region=rect, spp=req.spp, seed=req.seed,
                                     threads=req.threads, progress=req.progress,
                                     alf_progress=req.alf_progress, adaptive=req.adaptive,
                                     jitter=scene.jitter, edge_spp=req.edge_spp, aovs=aovs)

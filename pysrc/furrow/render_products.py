@@ -182,16 +182,6 @@ def data_window_pixels(window, width, height) -> tuple:
     return x0, y0, x1, y1
 
 
-def crop_window(window, rect, width, height) -> list:
-    """The camera window (left, right, bottom, top) of a pixel rectangle."""
-    left, right, bottom, top = window
-    x0, y0, x1, y1 = rect
-    if rect == (0, 0, width, height):  # exactly the framed window, to the last bit
-        return list(window)
-    sx, sy = (right - left) / width, (top - bottom) / height
-    return [left + x0 * sx, left + x1 * sx, top - y1 * sy, top - y0 * sy]
-
-
 def assemble_channels(spec: ProductSpec, rgba, aovs) -> np.ndarray:
     """(H, W, C) float32 pixels in channel order from the beauty and AOVs."""
     planes = []

@@ -151,20 +151,38 @@ def test_data_window_crops_the_display_window(tmp_path, stage_path):
     from pxr import Usd, UsdRender
     stage = Usd.Stage.Open(str(stage_path))
     main = UsdRender.Product(stage.GetPrimAtPath("/Render/Settings/Main"))
-    main.CreateDataWindowNDCAttr(Gf.Vec4f(0.25, 0.25, 0.75, 0.5))
+    main.CreateDataWindowNDCAttr(Gf.Vec4f(0.1, 0.25, 0.75, 0.5))
     main.CreateProductNameAttr("crop.exr")
     stage.Save()
     assert furrow("render", stage_path.name, cwd=tmp_path).returncode == 0
     crop = _core.read_image(str(tmp_path / "crop.exr"))
-    # x 8..24 (centres inside [0.25, 0.75] * 32), rows from the top 16..24.
-    assert crop["origin"] == (8, 16) and crop["display"] == (32, 32)
-    assert crop["pixels"].shape == (8, 16, 5)
+    # x 3..24 (centres inside [0.1, 0.75] * 32, across the plane's edge),
+    # rows from the top 16..24.
+    assert crop["origin"] == (3, 16) and crop["display"] == (32, 32)
+    assert crop["pixels"].shape == (8, 21, 5)
     main.GetDataWindowNDCAttr().Clear()
     main.CreateProductNameAttr("full.exr")
     stage.Save()
     assert furrow("render", stage_path.name, cwd=tmp_path).returncode == 0
     whole = _core.read_image(str(tmp_path / "full.exr"))["pixels"]
-    assert np.allclose(crop["pixels"], whole[16:24, 8:24], atol=1e-5)
+    assert np.array_equal(crop["pixels"], whole[16:24, 3:24])  # the region is exact
+
+
+@pytest.mark.parametrize("spp", [1, 4])
+def test_regions_are_bit_identical_to_the_whole_image(stage_path, spp):
+    """Any pixel rectangle, across silhouettes and the groove, renders the
+    whole image's pixels and AOVs exactly (edges see their neighbours)."""
+    from furrow.delegate import SceneDelegate
+    from furrow.stage_io import open_stage
+    scene = SceneDelegate(open_stage(stage_path)).translate(resolution=(40, 30))
+    whole, stats = _core.render(scene.core, 40, 30, spp=spp, aovs=True)
+    for x0, y0, x1, y1 in [(0, 0, 40, 30), (3, 2, 17, 29), (16, 0, 40, 7), (5, 5, 6, 6)]:
+        part, pst = _core.render(scene.core, 40, 30, spp=spp, aovs=True, region=(x0, y0, x1, y1))
+        assert np.array_equal(part, whole[y0:y1, x0:x1])
+        for name, aov in stats["aovs"].items():
+            assert np.array_equal(pst["aovs"][name], aov[y0:y1, x0:x1]), name
+    with pytest.raises(ValueError):
+        _core.render(scene.core, 40, 30, region=(0, 0, 41, 30))
 
 
 @pytest.mark.parametrize("policy", CONFORM_POLICIES)

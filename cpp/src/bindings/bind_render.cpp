@@ -1,5 +1,7 @@
 #include <pybind11/stl.h>
 
+#include <array>
+
 #include "bindings/bindings.h"
 #include "io/image_output.h"
 #include "render/renderer.h"
@@ -96,13 +98,23 @@ void bindRender(py::module_& m) {
   m.def(
       "render",
       [](const Scene& scene, int width, int height, int spp, uint64_t seed, int threads,
-         bool progress, bool adaptive, double adaptiveContrast, bool jitter, int edgeSpp, bool aovs, bool alfProgress) {
+         bool progress, bool adaptive, double adaptiveContrast, bool jitter, int edgeSpp, bool aovs, bool alfProgress,
+         std::array<int, 4> region) {
         if (width <= 0 || height <= 0 || width > 65536 || height > 65536)
           throw py::value_error("resolution must be between 1 and 65536 pixels per side");
         if (spp <= 0 || spp > 65536) throw py::value_error("spp must be between 1 and 65536");
         if (edgeSpp <= 0 || edgeSpp > 65536)
           throw py::value_error("edge spp must be between 1 and 65536");
+        const bool whole = region == std::array<int, 4>{0, 0, 0, 0};
+        if (!whole && !(0 <= region[0] && region[0] < region[2] && region[2] <= width &&
+                        0 <= region[1] && region[1] < region[3] && region[3] <= height))
+          throw py::value_error("region must be (x0, y0, x1, y1) with 0 <= x0 < x1 <= width "
+                                "and 0 <= y0 < y1 <= height");
         RenderSettings s;
+        s.regionX0 = region[0];
+        s.regionY0 = region[1];
+        s.regionX1 = region[2];
+        s.regionY1 = region[3];
         s.width = width;
         s.height = height;
         s.spp = spp;
@@ -120,7 +132,7 @@ void bindRender(py::module_& m) {
           py::gil_scoped_release release;
           r = render(scene, s);
         }
-        py::array_t<float> img({height, width, 4});
+        py::array_t<float> img({r.height, r.width, 4});
         std::copy(r.rgba.begin(), r.rgba.end(), img.mutable_data());
         py::dict stats;
         stats["render_seconds"] = r.renderSeconds;
@@ -135,13 +147,13 @@ void bindRender(py::module_& m) {
         if (aovs) {
           const AovBuffers& a = r.aovs;
           py::dict d;
-          d["depth"] = aovArray(a.depth, width, height);
-          d["normal"] = aovArray(a.normal, width, height);
-          d["st"] = aovArray(a.st, width, height);
-          d["primId"] = aovArray(a.primId, width, height);
-          d["groove:coverage"] = aovArray(a.grooveCoverage, width, height);
-          d["groove:facetId"] = aovArray(a.grooveFacet, width, height);
-          d["groove:id"] = aovArray(a.grooveId, width, height);
+          d["depth"] = aovArray(a.depth, r.width, r.height);
+          d["normal"] = aovArray(a.normal, r.width, r.height);
+          d["st"] = aovArray(a.st, r.width, r.height);
+          d["primId"] = aovArray(a.primId, r.width, r.height);
+          d["groove:coverage"] = aovArray(a.grooveCoverage, r.width, r.height);
+          d["groove:facetId"] = aovArray(a.grooveFacet, r.width, r.height);
+          d["groove:id"] = aovArray(a.grooveId, r.width, r.height);
           stats["aovs"] = d;
         }
         return py::make_tuple(img, stats);
@@ -150,13 +162,15 @@ void bindRender(py::module_& m) {
       py::arg("seed") = 0, py::arg("threads") = 0, py::arg("progress") = false,
       py::arg("adaptive") = false, py::arg("adaptive_contrast") = 0.05,
       py::arg("jitter") = false, py::arg("edge_spp") = 16, py::arg("aovs") = false,
-      py::arg("alf_progress") = false,
+      py::arg("alf_progress") = false, py::arg("region") = std::array<int, 4>{0, 0, 0, 0},
       "Render; returns (rgba float32 array of shape (H, W, 4), stats dict). jitter: jitter "
       "samples within their strata (for point-sampled geometry; the groove kernel integrates "
       "each stratum and samples its centre). edge_spp: at spp 1, pixels on a coverage edge "
       "(their centre ray meets other geometry than a neighbour's) get this many strata; 1 = off. "
       "aovs: also stats['aovs'], per-pixel arrays from each pixel's centre ray (unfiltered): "
-      "depth, normal, st, primId, groove:coverage, groove:facetId, groove:id");
+      "depth, normal, st, primId, groove:coverage, groove:facetId, groove:id. region: "
+      "(x0, y0, x1, y1), render only those pixels of the width x height image, each "
+      "bit-identical to the whole render's; (0, 0, 0, 0) = all");
   m.def(
       "write_image",
       [](const std::string& path, const FloatArray& rgba) {

@@ -24,6 +24,23 @@ namespace {
 
 constexpr int kTile = 16;
 
+// A rectangle of pixels [x0, x1) x [y0, y1) and the row-major index of a
+// pixel in a buffer covering exactly it.
+struct PixelRect {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  int width() const { return x1 - x0; }
+  int height() const { return y1 - y0; }
+  size_t count() const { return size_t(width()) * size_t(height()); }
+  size_t index(int x, int y) const { return size_t(y - y0) * size_t(width()) + size_t(x - x0); }
+  bool contains(int x, int y) const { return x >= x0 && x < x1 && y >= y0 && y < y1; }
+};
+
+PixelRect regionOf(const RenderSettings& s) {
+  if (s.regionX1 > s.regionX0 && s.regionY1 > s.regionY0)
+    return {s.regionX0, s.regionY0, s.regionX1, s.regionY1};
+  return {0, 0, s.width, s.height};
+}
+
 struct TileContext {
   const Scene& scene;
   RTCScene rtc;
@@ -32,6 +49,8 @@ struct TileContext {
   PixelSampler firstPass;     // adaptive: the first, coarse pass
   PixelSampler edgeSampler;   // coverage edges at spp 1
   EffectPlan plan;
+  PixelRect region;           // the pixels rendered (the output buffers)
+  PixelRect apron;            // region + 1 pixel (in the image): centres for edges
 };
 
 constexpr int kMiss = -1;
@@ -108,10 +127,10 @@ PixelValue samplePixel(const TileContext& tc, const PixelSampler& sampler, int x
   return v;
 }
 
-void writePixel(const RenderSettings& s, int x, int y, const PixelValue& v, int count,
+void writePixel(const PixelRect& region, int x, int y, const PixelValue& v, int count,
                 float* rgba) {
   const float inv = 1.0f / float(count);
-  float* px = rgba + (size_t(y) * size_t(s.width) + size_t(x)) * 4;
+  float* px = rgba + region.index(x, y) * 4;
   px[0] = v.sum.x * inv;
   px[1] = v.sum.y * inv;
   px[2] = v.sum.z * inv;
@@ -119,14 +138,14 @@ void writePixel(const RenderSettings& s, int x, int y, const PixelValue& v, int 
 }
 
 // Coverage-edge antialiasing of one tile rendered at spp 1, once every
-// pixel's centre-ray geometry id is known (`centres`, the whole image): a
+// pixel's centre-ray geometry id is known (`centres`, over tc.apron): a
 // pixel that meets other geometry than one of its 8 neighbours is
 // re-sampled with the edge sampler. The decision depends on the pixel grid
 // only, never on the tiling or the threads.
 void refineCoverageEdges(const TileContext& tc, const std::vector<int>& centres, int x0, int x1,
                          int y0, int y1, float* rgba, TileScratch& ts) {
   const RenderSettings& s = tc.settings;
-  auto at = [&](int x, int y) { return centres[size_t(y) * size_t(s.width) + size_t(x)]; };
+  auto at = [&](int x, int y) { return centres[tc.apron.index(x, y)]; };
   for (int y = y0; y < y1; ++y)
     for (int x = x0; x < x1; ++x) {
       bool edge = false;
@@ -134,7 +153,8 @@ void refineCoverageEdges(const TileContext& tc, const std::vector<int>& centres,
         for (int nx = std::max(0, x - 1); nx <= std::min(s.width - 1, x + 1) && !edge; ++nx)
           edge = at(nx, ny) != at(x, y);
       if (!edge) continue;
-      writePixel(s, x, y, samplePixel(tc, tc.edgeSampler, x, y, ts), tc.edgeSampler.count(), rgba);
+      writePixel(tc.region, x, y, samplePixel(tc, tc.edgeSampler, x, y, ts),
+                 tc.edgeSampler.count(), rgba);
       ++ts.counters.edgePixels;
     }
 }
@@ -156,8 +176,8 @@ void renderTile(const TileContext& tc, int x0, int x1, int y0, int y1, float* rg
           ++ts.counters.refinedPixels;
         }
       }
-      writePixel(s, x, y, v, used->count(), rgba);
-      if (!centres.empty()) centres[size_t(y) * size_t(s.width) + size_t(x)] = v.firstGeom;
+      writePixel(tc.region, x, y, v, used->count(), rgba);
+      if (!centres.empty()) centres[tc.apron.index(x, y)] = v.firstGeom;
     }
 }
 
@@ -174,7 +194,7 @@ void renderAovTile(const TileContext& tc, int x0, int x1, int y0, int y1, AovBuf
       SurfaceInteraction si;
       int geom = kMiss;
       if (!primaryHit(tc, x + 0.5, y + 0.5, {0.5, 0.5}, ts.counters, si, geom)) continue;
-      const size_t i = size_t(y) * size_t(tc.settings.width) + size_t(x);
+      const size_t i = tc.region.index(x, y);
       a.depth[i] = float(dot(si.p - eye, axis));
       a.normal[i * 3] = float(si.ns.x);
       a.normal[i * 3 + 1] = float(si.ns.y);
@@ -192,27 +212,50 @@ void renderAovTile(const TileContext& tc, int x0, int x1, int y0, int y1, AovBuf
     }
 }
 
-// Calls tile(x0, x1, y0, y1, scratch) for every tile, in parallel.
+long tileCount(const PixelRect& r) {
+  return long((r.width() + kTile - 1) / kTile) * long((r.height() + kTile - 1) / kTile);
+}
+
+// Calls tile(x0, x1, y0, y1, scratch) for every tile of the region, in parallel.
 template <class Tile>
-void forEachTile(const RenderSettings& s, tbb::enumerable_thread_specific<TileScratch>& scratch,
+void forEachTile(const PixelRect& g, tbb::enumerable_thread_specific<TileScratch>& scratch,
                  Tile&& tile) {
-  const int tilesX = (s.width + kTile - 1) / kTile, tilesY = (s.height + kTile - 1) / kTile;
+  const int tilesX = (g.width() + kTile - 1) / kTile, tilesY = (g.height() + kTile - 1) / kTile;
   tbb::parallel_for(tbb::blocked_range2d<int>(0, tilesY, 1, 0, tilesX, 1),
                     [&](const tbb::blocked_range2d<int>& r) {
                       for (int ty = r.rows().begin(); ty < r.rows().end(); ++ty)
                         for (int tx = r.cols().begin(); tx < r.cols().end(); ++tx)
-                          tile(tx * kTile, std::min(s.width, (tx + 1) * kTile), ty * kTile,
-                               std::min(s.height, (ty + 1) * kTile), scratch.local());
+                          tile(g.x0 + tx * kTile, std::min(g.x1, g.x0 + (tx + 1) * kTile),
+                               g.y0 + ty * kTile, std::min(g.y1, g.y0 + (ty + 1) * kTile),
+                               scratch.local());
                     });
+}
+
+// The centre-ray geometry of the apron pixels outside the region: what the
+// first pass found for the region's own (spp 1: sample 0 is the centre).
+void apronCentres(const TileContext& tc, std::vector<int>& centres, TileScratch& ts) {
+  const PixelRect& a = tc.apron;
+  for (int y = a.y0; y < a.y1; ++y)
+    for (int x = a.x0; x < a.x1; ++x) {
+      if (tc.region.contains(x, y)) continue;
+      SurfaceInteraction si;
+      int geom = kMiss;
+      primaryHit(tc, x + 0.5, y + 0.5, {0.5, 0.5}, ts.counters, si, geom);
+      centres[a.index(x, y)] = geom;
+    }
 }
 
 }  // namespace
 
 RenderResult render(const Scene& scene, const RenderSettings& settings) {
+  const PixelRect region = regionOf(settings);
+  const PixelRect apron{std::max(0, region.x0 - 1), std::max(0, region.y0 - 1),
+                        std::min(settings.width, region.x1 + 1),
+                        std::min(settings.height, region.y1 + 1)};
   RenderResult out;
-  out.width = settings.width;
-  out.height = settings.height;
-  out.rgba.assign(size_t(settings.width) * size_t(settings.height) * 4, 0.0f);
+  out.width = region.width();
+  out.height = region.height();
+  out.rgba.assign(region.count() * 4, 0.0f);
   const int threads = settings.threads > 0 ? settings.threads
                                            : tbb::this_task_arena::max_concurrency();
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
@@ -224,28 +267,30 @@ RenderResult render(const Scene& scene, const RenderSettings& settings) {
   TileContext tc{scene, accel.handle(), settings, PixelSampler(settings.spp, settings.jitter),
                  PixelSampler(std::min(settings.spp, 4), settings.jitter),
                  PixelSampler(std::max(1, settings.edgeSpp), settings.jitter),
-                 planEffects(scene.grooveSurfaces, lightCount, scene.grooveSettings)};
+                 planEffects(scene.grooveSurfaces, lightCount, scene.grooveSettings), region,
+                 apron};
   const bool edges = settings.spp == 1 && !settings.adaptive && tc.edgeSampler.count() > 1;
-  const long tiles = long((settings.width + kTile - 1) / kTile) *
-                     long((settings.height + kTile - 1) / kTile);
+  const long tiles = tileCount(region);
   Progress progress(settings.progress, settings.alfProgress, edges ? 2 * tiles : tiles);
   tbb::enumerable_thread_specific<TileScratch> scratch([lightCount] {
     TileScratch ts;
     ts.lights.resize(lightCount + 1);
     return ts;
   });
-  std::vector<int> centres(edges ? size_t(settings.width) * size_t(settings.height) : 0, kMiss);
-  forEachTile(settings, scratch, [&](int x0, int x1, int y0, int y1, TileScratch& ts) {
+  std::vector<int> centres(edges ? apron.count() : 0, kMiss);
+  forEachTile(region, scratch, [&](int x0, int x1, int y0, int y1, TileScratch& ts) {
     renderTile(tc, x0, x1, y0, y1, out.rgba.data(), centres, ts);
     progress.tick();
   });
-  if (edges)  // a second pass: edges need the neighbours' centres, across tiles
-    forEachTile(settings, scratch, [&](int x0, int x1, int y0, int y1, TileScratch& ts) {
+  if (edges) {  // a second pass: edges need the neighbours' centres, across tiles
+    apronCentres(tc, centres, scratch.local());
+    forEachTile(region, scratch, [&](int x0, int x1, int y0, int y1, TileScratch& ts) {
       refineCoverageEdges(tc, centres, x0, x1, y0, y1, out.rgba.data(), ts);
       progress.tick();
     });
+  }
   if (settings.aovs) {
-    const size_t n = size_t(settings.width) * size_t(settings.height);
+    const size_t n = region.count();
     AovBuffers& a = out.aovs;
     a.depth.assign(n, INFINITY);
     a.normal.assign(n * 3, 0.0f);
@@ -254,7 +299,7 @@ RenderResult render(const Scene& scene, const RenderSettings& settings) {
     a.grooveCoverage.assign(n, 0.0f);
     a.grooveFacet.assign(n, -1.0f);
     a.grooveId.assign(n, -1.0f);
-    forEachTile(settings, scratch, [&](int x0, int x1, int y0, int y1, TileScratch& ts) {
+    forEachTile(region, scratch, [&](int x0, int x1, int y0, int y1, TileScratch& ts) {
       renderAovTile(tc, x0, x1, y0, y1, a, ts);
     });
   }

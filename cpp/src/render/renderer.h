@@ -30,12 +30,18 @@ struct RenderSettings {
   int edgeSpp = 16;
   // Fill RenderResult::aovs (a separate pass; the beauty is unchanged).
   bool aovs = false;
+  // The pixels to render, [x0, x1) x [y0, y1) of the width x height image
+  // (a product's data window, a farm bucket); empty = the whole image. Each
+  // pixel is bit-identical to the whole image's: rays, random streams and
+  // coverage edges depend on the full image's pixel grid only.
+  int regionX0 = 0, regionY0 = 0, regionX1 = 0, regionY1 = 0;
 };
 
 // Per-pixel data for render products' AOVs, from one ray through each pixel
 // centre whose footprint is the whole pixel: unfiltered (ids and coverage
 // must never be averaged across surfaces), whatever --spp the beauty uses.
-// Row-major from the top-left pixel; background pixels keep the defaults.
+// Row-major from the region's top-left pixel; background pixels keep the
+// defaults.
 struct AovBuffers {
   std::vector<float> depth;           // along the camera's view axis, world units; +inf
   std::vector<float> normal;          // 3 per pixel: world shading normal, facing the camera
@@ -55,8 +61,8 @@ struct RenderCounters {
 };
 
 struct RenderResult {
-  int width = 0, height = 0;
-  std::vector<float> rgba;  // linear, row-major from the top-left pixel
+  int width = 0, height = 0;  // of the region rendered
+  std::vector<float> rgba;  // linear, row-major from the region's top-left pixel
   RenderCounters counters;
   GrooveCounters grooveCounters;
   EffectPlan effects;
