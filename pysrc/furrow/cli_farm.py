@@ -22,6 +22,8 @@ import sys
 import time
 import uuid
 
+import numpy as np
+
 from .errors import EXIT_INVALID, FurrowError
 
 _HELP = """\
@@ -52,6 +54,10 @@ def add_farm_parser(sub):
                    "on this machine")
     p.add_argument("--workers", type=int, default=0, metavar="N",
                    help="LocalCluster worker processes (default: one per core)")
+    p.add_argument("--buckets", type=int, default=1, metavar="N",
+                   help="split every frame into N bands of rows, each its own task; the "
+                   "client stitches them into files identical to a whole-frame render "
+                   "(for single huge frames; default 1)")
     p.add_argument("--resume", action="store_true",
                    help="skip frames whose outputs exist and are complete")
     p.add_argument("--retries", type=int, default=2, metavar="N",
@@ -71,10 +77,34 @@ def render_task(request: dict) -> dict:
         stats = render(RenderRequest(**request)).stats
     except FurrowError as e:
         return {"frame": request["frame"], "error": str(e), "exit_code": e.exit_code}
-    return {"frame": request["frame"], "render_seconds": stats["render_seconds"],
-            "load_seconds": stats["load_seconds"], "task_seconds": time.time() - started,
-            "outputs": [o for p in stats["products"] for o in p["outputs"]],
-            "worker": f"{socket.gethostname()}:{os.getpid()}"}
+    result = {"frame": request["frame"], "render_seconds": stats["render_seconds"],
+              "load_seconds": stats["load_seconds"], "task_seconds": time.time() - started,
+              "outputs": [o for p in stats["products"] for o in p["outputs"]],
+              "worker": f"{socket.gethostname()}:{os.getpid()}"}
+    if request["bucket"]:
+        result.update(bucket=request["bucket"][0], products=stats["products"])
+    return result
+
+
+def write_stitched(buckets: list) -> dict:
+    """Write one frame from all its bucket results (in bucket order): each
+    product's bands stacked into the rows they came from. Returns the
+    frame's result, timings summed over the buckets."""
+    from .render import write_output
+    for k, first in enumerate(buckets[0]["products"]):
+        bands = [b["products"][k] for b in buckets]
+        pixels = np.concatenate([band["pixels"] for band in bands], axis=0)
+        rect = (first["rect"][0], bands[0]["rect"][1], first["rect"][2], bands[-1]["rect"][3])
+        meta = dict(first["metadata"], **{"furrow:buckets": len(buckets)})
+        for key in ("furrow:renderSeconds", "furrow:loadSeconds"):
+            meta[key] = float(sum(band["metadata"][key] for band in bands))
+        for path in first["outputs"]:
+            write_output(path, first["channels"], pixels, rect, first["display"], meta)
+    return {"frame": buckets[0]["frame"], "outputs": buckets[0]["outputs"],
+            "render_seconds": sum(b["render_seconds"] for b in buckets),
+            "load_seconds": sum(b["load_seconds"] for b in buckets),
+            "task_seconds": sum(b["task_seconds"] for b in buckets),
+            "worker": ",".join(sorted({b["worker"] for b in buckets}))}
 
 
 def warm_up() -> str:
@@ -120,8 +150,8 @@ class _ProgressReport:
     """Frames done and the ETA: a bar on a terminal, ALF_PROGRESS lines
     (which farm log parsers read) otherwise; nothing with -q."""
 
-    def __init__(self, total, quiet):
-        self.total, self.done, self.t0 = total, 0, time.perf_counter()
+    def __init__(self, total, quiet, unit):
+        self.total, self.done, self.t0, self.unit = total, 0, time.perf_counter(), unit
         self.tty, self.quiet = sys.stderr.isatty(), quiet
 
     def tick(self):
@@ -135,7 +165,7 @@ class _ProgressReport:
         elapsed = time.perf_counter() - self.t0
         eta = elapsed / self.done * (self.total - self.done)
         bar = "#" * (pct * 30 // 100)
-        print(f"\rfarm [{bar:<30}] {self.done}/{self.total} frames, ETA {eta:.0f} s",
+        print(f"\rfarm [{bar:<30}] {self.done}/{self.total} {self.unit}, ETA {eta:.0f} s",
               end="\n" if self.done == self.total else "", file=sys.stderr, flush=True)
 
 
@@ -173,6 +203,8 @@ def run_farm(args) -> int:
         raise FurrowError("--retries must be >= 0")
     if args.workers < 0:
         raise FurrowError("--workers must be >= 0")
+    if not 1 <= args.buckets <= 65536:
+        raise FurrowError("--buckets must be between 1 and 65536")
     base = request_from_args(args)
     # Paths as this machine sees them: workers run elsewhere, in other folders.
     base = dataclasses.replace(
@@ -216,17 +248,29 @@ def _run_tasks(args, base, todo, log):
         log(f"scheduler {client.scheduler.address}, {workers} workers on {len(hosts)} "
             f"machine(s), {_dashboard(client)}")
         run = uuid.uuid4().hex[:8]  # task keys readable on the dashboard, unique per run
-        futures = [client.submit(render_task, dataclasses.asdict(
-                       dataclasses.replace(base, frame=f)), key=f"furrow-frame-{f:g}-{run}",
-                       retries=args.retries) for f in todo]
-        progress, results = _ProgressReport(len(todo), args.quiet), []
+        n = args.buckets
+        tasks = [(f, b) for f in todo for b in range(n)]
+        futures = [client.submit(render_task, dataclasses.asdict(dataclasses.replace(
+                       base, frame=f, bucket=(b, n) if n > 1 else None)),
+                       key=f"furrow-frame-{f:g}-{b}-{run}", retries=args.retries)
+                   for f, b in tasks]
+        task_of = {future.key: task for future, task in zip(futures, tasks)}
+        progress = _ProgressReport(len(tasks), args.quiet, "frames" if n == 1 else "buckets")
+        results, pending = [], {}
         for future in as_completed(futures):
+            frame, bucket = task_of[future.key]
             try:
-                results.append(future.result())
+                result = future.result()
             except Exception as e:  # a task out of retries, or its worker died too often
-                frame = todo[futures.index(future)]
-                results.append({"frame": frame, "error": f"{type(e).__name__}: {e}".strip()})
+                result = {"frame": frame, "error": f"{type(e).__name__}: {e}".strip()}
             progress.tick()
+            if n == 1 or "error" in result:  # a failed bucket fails its frame
+                results.append(result)
+                continue
+            pending.setdefault(frame, {})[bucket] = result
+            if len(pending[frame]) == n:  # every band is in: write the frame
+                bands = pending.pop(frame)
+                results.append(write_stitched([bands[b] for b in range(n)]))
         timing.update(wall_seconds=time.perf_counter() - t1, workers=workers)
         return results, timing
     finally:

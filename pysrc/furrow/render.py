@@ -51,6 +51,9 @@ class RenderRequest:
     # the beauty goes to `outputs`, which may be empty (an in-memory render).
     products: bool = False
     base_dir: Optional[str] = None  # relative productNames resolve here (default: cwd)
+    # (index, count): render band `index` of `count` of every product's
+    # pixels and return them in stats["products"] instead of writing files.
+    bucket: Optional[tuple] = None
     # Shutter samples: the beauty is the mean of renders at this many times
     # spread over the camera's [shutter:open, shutter:close] (1 = the instant).
     motion_samples: int = 1
@@ -132,13 +135,15 @@ def _metadata(req, stage_path, spec, cam, cam_path, mesh_paths, seconds) -> dict
     return meta
 
 
-def _write(path, spec, pixels, rgba, rect, res, meta):
+def write_output(path, channels, pixels, rect, res, meta):
+    """One output file of a product: pixels (H, W, C) of `rect` inside the
+    res-sized image."""
     try:
         if path.lower().endswith(".exr"):
-            _core.write_exr(path, pixels, spec.channels, origin=(rect[0], rect[1]),
+            _core.write_exr(path, pixels, channels, origin=(rect[0], rect[1]),
                             display=tuple(res), attributes=meta)
-        else:  # an 8-bit preview of the beauty (-o OUT.png)
-            _core.write_image(path, rgba)
+        else:  # an 8-bit preview of the beauty (-o OUT.png: channels R G B A)
+            _core.write_image(path, pixels)
     except RuntimeError as e:
         raise FurrowError(str(e), file=path, exit_code=EXIT_UNREADABLE) from None
 
@@ -207,10 +212,15 @@ def render(req: RenderRequest) -> RenderOutcome:
         cam, cam_path, res = delegate.frame_camera(spec.camera, spec.resolution,
                                                    spec.pixel_aspect, spec.policy)
         rect = data_window_pixels(spec.data_window, *res)
+        if req.bucket:
+            rect = bucket_rows(rect, *req.bucket)
+            if rect[3] <= rect[1]:
+                raise FurrowError(f"{req.bucket[1]} buckets are more than the image's "
+                                  f"{res[1]} rows")
         times = shutter_times(req, stage, cam_path, spec)
         rgba, core_stats, render_seconds = None, None, 0.0
         if spec.needs_aovs or not times:  # AOVs are of the frame's instant, unblurred
-            rgba, core_stats = _render_view(req, delegate, scene, spec, aovs=spec.needs_aovs)
+            rgba, core_stats = _render_view(req, delegate, scene, spec, rect, spec.needs_aovs)
             render_seconds = core_stats["render_seconds"]
         if times:
             t1 = time.perf_counter()
@@ -223,7 +233,7 @@ def render(req: RenderRequest) -> RenderOutcome:
                                                        req.effects)
             load_seconds += time.perf_counter() - t1
             # Summed in shutter order: the same bits on every machine.
-            views = [_render_view(req, *shutter_scenes[t], spec, aovs=False) for t in times]
+            views = [_render_view(req, *shutter_scenes[t], spec, rect, False) for t in times]
             rgba = (sum(v[0].astype(np.float64) for v in views) / len(views)).astype(np.float32)
             render_seconds += sum(v[1]["render_seconds"] for v in views)
             core_stats = core_stats or views[0][1]
@@ -233,11 +243,14 @@ def render(req: RenderRequest) -> RenderOutcome:
                          {"render": render_seconds, "load": load_seconds})
         if times:
             meta["furrow:shutterTimes"] = json.dumps(times)
-        for path in paths:
-            _write(path, spec, pixels, rgba, rect, res, meta)
         product = {"outputs": paths, "resolution": [w, h], "camera": cam_path,
                    "channels": spec.channels, "render_seconds": render_seconds,
                    "shutter_times": times}
+        if req.bucket:  # the caller stitches the buckets and writes the files
+            product.update(pixels=pixels, rect=rect, display=res, metadata=meta)
+        else:
+            for path in paths:
+                write_output(path, spec.channels, pixels, rect, res, meta)
         written.append(product)
         if stats is None:
             image, stats = rgba, _stats(req, delegate, core_stats, load_seconds, w, h, cam_path)
@@ -253,11 +266,19 @@ def render(req: RenderRequest) -> RenderOutcome:
     return RenderOutcome(image, stats)
 
 
-def _render_view(req, delegate, scene, spec, aovs):
-    """Render one product's framing of a translated scene: (rgba, stats)."""
-    cam, cam_path, res = delegate.frame_camera(spec.camera, spec.resolution,
-                                               spec.pixel_aspect, spec.policy)
-    rect = data_window_pixels(spec.data_window, *res)
+def bucket_rows(rect, index, count) -> tuple:
+    """Bucket `index` of `count`: a band of the rectangle's rows (buckets of
+    one image tile it exactly; a band may be empty for tiny images)."""
+    x0, y0, x1, y1 = rect
+    h = y1 - y0
+    return x0, y0 + h * index // count, x1, y0 + h * (index + 1) // count
+
+
+def _render_view(req, delegate, scene, spec, rect, aovs):
+    """Render the pixels `rect` of one product's framing of a translated
+    scene: (rgba, stats)."""
+    cam, _, res = delegate.frame_camera(spec.camera, spec.resolution, spec.pixel_aspect,
+                                        spec.policy)
     scene.core.set_camera(cam.cam_to_world, cam.orthographic, list(cam.window), cam.near,
                           cam.far)
     rgba, core_stats = _core.render(scene.core, *res, region=rect, spp=req.spp, seed=req.seed,

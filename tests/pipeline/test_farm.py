@@ -155,3 +155,20 @@ def test_killed_worker_every_frame_exactly_once(tmp_path, sequence, dask_cluster
     frames = [x["frame"] for x in result["rendered"]]
     assert sorted(frames) == list(range(1, FRAMES + 1))  # each frame once, none failed
     assert result["failed"] == []
+
+
+def test_buckets_stitch_exactly(tmp_path, sequence):
+    """--buckets: each frame as bands of rows on different tasks, stitched by
+    the client into the same pixels as a whole-frame render."""
+    stage_path, reference = sequence
+    r = furrow("farm", stage_path, "--frames", "7-8", "--buckets", 3, "--workers", 2,
+               "--summary", tmp_path / "summary.json", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    for frame in (7, 8):
+        path = names(tmp_path)[frame - 1]
+        assert np.array_equal(pixels(path), reference[frame - 1])
+        assert _core.read_image(str(path))["attributes"]["furrow:buckets"] == 3
+    rendered = json.loads((tmp_path / "summary.json").read_text())["rendered"]
+    assert sorted(x["frame"] for x in rendered) == [7, 8]
+    r = furrow("farm", stage_path, "--frame", 7, "--buckets", 33, "--workers", 1, cwd=tmp_path)
+    assert r.returncode == 1 and "33 buckets" in r.stderr and "Traceback" not in r.stderr
