@@ -227,7 +227,8 @@ def run_farm(args) -> int:
     _report(args, log, frames, skipped, done, failed, timing)
     if failed:
         first = failed[0]
-        raise FurrowError(f"{len(failed)} of {len(todo)} frames failed; frame "
+        lost = len({r["frame"] for r in failed})  # a frame fails once per failed bucket
+        raise FurrowError(f"{lost} of {len(todo)} frames failed; frame "
                           f"{first['frame']:g}: {first['error']}",
                           exit_code=first.get("exit_code", EXIT_INVALID))
     return 0
@@ -241,6 +242,9 @@ def _run_tasks(args, base, todo, log):
     t0 = time.perf_counter()
     client, cluster = _client(args, log)
     try:
+        if not client.scheduler_info().get("workers"):
+            log("waiting for a worker to join the scheduler")
+            client.wait_for_workers(1)
         hosts = set(client.run(warm_up).values())
         timing = {"cluster_seconds": time.perf_counter() - t0, "hosts": len(hosts)}
         t1 = time.perf_counter()
