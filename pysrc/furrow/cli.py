@@ -72,6 +72,8 @@ def _run_render(args) -> int:
         progress=sys.stderr.isatty(), effects=effects, adaptive=args.adaptive,
         chordal_tolerance=args.chordal_tolerance, edge_spp=args.edge_spp)
     outcome = render(req)
+    for line in outcome.warnings:
+        print(f"furrow render: warning: {line}", file=sys.stderr)
     st = outcome.stats
     print(f"furrow render: {', '.join(args.output)} ({st['resolution'][0]}x"
           f"{st['resolution'][1]}, {st['spp']} spp, {st['render_seconds']:.3f} s)",

@@ -44,6 +44,7 @@ class RenderRequest:
 class RenderOutcome:
     image: object
     stats: dict = field(default_factory=dict)
+    warnings: list = field(default_factory=list)  # one line each, for stderr
 
 
 def _check_outputs(outputs):
@@ -110,6 +111,10 @@ def render(req: RenderRequest) -> RenderOutcome:
         "memory_bytes": core_stats["memory_bytes"],
         "adaptive": req.adaptive,
         "edge_spp": req.edge_spp if req.spp == 1 and not req.adaptive else None,
+        # Everything the stage holds that was not rendered (docs/conventions.md).
+        "ignored": scene.ignored.as_stats(),
+        "instances": scene.instances,
+        "prototypes": scene.prototypes,
     }
     if req.method == "geometry":
         stats["geometry"] = {
@@ -125,4 +130,7 @@ def render(req: RenderRequest) -> RenderOutcome:
             raise FurrowError(str(e), file=out, exit_code=EXIT_UNREADABLE) from None
     if req.stats:
         write_json_atomic(req.stats, stats)
-    return RenderOutcome(image, stats)
+    warnings = list(scene.ignored.warnings)
+    if scene.ignored.summary():
+        warnings.append(scene.ignored.summary())
+    return RenderOutcome(image, stats, warnings)

@@ -87,13 +87,27 @@ def test_failed_render_keeps_the_previous_output(tmp_path, stage_path):
     assert out.read_bytes() == b"previous"
 
 
-def test_stage_without_camera_exits_1(tmp_path):
+def test_stage_without_camera_or_light_is_framed_and_lit_with_warnings(tmp_path):
+    """As usdrecord: a camera framing the stage's bounds from the front and a
+    camera headlight, each announced by one warning line (issue 11)."""
+    from furrow.render import RenderRequest, render
     path = tmp_path / "nocam.usda"
-    stage = new_stage(path)
-    plane(stage)
+    stage = new_stage(path)  # Z up: the front is -Y, so the plane stands in XZ
+    m = plane(stage)
+    m.GetPointsAttr().Set([(-1, 0, -1), (1, 0, -1), (1, 0, 1), (-1, 0, 1)])
     stage.Save()
-    r = run("render", path, "-o", tmp_path / "o.exr")
-    assert r.returncode == 1 and "camera" in r.stderr and "Traceback" not in r.stderr
+    r = run("render", path, "-o", tmp_path / "o.exr", "--res", "32", "24")
+    assert r.returncode == 0 and "Traceback" not in r.stderr
+    warnings = [ln for ln in r.stderr.splitlines() if "warning" in ln]
+    assert len(warnings) == 2
+    assert "no camera" in warnings[0] and "no lights" in warnings[1]
+    img = render(RenderRequest(stage=str(path), outputs=[], resolution=(32, 24))).image
+    # The square fills the height of the 50 mm lens' view, centred, lit
+    # head-on: grey 0.18 Lambert under irradiance pi is 0.18 (less Fresnel),
+    # plus the default material's specular highlight (ior 1.5) at the centre.
+    assert img[12, 16, 3] == 1 and img[0, 0, 3] == 0
+    assert img[12, 2, 3] == 0 and img[12, 10, 3] == 1  # the square's sides, at y 1 and x 0.75
+    assert 0.17 < img[12, 16, 0] < 0.5
 
 
 @pytest.mark.parametrize("args,code", [

@@ -83,6 +83,7 @@ void bindRender(py::module_& m) {
         mem["grooves"] = r.grooveBytes;
         mem["meshes"] = r.sceneBytes;
         mem["bvh"] = r.bvhBytes;
+        mem["texture_cache"] = r.textureBytes;
         stats["memory_bytes"] = mem;
         return py::make_tuple(img, stats);
       },

@@ -29,29 +29,45 @@ bool occluded(RTCScene rtc, const Vec3d& org, const Vec3d& dir, double tfar) {
   return r.tfar < 0.0f;  // Embree sets tfar = -inf on a hit
 }
 
+struct Sampling {
+  RTCScene rtc;
+  const SurfaceInteraction& si;
+  LightQuery query;
+  Vec3d org;
+  Rng& rng;
+  LightSample* out;
+  int n;
+  uint64_t& shadowRays;
+
+  template <class Light>
+  void all(const std::vector<Light>& lights) {
+    for (const Light& l : lights) {
+      const double u1 = rng.uniform(), u2 = rng.uniform();
+      LiSample s;
+      if (!l.sampleLi(query, u1, u2, s)) continue;
+      if (dot(s.wi, si.ng) <= 0) continue;  // below the surface: no work
+      ++shadowRays;
+      const double tfar = std::isfinite(s.distance) ? s.distance * (1.0 - 1e-6)
+                                                    : std::numeric_limits<float>::infinity();
+      if (occluded(rtc, org, s.wi, tfar)) continue;
+      out[n++] = {s.wi, s.irradiance, l.diffuse, l.specular};
+    }
+  }
+};
+
 }  // namespace
 
-int sampleLights(const Scene& scene, RTCScene rtc, const SurfaceInteraction& si,
+int sampleLights(const Scene& scene, RTCScene rtc, const SurfaceInteraction& si, Rng& rng,
                  LightSample* out, uint64_t& shadowRays) {
-  int n = 0;
-  const Vec3d org = offsetOrigin(si);
-  for (const DistantLight& l : scene.distantLights) {
-    if (dot(l.toLight, si.ng) <= 0) continue;  // below the surface: no work
-    ++shadowRays;
-    if (occluded(rtc, org, l.toLight, std::numeric_limits<float>::infinity())) continue;
-    out[n++] = {l.toLight, l.irradiance, l.diffuse, l.specular};
-  }
-  for (const PointLight& l : scene.pointLights) {
-    const Vec3d d = l.position - si.p;
-    const double d2 = dot(d, d);
-    if (!(d2 > 0)) continue;
-    const Vec3d wi = d / std::sqrt(d2);
-    if (dot(wi, si.ng) <= 0) continue;
-    ++shadowRays;
-    if (occluded(rtc, org, wi, std::sqrt(d2) * (1.0 - 1e-6))) continue;
-    out[n++] = {wi, l.intensity * float(1.0 / d2), l.diffuse, l.specular};
-  }
-  return n;
+  Sampling s{rtc, si, {si.p, si.ns}, offsetOrigin(si), rng, out, 0, shadowRays};
+  s.all(scene.distantLights);
+  s.all(scene.pointLights);
+  s.all(scene.sphereLights);
+  s.all(scene.rectLights);
+  s.all(scene.diskLights);
+  s.all(scene.cylinderLights);
+  s.all(scene.domeLights);
+  return s.n;
 }
 
 Rgb shadePlain(const PreviewSurface& m, const SurfaceInteraction& si, const LightSample* lights,
@@ -61,6 +77,13 @@ Rgb shadePlain(const PreviewSurface& m, const SurfaceInteraction& si, const Ligh
     const BrdfTerms b = evalPreviewSurface(m, si.ns, si.wo, lights[i].wi);
     L += (b.diffuse * lights[i].diffuse + b.specular * lights[i].specular) * lights[i].irradiance;
   }
+  return L;
+}
+
+Rgb background(const Scene& scene, const Vec3d& dir) {
+  Rgb L;
+  for (const DomeLight& d : scene.domeLights)
+    if (d.visible) L += d.radianceFrom(dir);
   return L;
 }
 

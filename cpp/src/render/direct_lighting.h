@@ -6,19 +6,24 @@
 
 #include <cstdint>
 
+#include "core/rng.h"
 #include "render/interaction.h"
 #include "scene/scene.h"
 
 namespace furrow {
 
-// Fills out[0..n) with the lights that reach si (unoccluded by the scene and
-// above the geometric surface); returns n. out must hold
-// scene.distantLights.size() + scene.pointLights.size() entries.
-int sampleLights(const Scene& scene, RTCScene rtc, const SurfaceInteraction& si,
+// Fills out[0..n) with one sample of each light that reaches si (unoccluded
+// by the scene and above the geometric surface); returns n. out must hold
+// scene.lightCount() entries. Area and dome lights draw their sample
+// positions from rng; a pixel's samples average them (--spp converges).
+int sampleLights(const Scene& scene, RTCScene rtc, const SurfaceInteraction& si, Rng& rng,
                  LightSample* out, uint64_t& shadowRays);
 
 // UsdPreviewSurface response of a smooth surface with normal si.ns.
 Rgb shadePlain(const PreviewSurface& m, const SurfaceInteraction& si, const LightSample* lights,
                int n);
+
+// What a ray that leaves the scene sees: the visible dome lights.
+Rgb background(const Scene& scene, const Vec3d& dir);
 
 }  // namespace furrow

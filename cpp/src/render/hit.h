@@ -1,4 +1,6 @@
-// Turn an Embree hit into a SurfaceInteraction (position, normals, UV frame).
+// Turn an Embree hit into a SurfaceInteraction (position, normals, UV frame)
+// in world space, for triangle meshes and subdivision limit surfaces, placed
+// directly or through an instance.
 #pragma once
 #include <embree3/rtcore.h>
 
@@ -7,6 +9,7 @@
 
 namespace furrow {
 
-SurfaceInteraction makeInteraction(const Scene& scene, const RTCRayHit& rh, const Vec3d& rayDir);
+SurfaceInteraction makeInteraction(const Scene& scene, const Accel& accel, const RTCRayHit& rh,
+                                   const Vec3d& rayDir);
 
 }  // namespace furrow

@@ -15,9 +15,12 @@ struct SurfaceInteraction {
   Vec3d dpdu, dpdv;   // world tangents of UV space
   Vec3d dpdx, dpdy;   // footprint half-axes on the surface (world)
   Vec2d duvdx, duvdy; // footprint half-axes in UV (the paper's A1, A2)
+  Rgb displayColor;    // the mesh's displayColor primvar here, when it has one
   int mesh = -1;
-  int triangle = -1;
+  int triangle = -1;  // the primitive: a triangle, or a face of a subdivision surface
+  int instance = -1;  // the Instance placing the mesh, -1 = the world
   bool hasUV = false;
+  bool hasDisplayColor = false;
 
   // Local UV-to-world scale s = sqrt(|dP/du x dP/dv|): a UV length l is the
   // world length l * s (docs/conventions.md).

@@ -16,6 +16,7 @@
 #include "grooves/effect_plan.h"
 #include "render/grooved_shading.h"
 #include "render/hit.h"
+#include "render/material_eval.h"
 #include "render/progress.h"
 #include "render/sampler.h"
 
@@ -26,6 +27,7 @@ constexpr int kTile = 16;
 
 struct TileContext {
   const Scene& scene;
+  const Accel& accel;
   RTCScene rtc;
   const RenderSettings& settings;
   PixelSampler sampler;       // the full spp
@@ -45,10 +47,21 @@ struct TileScratch {
   GrooveCounters grooveCounters;
 };
 
+// What the coverage-edge pass compares between neighbours: the mesh and the
+// instance placing it (instances of one prototype are different surfaces).
+int geometryKey(const RTCHit& hit) {
+  if (hit.instID[0] == RTC_INVALID_GEOMETRY_ID) return int(hit.geomID);
+  return int(((uint64_t(hit.instID[0]) + 1) * 0x9E3779B1ull + hit.geomID) & 0x7FFFFFFF);
+}
+
+// Opacity cut-outs are skipped by continuing the ray past them, at most
+// this many times (leaves of a tree seen through each other).
+constexpr int kMaxCutOutLayers = 32;
+
 // Radiance of one pixel sample at screen position (sx, sy) in pixels; geom:
 // the geometry it meets, kMiss for the background.
 Rgb traceSample(const TileContext& tc, const PixelSampler& sampler, double sx, double sy,
-                TileScratch& ts, int& geom) {
+                Rng& lightRng, TileScratch& ts, int& geom) {
   RenderCounters& c = ts.counters;
   const Scene& scene = tc.scene;
   const double W = tc.settings.width, H = tc.settings.height;
@@ -58,19 +71,36 @@ Rgb traceSample(const TileContext& tc, const PixelSampler& sampler, double sx, d
   rtcInitIntersectContext(&ctx);
   RTCRayHit rh = toEmbree(ray);
   ++c.primaryRays;
-  rtcIntersect1(tc.rtc, &ctx, &rh);
-  geom = rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? kMiss : int(rh.hit.geomID);
-  if (geom == kMiss) return {};
+  SurfaceInteraction si;
+  for (int layer = 0;; ++layer) {
+    rtcIntersect1(tc.rtc, &ctx, &rh);
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
+      geom = kMiss;
+      return background(scene, ray.dir);
+    }
+    si = makeInteraction(scene, tc.accel, rh, ray.dir);
+    const Mesh& mesh = scene.meshes[size_t(si.mesh)];
+    if (layer == kMaxCutOutLayers || !cutOut(scene, mesh.materialOf(size_t(si.triangle)), si))
+      break;
+    rh.ray.tnear = std::nextafter(rh.ray.tfar, INFINITY) * (1.0f + 1e-6f);
+    rh.ray.tfar = float(ray.tfar);
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  }
+  geom = geometryKey(rh.hit);
   ++c.hits;
-  SurfaceInteraction si = makeInteraction(scene, rh, ray.dir);
   computeDifferentials(si, scene.camera.generate((sx + h.x) / W, sy / H),
                        scene.camera.generate(sx / W, (sy + h.y) / H));
   const Mesh& mesh = scene.meshes[size_t(si.mesh)];
-  const int n = sampleLights(scene, tc.rtc, si, ts.lights.data(), c.shadowRays);
-  if (mesh.grooveSurface >= 0 && si.hasUV)
+  if (mesh.grooveSurface >= 0 && si.hasUV) {
+    const int n = sampleLights(scene, tc.rtc, si, lightRng, ts.lights.data(), c.shadowRays);
     return shadeGrooved(scene, scene.grooveSurfaces[size_t(mesh.grooveSurface)], tc.plan, si,
                         ts.lights.data(), n, ts.grooves, ts.grooveCounters);
-  return shadePlain(scene.material(mesh.materialOf(size_t(si.triangle))), si, ts.lights.data(), n);
+  }
+  // Textures first: a normal map bends the shading normal the lights see.
+  const PreviewSurface m = evaluateMaterial(scene, mesh.materialOf(size_t(si.triangle)), si);
+  const int n = sampleLights(scene, tc.rtc, si, lightRng, ts.lights.data(), c.shadowRays);
+  return shadePlain(m, si, ts.lights.data(), n);
 }
 
 struct PixelValue {
@@ -83,12 +113,16 @@ struct PixelValue {
 // All samples of one sampler in one pixel (box filter).
 PixelValue samplePixel(const TileContext& tc, const PixelSampler& sampler, int x, int y,
                        TileScratch& ts) {
-  Rng rng(tc.settings.seed, uint64_t(y) * uint64_t(tc.settings.width) + uint64_t(x));
+  const uint64_t pixel = uint64_t(y) * uint64_t(tc.settings.width) + uint64_t(x);
+  Rng rng(tc.settings.seed, pixel);
+  // Light samples have their own stream: pixel positions do not depend on
+  // how many lights the scene has.
+  Rng lightRng(tc.settings.seed ^ 0x4c69676874ull, pixel);
   PixelValue v;
   for (int i = 0; i < sampler.count(); ++i) {
     const Vec2d o = sampler.offset(i, rng);
     int geom = kMiss;
-    const Rgb L = traceSample(tc, sampler, x + o.x, y + o.y, ts, geom);
+    const Rgb L = traceSample(tc, sampler, x + o.x, y + o.y, lightRng, ts, geom);
     const bool hit = geom != kMiss;
     if (i == 0) v.firstGeom = geom;
     const float lum = 0.2126f * L.x + 0.7152f * L.y + 0.0722f * L.z;
@@ -181,8 +215,8 @@ RenderResult render(const Scene& scene, const RenderSettings& settings) {
 
   const auto t0 = std::chrono::steady_clock::now();
   Accel accel(scene);
-  const size_t lightCount = scene.distantLights.size() + scene.pointLights.size();
-  TileContext tc{scene, accel.handle(), settings, PixelSampler(settings.spp, settings.jitter),
+  const size_t lightCount = scene.lightCount();
+  TileContext tc{scene, accel, accel.handle(), settings, PixelSampler(settings.spp, settings.jitter),
                  PixelSampler(std::min(settings.spp, 4), settings.jitter),
                  PixelSampler(std::max(1, settings.edgeSpp), settings.jitter),
                  planEffects(scene.grooveSurfaces, lightCount, scene.grooveSettings)};
@@ -219,6 +253,7 @@ RenderResult render(const Scene& scene, const RenderSettings& settings) {
   out.sceneBytes = scene.memoryBytes();
   out.grooveBytes = scene.grooveBytes();
   out.bvhBytes = accel.bvhBytes();
+  out.textureBytes = scene.textures ? scene.textures->memoryBytes() : 0;
   return out;
 }
 

@@ -44,7 +44,7 @@ struct RenderResult {
   GrooveCounters grooveCounters;
   EffectPlan effects;
   double renderSeconds = 0;  // scene build (BVH) to finished image
-  size_t sceneBytes = 0, bvhBytes = 0, grooveBytes = 0;
+  size_t sceneBytes = 0, bvhBytes = 0, grooveBytes = 0, textureBytes = 0;
   int threads = 0;
 };
 

@@ -1,28 +1,13 @@
 // UsdLux lights after the Python light adapter has resolved intensity,
-// exposure, color and normalize into physical quantities (docs/conventions.md).
+// exposure, color, colorTemperature and normalize into radiance
+// (docs/conventions.md); one file per light type in lights/, each with a
+// sampleLi(query, u1, u2, sample) as in pbrt-v4.
 #pragma once
-#include "core/vec.h"
-
-namespace furrow {
-
-struct DistantLight {
-  Vec3d toLight;   // unit vector from the surface towards the light
-  Rgb irradiance;  // on a surface facing the light
-  float diffuse = 1, specular = 1;  // LightAPI inputs:diffuse / inputs:specular
-};
-
-struct PointLight {
-  Vec3d position;
-  Rgb intensity;   // radiant intensity: irradiance = intensity * cos / d^2
-  float diffuse = 1, specular = 1;
-};
-
-// One light as seen from one shading point, shared by the plain surface and
-// the groove kernel (which re-evaluates the BRDF per facet).
-struct LightSample {
-  Vec3d wi;         // unit, towards the light, world space
-  Rgb irradiance;   // at normal incidence, before the cosine
-  float diffuse = 1, specular = 1;
-};
-
-}  // namespace furrow
+#include "scene/lights/cylinder_light.h"
+#include "scene/lights/disk_light.h"
+#include "scene/lights/distant_light.h"
+#include "scene/lights/dome_light.h"
+#include "scene/lights/light_sample.h"
+#include "scene/lights/point_light.h"
+#include "scene/lights/rect_light.h"
+#include "scene/lights/sphere_light.h"

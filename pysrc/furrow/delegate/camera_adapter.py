@@ -7,6 +7,7 @@ core's ray generation uses. When the image aspect differs from the
 aperture's, the window is expanded to fit (UsdRender's default
 aspectRatioConformPolicy, expandAperture).
 """
+import math
 from dataclasses import dataclass
 
 from pxr import Gf, UsdGeom
@@ -35,7 +36,10 @@ def conform_window(window: Gf.Range2d, aspect: float) -> Gf.Range2d:
 
 
 def translate_camera(camera: UsdGeom.Camera, time, width: int, height: int) -> CameraData:
-    gf_cam = camera.GetCamera(time)
+    return translate_gf_camera(camera.GetCamera(time), width, height)
+
+
+def translate_gf_camera(gf_cam: Gf.Camera, width: int, height: int) -> CameraData:
     frustum = gf_cam.frustum
     frustum.SetWindow(conform_window(frustum.GetWindow(), width / height))
     win = frustum.GetWindow()
@@ -49,3 +53,35 @@ def translate_camera(camera: UsdGeom.Camera, time, width: int, height: int) -> C
         far=far,
         frustum=frustum,
     )
+
+
+def framing_camera(stage, time) -> Gf.Camera:
+    """The camera usdrecord renders a stage without one with
+    (UsdAppUtilsFrameRecorder): Gf.Camera's default 50 mm lens, looking at
+    the centre of the stage's bounds (default and render purposes) from the
+    front (+Z for a Y-up stage, -Y for Z-up), backed off until the bounds'
+    cross-section fits the horizontal field of view and then by half their
+    depth. The clipping range encloses the bounds."""
+    cache = UsdGeom.BBoxCache(time, [UsdGeom.Tokens.default_, UsdGeom.Tokens.render],
+                              useExtentsHint=True)
+    bbox = cache.ComputeWorldBound(stage.GetPseudoRoot())
+    rng = bbox.ComputeAlignedRange()
+    cam = Gf.Camera()
+    if rng.IsEmpty():
+        return cam
+    centre, dim = bbox.ComputeCentroid(), rng.GetSize()
+    z_up = UsdGeom.GetStageUpAxis(stage) == UsdGeom.Tokens.z
+    corner = Gf.Vec2d(dim[0], dim[2] if z_up else dim[1]) / 2
+    half_fov = math.radians(cam.GetFieldOfView(Gf.Camera.FOVHorizontal) / 2)
+    distance = corner.GetLength() / math.tan(half_fov) + (dim[1] if z_up else dim[2]) / 2
+    xf = Gf.Matrix4d(1.0)
+    if z_up:
+        xf.SetRotate(Gf.Rotation(Gf.Vec3d(1, 0, 0), 90))
+        xf.SetTranslateOnly(centre + Gf.Vec3d(0, -distance, 0))
+    else:
+        xf.SetTranslate(centre + Gf.Vec3d(0, 0, distance))
+    cam.transform = xf
+    radius = dim.GetLength() / 2
+    near = max(distance - radius, radius * 1e-3, 1e-6)
+    cam.clippingRange = Gf.Range1f(near, distance + radius * 2)
+    return cam

@@ -3,7 +3,9 @@
 Polygons are fan-triangulated; every primvar (normals, the UV primvar) of
 any interpolation (constant, uniform, vertex, varying, faceVarying; indexed
 or not) is expanded to the three corners of each triangle, so the C++ core
-sees one layout only. Subdivision surfaces render as their control cage.
+sees one layout only. Subdivision surfaces (catmullClark, loop) go to
+subdiv_adapter instead; bilinear ones are their cage, which this adapter
+triangulates.
 """
 from dataclasses import dataclass
 
@@ -19,6 +21,8 @@ class MeshData:
     indices: np.ndarray   # (T, 3) uint32 into points
     normals: np.ndarray   # (T, 3, 3) float32 world corner normals, or (0,)
     uvs: np.ndarray       # (T, 3, 2) float32 corner UVs, or (0,)
+    colors: np.ndarray    # displayColor: (3,) constant or (T, 3, 3) corners, or (0,)
+    tri_face: np.ndarray  # (T,) the polygon each triangle comes from
 
 
 def _fan(counts: np.ndarray):
@@ -60,8 +64,8 @@ def _world(matrix: Gf.Matrix4d):
     return m[:3, :3], m[3, :3]
 
 
-def translate_mesh(mesh: UsdGeom.Mesh, time, xform_cache, uv_primvar="st") -> MeshData:
-    """Read, triangulate and transform one mesh at `time`."""
+def read_topology(mesh: UsdGeom.Mesh, time):
+    """points (N, 3), faceVertexCounts, faceVertexIndices as checked arrays."""
     prim = mesh.GetPrim()
     path = str(prim.GetPath())
     pts = mesh.GetPointsAttr().Get(time)
@@ -81,8 +85,29 @@ def translate_mesh(mesh: UsdGeom.Mesh, time, xform_cache, uv_primvar="st") -> Me
                           prop="faceVertexIndices")
     if not np.isfinite(pts).all():
         raise FurrowError("non-finite point coordinates", prim=path, prop="points")
+    return pts, counts, fvi
+
+
+def display_color(pv_api, time):
+    """The displayColor primvar's (flattened values (K, 3), interpolation), or None."""
+    pv = pv_api.GetPrimvar("displayColor")
+    if not (pv and pv.HasAuthoredValue()):
+        return None
+    values = pv.ComputeFlattened(time)
+    if values is None or len(values) == 0:
+        return None
+    return np.asarray(values, np.float64).reshape(-1, 3), pv.GetInterpolation()
+
+
+def translate_mesh(mesh: UsdGeom.Mesh, time, xform_cache, uv_primvar="st",
+                   matrix=None) -> MeshData:
+    """Read, triangulate and transform one mesh at `time` (to the world, or
+    by `matrix` when given: into a prototype's space)."""
+    prim = mesh.GetPrim()
+    path = str(prim.GetPath())
+    pts, counts, fvi = read_topology(mesh, time)
     tri_fv, tri_face = _fan(counts)
-    rot, trans = _world(xform_cache.GetLocalToWorldTransform(prim))
+    rot, trans = _world(xform_cache.GetLocalToWorldTransform(prim) if matrix is None else matrix)
     world = pts @ rot + trans
     indices = fvi[tri_fv].astype(np.uint32)
 
@@ -107,4 +132,14 @@ def translate_mesh(mesh: UsdGeom.Mesh, time, xform_cache, uv_primvar="st") -> Me
             raise FurrowError("UV primvar must have 2 components", prim=path,
                               prop=f"primvars:{uv_primvar}")
         uvs = uv.astype(np.float32)
-    return MeshData(world.astype(np.float32), indices, normals, uvs)
+
+    colors = np.zeros((0,), np.float32)
+    dc = display_color(pv_api, time)
+    if dc is not None:
+        values, interp = dc
+        if interp == UsdGeom.Tokens.constant:
+            colors = values[0].astype(np.float32)
+        else:
+            colors = _expand(values, interp, tri_fv, tri_face, fvi, "primvars:displayColor",
+                             path).astype(np.float32)
+    return MeshData(world.astype(np.float32), indices, normals, uvs, colors, tri_face)

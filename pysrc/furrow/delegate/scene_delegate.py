@@ -1,37 +1,57 @@
 """Walk a stage once and translate each prim family with its adapter.
 
 The delegate owns the mapping from prims to core objects (materials by path,
-meshes in traversal order), which is what an incremental re-sync would
-update later. Only prims that are imageable, visible at the render time and
-not of purpose proxy/guide are rendered.
+meshes in traversal order, prototypes), which is what an incremental
+re-sync would update later. A prim is rendered when it is active, loaded,
+visible at the render time and not of purpose proxy or guide (with its
+subtree: "render over proxy, never guide"). Native instances and
+PointInstancers become core prototypes placed by transforms
+(instance_adapter). What is not rendered is recorded in `ignored`.
 """
 from dataclasses import dataclass, field
 
-from pxr import Usd, UsdGeom
+import numpy as np
+from pxr import Gf, Usd, UsdGeom
 
 from .. import _core
 from ..errors import FurrowError
-from .camera_adapter import CameraData, translate_camera
+from .camera_adapter import CameraData, framing_camera, translate_camera, translate_gf_camera
+from .gprim_adapter import BUILDERS as GPRIM_BUILDERS, translate_gprim
 from .groove_adapter import add_groove_surface, read_groove_surface
+from .ignored import Ignored
+from .instance_adapter import (Group, Proto, as_matrix, binding_key, compose,
+                               instancer_placements)
 from .light_adapter import ADAPTERS as LIGHT_ADAPTERS
 from .material_adapter import MaterialTable
 from .mesh_adapter import translate_mesh
 from .render_settings_adapter import find_render_settings
+from .subdiv_adapter import add_subdiv, translate_subdiv
 
 DEFAULT_RESOLUTION = (512, 512)
+
+# Prim types that hold no geometry of their own (or are read through another
+# prim: subsets by their mesh, shaders by their material).
+_STRUCTURAL = {"", "Scope", "Xform", "Material", "Shader", "NodeGraph", "GeomSubset", "Camera",
+               "RenderSettings", "RenderProduct", "RenderVar", "RenderPass", "SkelRoot",
+               "Skeleton", "SkelAnimation", "BlendShape", "GeomModelAPI", "GrooveProfile",
+               "GrooveSet", "Backdrop"}
+_SUBDIVIDED = ("catmullClark", "loop")
 
 
 @dataclass
 class TranslatedScene:
     core: object                 # furrow._core.Scene
     camera: CameraData
-    camera_path: str
+    camera_path: str             # None: the framing camera (the stage has none)
     resolution: tuple
     mesh_paths: list = field(default_factory=list)
     # Point-sampled (the geometry method): pixel samples are jittered within
     # their strata. The grooves method integrates each stratum instead.
     jitter: bool = False
     light_paths: list = field(default_factory=list)
+    ignored: Ignored = field(default_factory=Ignored)
+    instances: int = 0
+    prototypes: int = 0
 
 
 class SceneDelegate:
@@ -47,19 +67,18 @@ class SceneDelegate:
         self.geometry_info = []  # method "geometry": furrow.geometry info per grooved mesh
         self.xform_cache = UsdGeom.XformCache(time)
         self.settings = find_render_settings(stage)
+        self.ignored = Ignored()
 
     # -- camera and resolution -------------------------------------------------
     def _camera_prim(self, camera_path):
+        """The camera to render through, or None when the stage has none."""
         path = camera_path or self.settings.camera_path
         if path:
             prim = self.stage.GetPrimAtPath(path)
             if not prim or not prim.IsA(UsdGeom.Camera):
                 raise FurrowError("is not a UsdGeomCamera prim", prim=path)
             return prim
-        prim = next((p for p in self.stage.Traverse() if p.IsA(UsdGeom.Camera)), None)
-        if prim is None:
-            raise FurrowError("the stage has no camera; add a UsdGeomCamera or pass --camera")
-        return prim
+        return next((p for p in self.stage.Traverse() if p.IsA(UsdGeom.Camera)), None)
 
     def _resolution(self, resolution):
         res = tuple(resolution or self.settings.resolution or DEFAULT_RESOLUTION)
@@ -67,15 +86,101 @@ class SceneDelegate:
             raise FurrowError(f"invalid resolution {res}")
         return res
 
-    # -- geometry, lights, materials -------------------------------------------
-    def _renderable(self, prim) -> bool:
+    # -- the walk ----------------------------------------------------------------
+    def _pruned(self, prim) -> bool:
+        """Invisible, guide and proxy prims are skipped with their subtree."""
         img = UsdGeom.Imageable(prim)
-        if img.ComputeVisibility(self.time) == UsdGeom.Tokens.invisible:
+        if not img:
             return False
-        return img.ComputePurpose() not in (UsdGeom.Tokens.proxy, UsdGeom.Tokens.guide)
+        if img.GetVisibilityAttr().Get(self.time) == UsdGeom.Tokens.invisible:
+            return True
+        return img.GetPurposeAttr().Get() in (UsdGeom.Tokens.proxy, UsdGeom.Tokens.guide)
 
+    def _gather(self, root, world: bool) -> Group:
+        """The gprims and placements under root (root included), with
+        transforms relative to root; lights are read in the world only."""
+        group = Group()
+        root_inv = np.eye(4) if world else np.linalg.inv(
+            as_matrix(self.xform_cache.GetLocalToWorldTransform(root)))
+        def rel(p):
+            return as_matrix(self.xform_cache.GetLocalToWorldTransform(p)) @ root_inv
+        it = iter(Usd.PrimRange(root, Usd.TraverseInstanceProxies(Usd.PrimDefaultPredicate)))
+        for prim in it:
+            if self._pruned(prim):
+                it.PruneChildren()
+                continue
+            if prim != root and prim.IsInstance():
+                group.placements.append((self._native_proto(prim), rel(prim)[None]))
+                it.PruneChildren()
+                continue
+            kind = prim.GetTypeName()
+            if prim.IsA(UsdGeom.PointInstancer):
+                to_root = rel(prim)
+                for proto_prim, mats in instancer_placements(prim, self.time):
+                    group.placements.append((self._instancer_proto(proto_prim),
+                                             compose(mats, to_root[None])))
+                it.PruneChildren()
+            elif prim.IsA(UsdGeom.Mesh) or kind in GPRIM_BUILDERS:
+                group.gprims.append((prim, rel(prim)))
+            elif kind in LIGHT_ADAPTERS:
+                if world:
+                    self._lights.append(prim)
+                else:
+                    self.ignored.add(f"{kind} inside an instance prototype", prim)
+            elif kind not in _STRUCTURAL and prim.IsA(UsdGeom.Imageable) or \
+                    prim.HasAPI("LightAPI") and kind not in LIGHT_ADAPTERS:
+                self.ignored.add(f"prim type {kind}", prim)
+                if prim.IsA(UsdGeom.Gprim):
+                    it.PruneChildren()
+        return group
+
+    def _native_proto(self, inst) -> Proto:
+        """The core prototype of a native instance: its USD prototype's
+        gprims as the instance proxies resolve their materials."""
+        proto_path = str(inst.GetPrototype().GetPath())
+        first = self._templates.get(proto_path)
+        if first is None:
+            first = self._templates[proto_path] = inst
+        rels = [p.GetPath().MakeRelativePath(first.GetPath()) for p, _ in
+                self._template_group(first).gprims]
+        key = (proto_path, tuple(binding_key(self.stage.GetPrimAtPath(inst.GetPath().AppendPath(r)))
+                                 for r in rels))
+        if key not in self._protos:
+            self._protos[key] = self._make_proto(
+                self._template_group(first) if inst == first else self._gather(inst, False))
+        return self._protos[key]
+
+    def _template_group(self, inst) -> Group:
+        path = str(inst.GetPath())
+        if path not in self._groups:
+            self._groups[path] = self._gather(inst, False)
+        return self._groups[path]
+
+    def _instancer_proto(self, prim) -> Proto:
+        key = str(prim.GetPath())
+        if key not in self._protos:
+            self._protos[key] = self._make_proto(self._gather(prim, False))
+        return self._protos[key]
+
+    def _make_proto(self, group: Group) -> Proto:
+        core_id = None
+        if group.gprims:
+            core_id = self._core.add_prototype()
+            self._prototypes += 1
+            for prim, m in group.gprims:
+                self._add_gprim(prim, m, core_id)
+        return Proto(core_id, group.placements)
+
+    def _place(self, proto: Proto, mats: np.ndarray):
+        if proto.core_id is not None:
+            self._core.add_instances(proto.core_id, mats)
+            self._instances += len(mats)
+        for child, local in proto.placements:
+            self._place(child, compose(local, mats))
+
+    # -- translation -------------------------------------------------------------
     def translate(self, camera_path=None, resolution=None, effects=None) -> TranslatedScene:
-        core = _core.Scene()
+        core = self._core = _core.Scene()
         gs = self.settings.grooves.with_overrides(effects or {})
         _core.set_groove_settings(core, disabled=sorted(gs.disabled),
                                   oversampling_tolerance=gs.oversampling_tolerance,
@@ -84,45 +189,123 @@ class SceneDelegate:
         self.chordal_tolerance = gs.chordal_tolerance
         res = self._resolution(resolution)
         cam_prim = self._camera_prim(camera_path)
-        cam = translate_camera(UsdGeom.Camera(cam_prim), self.time, *res)
+        if cam_prim is not None:
+            cam = translate_camera(UsdGeom.Camera(cam_prim), self.time, *res)
+        else:
+            cam = translate_gf_camera(framing_camera(self.stage, self.time), *res)
+            self.ignored.warn("the stage has no camera: framing its bounds from the front "
+                              "(as usdrecord does)")
         core.set_camera(cam.cam_to_world, cam.orthographic, list(cam.window), cam.near, cam.far)
-        out = TranslatedScene(core, cam, str(cam_prim.GetPath()), res,
-                              jitter=self.method == "geometry")
-        materials = MaterialTable(core)
-        for prim in self.stage.Traverse():
-            if prim.IsA(UsdGeom.Mesh):
-                if not self._renderable(prim):
-                    continue
-                self._add_mesh(core, prim, materials)
-                out.mesh_paths.append(str(prim.GetPath()))
-            elif prim.GetTypeName() in LIGHT_ADAPTERS:
-                LIGHT_ADAPTERS[prim.GetTypeName()](core, prim, self.time, self.xform_cache)
-                out.light_paths.append(str(prim.GetPath()))
+        out = TranslatedScene(core, cam, str(cam_prim.GetPath()) if cam_prim else None, res,
+                              jitter=self.method == "geometry", ignored=self.ignored)
+        self._materials = MaterialTable(core, self.ignored)
+        self._mesh_paths, self._lights = out.mesh_paths, []
+        self._protos, self._templates, self._groups = {}, {}, {}
+        self._instances = self._prototypes = 0
+        world = self._gather(self.stage.GetPseudoRoot(), True)
+        for prim, m in world.gprims:
+            self._add_gprim(prim, m, -1)
+        for proto, mats in world.placements:
+            self._place(proto, mats)
+        for prim in self._lights:
+            LIGHT_ADAPTERS[prim.GetTypeName()](core, prim, self.time, self.xform_cache,
+                                               self.ignored)
+            out.light_paths.append(str(prim.GetPath()))
+        if not out.light_paths:
+            self._camera_light(cam)
+        out.instances, out.prototypes = self._instances, self._prototypes
         return out
 
-    def _add_mesh(self, core, prim, materials: MaterialTable):
+    def _camera_light(self, cam: CameraData):
+        """usdrecord's camera light: a headlight from the camera. Irradiance
+        pi makes a white Lambert surface facing the camera exactly white,
+        as Storm's simple lighting shades it."""
+        m = Gf.Matrix4d(cam.cam_to_world)
+        to_light = m.TransformDir(Gf.Vec3d(0, 0, 1)).GetNormalized()
+        self._core.add_distant_light(list(to_light), [np.pi] * 3, 1.0, 1.0)
+        self.ignored.warn("the stage has no lights: lighting it with a camera headlight "
+                          "(as usdrecord does)")
+
+    def _add_gprim(self, prim, matrix, prototype: int):
+        m = Gf.Matrix4d(*matrix.ravel().tolist())
         try:
-            data = translate_mesh(UsdGeom.Mesh(prim), self.time, self.xform_cache,
-                                  self._uv_primvar(prim))
+            if prim.IsA(UsdGeom.Mesh):
+                self._add_mesh(prim, m, prototype)
+            else:
+                data = translate_gprim(prim, self.time, m)
+                self._add_triangles(prim, data, self._material_of(prim, data.colors), None,
+                                    prototype)
         except FurrowError as e:
             e.file = e.file or self.stage.GetRootLayer().identifier
             raise
-        material = materials.bound_to(prim)
+        self._mesh_paths.append(str(prim.GetPath()))
+
+    def _material_of(self, prim, colors) -> int:
+        material = self._materials.bound_to(prim)
+        if material < 0 and len(colors):
+            return self._materials.display_color_material()
+        return material
+
+    def _add_mesh(self, prim, matrix, prototype: int):
+        mesh = UsdGeom.Mesh(prim)
+        scheme = str(mesh.GetSubdivisionSchemeAttr().Get(self.time))
+        grooved = prim.HasAPI("GrooveSurfaceAPI")
+        if scheme == "loop":
+            self.ignored.add("subdivisionScheme loop (rendered as catmullClark)", prim)
+        if scheme in _SUBDIVIDED and grooved:
+            self.ignored.add("subdivision of a grooved mesh (rendered as its cage)", prim)
+        if not _double_sided(mesh, self.time):
+            self.ignored.add("doubleSided = false (rendered two-sided)", prim)
+        if prim.HasAPI("SkelBindingAPI"):
+            self.ignored.add("UsdSkel skinning (rendered at the rest pose)", prim)
+        material = self._materials.bound_to(prim)
+        uv = self._uv_primvar(prim, material)
+        if scheme in _SUBDIVIDED and not grooved:
+            data = translate_subdiv(mesh, self.time, matrix, uv)
+            if material < 0 and len(data.colors):
+                material = self._materials.display_color_material()
+            faces = self._materials.face_materials(prim, len(data.face_counts), self.time)
+            add_subdiv(self._core, data, material, faces, prototype)
+            return
+        data = translate_mesh(mesh, self.time, self.xform_cache, uv, matrix=matrix)
+        if material < 0 and len(data.colors):
+            material = self._materials.display_color_material()
+        faces = self._materials.face_materials(prim, len(mesh.GetFaceVertexCountsAttr()
+                                                         .Get(self.time)), self.time)
+        self._add_triangles(prim, data, material, faces, prototype)
+
+    def _add_triangles(self, prim, data, material, face_materials, prototype: int):
+        core = self._core
+        tri_mats = face_materials[data.tri_face] if face_materials is not None \
+            else np.zeros(0, np.int32)
+        if len(data.indices) == 0:
+            return
         gdata = None
         if prim.HasAPI("GrooveSurfaceAPI") and len(data.uvs):
-            gdata = read_groove_surface(self.stage, prim, materials, material)
+            gdata = read_groove_surface(self.stage, prim, self._materials, material)
         if gdata is None:
-            core.add_mesh(data.points, data.indices, data.normals, data.uvs, material=material)
+            core.add_mesh(data.points, data.indices, data.normals, data.uvs, material=material,
+                          triangle_materials=tri_mats, colors=data.colors, prototype=prototype)
         elif self.method == "geometry":
             from ..geometry import build_groove_geometry
             geo = build_groove_geometry(data, gdata, self.chordal_tolerance)
             self.geometry_info.append(geo.info)
             core.add_mesh(geo.points, geo.indices, geo.normals, geo.uvs, material=material,
-                          triangle_materials=geo.triangle_materials)
+                          triangle_materials=geo.triangle_materials, prototype=prototype)
         else:
             core.add_mesh(data.points, data.indices, data.normals, data.uvs, material=material,
-                          groove_surface=add_groove_surface(core, gdata, str(prim.GetPath())))
+                          triangle_materials=tri_mats, colors=data.colors,
+                          groove_surface=add_groove_surface(core, gdata, str(prim.GetPath())),
+                          prototype=prototype)
 
-    def _uv_primvar(self, prim) -> str:
+    def _uv_primvar(self, prim, material: int) -> str:
+        """groove:uvPrimvar on a grooved mesh, else the primvar its material's
+        textures read, else st."""
         attr = prim.GetAttribute("groove:uvPrimvar")
-        return (attr.Get() if attr and attr.HasValue() else None) or "st"
+        authored = attr.Get() if attr and attr.HasValue() else None
+        return authored or self._materials.uv_primvars.get(material) or "st"
+
+
+def _double_sided(mesh, time) -> bool:
+    attr = mesh.GetDoubleSidedAttr()
+    return not attr.HasAuthoredValue() or bool(attr.Get(time))

@@ -1,0 +1,68 @@
+#include "render/material_eval.h"
+
+namespace furrow {
+namespace {
+
+TextureLookup lookupAt(const SurfaceInteraction& si) {
+  TextureLookup at;
+  at.st = si.uv;
+  // The footprint's half-axes, as the full derivatives OpenImageIO filters.
+  at.dstdx = si.duvdx * 2.0;
+  at.dstdy = si.duvdy * 2.0;
+  at.displayColor = si.displayColor;
+  at.hasDisplayColor = si.hasDisplayColor;
+  return at;
+}
+
+const MaterialInputs* inputsOf(const Scene& scene, int material) {
+  if (material < 0 || material >= int(scene.materialInputs.size())) return nullptr;
+  const MaterialInputs& in = scene.materialInputs[size_t(material)];
+  return in.any() ? &in : nullptr;
+}
+
+float scalar(const Scene& scene, int input, const TextureLookup& at) {
+  float v[3];
+  scene.textures->evaluate(scene.textureInputs[size_t(input)], at, v);
+  return v[0];
+}
+
+Rgb color(const Scene& scene, int input, const TextureLookup& at) {
+  const TextureInput& in = scene.textureInputs[size_t(input)];
+  float v[3];
+  scene.textures->evaluate(in, at, v);
+  return in.channels == 1 ? Rgb{v[0], v[0], v[0]} : Rgb{v[0], v[1], v[2]};
+}
+
+}  // namespace
+
+PreviewSurface evaluateMaterial(const Scene& scene, int material, SurfaceInteraction& si) {
+  PreviewSurface m = scene.material(material);
+  const MaterialInputs* in = inputsOf(scene, material);
+  if (!in) return m;
+  const TextureLookup at = lookupAt(si);
+  if (in->diffuseColor >= 0) m.diffuseColor = color(scene, in->diffuseColor, at);
+  if (in->emissiveColor >= 0) m.emissiveColor = color(scene, in->emissiveColor, at);
+  if (in->specularColor >= 0) m.specularColor = color(scene, in->specularColor, at);
+  if (in->roughness >= 0) m.roughness = scalar(scene, in->roughness, at);
+  if (in->metallic >= 0) m.metallic = scalar(scene, in->metallic, at);
+  if (in->opacity >= 0) m.opacity = scalar(scene, in->opacity, at);
+  if (in->normal >= 0 && si.hasUV) {
+    const Rgb t = color(scene, in->normal, at);
+    const Vec3d n = si.ns, tu = normalize(si.dpdu - n * dot(n, si.dpdu));
+    const Vec3d tv = normalize(cross(n, tu)) * (dot(cross(n, tu), si.dpdv) < 0 ? -1.0 : 1.0);
+    const Vec3d bent = normalize(tu * double(t.x) + tv * double(t.y) + n * double(t.z));
+    if (dot(bent, bent) > 0) si.ns = dot(bent, si.ng) < 0 ? n : bent;
+  }
+  return m;
+}
+
+bool cutOut(const Scene& scene, int material, const SurfaceInteraction& si) {
+  if (material < 0 || material >= int(scene.materialInputs.size())) return false;
+  const MaterialInputs& in = scene.materialInputs[size_t(material)];
+  if (!(in.opacityThreshold > 0)) return false;
+  const float opacity = in.opacity >= 0 ? scalar(scene, in.opacity, lookupAt(si))
+                                        : scene.material(material).opacity;
+  return opacity < in.opacityThreshold;
+}
+
+}  // namespace furrow

@@ -1,0 +1,91 @@
+// What every light type returns when sampled from a shading point (pbrt-v4's
+// LightLiSample, reduced): the direction, an unbiased estimate of the
+// irradiance it delivers from that direction (radiance over the sample's
+// solid-angle pdf, before the receiver's cosine) and how far a shadow ray
+// must go. Shared by the plain surface and the groove kernel, which only
+// differ in how they turn samples into radiance.
+#pragma once
+#include <algorithm>
+#include <cmath>
+
+#include "core/vec.h"
+
+namespace furrow {
+
+struct LightSample {
+  Vec3d wi;         // unit, towards the light, world space
+  Rgb irradiance;   // at normal incidence, before the cosine
+  float diffuse = 1, specular = 1;  // LightAPI inputs:diffuse / inputs:specular
+};
+
+struct LiSample {
+  Vec3d wi;
+  Rgb irradiance;
+  double distance = INFINITY;  // to the emitting point (shadow ray length)
+};
+
+// The receiver as the lights see it.
+struct LightQuery {
+  Vec3d p;   // world position
+  Vec3d n;   // shading normal, facing the viewer (cosine-weighted dome samples)
+};
+
+// An orthonormal frame (t, b, n) around n.
+inline void frameAround(const Vec3d& n, Vec3d& t, Vec3d& b) {
+  const Vec3d a = std::abs(n.x) > 0.9 ? Vec3d{0, 1, 0} : Vec3d{1, 0, 0};
+  t = normalize(cross(a, n));
+  b = cross(n, t);
+}
+
+// UsdLuxShapingAPI's cone, as Storm's simple lights and Karma shape it: the
+// emission at angle theta off the light's -Z axis is scaled by
+// smoothstep(cos(angle), cos(angle * (1 - softness)), cos theta) and by
+// cos(theta)^focus. angle >= 180 degrees means no cone.
+struct Shaping {
+  Vec3d axis{0, 0, -1};  // world emission axis
+  double cosOuter = -1, cosInner = -1, focus = 0;
+  bool active() const { return cosOuter > -1 || focus > 0; }
+  double weight(const Vec3d& fromLight) const {
+    const double c = dot(axis, fromLight);
+    double w = 1;
+    if (cosOuter > -1) {
+      if (c <= cosOuter) return 0;
+      if (c < cosInner) {
+        const double t = (c - cosOuter) / (cosInner - cosOuter);
+        w = t * t * (3 - 2 * t);
+      }
+    }
+    if (focus > 0) w *= std::pow(std::max(0.0, c), focus);
+    return w;
+  }
+};
+
+// Common to the area lights: world placement, radiance and LightAPI's lobes.
+struct LightBase {
+  Xform toWorld;
+  Rgb radiance;  // intensity * 2^exposure * color (* 1 / area with normalize)
+  float diffuse = 1, specular = 1;
+  Shaping shaping;
+};
+
+// An emitting point q with unit normal nl (emitting side), area pdf 1/area,
+// seen from the receiver: the solid-angle estimate L cos(nl) area / d^2.
+inline bool areaSample(const LightBase& l, const LightQuery& r, const Vec3d& q, const Vec3d& nl,
+                       double area, bool twoSided, LiSample& s) {
+  const Vec3d d = q - r.p;
+  const double d2 = dot(d, d);
+  if (!(d2 > 0)) return false;
+  const double dist = std::sqrt(d2);
+  s.wi = d / dist;
+  double cosL = -dot(s.wi, nl);
+  if (twoSided) cosL = std::abs(cosL);
+  if (!(cosL > 0)) return false;
+  double w = cosL * area / d2;
+  if (l.shaping.active()) w *= l.shaping.weight(-s.wi);
+  if (!(w > 0)) return false;
+  s.irradiance = l.radiance * float(w);
+  s.distance = dist;
+  return true;
+}
+
+}  // namespace furrow
