@@ -65,7 +65,8 @@ class Run:
 
 
 def add_bench_parser(sub):
-    bench = sub.add_parser("bench", help="benchmarks: accuracy against render time, overhead")
+    bench = sub.add_parser("bench", help="benchmarks: accuracy against render time, overhead, "
+                           "instancing")
     kinds = bench.add_subparsers(dest="bench", required=True, metavar="BENCH",
                                  parser_class=type(bench))
     p = kinds.add_parser("accuracy", help="error vs render time, grooves vs geometry",
@@ -88,6 +89,8 @@ def add_bench_parser(sub):
     p.set_defaults(func=_run_accuracy)
     from .bench_overhead import add_overhead_parser
     add_overhead_parser(kinds)
+    from .bench_instancing import add_instancing_parser
+    add_instancing_parser(kinds)
 
 
 # -- metrics --------------------------------------------------------------------

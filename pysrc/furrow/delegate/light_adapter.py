@@ -29,6 +29,8 @@ import math
 import numpy as np
 from pxr import Gf, Sdf, UsdGeom, UsdLux
 
+from .assets import local_file
+
 
 def _get(attr, time, default):
     value = attr.Get(time) if attr else None
@@ -162,7 +164,7 @@ def add_dome_light(core_scene, prim, time, xform_cache, ignored):
     texture = ""
     asset = _get(light.GetTextureFileAttr(), time, None)
     if asset and asset.path:
-        texture = asset.resolvedPath
+        texture = local_file(asset.resolvedPath)
         if not texture:
             ignored.warn(f"{prim.GetPath()}: dome texture '{asset.path}' not found; "
                          "rendered as a uniform dome")

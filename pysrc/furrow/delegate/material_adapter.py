@@ -22,6 +22,7 @@ import numpy as np
 from pxr import Sdf, UsdShade
 
 from .. import _core
+from .assets import local_file
 
 # UsdPreviewSurface inputs and their spec defaults.
 _DEFAULTS = {
@@ -141,8 +142,9 @@ class MaterialTable:
         shader = _surface_shader(material)
         if shader is None:
             src = material.ComputeSurfaceSource()[0]
-            what = _shader_id(src) if src else "no universal surface output"
-            self._ignored.add(f"material network {what}", material.GetPrim())
+            if src or any(o.HasConnectedSource() for o in material.GetOutputs()):
+                what = _shader_id(src) if src else "without a universal surface output"
+                self._ignored.add(f"material network {what}", material.GetPrim())
         p = preview_surface(material)
         mid = self._core.add_material(p)
         if shader is None:
@@ -191,7 +193,7 @@ class MaterialTable:
         first, count = _CHANNELS.get(out_name, (0, 3))
         fallback = [float(v) for v in _value(src, "fallback", (0.0, 0.0, 0.0, 1.0))]
         asset = _value(src, "file", Sdf.AssetPath(""))
-        path = asset.resolvedPath if isinstance(asset, Sdf.AssetPath) else ""
+        path = local_file(asset.resolvedPath) if isinstance(asset, Sdf.AssetPath) else ""
         if not path:
             shown = asset.path if isinstance(asset, Sdf.AssetPath) else asset
             self._ignored.warn(f"{src.GetPath()}: texture file '{shown}' not found; using its "

@@ -11,7 +11,7 @@ PointInstancers become core prototypes placed by transforms
 from dataclasses import dataclass, field
 
 import numpy as np
-from pxr import Gf, Usd, UsdGeom
+from pxr import Gf, Usd, UsdGeom, UsdShade
 
 from .. import _core
 from ..errors import FurrowError
@@ -141,14 +141,30 @@ class SceneDelegate:
         first = self._templates.get(proto_path)
         if first is None:
             first = self._templates[proto_path] = inst
-        rels = [p.GetPath().MakeRelativePath(first.GetPath()) for p, _ in
-                self._template_group(first).gprims]
-        key = (proto_path, tuple(binding_key(self.stage.GetPrimAtPath(inst.GetPath().AppendPath(r)))
-                                 for r in rels))
+        key = (proto_path, None)
+        if self._bound_above(inst):  # bindings above the instance may differ per instance
+            rels = [p.GetPath().MakeRelativePath(first.GetPath()) for p, _ in
+                    self._template_group(first).gprims]
+            key = (proto_path, tuple(binding_key(self.stage.GetPrimAtPath(
+                inst.GetPath().AppendPath(r))) for r in rels))
         if key not in self._protos:
             self._protos[key] = self._make_proto(
                 self._template_group(first) if inst == first else self._gather(inst, False))
         return self._protos[key]
+
+    def _bound_above(self, prim) -> bool:
+        """Whether the prim or an ancestor has material bindings (direct or
+        collection-based): only then can instance proxies of one prototype
+        resolve to different materials. Cached per ancestor."""
+        path = prim.GetPath()
+        if path in self._binds:
+            return self._binds[path]
+        bound = prim.HasAPI(UsdShade.MaterialBindingAPI) or any(
+            p.GetName().startswith("material:binding") for p in prim.GetRelationships())
+        parent = prim.GetParent()
+        result = bound or (bool(parent) and not parent.IsPseudoRoot() and self._bound_above(parent))
+        self._binds[path] = result
+        return result
 
     def _template_group(self, inst) -> Group:
         path = str(inst.GetPath())
@@ -198,9 +214,11 @@ class SceneDelegate:
         core.set_camera(cam.cam_to_world, cam.orthographic, list(cam.window), cam.near, cam.far)
         out = TranslatedScene(core, cam, str(cam_prim.GetPath()) if cam_prim else None, res,
                               jitter=self.method == "geometry", ignored=self.ignored)
+        for error in self.stage.GetCompositionErrors():  # missing layers, references, payloads
+            self.ignored.warn(" ".join(str(error).split()))
         self._materials = MaterialTable(core, self.ignored)
         self._mesh_paths, self._lights = out.mesh_paths, []
-        self._protos, self._templates, self._groups = {}, {}, {}
+        self._protos, self._templates, self._groups, self._binds = {}, {}, {}, {}
         self._instances = self._prototypes = 0
         world = self._gather(self.stage.GetPseudoRoot(), True)
         for prim, m in world.gprims:

@@ -47,10 +47,13 @@ def format_text(issues: list[Issue], files: int) -> str:
 
 
 def summary(issues: Iterable[Issue], files: int) -> str:
-    """E.g. "2 errors in 3 files"."""
+    """E.g. "2 errors in 3 files", "no errors in 1 file (2 warnings)"."""
+    issues = list(issues)
     errors = sum(issue.severity == "error" for issue in issues)
-    return (f"{errors or 'no'} error{'' if errors == 1 else 's'} in "
+    warnings = sum(issue.severity == "warning" for issue in issues)
+    text = (f"{errors or 'no'} error{'' if errors == 1 else 's'} in "
             f"{files} file{'' if files == 1 else 's'}")
+    return text + (f" ({warnings} warning{'' if warnings == 1 else 's'})" if warnings else "")
 
 
 def format_json(issues: list[Issue]) -> str:

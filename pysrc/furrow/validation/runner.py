@@ -3,6 +3,7 @@ from pxr import Usd, UsdValidation
 
 from ..errors import FurrowError
 from ..stage_io import open_stage
+from .composition import composition_warnings
 from .registry import register_validators
 from .report import Issue
 from .rules import RULES_BY_ID
@@ -29,10 +30,12 @@ def validate_stage(stage: Usd.Stage, label: str = "") -> list[Issue]:
     """Run every furrow validator on the stage through a ValidationContext.
 
     `label` names the root layer in issues (default: its identifier).
+    Composition and material warnings (composition.py) come with them.
     """
     context = UsdValidation.ValidationContext(register_validators())
     root = label or stage.GetRootLayer().identifier
     issues = [_issue(error, stage, root) for error in context.Validate(stage)]
+    issues += composition_warnings(stage, root)
     return sorted(issues, key=Issue.sort_key)
 
 
