@@ -38,6 +38,9 @@ void copyBuffer(RTCGeometry g, RTCBufferType type, unsigned slot, RTCFormat form
   if (items == 0 && !required) return;  // optional buffers (creases, holes) stay unset
   void* dst = rtcSetNewGeometryBuffer(g, type, slot, format, stride, items + padItems);
   if (items) std::memcpy(dst, data.data(), items * stride);
+  // Embree loads vertices as 4-wide vectors: the padding is read, and
+  // subdivision checks that what it reads is finite.
+  std::memset(static_cast<char*>(dst) + items * stride, 0, padItems * stride);
 }
 
 // Subdivision edge sharpness in Embree is the crease weight; USD's 10 means
