@@ -27,10 +27,12 @@ def test_no_light_above_the_surface_means_no_shadowing_work(tmp_path):
     assert (img[..., :3] == 0).all()
 
 
-def test_no_lights_at_all_is_reported(tmp_path):
-    _, st = _render(tmp_path, V, lights=False)
-    assert not st["effects"]["shadowing"]["enabled"]
-    assert "no lights" in st["effects"]["shadowing"]["reason"]
+def test_no_lights_at_all_gets_the_camera_headlight(tmp_path):
+    # A stage without lights is lit as usdrecord lights it (issue 11): one
+    # headlight, which the effect plan counts; its reason names the lights.
+    img, st = _render(tmp_path, V, lights=False)
+    assert "the scene has 1 lights" in st["effects"]["shadowing"]["reason"]
+    assert img[..., :3].max() > 0
 
 
 def test_light_that_cannot_cast_a_shadow_into_v_grooves(tmp_path):

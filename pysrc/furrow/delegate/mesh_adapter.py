@@ -7,7 +7,7 @@ sees one layout only. Subdivision surfaces (catmullClark, loop) go to
 subdiv_adapter instead; bilinear ones are their cage, which this adapter
 triangulates.
 """
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from pxr import Gf, UsdGeom
@@ -21,8 +21,9 @@ class MeshData:
     indices: np.ndarray   # (T, 3) uint32 into points
     normals: np.ndarray   # (T, 3, 3) float32 world corner normals, or (0,)
     uvs: np.ndarray       # (T, 3, 2) float32 corner UVs, or (0,)
-    colors: np.ndarray    # displayColor: (3,) constant or (T, 3, 3) corners, or (0,)
-    tri_face: np.ndarray  # (T,) the polygon each triangle comes from
+    # displayColor: (3,) constant or (T, 3, 3) corners, or (0,)
+    colors: np.ndarray = field(default_factory=lambda: np.zeros((0,), np.float32))
+    tri_face: np.ndarray = None  # (T,) the polygon each triangle comes from
 
 
 def _fan(counts: np.ndarray):

@@ -25,6 +25,7 @@ from .light_adapter import ADAPTERS as LIGHT_ADAPTERS
 from .material_adapter import MaterialTable
 from .mesh_adapter import translate_mesh
 from .render_settings_adapter import find_render_settings
+from .skel_adapter import pose_skinned_meshes
 from .subdiv_adapter import add_subdiv, translate_subdiv
 
 DEFAULT_RESOLUTION = (512, 512)
@@ -216,6 +217,7 @@ class SceneDelegate:
                               jitter=self.method == "geometry", ignored=self.ignored)
         for error in self.stage.GetCompositionErrors():  # missing layers, references, payloads
             self.ignored.warn(" ".join(str(error).split()))
+        pose_skinned_meshes(self.stage, self.time)
         self._materials = MaterialTable(core, self.ignored)
         self._mesh_paths, self._lights = out.mesh_paths, []
         self._protos, self._templates, self._groups, self._binds = {}, {}, {}, {}
@@ -270,12 +272,13 @@ class SceneDelegate:
         grooved = prim.HasAPI("GrooveSurfaceAPI")
         if scheme == "loop":
             self.ignored.add("subdivisionScheme loop (rendered as catmullClark)", prim)
-        if scheme in _SUBDIVIDED and grooved:
+        authored = mesh.GetSubdivisionSchemeAttr().HasAuthoredValue()
+        if scheme in _SUBDIVIDED and grooved and authored:
+            # Grooves are defined on the polygons (docs/grooves.md): only an
+            # authored scheme, not USD's catmullClark default, is a request.
             self.ignored.add("subdivision of a grooved mesh (rendered as its cage)", prim)
         if not _double_sided(mesh, self.time):
             self.ignored.add("doubleSided = false (rendered two-sided)", prim)
-        if prim.HasAPI("SkelBindingAPI"):
-            self.ignored.add("UsdSkel skinning (rendered at the rest pose)", prim)
         material = self._materials.bound_to(prim)
         uv = self._uv_primvar(prim, material)
         if scheme in _SUBDIVIDED and not grooved:
