@@ -3,7 +3,7 @@ through Embree instancing with prototypes stored once, purpose, visibility
 and time samples."""
 import numpy as np
 import pytest
-from pxr import Gf, Sdf, Usd, UsdGeom, Vt
+from pxr import Gf, Usd, UsdGeom, Vt
 
 from furrow.render import RenderRequest, render
 from stagekit import bind, distant_light, new_stage, ortho_camera, preview_material

@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 import pytest
-from pxr import Gf, Sdf, UsdGeom, UsdLux, UsdShade
+from pxr import Sdf, UsdGeom, UsdLux, UsdShade
 
 from furrow import _core
 from furrow.render import RenderRequest, render
@@ -105,17 +105,16 @@ def test_scale_bias_transform2d_and_wrap(tmp_path):
     _quad_texture(tmp_path / "q.exr")
     stage, m = _lit_plane_scene(tmp_path)
     mat, _ = _network(stage, "./q.exr", transform={"translation": (0.5, 0.0)},
-                      scale=(0.5, 0.5, 0.5, 1.0), bias=(0.1, 0.1, 0.1, 0.0))
+                      scale=(0.5, 0.5, 0.5, 1.0), bias=(0.1, 0.1, 0.1, 0.0), wrapS="repeat")
     bind(m, mat)
     img = _render(tmp_path, stage).image
-    # Shifted by half a period (repeat): st (0.25, 0.25) reads the bottom-right quadrant.
+    # Shifted by half the texture: st (0.25, 0.25) reads s = 0.75, the
+    # bottom-right quadrant, and st (0.75, 0.25) s = 1.25, wrapped to 0.25.
     assert _at(img, 0.25, 0.25) == pytest.approx(QUADS[1, 1] * 0.5 + 0.1, abs=0.01)
-    stage.GetPrimAtPath("/World/Mat/Tex").GetAttribute("inputs:wrapS").Set("black") \
-        if stage.GetPrimAtPath("/World/Mat/Tex").GetAttribute("inputs:wrapS") else \
-        UsdShade.Shader(stage.GetPrimAtPath("/World/Mat/Tex")).CreateInput(
-            "wrapS", Sdf.ValueTypeNames.Token).Set("black")
+    assert _at(img, 0.75, 0.25) == pytest.approx(QUADS[1, 0] * 0.5 + 0.1, abs=0.01)
+    UsdShade.Shader(stage.GetPrimAtPath("/World/Mat/Tex")).GetInput("wrapS").Set("black")
     img = _render(tmp_path, stage).image
-    assert _at(img, 0.75, 0.25) == pytest.approx([0.1, 0.1, 0.1], abs=0.01)  # s 1.25: black
+    assert _at(img, 0.75, 0.25) == pytest.approx([0.1, 0.1, 0.1], abs=0.01)  # black + bias
     assert _at(img, 0.25, 0.25) == pytest.approx(QUADS[1, 1] * 0.5 + 0.1, abs=0.01)
 
 

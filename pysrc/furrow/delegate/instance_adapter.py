@@ -51,8 +51,8 @@ def instancer_placements(prim, time):
     (extrapolated from the nearest sample), the prototypes' own transforms;
     invisibleIds and inactive ids masked out."""
     pi = UsdGeom.PointInstancer(prim)
-    xforms = pi.ComputeInstanceTransformsAtTime(time, time, UsdGeom.PointInstancer.IncludeProtoXform,
-                                                UsdGeom.PointInstancer.IgnoreMask)
+    xforms = pi.ComputeInstanceTransformsAtTime(
+        time, time, UsdGeom.PointInstancer.IncludeProtoXform, UsdGeom.PointInstancer.IgnoreMask)
     ids = np.asarray(pi.GetProtoIndicesAttr().Get(time) or [], np.int64)
     if xforms is None or len(ids) == 0:
         return []
