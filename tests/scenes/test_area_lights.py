@@ -203,3 +203,25 @@ def test_shaping_cone_limits_a_spot_light(tmp_path):
     row = img[15, :, 0]
     assert row[15] > 0 and row[15 + 4] > 0
     assert row[15 + 7] == 0 and row[15 - 7] == 0
+
+
+def test_glossy_reflection_of_a_large_light_converges(tmp_path):
+    """Multiple importance sampling: a near-mirror (roughness 0.1) reflecting
+    a 1 x 1 rect light. Light samples alone rarely land in the narrow lobe
+    (measured: a pixel-to-pixel deviation of 340% of the mean at 16 spp);
+    with BSDF samples weighted by the power heuristic it is 7%."""
+    stage = new_stage(tmp_path / "s.usda")
+    bind(plane(stage, size=3.0), preview_material(
+        stage, "/World/Mat", diffuseColor=(0, 0, 0), useSpecularWorkflow=1,
+        specularColor=(0.9, 0.9, 0.9), roughness=0.1))
+    ortho_camera(stage, aperture=0.2)
+    light = UsdLux.RectLight.Define(stage, "/World/Light")
+    UsdGeom.XformCommonAPI(light).SetTranslate(Gf.Vec3d(0, 0, 1))
+    stage.Save()
+
+    def pixels(spp):
+        return render(RenderRequest(stage=str(tmp_path / "s.usda"), outputs=[],
+                                    resolution=(8, 8), spp=spp)).image[..., 0]
+    noisy, converged = pixels(16), pixels(4096)
+    assert noisy.std() / noisy.mean() < 0.15
+    assert noisy.mean() == pytest.approx(converged.mean(), rel=0.02)

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <limits>
 
+#include "render/bsdf_sampling.h"
+
 namespace furrow {
 namespace {
 
@@ -29,6 +31,25 @@ bool occluded(RTCScene rtc, const Vec3d& org, const Vec3d& dir, double tfar) {
   return r.tfar < 0.0f;  // Embree sets tfar = -inf on a hit
 }
 
+// Distance to the nearest surface along (org, dir), infinite when none.
+double nearestHit(RTCScene rtc, const Vec3d& org, const Vec3d& dir) {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  RTCRayHit rh;
+  rh.ray.org_x = float(org.x); rh.ray.org_y = float(org.y); rh.ray.org_z = float(org.z);
+  rh.ray.dir_x = float(dir.x); rh.ray.dir_y = float(dir.y); rh.ray.dir_z = float(dir.z);
+  rh.ray.tnear = 0.0f;
+  rh.ray.tfar = std::numeric_limits<float>::infinity();
+  rh.ray.mask = 0xFFFFFFFFu;
+  rh.ray.time = 0.0f;
+  rh.ray.id = 0;
+  rh.ray.flags = 0;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(rtc, &ctx, &rh);
+  return rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? INFINITY : double(rh.ray.tfar);
+}
+
 struct Sampling {
   RTCScene rtc;
   const SurfaceInteraction& si;
@@ -38,20 +59,53 @@ struct Sampling {
   LightSample* out;
   int n;
   uint64_t& shadowRays;
+  // Multiple importance sampling: the BSDF strategy, its direction (valid
+  // when bsdfPdf > 0) and how far it travels unoccluded, traced the first
+  // time the direction finds a light (never, when it finds none).
+  const PreviewSurfaceSampler* bsdf = nullptr;
+  Vec3d bsdfWi;
+  double bsdfPdf = 0, bsdfFree = -1;
+
+  double unoccluded() {
+    if (bsdfFree < 0) {
+      ++shadowRays;
+      bsdfFree = nearestHit(rtc, org, bsdfWi);
+    }
+    return bsdfFree;
+  }
 
   template <class Light>
   void all(const std::vector<Light>& lights) {
     for (const Light& l : lights) {
       const double u1 = rng.uniform(), u2 = rng.uniform();
       LiSample s;
-      if (!l.sampleLi(query, u1, u2, s)) continue;
-      if (dot(s.wi, si.ng) <= 0) continue;  // below the surface: no work
-      ++shadowRays;
-      const double tfar = std::isfinite(s.distance) ? s.distance * (1.0 - 1e-6)
-                                                    : std::numeric_limits<float>::infinity();
-      if (occluded(rtc, org, s.wi, tfar)) continue;
-      out[n++] = {s.wi, s.irradiance, l.diffuse, l.specular};
+      if (l.sampleLi(query, u1, u2, s) && dot(s.wi, si.ng) > 0) {  // below: no work
+        ++shadowRays;
+        const double tfar = std::isfinite(s.distance) ? s.distance * (1.0 - 1e-6)
+                                                      : std::numeric_limits<float>::infinity();
+        if (!occluded(rtc, org, s.wi, tfar)) {
+          const double w = bsdf ? powerHeuristic(s.pdf, bsdf->pdf(s.wi)) : 1.0;
+          if (w > 0) out[n++] = {s.wi, s.irradiance * float(w), l.diffuse, l.specular};
+        }
+      }
+      if (!(bsdfPdf > 0)) continue;
+      const LiHit h = l.hitLi(query, bsdfWi);
+      if (!(h.pdf > 0)) continue;
+      const double free = unoccluded();
+      if (!(std::isinf(free) || h.distance * (1.0 - 1e-6) < free)) continue;
+      const double w = powerHeuristic(bsdfPdf, h.pdf) / bsdfPdf;
+      if (w > 0) out[n++] = {bsdfWi, h.radiance * float(w), l.diffuse, l.specular};
     }
+  }
+
+  void lights(const Scene& scene) {
+    all(scene.distantLights);
+    all(scene.pointLights);
+    all(scene.sphereLights);
+    all(scene.rectLights);
+    all(scene.diskLights);
+    all(scene.cylinderLights);
+    all(scene.domeLights);
   }
 };
 
@@ -60,13 +114,18 @@ struct Sampling {
 int sampleLights(const Scene& scene, RTCScene rtc, const SurfaceInteraction& si, Rng& rng,
                  LightSample* out, uint64_t& shadowRays) {
   Sampling s{rtc, si, {si.p, si.ns}, offsetOrigin(si), rng, out, 0, shadowRays};
-  s.all(scene.distantLights);
-  s.all(scene.pointLights);
-  s.all(scene.sphereLights);
-  s.all(scene.rectLights);
-  s.all(scene.diskLights);
-  s.all(scene.cylinderLights);
-  s.all(scene.domeLights);
+  s.lights(scene);
+  return s.n;
+}
+
+int sampleLightsMis(const Scene& scene, RTCScene rtc, const SurfaceInteraction& si,
+                    const PreviewSurface& m, Rng& rng, LightSample* out, uint64_t& shadowRays) {
+  const PreviewSurfaceSampler bsdf(m, si.ns, si.wo);
+  Sampling s{rtc, si, {si.p, si.ns}, offsetOrigin(si), rng, out, 0, shadowRays, &bsdf};
+  const double uLobe = rng.uniform(), u1 = rng.uniform(), u2 = rng.uniform();
+  if (bsdf.sample(uLobe, u1, u2, s.bsdfWi) && dot(s.bsdfWi, si.ng) > 0)
+    s.bsdfPdf = bsdf.pdf(s.bsdfWi);
+  s.lights(scene);
   return s.n;
 }
 

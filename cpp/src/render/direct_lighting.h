@@ -19,6 +19,15 @@ namespace furrow {
 int sampleLights(const Scene& scene, RTCScene rtc, const SurfaceInteraction& si, Rng& rng,
                  LightSample* out, uint64_t& shadowRays);
 
+// The same with multiple importance sampling for a plain surface of material
+// m (Veach's power heuristic): each light's sample is weighted against the
+// density of m's BSDF sampling, and one BSDF-sampled direction, traced once,
+// adds what it finds on each light (area, sphere, soft distant and dome
+// lights) weighted against the light's density. Glossy reflections of large
+// lights converge much faster. out must hold 2 scene.lightCount() entries.
+int sampleLightsMis(const Scene& scene, RTCScene rtc, const SurfaceInteraction& si,
+                    const PreviewSurface& m, Rng& rng, LightSample* out, uint64_t& shadowRays);
+
 // UsdPreviewSurface response of a smooth surface with normal si.ns.
 Rgb shadePlain(const PreviewSurface& m, const SurfaceInteraction& si, const LightSample* lights,
                int n);

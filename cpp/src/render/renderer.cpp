@@ -99,7 +99,7 @@ Rgb traceSample(const TileContext& tc, const PixelSampler& sampler, double sx, d
   }
   // Textures first: a normal map bends the shading normal the lights see.
   const PreviewSurface m = evaluateMaterial(scene, mesh.materialOf(size_t(si.triangle)), si);
-  const int n = sampleLights(scene, tc.rtc, si, lightRng, ts.lights.data(), c.shadowRays);
+  const int n = sampleLightsMis(scene, tc.rtc, si, m, lightRng, ts.lights.data(), c.shadowRays);
   return shadePlain(m, si, ts.lights.data(), n);
 }
 
@@ -226,7 +226,7 @@ RenderResult render(const Scene& scene, const RenderSettings& settings) {
   Progress progress(settings.progress, edges ? 2 * tiles : tiles);
   tbb::enumerable_thread_specific<TileScratch> scratch([lightCount] {
     TileScratch ts;
-    ts.lights.resize(lightCount + 1);
+    ts.lights.resize(2 * lightCount + 1);  // a light and a BSDF sample per light
     return ts;
   });
   std::vector<int> centres(edges ? size_t(settings.width) * size_t(settings.height) : 0, kMiss);

@@ -19,8 +19,12 @@ struct CylinderLight : LightBase {
     const Vec3d dx = toWorld.vector({length, 0, 0}), dphi = toWorld.vector({0, -sn, c});
     const Vec3d n = cross(dx, dphi);  // inwards
     const double halfArea = furrow::length(n) * kPi * radius;
-    return areaSample(*this, r, q, -normalize(n), halfArea, false, s);
+    if (!areaSample(*this, r, q, -normalize(n), halfArea, false, s)) return false;
+    s.pdf = INFINITY;  // hitLi does not intersect cylinders: light sampling alone
+    return true;
   }
+
+  LiHit hitLi(const LightQuery&, const Vec3d&) const { return {}; }
 };
 
 }  // namespace furrow

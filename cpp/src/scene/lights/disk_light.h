@@ -21,6 +21,17 @@ struct DiskLight : LightBase {
     const double area = kPi * radius * radius * length(n);
     return areaSample(*this, r, q, -normalize(n), area, false, s);
   }
+
+  LiHit hitLi(const LightQuery& r, const Vec3d& wi) const {
+    const Vec3d ex = toWorld.vector({1, 0, 0}), ey = toWorld.vector({0, 1, 0});
+    const Vec3d c = toWorld.point({0, 0, 0}), n = cross(ex, ey);
+    const double t = planeHit(r.p, wi, c, n);
+    if (!(t > 0)) return {};
+    const Vec3d d = r.p + wi * t - c;
+    const double x = dot(d, ex) / dot(ex, ex), y = dot(d, ey) / dot(ey, ey);
+    if (x * x + y * y > radius * radius) return {};
+    return areaHit(*this, r, wi, t, -normalize(n), kPi * radius * radius * length(n));
+  }
 };
 
 }  // namespace furrow

@@ -25,7 +25,18 @@ struct DistantLight {
     }
     s.irradiance = irradiance;
     s.distance = INFINITY;
+    s.pdf = cosHalfAngle < 1 ? 1 / (2 * kPi * (1 - cosHalfAngle)) : INFINITY;
     return true;
+  }
+
+  // The disc of directions, found by a BSDF sample: the radiance that makes
+  // its irradiance (irradiance / solid angle).
+  LiHit hitLi(const LightQuery&, const Vec3d& wi) const {
+    LiHit h;
+    if (!(cosHalfAngle < 1) || dot(wi, toLight) < cosHalfAngle) return h;
+    h.pdf = 1 / (2 * kPi * (1 - cosHalfAngle));
+    h.radiance = irradiance * float(h.pdf);
+    return h;
   }
 };
 

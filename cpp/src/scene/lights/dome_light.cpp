@@ -50,6 +50,7 @@ bool DomeLight::sampleLi(const LightQuery& r, double u1, double u2, LiSample& s)
     frameAround(r.n, t, b);
     s.wi = normalize(t * (rr * std::cos(phi)) + b * (rr * std::sin(phi)) + r.n * z);
     s.irradiance = radiance * float(kPi / z);
+    s.pdf = z / kPi;
     return true;
   }
   double fy, fx;
@@ -68,7 +69,26 @@ bool DomeLight::sampleLi(const LightQuery& r, double u1, double u2, LiSample& s)
   s.wi = normalize(toWorld.vector(fromLatLong(u, v)));
   const float* t = &texels[(size_t(y) * size_t(width) + size_t(x)) * 3];
   s.irradiance = radiance * Rgb{t[0], t[1], t[2]} * float(1.0 / pdf);
+  s.pdf = pdf;
   return true;
+}
+
+LiHit DomeLight::hitLi(const LightQuery& r, const Vec3d& wi) const {
+  LiHit h;
+  h.radiance = radianceFrom(wi);
+  if (!textured()) {
+    h.pdf = std::max(0.0, dot(wi, r.n)) / kPi;
+    return h;
+  }
+  const Vec2d uv = toLatLong(normalize(toLocal.vector(wi)));
+  const int x = std::min(width - 1, int(uv.x * width)), y = std::min(height - 1, int(uv.y * height));
+  const double sinTheta = std::sin(uv.y * kPi);
+  if (!(sinTheta > 0)) return h;
+  const double* row = &colCdf[size_t(y) * size_t(width + 1)];
+  const double pdfUV = (rowCdf[size_t(y) + 1] - rowCdf[size_t(y)]) * height *
+                       (row[x + 1] - row[x]) * width;
+  h.pdf = pdfUV / (2 * kPi * kPi * sinTheta);
+  return h;
 }
 
 void DomeLight::loadTexture(const std::string& path) {

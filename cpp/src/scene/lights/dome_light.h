@@ -27,6 +27,7 @@ struct DomeLight {
   // Radiance arriving from direction worldDir (what a ray along it sees).
   Rgb radianceFrom(const Vec3d& worldDir) const;
   bool sampleLi(const LightQuery& r, double u1, double u2, LiSample& s) const;
+  LiHit hitLi(const LightQuery& r, const Vec3d& wi) const;  // every direction meets the dome
   // Reads a lat-long image with OpenImageIO and builds the distribution;
   // throws std::runtime_error naming the file when it cannot be read.
   void loadTexture(const std::string& path);

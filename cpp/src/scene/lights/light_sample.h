@@ -22,6 +22,19 @@ struct LiSample {
   Vec3d wi;
   Rgb irradiance;
   double distance = INFINITY;  // to the emitting point (shadow ray length)
+  // Solid-angle density of wi; infinite for delta lights (a point, a sharp
+  // distant light), which BSDF sampling cannot find.
+  double pdf = INFINITY;
+};
+
+// What a direction chosen by BSDF sampling finds on a light: the radiance
+// arriving along it, how far the light is, and the density with which the
+// light's own sampling would have chosen it (for multiple importance
+// sampling).
+struct LiHit {
+  Rgb radiance;
+  double distance = INFINITY;
+  double pdf = 0;  // 0: the direction misses the light
 };
 
 // The receiver as the lights see it.
@@ -85,7 +98,31 @@ inline bool areaSample(const LightBase& l, const LightQuery& r, const Vec3d& q, 
   if (!(w > 0)) return false;
   s.irradiance = l.radiance * float(w);
   s.distance = dist;
+  s.pdf = d2 / (cosL * area);
   return true;
+}
+
+// The other way round: a direction wi from the receiver meeting the light's
+// surface at distance t with unit normal nl (emitting side).
+inline LiHit areaHit(const LightBase& l, const LightQuery& r, const Vec3d& wi, double t,
+                     const Vec3d& nl, double area) {
+  LiHit h;
+  const double cosL = -dot(wi, nl);
+  if (!(t > 0) || !(cosL > 0)) return h;
+  double w = 1;
+  if (l.shaping.active()) w = l.shaping.weight(-wi);
+  if (!(w > 0)) return h;
+  h.radiance = l.radiance * float(w);
+  h.distance = t;
+  h.pdf = t * t / (cosL * area);
+  return h;
+}
+
+// Where the ray (p, wi) meets the plane through c with normal n (t, or -1).
+inline double planeHit(const Vec3d& p, const Vec3d& wi, const Vec3d& c, const Vec3d& n) {
+  const double den = dot(wi, n);
+  if (!(std::abs(den) > 1e-12)) return -1;
+  return dot(c - p, n) / den;
 }
 
 }  // namespace furrow

@@ -23,6 +23,8 @@ struct PointLight {
     s.irradiance = intensity * float(w);
     return true;
   }
+
+  LiHit hitLi(const LightQuery&, const Vec3d&) const { return {}; }  // a point: never found
 };
 
 }  // namespace furrow

@@ -16,6 +16,18 @@ struct RectLight : LightBase {
     // Emission along -Z: the normal of the emitting side is -(ex x ey).
     return areaSample(*this, r, q, -(n / area), area, false, s);
   }
+
+  LiHit hitLi(const LightQuery& r, const Vec3d& wi) const {
+    const Vec3d ex = toWorld.vector({width, 0, 0}), ey = toWorld.vector({0, height, 0});
+    const Vec3d c = toWorld.point({0, 0, 0}), n = cross(ex, ey);
+    const double area = length(n);
+    const double t = planeHit(r.p, wi, c, n);
+    if (!(t > 0)) return {};
+    const Vec3d d = r.p + wi * t - c;
+    if (std::abs(dot(d, ex) / dot(ex, ex)) > 0.5 || std::abs(dot(d, ey) / dot(ey, ey)) > 0.5)
+      return {};
+    return areaHit(*this, r, wi, t, -(n / area), area);
+  }
 };
 
 }  // namespace furrow

@@ -29,7 +29,24 @@ struct SphereLight : LightBase {
     if (shaping.active()) w *= shaping.weight(-s.wi);
     if (!(w > 0)) return false;
     s.irradiance = radiance * float(w);
+    s.pdf = 1 / (2 * kPi * (1 - cosMax));
     return true;
+  }
+
+  LiHit hitLi(const LightQuery& r, const Vec3d& wi) const {
+    LiHit h;
+    const Vec3d d = centre - r.p;
+    const double dc2 = dot(d, d), r2 = radius * radius, proj = dot(d, wi);
+    const double disc = r2 - (dc2 - proj * proj);
+    if (!(dc2 > r2) || !(proj > 0) || !(disc >= 0)) return h;
+    double w = 1;
+    if (shaping.active()) w = shaping.weight(-wi);
+    if (!(w > 0)) return h;
+    const double cosMax = std::sqrt(std::max(0.0, 1 - r2 / dc2));
+    h.radiance = radiance * float(w);
+    h.distance = proj - std::sqrt(disc);
+    h.pdf = 1 / (2 * kPi * (1 - cosMax));
+    return h;
   }
 };
 
