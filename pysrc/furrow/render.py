@@ -98,6 +98,8 @@ def render(req: RenderRequest) -> RenderOutcome:
                                      threads=req.threads, progress=req.progress,
                                      adaptive=req.adaptive, jitter=scene.jitter,
                                      edge_spp=req.edge_spp)
+    if scene.camera.exposure_scale != 1.0:
+        image[..., :3] *= scene.camera.exposure_scale
     stats = {
         "render_seconds": core_stats["render_seconds"],
         "load_seconds": load_seconds,

@@ -100,3 +100,23 @@ def test_conform_expands_about_the_centre(aspect):
     assert size[0] / size[1] == pytest.approx(aspect)
     assert np.allclose(np.add(out.GetMin(), out.GetMax()), np.add(win.GetMin(), win.GetMax()))
     assert size[0] >= win.GetSize()[0] - 1e-12 and size[1] >= win.GetSize()[1] - 1e-12
+
+
+def test_camera_exposure_scales_the_image(tmp_path):
+    """UsdGeomCamera exposure (issue 11): +1 stop doubles the radiance."""
+    from furrow.render import RenderRequest, render
+    from stagekit import distant_light, new_stage, ortho_camera, plane
+
+    def lit(exposure):
+        stage = new_stage(tmp_path / f"e{exposure}.usda")
+        plane(stage)
+        distant_light(stage)
+        cam = ortho_camera(stage)
+        if exposure:
+            cam.CreateExposureAttr(exposure)
+        stage.Save()
+        return render(RenderRequest(stage=str(tmp_path / f"e{exposure}.usda"), outputs=[],
+                                    resolution=(8, 8))).image
+    base, brighter = lit(0), lit(1.0)
+    assert np.allclose(brighter[..., :3], 2 * base[..., :3]) and base[4, 4, 0] > 0
+    assert np.array_equal(brighter[..., 3], base[..., 3])

@@ -21,6 +21,9 @@ class CameraData:
     near: float
     far: float
     frustum: Gf.Frustum     # the conformed frustum, for tests and tools
+    # UsdGeomCamera's exposure (exposure, ISO, shutter, f-stop, responsivity)
+    # as pxr computes it: the factor on the rendered radiance.
+    exposure_scale: float = 1.0
 
 
 def conform_window(window: Gf.Range2d, aspect: float) -> Gf.Range2d:
@@ -36,7 +39,9 @@ def conform_window(window: Gf.Range2d, aspect: float) -> Gf.Range2d:
 
 
 def translate_camera(camera: UsdGeom.Camera, time, width: int, height: int) -> CameraData:
-    return translate_gf_camera(camera.GetCamera(time), width, height)
+    data = translate_gf_camera(camera.GetCamera(time), width, height)
+    data.exposure_scale = float(camera.ComputeLinearExposureScale(time))
+    return data
 
 
 def translate_gf_camera(gf_cam: Gf.Camera, width: int, height: int) -> CameraData:
