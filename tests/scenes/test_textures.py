@@ -221,3 +221,19 @@ def test_grazing_texture_is_filtered_like_a_supersampled_reference(tmp_path):
     err = np.abs(one[..., 0] - ref[..., 0])[covered].sum() / ref[..., 0][covered].sum()
     assert err < 0.03
     assert one[..., 0][covered].std() < 1.02 * ref[..., 0][covered].std()
+
+
+def test_light_passes_through_cut_outs(tmp_path):
+    """Shadow rays skip cut-outs too (Embree's occlusion filter): the ground
+    seen through the cut quadrants of a card above it is lit."""
+    _quad_texture(tmp_path / "q.exr")
+    stage, card = _lit_plane_scene(tmp_path)
+    UsdGeom.XformCommonAPI(card).SetTranslate((0, 0, 0.5))
+    plane(stage, "/World/Ground", size=1.0)  # the default material, grey 0.18
+    mat, surf = _network(stage, "./q.exr", output="r", target="opacity")
+    surf.CreateInput("opacityThreshold", Sdf.ValueTypeNames.Float).Set(0.5)
+    bind(card, mat)
+    img = _render(tmp_path, stage, edge_spp=1).image
+    # The blue quadrant (red 0.1) is cut out: the ground below is lit (its
+    # 0.18 diffuse and the default specular highlight), not in shadow (0).
+    assert img[..., 3].min() == 1 and _at(img, 0.25, 0.25)[0] > 0.18

@@ -61,13 +61,4 @@ PreviewSurface evaluateMaterial(const Scene& scene, int material, SurfaceInterac
   return m;
 }
 
-bool cutOut(const Scene& scene, int material, const SurfaceInteraction& si) {
-  if (material < 0 || material >= int(scene.materialInputs.size())) return false;
-  const MaterialInputs& in = scene.materialInputs[size_t(material)];
-  if (!(in.opacityThreshold > 0)) return false;
-  const float opacity = in.opacity >= 0 ? scalar(scene, in.opacity, lookupAt(si))
-                                        : scene.material(material).opacity;
-  return opacity < in.opacityThreshold;
-}
-
 }  // namespace furrow

@@ -10,7 +10,4 @@ namespace furrow {
 // A normal map, when connected, bends si.ns (tangent space: dP/du, dP/dv, ns).
 PreviewSurface evaluateMaterial(const Scene& scene, int material, SurfaceInteraction& si);
 
-// Opacity at the hit is below the material's opacityThreshold: a cut-out.
-bool cutOut(const Scene& scene, int material, const SurfaceInteraction& si);
-
 }  // namespace furrow

@@ -54,10 +54,6 @@ int geometryKey(const RTCHit& hit) {
   return int(((uint64_t(hit.instID[0]) + 1) * 0x9E3779B1ull + hit.geomID) & 0x7FFFFFFF);
 }
 
-// Opacity cut-outs are skipped by continuing the ray past them, at most
-// this many times (leaves of a tree seen through each other).
-constexpr int kMaxCutOutLayers = 32;
-
 // Radiance of one pixel sample at screen position (sx, sy) in pixels; geom:
 // the geometry it meets, kMiss for the background.
 Rgb traceSample(const TileContext& tc, const PixelSampler& sampler, double sx, double sy,
@@ -71,22 +67,12 @@ Rgb traceSample(const TileContext& tc, const PixelSampler& sampler, double sx, d
   rtcInitIntersectContext(&ctx);
   RTCRayHit rh = toEmbree(ray);
   ++c.primaryRays;
-  SurfaceInteraction si;
-  for (int layer = 0;; ++layer) {
-    rtcIntersect1(tc.rtc, &ctx, &rh);
-    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
-      geom = kMiss;
-      return background(scene, ray.dir);
-    }
-    si = makeInteraction(scene, tc.accel, rh, ray.dir);
-    const Mesh& mesh = scene.meshes[size_t(si.mesh)];
-    if (layer == kMaxCutOutLayers || !cutOut(scene, mesh.materialOf(size_t(si.triangle)), si))
-      break;
-    rh.ray.tnear = std::nextafter(rh.ray.tfar, INFINITY) * (1.0f + 1e-6f);
-    rh.ray.tfar = float(ray.tfar);
-    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(tc.rtc, &ctx, &rh);  // cut-outs are skipped by Embree's filter (scene.cpp)
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
+    geom = kMiss;
+    return background(scene, ray.dir);
   }
+  SurfaceInteraction si = makeInteraction(scene, tc.accel, rh, ray.dir);
   geom = geometryKey(rh.hit);
   ++c.hits;
   computeDifferentials(si, scene.camera.generate((sx + h.x) / W, sy / H),

@@ -23,7 +23,52 @@ size_t Scene::grooveBytes() const {
   return n;
 }
 
+bool Scene::hasCutOut(int material) const {
+  return material >= 0 && material < int(materialInputs.size()) &&
+         materialInputs[size_t(material)].opacityThreshold > 0;
+}
+
+bool Scene::cutOutAt(int material, const Vec2d& st) const {
+  if (!hasCutOut(material)) return false;
+  const MaterialInputs& in = materialInputs[size_t(material)];
+  float opacity = this->material(material).opacity;
+  if (in.opacity >= 0) {
+    TextureLookup at;  // a point lookup: filters run before any footprint is known
+    at.st = st;
+    float v[3];
+    textures->evaluate(textureInputs[size_t(in.opacity)], at, v);
+    opacity = v[0];
+  }
+  return opacity < in.opacityThreshold;
+}
+
 namespace {
+// Texture coordinates of a hit on a mesh's primitive at Embree's (u, v).
+Vec2d hitST(const Mesh& m, RTCGeometry g, unsigned prim, float u, float v) {
+  if (m.subdivision()) {
+    if (m.uvIndices.empty()) return {};
+    float st[2];
+    rtcInterpolate1(g, prim, u, v, RTC_BUFFER_TYPE_VERTEX_ATTRIBUTE, 0, st, nullptr, nullptr, 2);
+    return {st[0], st[1]};
+  }
+  if (m.uvs.empty()) return {};
+  const float* c = &m.uvs[size_t(prim) * 6];
+  const double w = 1.0 - u - v;
+  return {c[0] * w + c[2] * u + c[4] * v, c[1] * w + c[3] * u + c[5] * v};
+}
+
+void cutOutFilter(const RTCFilterFunctionNArguments* args) {
+  const auto* f = static_cast<const Accel::CutOutFilterData*>(args->geometryUserPtr);
+  const Mesh& m = f->scene->meshes[size_t(f->mesh)];
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] != -1) continue;
+    const unsigned prim = RTCHitN_primID(args->hit, args->N, i);
+    const Vec2d st = hitST(m, f->geometry, prim, RTCHitN_u(args->hit, args->N, i),
+                           RTCHitN_v(args->hit, args->N, i));
+    if (f->scene->cutOutAt(m.materialOf(prim), st)) args->valid[i] = 0;
+  }
+}
+
 // Embree reports its allocations through this callback; we sum them so that
 // --stats can state the BVH's memory next to the groove data's.
 bool memoryMonitor(void* user, ssize_t bytes, bool) {
@@ -110,8 +155,18 @@ Accel::Accel(const Scene& scene) : sceneData_(scene) {
     return s;
   };
   geometries_.assign(scene.meshes.size(), nullptr);
+  filters_.assign(scene.meshes.size(), {&scene, -1, nullptr});
   auto attach = [&](RTCScene s, int mesh) {
-    RTCGeometry g = meshGeometry(scene.meshes[size_t(mesh)]);
+    const Mesh& m = scene.meshes[size_t(mesh)];
+    RTCGeometry g = meshGeometry(m);
+    bool cutOut = scene.hasCutOut(m.material);
+    for (int32_t id : m.triangleMaterials) cutOut = cutOut || scene.hasCutOut(id);
+    if (cutOut) {
+      filters_[size_t(mesh)] = {&scene, mesh, g};
+      rtcSetGeometryUserData(g, &filters_[size_t(mesh)]);
+      rtcSetGeometryIntersectFilterFunction(g, cutOutFilter);
+      rtcSetGeometryOccludedFilterFunction(g, cutOutFilter);
+    }
     rtcCommitGeometry(g);
     const unsigned id = rtcAttachGeometry(s, g);
     rtcReleaseGeometry(g);  // the scene holds it

@@ -54,6 +54,10 @@ struct Scene {
   const PreviewSurface& material(int id) const {
     return id >= 0 && id < int(materials.size()) ? materials[size_t(id)] : defaultMaterial;
   }
+  // The material has an opacityThreshold, and its opacity at texture
+  // coordinates st is below it: the surface is cut out there.
+  bool hasCutOut(int material) const;
+  bool cutOutAt(int material, const Vec2d& st) const;
   size_t lightCount() const {
     return distantLights.size() + pointLights.size() + sphereLights.size() + rectLights.size() +
            diskLights.size() + cylinderLights.size() + domeLights.size();
@@ -76,8 +80,17 @@ class Accel {
   void resolve(unsigned geomID, unsigned instID, int& mesh, int& instance) const;
   RTCGeometry geometry(int mesh) const { return geometries_[size_t(mesh)]; }
 
+  // What the cut-out filter of a mesh's geometry needs (rays of every kind
+  // pass through cut-outs: Embree's intersection and occlusion filters).
+  struct CutOutFilterData {
+    const Scene* scene;
+    int mesh;
+    RTCGeometry geometry;
+  };
+
  private:
   RTCGeometry meshGeometry(const Mesh& m);
+  std::vector<CutOutFilterData> filters_;  // per mesh, stable once built
   RTCDevice device_ = nullptr;
   RTCScene scene_ = nullptr;
   std::vector<RTCScene> prototypeScenes_;
