@@ -120,3 +120,34 @@ def test_camera_exposure_scales_the_image(tmp_path):
     base, brighter = lit(0), lit(1.0)
     assert np.allclose(brighter[..., :3], 2 * base[..., :3]) and base[4, 4, 0] > 0
     assert np.array_equal(brighter[..., 3], base[..., 3])
+
+
+def test_depth_of_field_blurs_what_is_out_of_focus(tmp_path):
+    """UsdGeomCamera fStop and focusDistance (issue 11): a thin lens. A square
+    at the focus distance keeps sharp edges; the same square, scaled to the
+    same image size at half the distance, is blurred: the lens is 50 / 100 =
+    0.5 units across, which blurs the nearer plane over 0.5 (5 - 2.5) / 5 =
+    0.25 units, about 7 of the 48 pixels."""
+    from pxr import Gf
+    from furrow.render import RenderRequest, render
+    from stagekit import distant_light, new_stage, plane
+
+    def edge_pixels(distance):
+        stage = new_stage(tmp_path / f"d{distance}.usda")
+        sq = plane(stage, size=0.25 * distance)
+        UsdGeom.XformCommonAPI(sq).SetTranslate(Gf.Vec3d(0, 0, -distance))
+        distant_light(stage, elevation_deg=90.0)
+        cam = UsdGeom.Camera.Define(stage, "/World/Cam")
+        cam.CreateFocalLengthAttr(500.0)  # 50 scene units (tenths)
+        cam.CreateHorizontalApertureAttr(360.0)
+        cam.CreateVerticalApertureAttr(360.0)
+        cam.CreateFStopAttr(100.0)
+        cam.CreateFocusDistanceAttr(5.0)
+        cam.CreateClippingRangeAttr(Gf.Vec2f(0.1, 100))
+        stage.Save()
+        img = render(RenderRequest(stage=str(tmp_path / f"d{distance}.usda"), outputs=[],
+                                   resolution=(48, 48), spp=64)).image
+        a = img[..., 3]
+        return int(((a > 0.02) & (a < 0.98)).sum())
+    sharp, blurred = edge_pixels(5.0), edge_pixels(2.5)
+    assert sharp < 0.5 * blurred

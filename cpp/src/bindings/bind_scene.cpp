@@ -394,7 +394,8 @@ void bindScene(py::module_& m) {
            "background")
       .def("set_camera",
            [](Scene& s, const std::vector<std::vector<double>>& camToWorld, bool ortho,
-              const std::vector<double>& window, double clipNear, double clipFar) {
+              const std::vector<double>& window, double clipNear, double clipFar,
+              double lensRadius, double focusDistance) {
              if (camToWorld.size() != 4 || window.size() != 4)
                throw py::value_error("set_camera: expected a 4x4 matrix and 4 window values");
              Camera& c = s.camera;
@@ -406,9 +407,14 @@ void bindScene(py::module_& m) {
              c.left = window[0]; c.right = window[1]; c.bottom = window[2]; c.top = window[3];
              c.clipNear = clipNear;
              c.clipFar = clipFar;
+             if (!(lensRadius >= 0) || !(focusDistance > 0))
+               throw py::value_error("set_camera: lens radius >= 0 and focus distance > 0");
+             c.lensRadius = ortho ? 0.0 : lensRadius;
+             c.focusDistance = focusDistance;
            },
            py::arg("cam_to_world"), py::arg("orthographic"), py::arg("window"),
-           py::arg("near"), py::arg("far"),
+           py::arg("near"), py::arg("far"), py::arg("lens_radius") = 0.0,
+           py::arg("focus_distance") = 1.0,
            "cam_to_world: USD row-vector matrix; window (left, right, bottom, top) on z=-1 "
            "(perspective) or in scene units (orthographic)")
       .def("camera_ray",

@@ -62,7 +62,10 @@ Rgb traceSample(const TileContext& tc, const PixelSampler& sampler, double sx, d
   const Scene& scene = tc.scene;
   const double W = tc.settings.width, H = tc.settings.height;
   const Vec2d h = sampler.footprintHalfAxes();
-  const Ray ray = scene.camera.generate(sx / W, sy / H);
+  // One lens point per sample, shared by its differential rays.
+  const Vec2d lens = scene.camera.lensRadius > 0 ? Vec2d{lightRng.uniform(), lightRng.uniform()}
+                                                 : Vec2d{0.5, 0.5};
+  const Ray ray = scene.camera.generate(sx / W, sy / H, lens);
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   RTCRayHit rh = toEmbree(ray);
@@ -75,8 +78,8 @@ Rgb traceSample(const TileContext& tc, const PixelSampler& sampler, double sx, d
   SurfaceInteraction si = makeInteraction(scene, tc.accel, rh, ray.dir);
   geom = geometryKey(rh.hit);
   ++c.hits;
-  computeDifferentials(si, scene.camera.generate((sx + h.x) / W, sy / H),
-                       scene.camera.generate(sx / W, (sy + h.y) / H));
+  computeDifferentials(si, scene.camera.generate((sx + h.x) / W, sy / H, lens),
+                       scene.camera.generate(sx / W, (sy + h.y) / H, lens));
   const Mesh& mesh = scene.meshes[size_t(si.mesh)];
   if (mesh.grooveSurface >= 0 && si.hasUV) {
     const int n = sampleLights(scene, tc.rtc, si, lightRng, ts.lights.data(), c.shadowRays);

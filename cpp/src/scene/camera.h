@@ -19,10 +19,14 @@ struct Camera {
   // units on z = 0 for orthographic. x in [left, right], y in [bottom, top].
   double left = -1, right = 1, bottom = -1, top = 1;
   double clipNear = 1, clipFar = 1e6;
+  // Depth of field (perspective): a thin lens of this radius (scene units,
+  // focal length / (2 fStop)) focused at focusDistance along -Z; 0 = pinhole.
+  double lensRadius = 0, focusDistance = 1;
 
   // Ray through normalised screen coordinates sx, sy in [0, 1] (sx to the
-  // right, sy downwards, (0, 0) = top-left corner of the image).
-  Ray generate(double sx, double sy) const {
+  // right, sy downwards, (0, 0) = top-left corner of the image); lens: a
+  // point in [0, 1)^2 mapped onto the lens (ignored by a pinhole).
+  Ray generate(double sx, double sy, Vec2d lens = {0.5, 0.5}) const {
     const double x = left + (right - left) * sx;
     const double y = top - (top - bottom) * sy;
     Ray r;
@@ -38,6 +42,12 @@ struct Camera {
       const double scale = length(w) / len;  // cam-to-world may scale
       r.org = camToWorld.point({0.0, 0.0, 0.0});
       r.dir = normalize(w);
+      if (lensRadius > 0) {  // through a point of the lens, towards the focused point
+        const double rr = lensRadius * std::sqrt(lens.x), phi = 2 * kPi * lens.y;
+        const Vec3d onLens{rr * std::cos(phi), rr * std::sin(phi), 0.0};
+        r.org = camToWorld.point(onLens);
+        r.dir = normalize(camToWorld.vector(local * focusDistance - onLens));
+      }
       // Clipping planes bound depth along -Z, not distance along the ray.
       r.tnear = clipNear * len * scale;
       r.tfar = clipFar * len * scale;

@@ -24,6 +24,11 @@ class CameraData:
     # UsdGeomCamera's exposure (exposure, ISO, shutter, f-stop, responsivity)
     # as pxr computes it: the factor on the rendered radiance.
     exposure_scale: float = 1.0
+    # Depth of field: the thin lens of UsdGeomCamera's fStop and
+    # focusDistance (scene units; lens radius focal length / (2 fStop)), 0 =
+    # a pinhole (fStop 0, or orthographic).
+    lens_radius: float = 0.0
+    focus_distance: float = 1.0
 
 
 def conform_window(window: Gf.Range2d, aspect: float) -> Gf.Range2d:
@@ -50,6 +55,8 @@ def translate_gf_camera(gf_cam: Gf.Camera, width: int, height: int) -> CameraDat
     win = frustum.GetWindow()
     near, far = gf_cam.clippingRange.min, gf_cam.clippingRange.max
     m = gf_cam.transform
+    # Gf.Camera's focal length is in tenths of a scene unit.
+    lens = gf_cam.focalLength * 0.1 / (2 * gf_cam.fStop) if gf_cam.fStop > 0 else 0.0
     return CameraData(
         cam_to_world=[[m[i][j] for j in range(4)] for i in range(4)],
         orthographic=gf_cam.projection == Gf.Camera.Orthographic,
@@ -57,6 +64,8 @@ def translate_gf_camera(gf_cam: Gf.Camera, width: int, height: int) -> CameraDat
         near=near,
         far=far,
         frustum=frustum,
+        lens_radius=0.0 if gf_cam.projection == Gf.Camera.Orthographic else lens,
+        focus_distance=gf_cam.focusDistance if gf_cam.focusDistance > 0 else 1.0,
     )
 
 

@@ -212,7 +212,8 @@ class SceneDelegate:
             cam = translate_gf_camera(framing_camera(self.stage, self.time), *res)
             self.ignored.warn("the stage has no camera: framing its bounds from the front "
                               "(as usdrecord does)")
-        core.set_camera(cam.cam_to_world, cam.orthographic, list(cam.window), cam.near, cam.far)
+        core.set_camera(cam.cam_to_world, cam.orthographic, list(cam.window), cam.near, cam.far,
+                        lens_radius=cam.lens_radius, focus_distance=cam.focus_distance)
         out = TranslatedScene(core, cam, str(cam_prim.GetPath()) if cam_prim else None, res,
                               jitter=self.method == "geometry", ignored=self.ignored)
         for error in self.stage.GetCompositionErrors():  # missing layers, references, payloads
