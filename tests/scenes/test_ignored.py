@@ -34,6 +34,10 @@ def test_every_unsupported_kind_is_listed_once(tmp_path):
     mat.CreateSurfaceOutput("mtlx").ConnectToSource(std.CreateOutput("out",
                                                                      Sdf.ValueTypeNames.Token))
     bind(plane(stage, "/World/Other", z=0.5), mat)
+    moving = plane(stage, "/World/Moving", z=0.2)
+    moving.CreateVelocitiesAttr([(1, 0, 0)] * 4)
+    UsdGeom.PrimvarsAPI(moving).CreatePrimvar("displayOpacity", Sdf.ValueTypeNames.FloatArray,
+                                              UsdGeom.Tokens.constant).Set([0.5])
     stage.Save()
     r = _cli("render", tmp_path / "s.usda", "-o", tmp_path / "o.exr", "--res", "8", "8",
              "--stats", tmp_path / "st.json")
@@ -42,7 +46,8 @@ def test_every_unsupported_kind_is_listed_once(tmp_path):
     for what in ("prim type BasisCurves", "prim type Points", "prim type NurbsPatch",
                  "prim type Volume", "prim type PortalLight",
                  "RectLight inputs:texture:file",
-                 "material network without a universal surface output"):
+                 "material network without a universal surface output",
+                 "Mesh velocities (no motion blur)", "displayOpacity < 1 (rendered opaque)"):
         assert what in ignored, (what, sorted(ignored))
     assert ignored["prim type BasisCurves"]["example"] == "/World/Hair"
     lines = [ln for ln in r.stderr.splitlines() if "ignored" in ln]

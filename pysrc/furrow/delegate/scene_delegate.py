@@ -208,6 +208,10 @@ class SceneDelegate:
         cam_prim = self._camera_prim(camera_path)
         if cam_prim is not None:
             cam = translate_camera(UsdGeom.Camera(cam_prim), self.time, *res)
+            shutter = UsdGeom.Camera(cam_prim)
+            if shutter.GetShutterCloseAttr().Get(self.time) != shutter.GetShutterOpenAttr().Get(
+                    self.time):
+                self.ignored.add("Camera shutter interval (no motion blur)", cam_prim)
         else:
             cam = translate_gf_camera(framing_camera(self.stage, self.time), *res)
             self.ignored.warn("the stage has no camera: framing its bounds from the front "
@@ -280,6 +284,7 @@ class SceneDelegate:
             self.ignored.add("subdivision of a grooved mesh (rendered as its cage)", prim)
         if not _double_sided(mesh, self.time):
             self.ignored.add("doubleSided = false (rendered two-sided)", prim)
+        self._unmodelled_mesh_attributes(mesh, scheme)
         material = self._materials.bound_to(prim)
         uv = self._uv_primvar(prim, material)
         if scheme in _SUBDIVIDED and not grooved:
@@ -295,6 +300,27 @@ class SceneDelegate:
         faces = self._materials.face_materials(prim, len(mesh.GetFaceVertexCountsAttr()
                                                          .Get(self.time)), self.time)
         self._add_triangles(prim, data, material, faces, prototype)
+
+    def _unmodelled_mesh_attributes(self, mesh, scheme):
+        """Authored mesh attributes that change what Storm draws but not what
+        furrow draws, named once."""
+        prim = mesh.GetPrim()
+        velocities = mesh.GetVelocitiesAttr()
+        if velocities.HasAuthoredValue() and len(velocities.Get(self.time) or []):
+            self.ignored.add("Mesh velocities (no motion blur)", prim)
+        if scheme in _SUBDIVIDED:
+            fvli = mesh.GetFaceVaryingLinearInterpolationAttr()
+            if fvli.HasAuthoredValue() and fvli.Get() not in ("cornersPlus1", "cornersOnly"):
+                self.ignored.add(f"faceVaryingLinearInterpolation {fvli.Get()} (corners pinned)",
+                                 prim)
+            rule = mesh.GetTriangleSubdivisionRuleAttr()
+            if rule.HasAuthoredValue() and rule.Get() == "smooth":
+                self.ignored.add("triangleSubdivisionRule smooth (catmullClark's rule)", prim)
+        opacity = UsdGeom.PrimvarsAPI(prim).GetPrimvar("displayOpacity")
+        if opacity and opacity.HasAuthoredValue():
+            values = opacity.ComputeFlattened(self.time)
+            if values is not None and len(values) and min(values) < 1:
+                self.ignored.add("displayOpacity < 1 (rendered opaque)", prim)
 
     def _add_triangles(self, prim, data, material, face_materials, prototype: int):
         core = self._core
