@@ -34,8 +34,7 @@ DEFAULT_RESOLUTION = (512, 512)
 # prim: subsets by their mesh, shaders by their material).
 _STRUCTURAL = {"", "Scope", "Xform", "Material", "Shader", "NodeGraph", "GeomSubset", "Camera",
                "RenderSettings", "RenderProduct", "RenderVar", "RenderPass", "SkelRoot",
-               "Skeleton", "SkelAnimation", "BlendShape", "GeomModelAPI", "GrooveProfile",
-               "GrooveSet", "Backdrop"}
+               "Skeleton", "SkelAnimation", "BlendShape", "GrooveProfile", "GrooveSet"}
 _SUBDIVIDED = ("catmullClark", "loop")
 
 
@@ -128,8 +127,8 @@ class SceneDelegate:
                     self._lights.append(prim)
                 else:
                     self.ignored.add(f"{kind} inside an instance prototype", prim)
-            elif kind not in _STRUCTURAL and prim.IsA(UsdGeom.Imageable) or \
-                    prim.HasAPI("LightAPI") and kind not in LIGHT_ADAPTERS:
+            elif (kind not in _STRUCTURAL and prim.IsA(UsdGeom.Imageable)) or \
+                    (prim.HasAPI("LightAPI") and kind not in LIGHT_ADAPTERS):
                 self.ignored.add(f"prim type {kind}", prim)
                 if prim.IsA(UsdGeom.Gprim):
                     it.PruneChildren()
