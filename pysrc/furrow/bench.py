@@ -66,7 +66,7 @@ class Run:
 
 def add_bench_parser(sub):
     bench = sub.add_parser("bench", help="benchmarks: accuracy against render time, overhead, "
-                           "farm throughput")
+                           "farm throughput, instancing")
     kinds = bench.add_subparsers(dest="bench", required=True, metavar="BENCH",
                                  parser_class=type(bench))
     p = kinds.add_parser("accuracy", help="error vs render time, grooves vs geometry",
@@ -91,6 +91,8 @@ def add_bench_parser(sub):
     add_overhead_parser(kinds)
     from .bench_farm import add_farm_bench_parser
     add_farm_bench_parser(kinds)
+    from .bench_instancing import add_instancing_parser
+    add_instancing_parser(kinds)
 
 
 # -- metrics --------------------------------------------------------------------

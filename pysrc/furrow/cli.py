@@ -154,7 +154,10 @@ def _run_render(args) -> int:
     if len(frames) > 1:
         plan_sequence(base, frames)
     for frame in frames:
-        stats = render(dataclasses.replace(base, frame=frame)).stats
+        outcome = render(dataclasses.replace(base, frame=frame))
+        stats = outcome.stats
+        for line in outcome.warnings:  # warnings are shown even with -q
+            print(f"furrow render: warning: {line}", file=sys.stderr)
         if not args.quiet:
             print(f"furrow render: {summary_line(stats, frame if args.frames else None)}",
                   file=sys.stderr)

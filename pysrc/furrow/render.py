@@ -63,6 +63,7 @@ class RenderRequest:
 class RenderOutcome:
     image: object
     stats: dict = field(default_factory=dict)
+    warnings: list = field(default_factory=list)  # one line each, for stderr
 
 
 def _check_outputs(outputs):
@@ -117,7 +118,8 @@ def _metadata(req, stage_path, spec, cam, cam_path, mesh_paths, seconds) -> dict
         "software": f"furrow {__version__}",
         "furrow:version": __version__,
         "furrow:stage": stage_path,
-        "furrow:camera": cam_path,
+        # the framing camera when the stage has none (issue 11's default)
+        "furrow:camera": cam_path or "(framing camera)",
         "furrow:method": req.method,
         "furrow:spp": req.spp,
         "furrow:seed": req.seed,
@@ -253,7 +255,8 @@ def render(req: RenderRequest) -> RenderOutcome:
                 write_output(path, spec.channels, pixels, rect, res, meta)
         written.append(product)
         if stats is None:
-            image, stats = rgba, _stats(req, delegate, core_stats, load_seconds, w, h, cam_path)
+            image, stats = rgba, _stats(req, delegate, scene, core_stats, load_seconds, w, h,
+                                        cam_path)
             stats["render_seconds"] = render_seconds
         else:
             stats["render_seconds"] += render_seconds
@@ -263,7 +266,10 @@ def render(req: RenderRequest) -> RenderOutcome:
     if req.stats:
         write_json_atomic(expand_frame_tokens(req.stats, req.frame)
                           if req.frame is not None else req.stats, stats)
-    return RenderOutcome(image, stats)
+    warnings = list(scene.ignored.warnings)
+    if scene.ignored.summary():
+        warnings.append(scene.ignored.summary())
+    return RenderOutcome(image, stats, warnings)
 
 
 def bucket_rows(rect, index, count) -> tuple:
@@ -280,11 +286,14 @@ def _render_view(req, delegate, scene, spec, rect, aovs):
     cam, _, res = delegate.frame_camera(spec.camera, spec.resolution, spec.pixel_aspect,
                                         spec.policy)
     scene.core.set_camera(cam.cam_to_world, cam.orthographic, list(cam.window), cam.near,
-                          cam.far)
+                          cam.far, lens_radius=cam.lens_radius,
+                          focus_distance=cam.focus_distance)
     rgba, core_stats = _core.render(scene.core, *res, region=rect, spp=req.spp, seed=req.seed,
                                     threads=req.threads, progress=req.progress,
                                     alf_progress=req.alf_progress, adaptive=req.adaptive,
                                     jitter=scene.jitter, edge_spp=req.edge_spp, aovs=aovs)
+    if cam.exposure_scale != 1.0:  # UsdGeomCamera's exposure, on the beauty only
+        rgba[..., :3] *= cam.exposure_scale
     return rgba, core_stats
 
 
@@ -303,7 +312,7 @@ def shutter_times(req, stage, cam_path, spec) -> list:
     return [req.frame + t_open + (i + 0.5) * (t_close - t_open) / n for i in range(n)]
 
 
-def _stats(req, delegate, core_stats, load_seconds, w, h, cam_path) -> dict:
+def _stats(req, delegate, scene, core_stats, load_seconds, w, h, cam_path) -> dict:
     stats = {
         "render_seconds": core_stats["render_seconds"],
         "load_seconds": load_seconds,
@@ -317,6 +326,10 @@ def _stats(req, delegate, core_stats, load_seconds, w, h, cam_path) -> dict:
         "memory_bytes": core_stats["memory_bytes"],
         "adaptive": req.adaptive,
         "edge_spp": req.edge_spp if req.spp == 1 and not req.adaptive else None,
+        # Everything the stage holds that was not rendered (docs/conventions.md).
+        "ignored": scene.ignored.as_stats(),
+        "instances": scene.instances,
+        "prototypes": scene.prototypes,
     }
     if req.method == "geometry":
         stats["geometry"] = {

@@ -16,6 +16,7 @@
 #include "grooves/effect_plan.h"
 #include "render/grooved_shading.h"
 #include "render/hit.h"
+#include "render/material_eval.h"
 #include "render/progress.h"
 #include "render/sampler.h"
 
@@ -43,6 +44,7 @@ PixelRect regionOf(const RenderSettings& s) {
 
 struct TileContext {
   const Scene& scene;
+  const Accel& accel;
   RTCScene rtc;
   const RenderSettings& settings;
   PixelSampler sampler;       // the full spp
@@ -64,40 +66,61 @@ struct TileScratch {
   GrooveCounters grooveCounters;
 };
 
-// The primary ray through screen position (sx, sy) in pixels, with a
-// footprint of half-axes h pixels; false (geom = kMiss) for the background.
-bool primaryHit(const TileContext& tc, double sx, double sy, const Vec2d& h, RenderCounters& c,
-                SurfaceInteraction& si, int& geom) {
+// What the coverage-edge pass compares between neighbours: the mesh and the
+// instance placing it (instances of one prototype are different surfaces).
+int geometryKey(const RTCHit& hit) {
+  if (hit.instID[0] == RTC_INVALID_GEOMETRY_ID) return int(hit.geomID);
+  return int(((uint64_t(hit.instID[0]) + 1) * 0x9E3779B1ull + hit.geomID) & 0x7FFFFFFF);
+}
+
+// The primary ray through screen position (sx, sy) in pixels and lens point
+// `lens`, with a footprint of half-axes h pixels; false (geom = kMiss) for
+// the background. `ray` is the camera ray either way.
+bool primaryHit(const TileContext& tc, double sx, double sy, const Vec2d& h, const Vec2d& lens,
+                RenderCounters& c, SurfaceInteraction& si, int& geom, Ray& ray) {
   const Scene& scene = tc.scene;
   const double W = tc.settings.width, H = tc.settings.height;
-  const Ray ray = scene.camera.generate(sx / W, sy / H);
+  ray = scene.camera.generate(sx / W, sy / H, lens);
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   RTCRayHit rh = toEmbree(ray);
   ++c.primaryRays;
-  rtcIntersect1(tc.rtc, &ctx, &rh);
-  geom = rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? kMiss : int(rh.hit.geomID);
-  if (geom == kMiss) return false;
+  rtcIntersect1(tc.rtc, &ctx, &rh);  // cut-outs are skipped by Embree's filter (scene.cpp)
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
+    geom = kMiss;
+    return false;
+  }
+  si = makeInteraction(scene, tc.accel, rh, ray.dir);
+  geom = geometryKey(rh.hit);
   ++c.hits;
-  si = makeInteraction(scene, rh, ray.dir);
-  computeDifferentials(si, scene.camera.generate((sx + h.x) / W, sy / H),
-                       scene.camera.generate(sx / W, (sy + h.y) / H));
+  computeDifferentials(si, scene.camera.generate((sx + h.x) / W, sy / H, lens),
+                       scene.camera.generate(sx / W, (sy + h.y) / H, lens));
   return true;
 }
 
 // Radiance of one pixel sample at screen position (sx, sy) in pixels; geom:
 // the geometry it meets, kMiss for the background.
 Rgb traceSample(const TileContext& tc, const PixelSampler& sampler, double sx, double sy,
-                TileScratch& ts, int& geom) {
+                Rng& lightRng, TileScratch& ts, int& geom) {
+  RenderCounters& c = ts.counters;
   const Scene& scene = tc.scene;
+  // One lens point per sample, shared by its differential rays.
+  const Vec2d lens = scene.camera.lensRadius > 0 ? Vec2d{lightRng.uniform(), lightRng.uniform()}
+                                                 : Vec2d{0.5, 0.5};
   SurfaceInteraction si;
-  if (!primaryHit(tc, sx, sy, sampler.footprintHalfAxes(), ts.counters, si, geom)) return {};
+  Ray ray;
+  if (!primaryHit(tc, sx, sy, sampler.footprintHalfAxes(), lens, c, si, geom, ray))
+    return background(scene, ray.dir);
   const Mesh& mesh = scene.meshes[size_t(si.mesh)];
-  const int n = sampleLights(scene, tc.rtc, si, ts.lights.data(), ts.counters.shadowRays);
-  if (mesh.grooveSurface >= 0 && si.hasUV)
+  if (mesh.grooveSurface >= 0 && si.hasUV) {
+    const int n = sampleLights(scene, tc.rtc, si, lightRng, ts.lights.data(), c.shadowRays);
     return shadeGrooved(scene, scene.grooveSurfaces[size_t(mesh.grooveSurface)], tc.plan, si,
                         ts.lights.data(), n, ts.grooves, ts.grooveCounters);
-  return shadePlain(scene.material(mesh.materialOf(size_t(si.triangle))), si, ts.lights.data(), n);
+  }
+  // Textures first: a normal map bends the shading normal the lights see.
+  const PreviewSurface m = evaluateMaterial(scene, mesh.materialOf(size_t(si.triangle)), si);
+  const int n = sampleLightsMis(scene, tc.rtc, si, m, lightRng, ts.lights.data(), c.shadowRays);
+  return shadePlain(m, si, ts.lights.data(), n);
 }
 
 struct PixelValue {
@@ -110,12 +133,16 @@ struct PixelValue {
 // All samples of one sampler in one pixel (box filter).
 PixelValue samplePixel(const TileContext& tc, const PixelSampler& sampler, int x, int y,
                        TileScratch& ts) {
-  Rng rng(tc.settings.seed, uint64_t(y) * uint64_t(tc.settings.width) + uint64_t(x));
+  const uint64_t pixel = uint64_t(y) * uint64_t(tc.settings.width) + uint64_t(x);
+  Rng rng(tc.settings.seed, pixel);
+  // Light samples have their own stream: pixel positions do not depend on
+  // how many lights the scene has.
+  Rng lightRng(tc.settings.seed ^ 0x4c69676874ull, pixel);
   PixelValue v;
   for (int i = 0; i < sampler.count(); ++i) {
     const Vec2d o = sampler.offset(i, rng);
     int geom = kMiss;
-    const Rgb L = traceSample(tc, sampler, x + o.x, y + o.y, ts, geom);
+    const Rgb L = traceSample(tc, sampler, x + o.x, y + o.y, lightRng, ts, geom);
     const bool hit = geom != kMiss;
     if (i == 0) v.firstGeom = geom;
     const float lum = 0.2126f * L.x + 0.7152f * L.y + 0.0722f * L.z;
@@ -193,7 +220,9 @@ void renderAovTile(const TileContext& tc, int x0, int x1, int y0, int y1, AovBuf
     for (int x = x0; x < x1; ++x) {
       SurfaceInteraction si;
       int geom = kMiss;
-      if (!primaryHit(tc, x + 0.5, y + 0.5, {0.5, 0.5}, ts.counters, si, geom)) continue;
+      Ray ray;
+      if (!primaryHit(tc, x + 0.5, y + 0.5, {0.5, 0.5}, {0.5, 0.5}, ts.counters, si, geom, ray))
+        continue;
       const size_t i = tc.region.index(x, y);
       a.depth[i] = float(dot(si.p - eye, axis));
       a.normal[i * 3] = float(si.ns.x);
@@ -240,7 +269,8 @@ void apronCentres(const TileContext& tc, std::vector<int>& centres, TileScratch&
       if (tc.region.contains(x, y)) continue;
       SurfaceInteraction si;
       int geom = kMiss;
-      primaryHit(tc, x + 0.5, y + 0.5, {0.5, 0.5}, ts.counters, si, geom);
+      Ray ray;
+      primaryHit(tc, x + 0.5, y + 0.5, {0.5, 0.5}, {0.5, 0.5}, ts.counters, si, geom, ray);
       centres[a.index(x, y)] = geom;
     }
 }
@@ -263,8 +293,8 @@ RenderResult render(const Scene& scene, const RenderSettings& settings) {
 
   const auto t0 = std::chrono::steady_clock::now();
   Accel accel(scene);
-  const size_t lightCount = scene.distantLights.size() + scene.pointLights.size();
-  TileContext tc{scene, accel.handle(), settings, PixelSampler(settings.spp, settings.jitter),
+  const size_t lightCount = scene.lightCount();
+  TileContext tc{scene, accel, accel.handle(), settings, PixelSampler(settings.spp, settings.jitter),
                  PixelSampler(std::min(settings.spp, 4), settings.jitter),
                  PixelSampler(std::max(1, settings.edgeSpp), settings.jitter),
                  planEffects(scene.grooveSurfaces, lightCount, scene.grooveSettings), region,
@@ -274,7 +304,7 @@ RenderResult render(const Scene& scene, const RenderSettings& settings) {
   Progress progress(settings.progress, settings.alfProgress, edges ? 2 * tiles : tiles);
   tbb::enumerable_thread_specific<TileScratch> scratch([lightCount] {
     TileScratch ts;
-    ts.lights.resize(lightCount + 1);
+    ts.lights.resize(2 * lightCount + 1);  // a light and a BSDF sample per light
     return ts;
   });
   std::vector<int> centres(edges ? apron.count() : 0, kMiss);
@@ -317,6 +347,7 @@ RenderResult render(const Scene& scene, const RenderSettings& settings) {
   out.sceneBytes = scene.memoryBytes();
   out.grooveBytes = scene.grooveBytes();
   out.bvhBytes = accel.bvhBytes();
+  out.textureBytes = scene.textures ? scene.textures->memoryBytes() : 0;
   return out;
 }
 
