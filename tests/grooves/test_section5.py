@@ -204,3 +204,17 @@ def test_section5_is_counted_and_switchable(tmp_path):
     assert not st["effects"]["intersections"]["enabled"]
     assert "parallel" in st["effects"]["intersections"]["reason"]
     assert st["effects"]["ends"]["enabled"] and st["counters"]["isolated_ends"] > 0
+
+
+def test_a_light_below_every_grooved_surface_reports_shadowing_off(tmp_path):
+    """Issue 9, item 6: the only light is below the plane (as the camera sees
+    it): no shadow work is possible, and the plan says so."""
+    stage = _scene(tmp_path, "cross", V, 30.0, -20.0, 120.0)
+    st = render(RenderRequest(stage=stage, outputs=[], resolution=(16, 16))).stats
+    assert not st["effects"]["shadowing"]["enabled"]
+    assert "every light is below" in st["effects"]["shadowing"]["reason"]
+    assert st["counters"]["shadow_sweeps"] == 0 and st["counters"]["polygon_shadowings"] == 0
+    above = render(RenderRequest(stage=_scene(tmp_path, "cross", V, 30.0, 20.0, 120.0),
+                                 outputs=[], resolution=(16, 16))).stats
+    assert above["effects"]["shadowing"]["enabled"]
+    assert "1 light" in above["effects"]["shadowing"]["reason"]

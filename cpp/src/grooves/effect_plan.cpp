@@ -31,7 +31,7 @@ std::string surfaces_have(size_t n, const char* what) {
 }  // namespace
 
 EffectPlan planEffects(const std::vector<GrooveSurface>& surfaces, size_t lightCount,
-                       const GrooveSettings& st) {
+                       const GrooveSettings& st, size_t lightsReaching) {
   size_t profiles = 0, relief = 0, peaks = 0, crossing = 0, ends = 0, curved = 0, paths = 0;
   for (const GrooveSurface& s : surfaces) {
     paths += s.pathCount();
@@ -50,9 +50,16 @@ EffectPlan planEffects(const std::vector<GrooveSurface>& surfaces, size_t lightC
                                 (relief == 1 ? " has relief" : " have relief");
   decide(plan, st, Effect::Masking, relief > 0 && paths > 0, nProfiles,
          paths == 0 ? "no grooves in the scene" : "every profile is flat: nothing can be masked");
-  decide(plan, st, Effect::Shadowing, relief > 0 && paths > 0 && lightCount > 0,
-         nProfiles + " and the scene has " + count(lightCount, "light", "lights"),
-         lightCount == 0 ? "the scene has no lights" : "no profile can cast a shadow");
+  decide(plan, st, Effect::Shadowing, relief > 0 && paths > 0 && lightsReaching > 0,
+         nProfiles + " and the scene has " + count(lightCount, "light", "lights") +
+             (lightsReaching < lightCount
+                  ? " (" + std::to_string(lightsReaching) + " above a grooved surface)"
+                  : ""),
+         lightCount == 0 ? "the scene has no lights"
+         : lightsReaching == 0
+             ? "every light is below the grooved surfaces (as the camera sees them): no light "
+               "can cast a groove shadow"
+             : "no profile can cast a shadow");
   decide(plan, st, Effect::Peaks, peaks > 0,
          count(peaks, "profile", "profiles") + (peaks == 1 ? " protrudes" : " protrude") +
              " (w > 0): boxes grow by h tan(theta)",

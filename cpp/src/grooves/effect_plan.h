@@ -8,7 +8,13 @@
 
 namespace furrow {
 
+// lightsReaching: how many of the lights can light some grooved surface
+// from above (render/light_reach.h); shadowing needs one.
 EffectPlan planEffects(const std::vector<GrooveSurface>& surfaces, size_t lightCount,
-                       const GrooveSettings& settings);
+                       const GrooveSettings& settings, size_t lightsReaching);
+inline EffectPlan planEffects(const std::vector<GrooveSurface>& surfaces, size_t lightCount,
+                              const GrooveSettings& settings) {
+  return planEffects(surfaces, lightCount, settings, lightCount);
+}
 
 }  // namespace furrow

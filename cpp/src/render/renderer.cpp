@@ -16,6 +16,7 @@
 #include "grooves/effect_plan.h"
 #include "render/grooved_shading.h"
 #include "render/hit.h"
+#include "render/light_reach.h"
 #include "render/material_eval.h"
 #include "render/progress.h"
 #include "render/sampler.h"
@@ -297,7 +298,9 @@ RenderResult render(const Scene& scene, const RenderSettings& settings) {
   TileContext tc{scene, accel, accel.handle(), settings, PixelSampler(settings.spp, settings.jitter),
                  PixelSampler(std::min(settings.spp, 4), settings.jitter),
                  PixelSampler(std::max(1, settings.edgeSpp), settings.jitter),
-                 planEffects(scene.grooveSurfaces, lightCount, scene.grooveSettings), region,
+                 planEffects(scene.grooveSurfaces, lightCount, scene.grooveSettings,
+                             lightsReachingGroovedSurfaces(scene)),
+                 region,
                  apron};
   const bool edges = settings.spp == 1 && !settings.adaptive && tc.edgeSampler.count() > 1;
   const long tiles = tileCount(region);
