@@ -66,7 +66,8 @@ class Run:
 
 
 def add_bench_parser(sub):
-    bench = sub.add_parser("bench", help="benchmarks: accuracy against render time, overhead")
+    bench = sub.add_parser("bench", help="benchmarks: accuracy against render time, overhead, "
+                           "farm throughput, instancing")
     kinds = bench.add_subparsers(dest="bench", required=True, metavar="BENCH",
                                  parser_class=type(bench))
     p = kinds.add_parser("accuracy", help="error vs render time, grooves vs geometry",
@@ -89,6 +90,10 @@ def add_bench_parser(sub):
     p.set_defaults(func=_run_accuracy)
     from .bench_overhead import add_overhead_parser
     add_overhead_parser(kinds)
+    from .bench_farm import add_farm_bench_parser
+    add_farm_bench_parser(kinds)
+    from .bench_instancing import add_instancing_parser
+    add_instancing_parser(kinds)
 
 
 # -- metrics --------------------------------------------------------------------

@@ -25,8 +25,11 @@ def open_stage(path) -> Usd.Stage:
                           file=str(path), exit_code=EXIT_UNREADABLE) from None
     if stage is None:
         raise FurrowError("cannot be opened as USD", file=str(path), exit_code=EXIT_UNREADABLE)
-    errors = stage.GetCompositionErrors()
-    if errors:  # cycles of sublayers or references, missing layers and assets
+    # Cycles of sublayers or references make no stage worth rendering; a
+    # missing layer, reference or payload does (studio assets often lack one):
+    # the scene delegate and `furrow validate` warn about those instead.
+    errors = [e for e in stage.GetCompositionErrors() if "cycle" in str(e).lower()]
+    if errors:
         more = f" (and {len(errors) - 1} more)" if len(errors) > 1 else ""
         raise FurrowError(f"cannot be composed: {' '.join(str(errors[0]).split())}{more}",
                           file=str(path), exit_code=EXIT_UNREADABLE)

@@ -5,11 +5,6 @@
 namespace furrow {
 namespace {
 
-// "1 surface has", "3 surfaces have": n followed by the singular or plural.
-std::string counted(size_t n, const char* one, const char* many) {
-  return std::to_string(n) + " " + (n == 1 ? one : many);
-}
-
 void decide(EffectPlan& plan, const GrooveSettings& st, Effect e, bool needed,
             const std::string& whyNeeded, const std::string& whyNot) {
   const size_t i = size_t(e);
@@ -25,10 +20,18 @@ void decide(EffectPlan& plan, const GrooveSettings& st, Effect e, bool needed,
   }
 }
 
+// "1 surface has", "2 surfaces have": one grammar for every reason.
+std::string count(size_t n, const char* one, const char* many) {
+  return std::to_string(n) + " " + (n == 1 ? one : many);
+}
+std::string surfaces_have(size_t n, const char* what) {
+  return count(n, "surface", "surfaces") + (n == 1 ? " has " : " have ") + what;
+}
+
 }  // namespace
 
 EffectPlan planEffects(const std::vector<GrooveSurface>& surfaces, size_t lightCount,
-                       const GrooveSettings& st) {
+                       const GrooveSettings& st, size_t lightsReaching) {
   size_t profiles = 0, relief = 0, peaks = 0, crossing = 0, ends = 0, curved = 0, paths = 0;
   for (const GrooveSurface& s : surfaces) {
     paths += s.pathCount();
@@ -43,29 +46,37 @@ EffectPlan planEffects(const std::vector<GrooveSurface>& surfaces, size_t lightC
   }
   EffectPlan plan;
   const std::string nProfiles = std::to_string(relief) + " of " +
-                                counted(profiles, "profile has relief", "profiles have relief");
+                                count(profiles, "profile", "profiles") +
+                                (relief == 1 ? " has relief" : " have relief");
   decide(plan, st, Effect::Masking, relief > 0 && paths > 0, nProfiles,
          paths == 0 ? "no grooves in the scene" : "every profile is flat: nothing can be masked");
-  decide(plan, st, Effect::Shadowing, relief > 0 && paths > 0 && lightCount > 0,
-         nProfiles + " and the scene has " + counted(lightCount, "light", "lights"),
-         lightCount == 0 ? "the scene has no lights" : "no profile can cast a shadow");
+  decide(plan, st, Effect::Shadowing, relief > 0 && paths > 0 && lightsReaching > 0,
+         nProfiles + " and the scene has " + count(lightCount, "light", "lights") +
+             (lightsReaching < lightCount
+                  ? " (" + std::to_string(lightsReaching) + " above a grooved surface)"
+                  : ""),
+         lightCount == 0 ? "the scene has no lights"
+         : lightsReaching == 0
+             ? "every light is below the grooved surfaces (as the camera sees them): no light "
+               "can cast a groove shadow"
+             : "no profile can cast a shadow");
   decide(plan, st, Effect::Peaks, peaks > 0,
-         counted(peaks, "profile protrudes", "profiles protrude") +
+         count(peaks, "profile", "profiles") + (peaks == 1 ? " protrudes" : " protrude") +
              " (w > 0): boxes grow by h tan(theta)",
          "no profile protrudes above the surface");
   decide(plan, st, Effect::Oversampling, curved > 0,
-         counted(curved, "surface has", "surfaces have") + " curved paths or varying scales",
+         surfaces_have(curved, "curved paths or varying scales"),
          "all paths are straight with constant scale");
-  // Section 5 and 6 are not implemented yet: say so, and count the
-  // footprints that would need them.
-  const std::string pending = ": section 5 is not implemented, such footprints are shaded as "
-                              "independent grooves and counted";
-  plan.reason[size_t(Effect::Intersections)] =
-      crossing ? counted(crossing, "surface has", "surfaces have") + " non-parallel grooves" + pending
-               : "all grooves of each surface are parallel";
-  plan.reason[size_t(Effect::Ends)] =
-      ends ? counted(ends, "surface has", "surfaces have") + " paths with ends" + pending
-           : "every path is a closed loop";
+  // Section 5: only where a surface has crossings (non-parallel pieces,
+  // bends) or open paths; per footprint only where they are in its region.
+  decide(plan, st, Effect::Intersections, crossing > 0,
+         surfaces_have(crossing, "non-parallel grooves (crossings, bends)") +
+             ": footprints holding them are evaluated as polygons (section 5)",
+         "all grooves of each surface are parallel");
+  decide(plan, st, Effect::Ends, ends > 0,
+         surfaces_have(ends, "paths with ends") +
+             ": footprints holding an end are evaluated as polygons (section 5)",
+         "every path is a closed loop");
   plan.reason[size_t(Effect::Indirect)] = "section 6 (inter-reflections) is not implemented";
   plan.reason[size_t(Effect::Transmission)] = "section 6 (transmission) is not implemented";
   return plan;

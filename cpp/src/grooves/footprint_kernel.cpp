@@ -1,7 +1,6 @@
-// Paper section 4: the per-footprint algorithm over the grooves found in
-// 4.1. Parallel grooves share one cross-section plane (4.2); grooves that
-// are not parallel (intersections) are, until section 5, evaluated as
-// independent groups whose coverages are composited.
+// The per-footprint algorithm over the grooves found in 4.1: parallel
+// grooves share one cross-section plane (section 4.2); footprints holding
+// crossings or ends take the polygon path of section 5 (intersections.h).
 #include <algorithm>
 #include <cmath>
 
@@ -10,11 +9,11 @@
 namespace furrow {
 namespace {
 
-// Grooves whose tangents differ by less than ~1.1 degrees at their nearest
-// points share one cross-section plane (4.2): concentric or gently diverging
-// paths are parallel within a footprint, and treating them as crossing would
-// composite them as independent (see evaluateSingle).
-constexpr double kParallelSin = 0.02;
+// The polygon path's cost grows with the square of the faces; beyond this
+// many strips in one footprint's region (far views of dense tilings) the
+// footprint is evaluated by groups as in section 4 and counted.
+constexpr int kMaxSection5Strips = 48;
+constexpr double kMaxSection5Slope = 1e3;
 
 // 4.2: place each groove of a group on the common cross-section plane of
 // the reference groove: scale, mirror when its tangent opposes T0, and
@@ -151,8 +150,7 @@ double evaluateGroup(const GrooveSurface& surf, const GrooveSettings& settings,
     if (!any) continue;
     if (src.groove >= 0) coverage += rView[i];
     // Facets that share normal and material (the same profile facet of
-    // several parallel grooves, or every ground facet) are merged, so the
-    // BRDF is evaluated once per distinct facet (4.4).
+    // several parallel grooves, or every ground facet) are merged.
     int64_t key = -1;
     int32_t material = surf.surfaceMaterial;
     if (src.groove >= 0) {
@@ -163,41 +161,43 @@ double evaluateGroup(const GrooveSurface& surf, const GrooveSettings& settings,
       const bool mirrored = dot(g.at.T, T0) < 0;  // as placed by placeGroup
       key = (int64_t(profile) * 2 + (mirrored ? 1 : 0)) * (int64_t(1) << 32) + src.facet;
     }
-    // Pieces of one facet merge only when their normals agree: a sliver left
-    // by rounding where two grooves touch (a few ulps long) has a meaningless
-    // direction and must not lend it to the whole facet (docs/numerics.md).
     const Vec3d normal = key < 0 ? Vec3d{0, 0, 1} : sectionNormal(sec, i, B0);
-    size_t slot = firstOfGroup;
-    while (slot < s.facets.size() &&
-           !(s.facets[slot].key == key && dot(s.facets[slot].normal - normal,
-                                              s.facets[slot].normal - normal) <= 1e-12))
-      ++slot;
-    if (slot == s.facets.size()) {
-      FacetContribution fc;
-      fc.key = key;
-      fc.ground = key < 0;
-      fc.material = material;
-      fc.normal = normal;
-      fc.litOffset = int32_t(s.rLit.size());
-      s.rLit.resize(s.rLit.size() + size_t(q.lightCount), 0.0);
-      s.facets.push_back(fc);
-    }
-    FacetContribution& fc = s.facets[slot];
-    fc.rView += rView[i] * weight;
-    for (int k = 0; k < q.lightCount; ++k)
-      s.rLit[size_t(fc.litOffset + k)] += rView[size_t(nf) * size_t(k + 1) + size_t(i)] * weight;
+    accumulateFacet(s, firstOfGroup, key, normal, material, rView[i], rView + nf + i,
+                    q.lightCount, weight, size_t(nf));
   }
   return coverage;
 }
 
-// Split the found grooves into groups of mutually parallel ones and
-// evaluate each; returns false when no groove reaches the footprint.
-// Until section 5 lands, groups of non-parallel grooves (intersections) are
-// independent: composited as if their coverages c_g were uncorrelated, the
-// ground keeps prod(1 - c_g) and the grooves share the rest.
+bool evaluateSection5(const GrooveSurface& surf, const EffectPlan& plan, const GrooveQuery& q,
+                      double weight, GrooveScratch& s, GrooveCounters& counters);
+
+// 5.1: does the footprint hold non-parallel grooves (crossings, bends of a
+// path) or a path end, and is the effect switched on? Counted either way.
+bool wantsSection5(const EffectPlan& plan, const GrooveScratch& s, GrooveCounters& counters) {
+  bool end = s.nearEnd, crossing = s.nearCrossing;
+  const size_t n = s.found.size();
+  for (size_t i = 0; i < n; ++i) {
+    end = end || s.found[i].end;
+    crossing = crossing || s.found[i].bend;
+    for (size_t j = i + 1; j < n && !crossing; ++j)
+      crossing = std::abs(cross(s.found[i].at.T, s.found[j].at.T)) > kParallelSin;
+  }
+  if (end || crossing) ++counters.intersectionOrEnd;
+  return (crossing && plan.enabled(Effect::Intersections)) || (end && plan.enabled(Effect::Ends));
+}
+
+// A footprint: by polygons (section 5) where it holds crossings or ends,
+// else grouped into parallel grooves, each group evaluated on its unified
+// cross-section (section 4). Returns false when no groove reaches it.
+// Where section 5 is switched off or the footprint holds more strips than
+// the polygon path takes, groups of non-parallel grooves are independent:
+// composited as if their coverages c_g were uncorrelated, the ground keeps
+// prod(1 - c_g) and the grooves share the rest.
 bool evaluateSingle(const GrooveSurface& surf, const GrooveSettings& settings,
                     const EffectPlan& plan, const GrooveQuery& q,
                     double weight, GrooveScratch& s, GrooveCounters& counters) {
+  if (wantsSection5(plan, s, counters) && evaluateSection5(surf, plan, q, weight, s, counters))
+    return true;
   const size_t nFound = s.found.size(), firstFacet = s.facets.size();
   s.grouped.assign(nFound, 0);
   double groundKeep = 1.0, coverageSum = 0.0;
@@ -221,7 +221,6 @@ bool evaluateSingle(const GrooveSurface& surf, const GrooveSettings& settings,
     coverageSum += c;
   }
   if (groups > 1 && coverageSum > 0) {
-    ++counters.intersectionOrEnd;
     double ground = 0;
     for (size_t f = firstFacet; f < s.facets.size(); ++f)
       if (s.facets[f].ground) ground += s.facets[f].rView;
@@ -237,7 +236,135 @@ bool evaluateSingle(const GrooveSurface& surf, const GrooveSettings& settings,
   return groups > 0;
 }
 
+// The plain surface over a footprint (or part of one) with `weight`.
+void addPlainGround(const GrooveSurface& surf, GrooveScratch& s, const GrooveQuery& q,
+                    double weight) {
+  FacetContribution fc;
+  fc.normal = {0, 0, 1};
+  fc.material = surf.surfaceMaterial;
+  fc.ground = true;
+  fc.rView = weight;
+  fc.litOffset = int32_t(s.rLit.size());
+  for (int l = 0; l < q.lightCount; ++l) s.rLit.push_back(q.L[l].z > 0 ? weight : 0.0);
+  s.facets.push_back(fc);
+}
+
+// 5: the polygon path for one footprint holding crossings or ends. Returns
+// false when its region holds too many strips for polygons (the caller
+// then evaluates it by groups, as in section 4).
+bool evaluateSection5(const GrooveSurface& surf, const EffectPlan& plan, const GrooveQuery& q,
+                      double weight, GrooveScratch& s, GrooveCounters& counters) {
+  IntersectionScratch& x = s.section5;
+  // Within ~0.06 degrees of grazing (tan > 1e3) the projections onto the
+  // UV plane stretch the faces by more than 1e3 against the footprint and
+  // the polygons lose the precision the section-4 sweeps keep: such a
+  // footprint is evaluated by groups and counted (docs/numerics.md).
+  auto grazing = [](const Vec3d& d) { return !(d.z * kMaxSection5Slope > std::hypot(d.x, d.y)); };
+  bool steep = grazing(q.E);
+  for (int k = 0; k < q.lightCount; ++k) steep = steep || (q.L[k].z > 0 && grazing(q.L[k]));
+  if (steep) {
+    ++counters.section5Fallbacks;
+    return false;
+  }
+  // The footprint polygon (5.2): the pixel's projected quadrilateral, exact
+  // for the box filter (the paper approximates it by a rhombus).
+  ConvexPolygon foot;
+  foot.push(q.A1 * -1.0 - q.A2);
+  foot.push(q.A1 - q.A2);
+  foot.push(q.A1 + q.A2);
+  foot.push(q.A2 - q.A1);
+  if (cross(foot.v[1] - foot.v[0], foot.v[2] - foot.v[0]) < 0) std::reverse(foot.v, foot.v + 4);
+  if (!(foot.area() > 0)) return false;
+  // The region whose faces can be seen in the footprint or shadow what is
+  // seen: points at heights z in [-d, h] seen through it lie at p + z e,
+  // their shadowers up to (h + d) further towards each light (5.1: w'_E
+  // against the view, w_L towards the lights).
+  Vec2d lo, hi;
+  foot.bounds(lo, hi);
+  const Vec2d footLo = lo, footHi = hi;
+  // Finite: steeper directions took the fallback above.
+  auto extend = [&](const Vec3d& d, double z0, double z1) {
+    if (!(d.z > 0)) return 0.0;
+    const double kx = d.x / d.z, ky = d.y / d.z;
+    lo = {lo.x + std::min(kx * z0, kx * z1), lo.y + std::min(ky * z0, ky * z1)};
+    hi = {hi.x + std::max(kx * z0, kx * z1), hi.y + std::max(ky * z0, ky * z1)};
+    return std::hypot(kx, ky) * std::max(std::abs(z0), std::abs(z1));
+  };
+  extend(q.E, -surf.d, surf.h);
+  const Vec2d vlo = lo, vhi = hi;
+  double lightReach = 0;
+  for (int k = 0; k < q.lightCount; ++k) {
+    Vec2d l2 = vlo, h2 = vhi;
+    std::swap(lo, l2);
+    std::swap(hi, h2);
+    lightReach = std::max(lightReach, extend(q.L[k], 0.0, surf.h + surf.d));
+    lo = {std::min(lo.x, l2.x), std::min(lo.y, l2.y)};
+    hi = {std::max(hi.x, h2.x), std::max(hi.y, h2.y)};
+  }
+  if (!surf.repeat) {
+    // Nothing but ground lies beyond the grooves, and of that only the
+    // strip a shadow ray needs to leave the solid: the region ends there.
+    const Vec2d cells = surf.grid.cellSize();
+    const double m = surf.w + lightReach;
+    const Vec2d glo = surf.grid.origin() - q.F - Vec2d{m, m};
+    const Vec2d ghi = surf.grid.origin() - q.F +
+                      Vec2d{cells.x * surf.grid.resU() + m, cells.y * surf.grid.resV() + m};
+    lo = {std::min(std::max(lo.x, glo.x), footLo.x), std::min(std::max(lo.y, glo.y), footLo.y)};
+    hi = {std::max(std::min(hi.x, ghi.x), footHi.x), std::max(std::min(hi.y, ghi.y), footHi.y)};
+  }
+  const Section5Kinds kinds = findStrips(surf, q, lo, hi, x);
+  if (x.strips.size() > size_t(kMaxSection5Strips)) {
+    ++counters.section5Fallbacks;
+    return false;
+  }
+  ++counters.section5Footprints;
+  counters.crossings += uint64_t(kinds.crossings);
+  counters.intersectedEnds += uint64_t(kinds.intersectedEnds);
+  counters.isolatedEnds += uint64_t(kinds.isolatedEnds);
+  counters.corners += uint64_t(kinds.corners);
+  if (x.strips.empty()) {  // no groove reaches the region: the plain ground
+    addPlainGround(surf, s, q, weight);
+    return true;
+  }
+  ConvexPolygon region;
+  region.push(lo);
+  region.push({hi.x, lo.y});
+  region.push(hi);
+  region.push({lo.x, hi.y});
+  buildFaces(surf, region, foot.area(), x, counters);
+  counters.facets += x.faces.size();
+  polygonRatios(surf, plan, q, foot, weight, x, s, counters);
+  return true;
+}
+
 }  // namespace
+
+void accumulateFacet(GrooveScratch& s, size_t first, int64_t key, const Vec3d& normal,
+                     int32_t material, double rView, const double* rLit, int lightCount,
+                     double weight, size_t litStride) {
+  // Pieces of one facet merge only when their normals agree: a sliver left
+  // by rounding where two grooves touch (a few ulps long) has a meaningless
+  // direction and must not lend it to the whole facet (docs/numerics.md).
+  size_t slot = first;
+  while (slot < s.facets.size() &&
+         !(s.facets[slot].key == key &&
+           dot(s.facets[slot].normal - normal, s.facets[slot].normal - normal) <= 1e-12))
+    ++slot;
+  if (slot == s.facets.size()) {
+    FacetContribution fc;
+    fc.key = key;
+    fc.ground = key == -1;
+    fc.material = material;
+    fc.normal = normal;
+    fc.litOffset = int32_t(s.rLit.size());
+    s.rLit.resize(s.rLit.size() + size_t(lightCount), 0.0);
+    s.facets.push_back(fc);
+  }
+  FacetContribution& fc = s.facets[slot];
+  fc.rView += rView * weight;
+  for (int k = 0; k < lightCount; ++k)
+    s.rLit[size_t(fc.litOffset + k)] += rLit[size_t(k) * litStride] * weight;
+}
 
 bool evaluateFootprint(const GrooveSurface& surf, const GrooveSettings& settings,
                        const EffectPlan& plan, const GrooveQuery& q, GrooveScratch& s,
@@ -246,12 +373,9 @@ bool evaluateFootprint(const GrooveSurface& surf, const GrooveSettings& settings
   s.facets.clear();
   s.rLit.clear();
   findGrooves(surf, plan, q, s, counters);
-  if (s.found.empty()) return false;
+  if (s.found.empty() && !s.nearEnd && !s.nearCrossing) return false;
   ++counters.footprintsWithGrooves;
   counters.grooves += s.found.size();
-  bool endOrCrossing = false;
-  for (const FoundGroove& g : s.found) endOrCrossing = endOrCrossing || g.end;
-  if (endOrCrossing) ++counters.intersectionOrEnd;
 
   // 4.2: oversample where the straight, constant-scale approximation is
   // poor: curvature x footprint size, or relative scale change across it.
@@ -285,18 +409,12 @@ bool evaluateFootprint(const GrooveSurface& surf, const GrooveSettings& settings
       GrooveCounters scratchCounters;  // sub-footprints are not footprints
       findGrooves(surf, plan, sub, s, scratchCounters);
       counters.peakEnlargements += scratchCounters.peakEnlargements;
-      if (s.found.empty()) {  // this part of the footprint sees the plain surface
-        FacetContribution fc;
-        fc.normal = {0, 0, 1};
-        fc.material = surf.surfaceMaterial;
-        fc.ground = true;
-        fc.rView = w;
-        fc.litOffset = int32_t(s.rLit.size());
-        for (int l = 0; l < q.lightCount; ++l) s.rLit.push_back(q.L[l].z > 0 ? w : 0.0);
-        s.facets.push_back(fc);
+      if ((!s.found.empty() || s.nearEnd || s.nearCrossing) &&
+          evaluateSingle(surf, settings, plan, sub, w, s, counters)) {
+        any = true;
         continue;
       }
-      any = evaluateSingle(surf, settings, plan, sub, w, s, counters) || any;
+      addPlainGround(surf, s, sub, w);  // this part of the footprint sees the plain surface
     }
   return any || !s.facets.empty();
 }

@@ -44,21 +44,86 @@ void writeImage(const std::string& path, const float* rgba, int width, int heigh
   if (ext != ".exr" && ext != ".png")
     throw std::runtime_error(path + ": unsupported image format (use .exr or .png)");
   if (ext == ".exr") {
-    OIIO::ImageSpec spec(width, height, 4, OIIO::TypeDesc::FLOAT);
-    spec.channelnames = {"R", "G", "B", "A"};
-    spec.alpha_channel = 3;
-    spec.attribute("compression", "zip");
-    writeWith(path, spec, rgba);
-  } else {
-    std::vector<unsigned char> rgb(size_t(width) * size_t(height) * 3);
-    for (size_t i = 0; i < size_t(width) * size_t(height); ++i)
-      for (int c = 0; c < 3; ++c)
-        rgb[i * 3 + size_t(c)] =
-            (unsigned char)std::lround(255.0f * linearToSrgb(rgba[i * 4 + size_t(c)]));
-    OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::UINT8);
-    spec.attribute("oiio:ColorSpace", "sRGB");
-    writeWith(path, spec, rgb.data());
+    ExrImage img;
+    img.width = img.fullWidth = width;
+    img.height = img.fullHeight = height;
+    img.channels = {"R", "G", "B", "A"};
+    img.pixels.assign(rgba, rgba + size_t(width) * size_t(height) * 4);
+    writeExr(path, img);
+    return;
   }
+  std::vector<unsigned char> rgb(size_t(width) * size_t(height) * 3);
+  for (size_t i = 0; i < size_t(width) * size_t(height); ++i)
+    for (int c = 0; c < 3; ++c)
+      rgb[i * 3 + size_t(c)] =
+          (unsigned char)std::lround(255.0f * linearToSrgb(rgba[i * 4 + size_t(c)]));
+  OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::UINT8);
+  spec.attribute("oiio:ColorSpace", "sRGB");
+  writeWith(path, spec, rgb.data());
+}
+
+void writeExr(const std::string& path, const ExrImage& image) {
+  if (extensionOf(path) != ".exr")
+    throw std::runtime_error(path + ": multi-channel outputs are OpenEXR (.exr)");
+  const int nc = int(image.channels.size());
+  if (nc == 0 || image.pixels.size() != size_t(image.width) * size_t(image.height) * size_t(nc))
+    throw std::runtime_error(path + ": pixel data does not match the channels");
+  OIIO::ImageSpec spec(image.width, image.height, nc, OIIO::TypeDesc::FLOAT);
+  spec.x = image.x;
+  spec.y = image.y;
+  spec.full_x = spec.full_y = 0;
+  spec.full_width = image.fullWidth;
+  spec.full_height = image.fullHeight;
+  spec.channelnames = image.channels;
+  spec.alpha_channel = -1;
+  for (int c = 0; c < nc; ++c)
+    if (image.channels[size_t(c)] == "A") spec.alpha_channel = c;
+  spec.attribute("compression", "zip");
+  for (const ExrAttribute& a : image.attributes) switch (a.kind) {
+      case ExrAttribute::Kind::String: spec.attribute(a.name, a.text); break;
+      case ExrAttribute::Kind::Float: spec.attribute(a.name, float(a.number)); break;
+      case ExrAttribute::Kind::Int: spec.attribute(a.name, int(a.number)); break;
+      case ExrAttribute::Kind::Matrix:
+        spec.attribute(a.name, OIIO::TypeDesc::TypeMatrix44, a.matrix);
+        break;
+    }
+  writeWith(path, spec, image.pixels.data());
+}
+
+ExrImage readExr(const std::string& path) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) throw std::runtime_error(path + ": " + OIIO::geterror());
+  const OIIO::ImageSpec& spec = in->spec();
+  ExrImage img;
+  img.width = spec.width;
+  img.height = spec.height;
+  img.x = spec.x;
+  img.y = spec.y;
+  img.fullWidth = spec.full_width;
+  img.fullHeight = spec.full_height;
+  img.channels = spec.channelnames;
+  img.pixels.resize(size_t(spec.width) * size_t(spec.height) * size_t(spec.nchannels));
+  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, img.pixels.data()))
+    throw std::runtime_error(path + ": " + in->geterror());
+  for (const OIIO::ParamValue& p : spec.extra_attribs) {
+    ExrAttribute a;
+    a.name = p.name().string();
+    if (p.type() == OIIO::TypeDesc::TypeMatrix44) {
+      a.kind = ExrAttribute::Kind::Matrix;
+      std::copy_n(static_cast<const float*>(p.data()), 16, a.matrix);
+    } else if (p.type() == OIIO::TypeDesc::TypeFloat) {
+      a.kind = ExrAttribute::Kind::Float;
+      a.number = p.get_float();
+    } else if (p.type() == OIIO::TypeDesc::TypeInt) {
+      a.kind = ExrAttribute::Kind::Int;
+      a.number = p.get_int();
+    } else {
+      a.text = p.get_string(1 << 20);
+    }
+    img.attributes.push_back(a);
+  }
+  in->close();
+  return img;
 }
 
 }  // namespace furrow

@@ -1,0 +1,131 @@
+#include "grooves/convex_polygon.h"
+
+namespace furrow {
+
+double ConvexPolygon::area() const {
+  if (n < 3) return 0.0;
+  // Relative to the first vertex: footprints far from the UV origin are
+  // already centred by the kernel, this keeps slivers exact too.
+  double a = 0;
+  for (int i = 1; i + 1 < n; ++i) a += cross(v[i] - v[0], v[i + 1] - v[0]);
+  return std::max(0.5 * a, 0.0);
+}
+
+Vec2d ConvexPolygon::centroid() const {
+  if (n == 0) return {};
+  double a = 0;
+  Vec2d c{0, 0};
+  for (int i = 1; i + 1 < n; ++i) {
+    const double t = cross(v[i] - v[0], v[i + 1] - v[0]);
+    a += t;
+    c += (v[i] - v[0] + v[i + 1] - v[0]) * (t / 3.0);
+  }
+  if (!(a > 0)) {  // degenerate: the vertex mean
+    Vec2d m{0, 0};
+    for (int i = 0; i < n; ++i) m += v[i];
+    return m * (1.0 / n);
+  }
+  return v[0] + c * (1.0 / a);
+}
+
+void ConvexPolygon::bounds(Vec2d& lo, Vec2d& hi) const {
+  lo = {INFINITY, INFINITY};
+  hi = {-INFINITY, -INFINITY};
+  for (int i = 0; i < n; ++i) {
+    lo = {std::min(lo.x, v[i].x), std::min(lo.y, v[i].y)};
+    hi = {std::max(hi.x, v[i].x), std::max(hi.y, v[i].y)};
+  }
+}
+
+ConvexPolygon clip(const ConvexPolygon& in, const HalfPlane& h) {
+  ConvexPolygon out;
+  if (in.n == 0) return out;
+  double dPrev = h.eval(in.v[in.n - 1]);
+  Vec2d prev = in.v[in.n - 1];
+  for (int i = 0; i < in.n; ++i) {
+    const Vec2d cur = in.v[i];
+    const double d = h.eval(cur);
+    if ((dPrev <= 0) != (d <= 0)) {
+      // The crossing, interpolated from the side with the smaller |d| so
+      // that nearly parallel edges keep their endpoints in place.
+      const double t = dPrev / (dPrev - d);
+      out.push(prev + (cur - prev) * t);
+    }
+    if (d <= 0) out.push(cur);
+    prev = cur;
+    dPrev = d;
+  }
+  return out;
+}
+
+HalfPlane edgeHalfPlane(const ConvexPolygon& p, int i) {
+  const Vec2d a = p.v[i], b = p.v[(i + 1) % p.n];
+  const Vec2d e = b - a;
+  // Inside (left of a counter-clockwise edge) is cross(e, x - a) >= 0.
+  return {e.y, -e.x, -(e.y * a.x - e.x * a.y)};
+}
+
+ConvexPolygon withoutNearDuplicates(const ConvexPolygon& p) {
+  Vec2d lo, hi;
+  p.bounds(lo, hi);
+  const double extent = std::max(hi.x - lo.x, hi.y - lo.y);
+  // Vertices a clip put within rounding of each other (a vertex on the
+  // clipping line) are one: the edge between them has no direction, and a
+  // half-plane from its rounding noise would cut anywhere.
+  const double merge2 = 1e-24 * extent * extent;
+  ConvexPolygon q;
+  for (int i = 0; i < p.n; ++i) {
+    const Vec2d d = q.n > 0 ? p.v[i] - q.v[q.n - 1] : Vec2d{1, 1};
+    if (q.n == 0 || dot(d, d) > merge2) q.push(p.v[i]);
+  }
+  while (q.n > 1 && dot(q.v[q.n - 1] - q.v[0], q.v[q.n - 1] - q.v[0]) <= merge2) --q.n;
+  return q;
+}
+
+ConvexPolygon intersect(const ConvexPolygon& in, const ConvexPolygon& otherIn) {
+  const ConvexPolygon other = withoutNearDuplicates(otherIn);
+  if (other.empty()) return ConvexPolygon{};
+  ConvexPolygon r = in;
+  for (int i = 0; i < other.n && !r.empty(); ++i) r = clip(r, edgeHalfPlane(other, i));
+  return r;
+}
+
+int FragmentSet::subtract(const ConvexPolygon& qIn) {
+  if (qIn.empty() || items.empty()) return 0;
+  const ConvexPolygon q = withoutNearDuplicates(qIn);
+  Vec2d qlo, qhi;
+  q.bounds(qlo, qhi);
+  const double extent = std::max(qhi.x - qlo.x, qhi.y - qlo.y);
+  // A sliver (rounding where faces meet) removes nothing: skip it.
+  if (q.empty() || !(q.area() > 1e-24 * extent * extent)) return 0;
+  next.clear();
+  int cut = 0;
+  for (const ConvexPolygon& f : items) {
+    Vec2d lo, hi;
+    f.bounds(lo, hi);
+    if (hi.x <= qlo.x || lo.x >= qhi.x || hi.y <= qlo.y || lo.y >= qhi.y ||
+        items.size() + next.size() > kMaxFragments) {
+      next.push_back(f);
+      continue;
+    }
+    ++cut;
+    ConvexPolygon rest = f;
+    for (int i = 0; i < q.n && !rest.empty(); ++i) {
+      const HalfPlane in = edgeHalfPlane(q, i);
+      const HalfPlane out{-in.a, -in.b, -in.c};
+      ConvexPolygon outside = clip(rest, out);
+      if (!outside.empty() && outside.area() > 0) next.push_back(outside);
+      rest = clip(rest, in);
+    }
+  }
+  items.swap(next);
+  return cut;
+}
+
+double FragmentSet::area() const {
+  double a = 0;
+  for (const ConvexPolygon& f : items) a += f.area();
+  return a;
+}
+
+}  // namespace furrow
