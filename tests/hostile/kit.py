@@ -37,7 +37,10 @@ class Result:
 
     @property
     def lines(self):
-        return [line for line in self.stderr.splitlines() if line.strip()]
+        # ALF_PROGRESS lines are the progress a non-terminal stderr gets
+        # (docs/pipeline.md), not messages.
+        return [line for line in self.stderr.splitlines()
+                if line.strip() and not line.startswith("ALF_PROGRESS ")]
 
 
 def start(argv, cwd, env=None):

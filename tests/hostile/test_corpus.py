@@ -229,9 +229,13 @@ CASES = [
         '#usda 1.0\ndef Camera "C" {\n    float focalLength = 1e999\n}\n')),
     Case("cyclic-sublayers", 2, ("cannot be composed", "cycles"), argv=cyclic_sublayers),
     Case("cyclic-reference", 2, ("cannot be composed", "Cycle"), argv=cyclic_reference),
-    Case("missing-sublayer", 2, ("cannot be composed", "nope.usda"), argv=text_stage(
-        '#usda 1.0\n(\n    subLayers = [@nope.usda@]\n)\n')),
-    Case("no-camera", 1, ("the stage has no camera",), edit=both(remove(CAM), remove(SETTINGS))),
+    # A missing layer is a warning (issue 11: studio assets often lack one),
+    # a cycle an error.
+    Case("missing-sublayer", 0, ("warning", "nope.usda"), argv=text_stage(
+        '#usda 1.0\n(\n    subLayers = [@nope.usda@]\n)\n'), produced=("o.exr",)),
+    # No camera: framed from the front as usdrecord does (issue 11), with a warning.
+    Case("no-camera", 0, ("warning", "the stage has no camera: framing"),
+         edit=both(remove(CAM), remove(SETTINGS))),
     flag(("--camera", "/World/Plane"), 1, "/World/Plane: is a Mesh, not a UsdGeomCamera"),
     flag(("--camera", "not a path"), 1, "no prim at this path"),
     Case("settings-camera-missing", 1, ("/World/Gone", "the render settings' camera"),
@@ -291,7 +295,8 @@ CASES = [
     # scenes that can only render black: exit 0, one warning line
     Case("light-intensity-0", 0, ("warning", "zero emission", "can only be black"),
          edit=set_attr(SUN, "inputs:intensity", 0.0)),
-    Case("no-lights", 0, ("warning", "no DistantLight or SphereLight", "can only be black"),
+    # No light at all: usdrecord's camera headlight (issue 11), with a warning.
+    Case("no-lights", 0, ("warning", "the stage has no lights", "camera headlight"),
          edit=remove(SUN)),
     Case("light-exposure-tiny", 0, (), edit=set_attr(SUN, "inputs:exposure", -128.0)),
     # --- materials ----------------------------------------------------------
