@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "render/bsdf_sampling.h"
+#include "render/embree_ray.h"
 
 namespace furrow {
 namespace {
@@ -35,17 +36,7 @@ bool occluded(RTCScene rtc, const Vec3d& org, const Vec3d& dir, double tfar) {
 double nearestHit(RTCScene rtc, const Vec3d& org, const Vec3d& dir) {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
-  RTCRayHit rh;
-  rh.ray.org_x = float(org.x); rh.ray.org_y = float(org.y); rh.ray.org_z = float(org.z);
-  rh.ray.dir_x = float(dir.x); rh.ray.dir_y = float(dir.y); rh.ray.dir_z = float(dir.z);
-  rh.ray.tnear = 0.0f;
-  rh.ray.tfar = std::numeric_limits<float>::infinity();
-  rh.ray.mask = 0xFFFFFFFFu;
-  rh.ray.time = 0.0f;
-  rh.ray.id = 0;
-  rh.ray.flags = 0;
-  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  RTCRayHit rh = toEmbree(Ray{org, dir, 0.0, std::numeric_limits<double>::infinity()});
   rtcIntersect1(rtc, &ctx, &rh);
   return rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? INFINITY : double(rh.ray.tfar);
 }

@@ -135,17 +135,8 @@ def default(path):
     """The Quick start scene: a tiled floor with mortar joints and a grooved
     metal plate, under a sun and a lamp."""
     stage = _stage(path)
-    floor = plane(stage, "/World/Floor", size=1.0)
-    bind(floor, preview_material(stage, "/World/Looks/Tile", diffuseColor=(0.7, 0.68, 0.62),
-                                 roughness=0.3))
-    grout = preview_material(stage, "/World/Looks/Grout", diffuseColor=(0.25, 0.24, 0.22),
-                             roughness=0.9)
-    tiles = patterns.tiles(6, 6)
-    joint = authoring.define_profile(stage, "/World/Grooves/Joint",
-                                     patterns.u_profile(0.02, 0.006, n=6),
-                                     materials=[grout.GetPath()])
-    tset = authoring.define_groove_set(stage, "/World/Grooves/Tiles", tiles.paths, [joint])
-    authoring.apply_groove_surface(floor.GetPrim(), [tset])
+    _jointed_floor(stage, ("Tile", (0.7, 0.68, 0.62), 0.3), ("Grout", (0.25, 0.24, 0.22), 0.9),
+                   patterns.u_profile(0.02, 0.006, n=6), "Tiles", patterns.tiles(6, 6))
 
     plate = plane(stage, "/World/Plate", size=0.45)
     UsdGeom.XformCommonAPI(plate).SetRotate((70.0, 0.0, 0.0))
@@ -162,21 +153,29 @@ def default(path):
     return stage
 
 
+def _jointed_floor(stage, face, joint_look, profile, name, pattern):
+    """The /World/Floor plane in the `face` look (name, diffuse, roughness)
+    with `pattern`'s joints of `profile`, their facets in `joint_look`."""
+    floor = plane(stage, "/World/Floor", size=1.0)
+    look, color, roughness = face
+    bind(floor, preview_material(stage, f"/World/Looks/{look}", diffuseColor=color,
+                                 roughness=roughness))
+    look, color, roughness = joint_look
+    joint_mat = preview_material(stage, f"/World/Looks/{look}", diffuseColor=color,
+                                 roughness=roughness)
+    joint = authoring.define_profile(stage, "/World/Grooves/Joint", profile,
+                                     materials=[joint_mat.GetPath()])
+    gset = authoring.define_groove_set(stage, f"/World/Grooves/{name}", pattern.paths, [joint])
+    authoring.apply_groove_surface(floor.GetPrim(), [gset])
+    return floor
+
+
 def fig15(path):
     """The paper's figure 15: a floor of square tiles (crossing joints, 0.01
     UV wide and 0.004 deep) from near to far, under a low sun."""
     stage = _stage(path)
-    floor = plane(stage, "/World/Floor", size=1.0)
-    bind(floor, preview_material(stage, "/World/Looks/Tile", diffuseColor=(0.72, 0.7, 0.66),
-                                 roughness=0.35))
-    grout = preview_material(stage, "/World/Looks/Grout", diffuseColor=(0.3, 0.28, 0.26),
-                             roughness=0.9)
-    joint = authoring.define_profile(stage, "/World/Grooves/Joint",
-                                     patterns.u_profile(0.01, 0.004, n=6),
-                                     materials=[grout.GetPath()])
-    tset = authoring.define_groove_set(stage, "/World/Grooves/Tiles",
-                                       patterns.tiles(24, 24).paths, [joint])
-    authoring.apply_groove_surface(floor.GetPrim(), [tset])
+    _jointed_floor(stage, ("Tile", (0.72, 0.7, 0.66), 0.35), ("Grout", (0.3, 0.28, 0.26), 0.9),
+                   patterns.u_profile(0.01, 0.004, n=6), "Tiles", patterns.tiles(24, 24))
     _shot(stage, (0.15, -1.25, 0.22), (640, 360), sun=(28.0, 125.0, 2.5, 0.5),
           target=(0.0, 0.6, -0.1), focal=24.0)
     return stage
@@ -186,17 +185,9 @@ def fig16(path):
     """The paper's figure 16: bricks (running bond: T-junctions) with square
     joints under two point lights close to the wall."""
     stage = _stage(path)
-    floor = plane(stage, "/World/Floor", size=1.0)
-    bind(floor, preview_material(stage, "/World/Looks/Brick", diffuseColor=(0.62, 0.32, 0.22),
-                                 roughness=0.6))
-    mortar = preview_material(stage, "/World/Looks/Mortar", diffuseColor=(0.55, 0.53, 0.5),
-                              roughness=0.95)
-    joint = authoring.define_profile(stage, "/World/Grooves/Joint",
-                                     patterns.square_profile(0.012, 0.005),
-                                     materials=[mortar.GetPath()])
-    bricks = patterns.tiles(8, 16, brick_offset=0.5)
-    bset = authoring.define_groove_set(stage, "/World/Grooves/Bricks", bricks.paths, [joint])
-    authoring.apply_groove_surface(floor.GetPrim(), [bset])
+    _jointed_floor(stage, ("Brick", (0.62, 0.32, 0.22), 0.6), ("Mortar", (0.55, 0.53, 0.5), 0.95),
+                   patterns.square_profile(0.012, 0.005), "Bricks",
+                   patterns.tiles(8, 16, brick_offset=0.5))
     cam = perspective_camera(stage, "/World/Camera", eye=(0.3, -1.3, 0.9),
                              target=(0.0, 0.1, 0.0), focal=30.0)
     sphere_light(stage, "/World/LampLeft", position=(-0.7, 0.2, 0.35), intensity=1.5)
