@@ -3,6 +3,7 @@
 // crossings or ends take the polygon path of section 5 (intersections.h).
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "grooves/footprint_kernel.h"
 
@@ -279,27 +280,28 @@ bool evaluateSection5(const GrooveSurface& surf, const EffectPlan& plan, const G
   // seen: points at heights z in [-d, h] seen through it lie at p + z e,
   // their shadowers up to (h + d) further towards each light (5.1: w'_E
   // against the view, w_L towards the lights).
-  Vec2d lo, hi;
-  foot.bounds(lo, hi);
-  const Vec2d footLo = lo, footHi = hi;
-  // Finite: steeper directions took the fallback above.
-  auto extend = [&](const Vec3d& d, double z0, double z1) {
-    if (!(d.z > 0)) return 0.0;
-    const double kx = d.x / d.z, ky = d.y / d.z;
-    lo = {lo.x + std::min(kx * z0, kx * z1), lo.y + std::min(ky * z0, ky * z1)};
-    hi = {hi.x + std::max(kx * z0, kx * z1), hi.y + std::max(ky * z0, ky * z1)};
-    return std::hypot(kx, ky) * std::max(std::abs(z0), std::abs(z1));
+  Vec2d footLo, footHi;
+  foot.bounds(footLo, footHi);
+  // The box [lo, hi] swept by direction d's UV slope over heights [z0, z1]
+  // (finite: steeper directions took the fallback above).
+  auto sweep = [](Vec2d lo, Vec2d hi, const Vec3d& d, double z0, double z1) {
+    if (d.z > 0) {
+      const double kx = d.x / d.z, ky = d.y / d.z;
+      lo = {lo.x + std::min(kx * z0, kx * z1), lo.y + std::min(ky * z0, ky * z1)};
+      hi = {hi.x + std::max(kx * z0, kx * z1), hi.y + std::max(ky * z0, ky * z1)};
+    }
+    return std::pair<Vec2d, Vec2d>{lo, hi};
   };
-  extend(q.E, -surf.d, surf.h);
-  const Vec2d vlo = lo, vhi = hi;
+  const auto [vlo, vhi] = sweep(footLo, footHi, q.E, -surf.d, surf.h);
+  Vec2d lo = vlo, hi = vhi;
   double lightReach = 0;
   for (int k = 0; k < q.lightCount; ++k) {
-    Vec2d l2 = vlo, h2 = vhi;
-    std::swap(lo, l2);
-    std::swap(hi, h2);
-    lightReach = std::max(lightReach, extend(q.L[k], 0.0, surf.h + surf.d));
-    lo = {std::min(lo.x, l2.x), std::min(lo.y, l2.y)};
-    hi = {std::max(hi.x, h2.x), std::max(hi.y, h2.y)};
+    const Vec3d& L = q.L[k];
+    if (!(L.z > 0)) continue;
+    const auto [llo, lhi] = sweep(vlo, vhi, L, 0.0, surf.h + surf.d);
+    lo = {std::min(lo.x, llo.x), std::min(lo.y, llo.y)};
+    hi = {std::max(hi.x, lhi.x), std::max(hi.y, lhi.y)};
+    lightReach = std::max(lightReach, std::hypot(L.x / L.z, L.y / L.z) * (surf.h + surf.d));
   }
   if (!surf.repeat) {
     // Nothing but ground lies beyond the grooves, and of that only the
