@@ -56,7 +56,7 @@ int addGrooveSurface(Scene& s, const DoubleArray& profilePoints, const IntArray&
 }
 
 void setGrooveSettings(Scene& s, const std::vector<std::string>& disabled, double tolerance,
-                       int maxOversampling, const std::string& filter) {
+                       int maxOversampling, const std::string& filter, int maxDepth) {
   GrooveSettings g;
   for (const std::string& name : disabled) {
     Effect e;
@@ -69,8 +69,11 @@ void setGrooveSettings(Scene& s, const std::vector<std::string>& disabled, doubl
   if (filter == "largestAxis") g.filter = FootprintFilter::LargestAxis;
   else if (filter == "parallelogram") g.filter = FootprintFilter::Parallelogram;
   else throw py::value_error("footprint filter must be largestAxis or parallelogram");
+  if (maxDepth < 0 || maxDepth > kMaxBounceDepth)
+    throw py::value_error("max depth must be between 0 and " + std::to_string(kMaxBounceDepth));
   g.oversamplingTolerance = tolerance;
   g.maxOversampling = maxOversampling;
+  g.maxDepth = maxDepth;
   s.grooveSettings = g;
 }
 
@@ -200,7 +203,7 @@ void bindGrooves(py::module_& m) {
       "Bytes of one surface's groove representation (what --stats sums as memory_bytes.grooves)");
   m.def("set_groove_settings", &setGrooveSettings, py::arg("scene"), py::arg("disabled") = std::vector<std::string>{},
         py::arg("oversampling_tolerance") = 0.25, py::arg("max_oversampling") = 4,
-        py::arg("footprint_filter") = "parallelogram");
+        py::arg("footprint_filter") = "parallelogram", py::arg("max_depth") = 8);
   m.def("evaluate_footprint", &evaluateFootprintPy, py::arg("scene"), py::arg("surface"),
         py::arg("F"), py::arg("A1"), py::arg("A2"), py::arg("E"),
         py::arg("lights") = std::vector<std::vector<double>>{},

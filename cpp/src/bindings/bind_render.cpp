@@ -27,6 +27,7 @@ py::dict countersDict(const RenderResult& r) {
   c["primary_rays"] = r.counters.primaryRays;
   c["hits"] = r.counters.hits;
   c["shadow_rays"] = r.counters.shadowRays;
+  c["scene_rays"] = r.counters.sceneRays;
   c["refined_pixels"] = r.counters.refinedPixels;
   c["edge_pixels"] = r.counters.edgePixels;
   c["footprints_shaded"] = g.footprints;
@@ -53,6 +54,14 @@ py::dict countersDict(const RenderResult& r) {
   c["wall_faces"] = g.wallFaces;
   c["polygon_maskings"] = g.polygonMaskings;
   c["polygon_shadowings"] = g.polygonShadowings;
+  c["beams"] = g.beams;
+  c["beam_escapes"] = g.beamEscapes;
+  c["beams_beyond_section"] = g.beamsBeyondSection;
+  c["beams_negligible"] = g.beamsNegligible;
+  c["beams_truncated"] = g.beamsTruncated;
+  c["beams_approximated"] = g.beamsApproximated;
+  c["depth_exhausted"] = g.depthExhausted;
+  c["depth_reached"] = g.depthReached;
   return c;
 }
 

@@ -2,6 +2,8 @@
 // b = signed offset along B, w = height along W (negative = into the surface).
 // Pure 2-D value types shared by footprint clipping (4.2) and occlusion (4.3).
 #pragma once
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -52,5 +54,17 @@ struct UnifiedSection {
   void clear() { points.clear(); sources.clear(); }
   int facetCount() const { return points.empty() ? 0 : int(points.size()) - 1; }
 };
+
+// 4.4: the normal (N_b, N_w) of section facet i, in texture space
+// N_b B + N_w W (the rotation of equation 5 applied to (0, N_b, N_w)).
+inline Vec3d sectionNormal(const UnifiedSection& sec, int i, const Vec2d& B0) {
+  const Vec2d d = sec.points[size_t(i) + 1] - sec.points[size_t(i)];
+  // Scaled by its largest component first: |d|^2 of a facet shorter than
+  // ~1e-154 underflows to 0 and normalize() would return a zero normal
+  // (docs/numerics.md). Unified sections have no repeated points (dm > 0).
+  const double dm = std::max(std::abs(d.x), std::abs(d.y));
+  const Vec2d n = dm > 0 ? normalize(Vec2d{-d.y / dm, d.x / dm}) : Vec2d{0, 1};
+  return {n.x * B0.x, n.x * B0.y, n.y};
+}
 
 }  // namespace furrow

@@ -77,9 +77,31 @@ EffectPlan planEffects(const std::vector<GrooveSurface>& surfaces, size_t lightC
          surfaces_have(ends, "paths with ends") +
              ": footprints holding an end are evaluated as polygons (section 5)",
          "every path is a closed loop");
-  plan.reason[size_t(Effect::Indirect)] = "section 6 (inter-reflections) is not implemented";
-  plan.reason[size_t(Effect::Transmission)] = "section 6 (transmission) is not implemented";
+  planIndirect(plan, st, {});
   return plan;
+}
+
+void planIndirect(EffectPlan& plan, const GrooveSettings& st, const SpecularCounts& c) {
+  const size_t mirrors = c.mirrorGrooveSurfaces + c.mirrorMeshes;
+  std::string what;
+  if (c.mirrorGrooveSurfaces > 0)
+    what = count(c.mirrorGrooveSurfaces, "grooved surface", "grooved surfaces") +
+           (c.mirrorGrooveSurfaces == 1 ? " has" : " have") + " mirror facets (roughness 0)";
+  if (c.mirrorMeshes > 0)
+    what += (what.empty() ? "" : " and ") + count(c.mirrorMeshes, "mesh", "meshes") +
+            (c.mirrorMeshes == 1 ? " has" : " have") + " a mirror material";
+  decide(plan, st, Effect::Indirect, mirrors > 0 && st.maxDepth > 0,
+         what + ": specular chains of up to " + std::to_string(st.maxDepth) +
+             " bounces (section 6.1 in the grooves, 6.2 scene rays)",
+         mirrors == 0 ? "no material is a mirror (roughness 0)"
+                      : "the bounce budget groove:maxDepth is 0");
+  const size_t i = size_t(Effect::Transmission);
+  plan.on[i] = false;
+  plan.reason[i] = c.transmissiveMaterials == 0
+                       ? "no material transmits (opacity < 1 without opacityThreshold)"
+                       : count(c.transmissiveMaterials, "material", "materials") +
+                             " would transmit (opacity < 1), but transmission (section 6) is "
+                             "not implemented yet: rendered opaque";
 }
 
 }  // namespace furrow

@@ -17,4 +17,15 @@ inline EffectPlan planEffects(const std::vector<GrooveSurface>& surfaces, size_t
   return planEffects(surfaces, lightCount, settings, lightCount);
 }
 
+// Section 6: indirect (specular chains) where some grooved surface has a
+// mirror facet or some plain mesh a mirror material and the bounce budget
+// is > 0; transmission where a material has opacity < 1 without a cut-out
+// threshold. Counts from the scene (render/integrator.cpp).
+struct SpecularCounts {
+  size_t mirrorGrooveSurfaces = 0;  // grooved surfaces with a mirror facet or ground
+  size_t mirrorMeshes = 0;          // other meshes with a mirror material
+  size_t transmissiveMaterials = 0;
+};
+void planIndirect(EffectPlan& plan, const GrooveSettings& settings, const SpecularCounts& counts);
+
 }  // namespace furrow

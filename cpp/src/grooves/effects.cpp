@@ -42,6 +42,14 @@ void GrooveCounters::add(const GrooveCounters& o) {
   wallFaces += o.wallFaces;
   polygonMaskings += o.polygonMaskings;
   polygonShadowings += o.polygonShadowings;
+  beams += o.beams;
+  beamEscapes += o.beamEscapes;
+  beamsBeyondSection += o.beamsBeyondSection;
+  beamsNegligible += o.beamsNegligible;
+  beamsTruncated += o.beamsTruncated;
+  beamsApproximated += o.beamsApproximated;
+  depthExhausted += o.depthExhausted;
+  depthReached = depthReached > o.depthReached ? depthReached : o.depthReached;
 }
 
 }  // namespace furrow

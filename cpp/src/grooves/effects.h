@@ -5,6 +5,9 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <vector>
+
+#include "grooves/facet_optics.h"
 
 namespace furrow {
 
@@ -30,6 +33,9 @@ struct EffectPlan {
   bool enabled(Effect e) const { return on[size_t(e)]; }
 };
 
+// The largest bounce budget a render may ask for (groove:maxDepth).
+constexpr int kMaxBounceDepth = 64;
+
 // How the footprint is weighed on the cross-section plane (4.2).
 enum class FootprintFilter { LargestAxis, Parallelogram };
 
@@ -38,7 +44,15 @@ struct GrooveSettings {
   FootprintFilter filter = FootprintFilter::Parallelogram;
   double oversamplingTolerance = 0.25;
   int maxOversampling = 4;
+  // Section 6: the largest number of specular bounces along a chain (a
+  // chain that needs more ends black), and each core material's optics
+  // (filled by the renderer from the scene's materials).
+  int maxDepth = 8;
+  std::vector<FacetOptics> optics;
   GrooveSettings() { allowed.fill(true); }
+  const FacetOptics* opticsOf(int32_t material) const {
+    return material >= 0 && size_t(material) < optics.size() ? &optics[size_t(material)] : nullptr;
+  }
 };
 
 // Work counters, summed over the render (per tile, then merged).
@@ -67,6 +81,15 @@ struct GrooveCounters {
   uint64_t wallFaces = 0;             // vertical faces built
   uint64_t polygonMaskings = 0;       // 5.4: faces subtracted for the view
   uint64_t polygonShadowings = 0;     // 5.4: shadows subtracted for a light
+  // Section 6 (indirect), per footprint with specular facets.
+  uint64_t beams = 0;                 // 6.1: beams followed on a cross-section
+  uint64_t beamEscapes = 0;           // 6.2: parts leaving the surface (scene rays)
+  uint64_t beamsBeyondSection = 0;    // parts meeting the ground past the section's grooves
+  uint64_t beamsNegligible = 0;       // parts below 1e-9 of the footprint, dropped
+  uint64_t beamsTruncated = 0;        // beyond 16384 beams in one footprint, dropped
+  uint64_t beamsApproximated = 0;     // polygon-path facets reflected without inter-reflection
+  uint64_t depthExhausted = 0;        // chains cut by the bounce budget (they end black)
+  uint64_t depthReached = 0;          // the deepest bounce (a maximum, not a sum)
   void add(const GrooveCounters& o);
 };
 

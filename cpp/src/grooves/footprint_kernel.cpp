@@ -63,18 +63,6 @@ void placeGroup(const GrooveSurface& surf, const GrooveQuery& q, const Vec2d& T0
   });
 }
 
-// 4.4: the normal (N_b, N_w) of section facet i, in texture space
-// N_b B + N_w W (the rotation of equation 5 applied to (0, N_b, N_w)).
-Vec3d sectionNormal(const UnifiedSection& sec, int i, const Vec2d& B0) {
-  const Vec2d d = sec.points[size_t(i) + 1] - sec.points[size_t(i)];
-  // Scaled by its largest component first: |d|^2 of a facet shorter than
-  // ~1e-154 underflows to 0 and normalize() would return a zero normal
-  // (docs/numerics.md). Unified sections have no repeated points (dm > 0).
-  const double dm = std::max(std::abs(d.x), std::abs(d.y));
-  const Vec2d n = dm > 0 ? normalize(Vec2d{-d.y / dm, d.x / dm}) : Vec2d{0, 1};
-  return {n.x * B0.x, n.x * B0.y, n.y};
-}
-
 // 4.3 for one direction: the visible intervals of every facet, or all of
 // every facet when nothing can be occluded from there (no sweep at all).
 bool occlusionIntervals(const UnifiedSection& sec, double t, bool enabled,
@@ -87,6 +75,55 @@ bool occlusionIntervals(const UnifiedSection& sec, double t, bool enabled,
   }
   std::fill(out.begin(), out.end(), FacetInterval{0.0, 1.0});
   return false;
+}
+
+// Section 6: each facet's material and ground flag on the unified section
+// s.section; true when some facet is a mirror (then beams are traced).
+bool sectionMaterials(const GrooveSurface& surf, const GrooveSettings& settings,
+                      GrooveScratch& s) {
+  const UnifiedSection& sec = s.section;
+  const size_t nf = size_t(sec.facetCount());
+  s.sectionMaterial.resize(nf);
+  s.sectionGround.resize(nf);
+  bool mirror = false;
+  for (size_t i = 0; i < nf; ++i) {
+    const FacetSource src = sec.sources[i];
+    int32_t material = surf.surfaceMaterial;
+    if (src.groove >= 0) {
+      const FoundGroove& g = s.found[size_t(s.placedGroove[size_t(src.groove)])];
+      const GrooveProfileData& pr = surf.profiles[size_t(surf.pathProfile[size_t(g.path)])];
+      material = surf.facetMaterials[size_t(pr.firstFacet + src.facet)];
+    }
+    s.sectionMaterial[i] = material;
+    s.sectionGround[i] = src.groove < 0;
+    const FacetOptics* o = settings.opticsOf(material);
+    mirror = mirror || (o && o->mirror);
+  }
+  return mirror;
+}
+
+// 6.1, first bounce: the beam from every mirror facet's part that the
+// viewer sees inside the footprint S.
+void reflectVisibleFacets(const SectionOptics& so, const GrooveSettings& settings,
+                          const GrooveQuery& q, double tView, double weight, GrooveScratch& s,
+                          GrooveCounters& counters) {
+  static const TextureMetric kOrthonormal;
+  const TextureMetric& metric = q.metric ? *q.metric : kOrthonormal;
+  const UnifiedSection& sec = *so.section;
+  for (int i = 0; i < sec.facetCount(); ++i) {
+    const FacetOptics* o = settings.opticsOf(so.material[i]);
+    const FacetInterval& vis = s.visible[size_t(i)];
+    if (!o || !o->mirror || !(vis.u0 < vis.u1)) continue;
+    const Vec2d a = sec.points[size_t(i)], b = sec.points[size_t(i) + 1];
+    const double xi = a.x - a.y * tView, xj = b.x - b.y * tView;
+    if (!(xj > xi)) continue;  // edge-on or facing away
+    const double lo = std::max(xi + vis.u0 * (xj - xi), so.s0);
+    const double hi = std::min(xi + vis.u1 * (xj - xi), so.s1);
+    if (!(hi > lo)) continue;
+    reflectFromFacet(so, settings, metric, settings.maxDepth - q.bounces, i, (lo - xi) / (xj - xi),
+                     (hi - xi) / (xj - xi),
+                     xj - xi, xi, q.E, weight, so.ground[i] != 0, s.beams, s.beamWork, counters);
+  }
 }
 
 // Steps 2a-2c for one group of parallel grooves; appends contributions
@@ -122,14 +159,18 @@ double evaluateGroup(const GrooveSurface& surf, const GrooveSettings& settings,
   const int nf = sec.facetCount();
   counters.facets += uint64_t(nf);
 
+  const bool beams = plan.enabled(Effect::Indirect) && sectionMaterials(surf, settings, s);
   counters.maskingSweeps += occlusionIntervals(sec, tView, plan.enabled(Effect::Masking), s.visible);
   s.ratios.resize(size_t(nf) * size_t(1 + q.lightCount));
   double* rView = s.ratios.data();
   facetRatios(sec, tView, s.visible.data(), nullptr, s0, s1, rView, filterWeight);
+  if (beams) s.litAll.resize(size_t(nf) * size_t(q.lightCount));
   for (int k = 0; k < q.lightCount; ++k) {
     double* rk = rView + size_t(nf) * size_t(k + 1);
+    FacetInterval* litK = beams ? s.litAll.data() + size_t(nf) * size_t(k) : nullptr;
     if (!(q.L[k].z > 0)) {  // light below the surface: nothing to compute
       std::fill(rk, rk + nf, 0.0);
+      if (litK) std::fill(litK, litK + nf, FacetInterval{0.0, 0.0});
       ++counters.lightsBelow;
       continue;
     }
@@ -140,6 +181,22 @@ double evaluateGroup(const GrooveSurface& surf, const GrooveSettings& settings,
     } else {
       std::copy(rView, rView + nf, rk);
     }
+    if (litK) std::copy(s.lit.begin(), s.lit.end(), litK);
+  }
+  if (beams) {
+    SectionOptics so;
+    so.section = &sec;
+    so.B0 = B0;
+    so.material = s.sectionMaterial.data();
+    so.ground = s.sectionGround.data();
+    so.lit = s.litAll.data();
+    so.L = q.L;
+    so.lightCount = q.lightCount;
+    so.groundMaterial = surf.surfaceMaterial;
+    so.s0 = s0;
+    so.s1 = s1;
+    so.weight = filterWeight;
+    reflectVisibleFacets(so, settings, q, tView, weight, s, counters);
   }
 
   double coverage = 0;
@@ -169,8 +226,9 @@ double evaluateGroup(const GrooveSurface& surf, const GrooveSettings& settings,
   return coverage;
 }
 
-bool evaluateSection5(const GrooveSurface& surf, const EffectPlan& plan, const GrooveQuery& q,
-                      double weight, GrooveScratch& s, GrooveCounters& counters);
+bool evaluateSection5(const GrooveSurface& surf, const GrooveSettings& settings,
+                      const EffectPlan& plan, const GrooveQuery& q, double weight,
+                      GrooveScratch& s, GrooveCounters& counters);
 
 // 5.1: does the footprint hold non-parallel grooves (crossings, bends of a
 // path) or a path end, and is the effect switched on? Counted either way.
@@ -187,6 +245,14 @@ bool wantsSection5(const EffectPlan& plan, const GrooveScratch& s, GrooveCounter
   return (crossing && plan.enabled(Effect::Intersections)) || (end && plan.enabled(Effect::Ends));
 }
 
+// Drops the beam records from `first` on whose chain started on the ground.
+template <class Record>
+void eraseGroundRooted(std::vector<Record>& records, size_t first) {
+  records.erase(std::remove_if(records.begin() + long(first), records.end(),
+                               [](const Record& r) { return r.groundRoot; }),
+                records.end());
+}
+
 // A footprint: by polygons (section 5) where it holds crossings or ends,
 // else grouped into parallel grooves, each group evaluated on its unified
 // cross-section (section 4). Returns false when no groove reaches it.
@@ -197,9 +263,11 @@ bool wantsSection5(const EffectPlan& plan, const GrooveScratch& s, GrooveCounter
 bool evaluateSingle(const GrooveSurface& surf, const GrooveSettings& settings,
                     const EffectPlan& plan, const GrooveQuery& q,
                     double weight, GrooveScratch& s, GrooveCounters& counters) {
-  if (wantsSection5(plan, s, counters) && evaluateSection5(surf, plan, q, weight, s, counters))
+  if (wantsSection5(plan, s, counters) &&
+      evaluateSection5(surf, settings, plan, q, weight, s, counters))
     return true;
   const size_t nFound = s.found.size(), firstFacet = s.facets.size();
+  const size_t firstHit = s.beams.hits.size(), firstEscape = s.beams.escapes.size();
   s.grouped.assign(nFound, 0);
   double groundKeep = 1.0, coverageSum = 0.0;
   int groups = 0;
@@ -211,13 +279,17 @@ bool evaluateSingle(const GrooveSurface& surf, const GrooveSettings& settings,
         s.group.push_back(int32_t(j));
         s.grouped[j] = 1;
       }
-    const size_t before = s.facets.size();
+    const size_t before = s.facets.size(), hitsBefore = s.beams.hits.size(),
+                 escapesBefore = s.beams.escapes.size();
     const double c = evaluateGroup(surf, settings, plan, q, weight, s, counters);
     if (s.facets.size() == before) continue;
-    if (groups++ > 0)  // the ground is represented once, by the first group
+    if (groups++ > 0) {  // the ground is represented once, by the first group
       s.facets.erase(std::remove_if(s.facets.begin() + long(before), s.facets.end(),
                                     [](const FacetContribution& f) { return f.ground; }),
                      s.facets.end());
+      eraseGroundRooted(s.beams.hits, hitsBefore);
+      eraseGroundRooted(s.beams.escapes, escapesBefore);
+    }
     groundKeep *= 1.0 - std::min(c, 1.0);
     coverageSum += c;
   }
@@ -233,13 +305,46 @@ bool evaluateSingle(const GrooveSurface& surf, const GrooveSettings& settings,
       fc.rView *= k;
       for (int l = 0; l < q.lightCount; ++l) s.rLit[size_t(fc.litOffset + l)] *= k;
     }
+    // Section 6: what the facets reflect is composited with them.
+    for (size_t h = firstHit; h < s.beams.hits.size(); ++h) {
+      BeamHit& b = s.beams.hits[h];
+      b.throughput *= b.groundRoot ? groundScale : grooveScale;
+    }
+    for (size_t e = firstEscape; e < s.beams.escapes.size(); ++e) {
+      BeamEscape& b = s.beams.escapes[e];
+      b.weight *= b.groundRoot ? groundScale : grooveScale;
+    }
   }
   return groups > 0;
 }
 
+// Section 6.2 for a flat facet of normal N covering `ratio` of the
+// footprint: what its mirror reflects leaves the surface (nothing of the
+// grooves is in the way on plain ground; on the polygon path this is the
+// first bounce only, counted as approximated).
+void reflectFlat(const GrooveSettings& settings, const EffectPlan& plan, const GrooveQuery& q,
+                 const Vec3d& N, int32_t material, double ratio, bool ground, GrooveScratch& s,
+                 GrooveCounters& counters) {
+  const FacetOptics* o = settings.opticsOf(material);
+  if (!plan.enabled(Effect::Indirect) || !o || !o->mirror || !(ratio > 0)) return;
+  if (settings.maxDepth - q.bounces < 1) {
+    ++counters.depthExhausted;
+    return;
+  }
+  static const TextureMetric kOrthonormal;
+  double c;
+  const Vec3d D = (q.metric ? *q.metric : kOrthonormal).reflect(-q.E, N, c);
+  if (!(c > 0)) return;
+  s.beams.escapes.push_back({D, o->reflectance(c) * ratio, 1, ground});
+  ++counters.beamEscapes;
+  counters.depthReached = std::max(counters.depthReached, uint64_t(1));
+}
+
 // The plain surface over a footprint (or part of one) with `weight`.
-void addPlainGround(const GrooveSurface& surf, GrooveScratch& s, const GrooveQuery& q,
-                    double weight) {
+void addPlainGround(const GrooveSurface& surf, const GrooveSettings& settings,
+                    const EffectPlan& plan, GrooveScratch& s, const GrooveQuery& q,
+                    double weight, GrooveCounters& counters) {
+  reflectFlat(settings, plan, q, {0, 0, 1}, surf.surfaceMaterial, weight, true, s, counters);
   FacetContribution fc;
   fc.normal = {0, 0, 1};
   fc.material = surf.surfaceMaterial;
@@ -253,8 +358,9 @@ void addPlainGround(const GrooveSurface& surf, GrooveScratch& s, const GrooveQue
 // 5: the polygon path for one footprint holding crossings or ends. Returns
 // false when its region holds too many strips for polygons (the caller
 // then evaluates it by groups, as in section 4).
-bool evaluateSection5(const GrooveSurface& surf, const EffectPlan& plan, const GrooveQuery& q,
-                      double weight, GrooveScratch& s, GrooveCounters& counters) {
+bool evaluateSection5(const GrooveSurface& surf, const GrooveSettings& settings,
+                      const EffectPlan& plan, const GrooveQuery& q, double weight,
+                      GrooveScratch& s, GrooveCounters& counters) {
   IntersectionScratch& x = s.section5;
   // Within ~0.06 degrees of grazing (tan > 1e3) the projections onto the
   // UV plane stretch the faces by more than 1e3 against the footprint and
@@ -325,7 +431,7 @@ bool evaluateSection5(const GrooveSurface& surf, const EffectPlan& plan, const G
   counters.isolatedEnds += uint64_t(kinds.isolatedEnds);
   counters.corners += uint64_t(kinds.corners);
   if (x.strips.empty()) {  // no groove reaches the region: the plain ground
-    addPlainGround(surf, s, q, weight);
+    addPlainGround(surf, settings, plan, s, q, weight, counters);
     return true;
   }
   ConvexPolygon region;
@@ -335,7 +441,16 @@ bool evaluateSection5(const GrooveSurface& surf, const EffectPlan& plan, const G
   region.push({lo.x, hi.y});
   buildFaces(surf, region, foot.area(), x, counters);
   counters.facets += x.faces.size();
+  const size_t firstFacet = s.facets.size();
   polygonRatios(surf, plan, q, foot, weight, x, s, counters);
+  // Section 6 on polygons is not built yet: each mirror facet's visible
+  // share reflects once, straight out of the surface (counted).
+  for (size_t f = firstFacet; f < s.facets.size(); ++f) {
+    const FacetContribution& fc = s.facets[f];
+    const size_t escapes = s.beams.escapes.size();
+    reflectFlat(settings, plan, q, fc.normal, fc.material, fc.rView, fc.ground, s, counters);
+    counters.beamsApproximated += s.beams.escapes.size() - escapes;
+  }
   return true;
 }
 
@@ -374,6 +489,7 @@ bool evaluateFootprint(const GrooveSurface& surf, const GrooveSettings& settings
   ++counters.footprints;
   s.facets.clear();
   s.rLit.clear();
+  s.beams.clear();
   findGrooves(surf, plan, q, s, counters);
   if (s.found.empty() && !s.nearEnd && !s.nearCrossing) return false;
   ++counters.footprintsWithGrooves;
@@ -416,7 +532,7 @@ bool evaluateFootprint(const GrooveSurface& surf, const GrooveSettings& settings
         any = true;
         continue;
       }
-      addPlainGround(surf, s, sub, w);  // this part of the footprint sees the plain surface
+      addPlainGround(surf, settings, plan, s, sub, w, counters);  // this part sees the plain surface
     }
   return any || !s.facets.empty();
 }

@@ -13,6 +13,7 @@
 #include "grooves/intersections.h"
 #include "grooves/path_geometry.h"
 #include "grooves/section_kernel.h"
+#include "grooves/specular_beams.h"
 
 namespace furrow {
 
@@ -29,6 +30,10 @@ struct GrooveQuery {
   Vec3d E;         // unit, towards the viewer, texture space (U, V, W)
   const Vec3d* L = nullptr;  // unit, towards each light, texture space
   int lightCount = 0;
+  // Texture space's metric, for reflected directions (section 6); null:
+  // orthonormal.
+  const TextureMetric* metric = nullptr;
+  int bounces = 0;  // specular bounces before this footprint (section 6's budget)
 };
 
 // One facet's share of the footprint: r_view with masking only (for
@@ -54,6 +59,7 @@ struct GrooveScratch {
   // outputs
   std::vector<FacetContribution> facets;
   std::vector<double> rLit;
+  BeamOutputs beams;  // section 6: facets seen after bounces, parts leaving the surface
   // internal, reused between footprints
   std::vector<FoundGroove> found;
   bool nearEnd = false, nearCrossing = false;  // 5.1, in the enlarged box
@@ -69,6 +75,12 @@ struct GrooveScratch {
   std::vector<FacetInterval> visible, lit;
   std::vector<double> ratios;
   IntersectionScratch section5;
+  // Section 6 on a cross-section: each facet's material and whether it is
+  // ground, every light's lit intervals (light-major), the beam stack.
+  std::vector<int32_t> sectionMaterial;
+  std::vector<char> sectionGround;
+  std::vector<FacetInterval> litAll;
+  BeamWork beamWork;
 };
 
 // Adds one facet's ratios (r_view, and r_lit per light) times `weight` to

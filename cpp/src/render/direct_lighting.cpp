@@ -130,6 +130,31 @@ Rgb shadePlain(const PreviewSurface& m, const SurfaceInteraction& si, const Ligh
   return L;
 }
 
+namespace {
+
+template <class Light>
+void seen(const std::vector<Light>& lights, const LightQuery& q, const Vec3d& dir, double tHit,
+          Rgb& L) {
+  for (const Light& l : lights) {
+    const LiHit h = l.hitLi(q, dir);
+    if (h.distance < tHit || (std::isinf(h.distance) && std::isinf(tHit)))
+      L += h.radiance * l.specular;
+  }
+}
+
+}  // namespace
+
+Rgb lightsSeenAlong(const Scene& scene, const Vec3d& org, const Vec3d& dir, double tHit) {
+  const LightQuery q{org, dir};
+  Rgb L;
+  seen(scene.distantLights, q, dir, tHit, L);
+  seen(scene.sphereLights, q, dir, tHit, L);
+  seen(scene.rectLights, q, dir, tHit, L);
+  seen(scene.diskLights, q, dir, tHit, L);
+  seen(scene.domeLights, q, dir, tHit, L);
+  return L;
+}
+
 Rgb background(const Scene& scene, const Vec3d& dir) {
   Rgb L;
   for (const DomeLight& d : scene.domeLights)

@@ -35,4 +35,9 @@ Rgb shadePlain(const PreviewSurface& m, const SurfaceInteraction& si, const Ligh
 // What a ray that leaves the scene sees: the visible dome lights.
 Rgb background(const Scene& scene, const Vec3d& dir);
 
+// What a reflected ray from org along dir sees of the lights before it
+// meets a surface at distance tHit (infinite: it leaves the scene and sees
+// the dome lights too), scaled by each light's inputs:specular.
+Rgb lightsSeenAlong(const Scene& scene, const Vec3d& org, const Vec3d& dir, double tHit);
+
 }  // namespace furrow

@@ -11,13 +11,14 @@ namespace {
 // height w (UV units) is the world height w * s (docs/conventions.md).
 // Directions go to texture space by M^-1, normals back by M^-T.
 struct TextureFrame {
+  Vec3d col[3];      // M's columns
   double inv[3][3];  // M^-1
   bool valid = false;
 
-  explicit TextureFrame(const SurfaceInteraction& si) {
-    const Vec3d c0 = si.dpdu, c1 = si.dpdv, c2 = si.ns * si.uvToWorldScale();
-    const Vec3d r0 = cross(c1, c2), r1 = cross(c2, c0), r2 = cross(c0, c1);
-    const double det = dot(c0, r0);
+  explicit TextureFrame(const SurfaceInteraction& si)
+      : col{si.dpdu, si.dpdv, si.ns * si.uvToWorldScale()} {
+    const Vec3d r0 = cross(col[1], col[2]), r1 = cross(col[2], col[0]), r2 = cross(col[0], col[1]);
+    const double det = dot(col[0], r0);
     if (!(std::abs(det) > 1e-300)) return;
     const double k = 1.0 / det;
     const Vec3d rows[3] = {r0 * k, r1 * k, r2 * k};
@@ -27,6 +28,19 @@ struct TextureFrame {
       inv[i][2] = rows[i].z;
     }
     valid = true;
+  }
+  // Section 6: G = M^T M and G^-1 = M^-1 M^-T (facet_optics.h).
+  TextureMetric metric() const {
+    TextureMetric m;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) {
+        m.g[i][j] = dot(col[i], col[j]);
+        m.gInv[i][j] = inv[i][0] * inv[j][0] + inv[i][1] * inv[j][1] + inv[i][2] * inv[j][2];
+      }
+    return m;
+  }
+  Vec3d vectorToWorld(const Vec3d& d) const {
+    return normalize(col[0] * d.x + col[1] * d.y + col[2] * d.z);
   }
   Vec3d toTexture(const Vec3d& w) const {
     return normalize(Vec3d{inv[0][0] * w.x + inv[0][1] * w.y + inv[0][2] * w.z,
@@ -52,45 +66,59 @@ GrooveQuery viewQuery(const SurfaceInteraction& si, const TextureFrame& frame) {
 
 }  // namespace
 
-Rgb shadeGrooved(const Scene& scene, const GrooveSurface& surface, const EffectPlan& plan,
-                 const SurfaceInteraction& si, const LightSample* lights, int n,
-                 GrooveScratch& scratch, GrooveCounters& counters) {
+GroovedRadiance shadeGrooved(const Scene& scene, const GrooveSurface& surface,
+                             const GrooveSettings& settings, const EffectPlan& plan,
+                             const SurfaceInteraction& si, const LightSample* lights, int n,
+                             int bounces, GrooveScratch& scratch, GrooveCounters& counters) {
+  GroovedRadiance out;
   const TextureFrame frame(si);
-  const PreviewSurface& base = scene.material(surface.surfaceMaterial);
-  if (!frame.valid) return shadePlain(base, si, lights, n);
+  if (!frame.valid) return out;
   Vec3d L[kMaxKernelLights];
   const int nl = std::min(n, kMaxKernelLights);
   for (int k = 0; k < nl; ++k) L[k] = frame.toTexture(lights[k].wi);
+  const TextureMetric metric = frame.metric();
   GrooveQuery q = viewQuery(si, frame);
   q.L = L;
   q.lightCount = nl;
-  if (!evaluateFootprint(surface, scene.grooveSettings, plan, q, scratch, counters))
-    return shadePlain(base, si, lights, n);
+  q.metric = &metric;
+  q.bounces = bounces;
+  if (!evaluateFootprint(surface, settings, plan, q, scratch, counters)) return out;
+  out.plain = false;
 
-  Rgb radiance;
-  for (const FacetContribution& f : scratch.facets) {
-    const PreviewSurface& m = scene.material(f.material);
-    const Vec3d N = f.ground ? si.ns : frame.normalToWorld(f.normal);
-    radiance += m.emissiveColor * float(f.rView);
+  // Adds one facet seen from wo with normal N (world), covering `ratio` of
+  // the footprint and `lit[k]` of it lit by light k.
+  const auto facet = [&](Rgb& acc, const PreviewSurface& m, const Vec3d& N, const Vec3d& wo,
+                         double ratio, const double* lit) {
+    acc += m.emissiveColor * float(ratio);
     for (int k = 0; k < nl; ++k) {
-      const double r = scratch.rLit[size_t(f.litOffset + k)];
-      if (!(r > 0)) continue;
-      const BrdfTerms b = evalPreviewSurface(m, N, si.wo, lights[k].wi);
-      radiance += (b.diffuse * lights[k].diffuse + b.specular * lights[k].specular) *
-                  lights[k].irradiance * float(r);
+      if (!(lit[k] > 0)) continue;
+      const BrdfTerms b = evalPreviewSurface(m, N, wo, lights[k].wi);
+      acc += (b.diffuse * lights[k].diffuse + b.specular * lights[k].specular) *
+             lights[k].irradiance * float(lit[k]);
     }
+  };
+  for (const FacetContribution& f : scratch.facets)
+    facet(out.radiance, scene.material(f.material),
+          f.ground ? si.ns : frame.normalToWorld(f.normal), si.wo, f.rView,
+          &scratch.rLit[size_t(f.litOffset)]);
+  // Section 6.1: the facets the beams meet, lit by the same light samples.
+  for (const BeamHit& h : scratch.beams.hits) {
+    Rgb seen;
+    facet(seen, scene.material(h.material), h.ground ? si.ns : frame.normalToWorld(h.normal),
+          frame.vectorToWorld(h.wo), h.ratio, &scratch.beams.hitLit[size_t(h.litOffset)]);
+    out.radiance += seen * Rgb(h.throughput);
   }
-  return radiance;
+  for (BeamEscape& e : scratch.beams.escapes) e.dir = frame.vectorToWorld(e.dir);
+  return out;
 }
 
-GrooveAov grooveAov(const Scene& scene, const GrooveSurface& surface, const EffectPlan& plan,
-                    const SurfaceInteraction& si, GrooveScratch& scratch,
+GrooveAov grooveAov(const GrooveSurface& surface, const GrooveSettings& settings,
+                    const EffectPlan& plan, const SurfaceInteraction& si, GrooveScratch& scratch,
                     GrooveCounters& counters) {
   GrooveAov out;
   const TextureFrame frame(si);
   if (!frame.valid) return out;
-  if (!evaluateFootprint(surface, scene.grooveSettings, plan, viewQuery(si, frame), scratch,
-                         counters))
+  if (!evaluateFootprint(surface, settings, plan, viewQuery(si, frame), scratch, counters))
     return out;
   double best = 0;
   for (const FacetContribution& f : scratch.facets) {

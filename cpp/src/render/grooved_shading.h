@@ -8,11 +8,20 @@
 
 namespace furrow {
 
-// Returns the radiance of the footprint; `plain` tells whether no groove
-// affected it (then the base surface was shaded).
-Rgb shadeGrooved(const Scene& scene, const GrooveSurface& surface, const EffectPlan& plan,
-                 const SurfaceInteraction& si, const LightSample* lights, int n,
-                 GrooveScratch& scratch, GrooveCounters& counters);
+// The footprint's radiance from the direct lights (section 4.4, and 6.1 for
+// the facets that mirror facets show). `plain`: no groove affects the
+// footprint (nothing was shaded; the caller shades the base surface).
+// Section 6.2 is the caller's: scratch.beams.escapes lists the parts whose
+// chains leave the surface, their directions already in world space.
+// `bounces`: specular bounces before this footprint (of the budget).
+struct GroovedRadiance {
+  Rgb radiance;
+  bool plain = true;
+};
+GroovedRadiance shadeGrooved(const Scene& scene, const GrooveSurface& surface,
+                             const GrooveSettings& settings, const EffectPlan& plan,
+                             const SurfaceInteraction& si, const LightSample* lights, int n,
+                             int bounces, GrooveScratch& scratch, GrooveCounters& counters);
 
 // The groove AOVs of a footprint, seen from the viewer (no lights).
 struct GrooveAov {
@@ -20,8 +29,8 @@ struct GrooveAov {
   int facet = -1;       // profile facet index with the largest visible ratio
   int path = -1;        // the found groove whose nearest point is closest to the centre
 };
-GrooveAov grooveAov(const Scene& scene, const GrooveSurface& surface, const EffectPlan& plan,
-                    const SurfaceInteraction& si, GrooveScratch& scratch,
+GrooveAov grooveAov(const GrooveSurface& surface, const GrooveSettings& settings,
+                    const EffectPlan& plan, const SurfaceInteraction& si, GrooveScratch& scratch,
                     GrooveCounters& counters);
 
 }  // namespace furrow

@@ -16,6 +16,7 @@
 #include "grooves/effect_plan.h"
 #include "render/grooved_shading.h"
 #include "render/hit.h"
+#include "render/integrator.h"
 #include "render/light_reach.h"
 #include "render/material_eval.h"
 #include "render/progress.h"
@@ -48,6 +49,7 @@ struct TileContext {
   const Accel& accel;
   RTCScene rtc;
   const RenderSettings& settings;
+  const Integrator& integrator;
   PixelSampler sampler;       // the full spp
   PixelSampler firstPass;     // adaptive: the first, coarse pass
   PixelSampler edgeSampler;   // coverage edges at spp 1
@@ -60,12 +62,7 @@ constexpr int kMiss = -1;
 
 // Per-thread working memory: grown by the first footprints, then reused by
 // every sample of every tile the thread renders (no allocation per sample).
-struct TileScratch {
-  std::vector<LightSample> lights;
-  GrooveScratch grooves;
-  RenderCounters counters;
-  GrooveCounters grooveCounters;
-};
+using TileScratch = IntegratorScratch;
 
 // What the coverage-edge pass compares between neighbours: the mesh and the
 // instance placing it (instances of one prototype are different surfaces).
@@ -78,9 +75,10 @@ int geometryKey(const RTCHit& hit) {
 // `lens`, with a footprint of half-axes h pixels; false (geom = kMiss) for
 // the background. `ray` is the camera ray either way.
 bool primaryHit(const TileContext& tc, double sx, double sy, const Vec2d& h, const Vec2d& lens,
-                RenderCounters& c, SurfaceInteraction& si, int& geom, Ray& ray) {
+                RenderCounters& c, SurfaceInteraction& si, int& geom, RayDifferential& rd) {
   const Scene& scene = tc.scene;
   const double W = tc.settings.width, H = tc.settings.height;
+  Ray& ray = rd.ray;
   ray = scene.camera.generate(sx / W, sy / H, lens);
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
@@ -94,8 +92,9 @@ bool primaryHit(const TileContext& tc, double sx, double sy, const Vec2d& h, con
   si = makeInteraction(scene, tc.accel, rh, ray.dir);
   geom = geometryKey(rh.hit);
   ++c.hits;
-  computeDifferentials(si, scene.camera.generate((sx + h.x) / W, sy / H, lens),
-                       scene.camera.generate(sx / W, (sy + h.y) / H, lens));
+  rd.rx = scene.camera.generate((sx + h.x) / W, sy / H, lens);
+  rd.ry = scene.camera.generate(sx / W, (sy + h.y) / H, lens);
+  computeDifferentials(si, rd.rx, rd.ry);
   return true;
 }
 
@@ -109,19 +108,10 @@ Rgb traceSample(const TileContext& tc, const PixelSampler& sampler, double sx, d
   const Vec2d lens = scene.camera.lensRadius > 0 ? Vec2d{lightRng.uniform(), lightRng.uniform()}
                                                  : Vec2d{0.5, 0.5};
   SurfaceInteraction si;
-  Ray ray;
+  RayDifferential ray;
   if (!primaryHit(tc, sx, sy, sampler.footprintHalfAxes(), lens, c, si, geom, ray))
-    return background(scene, ray.dir);
-  const Mesh& mesh = scene.meshes[size_t(si.mesh)];
-  if (mesh.grooveSurface >= 0 && si.hasUV) {
-    const int n = sampleLights(scene, tc.rtc, si, lightRng, ts.lights.data(), c.shadowRays);
-    return shadeGrooved(scene, scene.grooveSurfaces[size_t(mesh.grooveSurface)], tc.plan, si,
-                        ts.lights.data(), n, ts.grooves, ts.grooveCounters);
-  }
-  // Textures first: a normal map bends the shading normal the lights see.
-  const PreviewSurface m = evaluateMaterial(scene, mesh.materialOf(size_t(si.triangle)), si);
-  const int n = sampleLightsMis(scene, tc.rtc, si, m, lightRng, ts.lights.data(), c.shadowRays);
-  return shadePlain(m, si, ts.lights.data(), n);
+    return background(scene, ray.ray.dir);
+  return tc.integrator.shade(si, ray, 0, lightRng, ts);
 }
 
 // Polled per pixel row: a row of a tile is well under a millisecond of work.
@@ -226,7 +216,7 @@ void renderAovTile(const TileContext& tc, int x0, int x1, int y0, int y1, AovBuf
     for (int x = x0; x < x1; ++x) {
       SurfaceInteraction si;
       int geom = kMiss;
-      Ray ray;
+      RayDifferential ray;
       if (!primaryHit(tc, x + 0.5, y + 0.5, {0.5, 0.5}, {0.5, 0.5}, ts.counters, si, geom, ray))
         continue;
       const size_t i = tc.region.index(x, y);
@@ -239,8 +229,9 @@ void renderAovTile(const TileContext& tc, int x0, int x1, int y0, int y1, AovBuf
       a.primId[i] = float(si.mesh);
       const Mesh& mesh = scene.meshes[size_t(si.mesh)];
       if (mesh.grooveSurface < 0 || !si.hasUV) continue;
-      const GrooveAov g = grooveAov(scene, scene.grooveSurfaces[size_t(mesh.grooveSurface)],
-                                    tc.plan, si, ts.grooves, ts.grooveCounters);
+      const GrooveAov g = grooveAov(scene.grooveSurfaces[size_t(mesh.grooveSurface)],
+                                    tc.integrator.grooveSettings(), tc.plan, si,
+                                    ts.grooves.front(), ts.grooveCounters);
       a.grooveCoverage[i] = float(g.coverage);
       a.grooveFacet[i] = float(g.facet);
       a.grooveId[i] = float(g.path);
@@ -278,7 +269,7 @@ void apronCentres(const TileContext& tc, std::vector<int>& centres, TileScratch&
       if (tc.region.contains(x, y)) continue;
       SurfaceInteraction si;
       int geom = kMiss;
-      Ray ray;
+      RayDifferential ray;
       primaryHit(tc, x + 0.5, y + 0.5, {0.5, 0.5}, {0.5, 0.5}, ts.counters, si, geom, ray);
       centres[a.index(x, y)] = geom;
     }
@@ -303,21 +294,24 @@ RenderResult render(const Scene& scene, const RenderSettings& settings) {
   const auto t0 = std::chrono::steady_clock::now();
   Accel accel(scene);
   const size_t lightCount = scene.lightCount();
-  TileContext tc{scene, accel, accel.handle(), settings, PixelSampler(settings.spp, settings.jitter),
+  GrooveSettings grooveSettings = scene.grooveSettings;
+  grooveSettings.optics = materialOptics(scene);
+  EffectPlan plan = planEffects(scene.grooveSurfaces, lightCount, scene.grooveSettings,
+                                lightsReachingGroovedSurfaces(scene));
+  planIndirect(plan, scene, grooveSettings);
+  const Integrator integrator(scene, accel, plan, grooveSettings);
+  TileContext tc{scene, accel, accel.handle(), settings, integrator,
+                 PixelSampler(settings.spp, settings.jitter),
                  PixelSampler(std::min(settings.spp, 4), settings.jitter),
                  PixelSampler(std::max(1, settings.edgeSpp), settings.jitter),
-                 planEffects(scene.grooveSurfaces, lightCount, scene.grooveSettings,
-                             lightsReachingGroovedSurfaces(scene)),
+                 plan,
                  region,
                  apron};
   const bool edges = settings.spp == 1 && !settings.adaptive && tc.edgeSampler.count() > 1;
   const long tiles = tileCount(region);
   Progress progress(settings.progress, settings.alfProgress, edges ? 2 * tiles : tiles);
-  tbb::enumerable_thread_specific<TileScratch> scratch([lightCount] {
-    TileScratch ts;
-    ts.lights.resize(2 * lightCount + 1);  // a light and a BSDF sample per light
-    return ts;
-  });
+  tbb::enumerable_thread_specific<TileScratch> scratch(
+      [&] { return TileScratch(lightCount, grooveSettings.maxDepth); });
   std::vector<int> centres(edges ? apron.count() : 0, kMiss);
   forEachTile(region, settings, scratch, [&](int x0, int x1, int y0, int y1, TileScratch& ts) {
     renderTile(tc, x0, x1, y0, y1, out.rgba.data(), centres, ts);
@@ -351,6 +345,7 @@ RenderResult render(const Scene& scene, const RenderSettings& settings) {
     out.counters.primaryRays += ts.counters.primaryRays;
     out.counters.hits += ts.counters.hits;
     out.counters.shadowRays += ts.counters.shadowRays;
+    out.counters.sceneRays += ts.counters.sceneRays;
     out.counters.refinedPixels += ts.counters.refinedPixels;
     out.counters.edgePixels += ts.counters.edgePixels;
     out.grooveCounters.add(ts.grooveCounters);

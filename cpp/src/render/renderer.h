@@ -61,6 +61,7 @@ struct RenderCounters {
   uint64_t primaryRays = 0;
   uint64_t hits = 0;
   uint64_t shadowRays = 0;
+  uint64_t sceneRays = 0;      // section 6.2 and mirror reflections: secondary rays traced
   uint64_t refinedPixels = 0;  // adaptive: pixels re-sampled at full spp
   uint64_t edgePixels = 0;     // coverage edges re-sampled with edgeSpp
 };

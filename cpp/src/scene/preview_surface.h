@@ -48,9 +48,37 @@ inline double schlickSmithG(double roughness, double NdotL, double NdotE) {
   return (NdotE / (NdotE * (1.0 - k) + k)) * (NdotL / (NdotL * (1.0 - k) + k));
 }
 
+// The specular colours at normal (F0) and grazing (F90) incidence, by the
+// spec's two workflows: specularColor and white in the specular workflow;
+// in the metallic workflow a dielectric's ((1 - ior) / (1 + ior))^2 blended
+// towards diffuseColor by metallic (Storm's previewSurface.glslfx).
+struct SpecularColors {
+  Vec3d f0, f90;
+};
+inline SpecularColors specularColors(const PreviewSurface& m) {
+  if (m.useSpecularWorkflow) return {Vec3d(m.specularColor), Vec3d{1, 1, 1}};
+  const double R = (1.0 - m.ior) / (1.0 + m.ior);
+  const Vec3d specColor = lerp(double(m.metallic), Vec3d{1, 1, 1}, Vec3d(m.diffuseColor));
+  return {lerp(double(m.metallic), specColor * (R * R), specColor), specColor};
+}
+
+// roughness 0 is an ideal mirror (paper section 6.1, docs/conventions.md):
+// its specular lobe is a delta that no light sample can find, so lights
+// reach it only along the reflected rays the integrator traces.
+inline bool isMirror(const PreviewSurface& m) { return !(m.roughness > 0.0f); }
+
+// Storm's Fresnel mix(F0, F90, (1 - E.H)^5) for the mirror direction (H =
+// N, so E.H = cos of the angle of incidence).
+inline Vec3d mirrorReflectance(const PreviewSurface& m, double cosTheta) {
+  const SpecularColors c = specularColors(m);
+  return lerp(schlickFresnel(cosTheta), c.f0, c.f90);
+}
+
 // N, E (towards the eye), L (towards the light): unit vectors in any common
 // frame. Returns zero for light or eye below the facet. Evaluated in double:
 // near-mirror roughness makes D huge, and float would turn 0 * inf into NaN.
+// A mirror (isMirror) keeps its diffuse term; its specular term is the
+// reflected ray's.
 inline BrdfTerms evalPreviewSurface(const PreviewSurface& m, const Vec3d& N, const Vec3d& E,
                                     const Vec3d& L) {
   const double NdotL = dot(N, L), NdotE = dot(N, E);
@@ -62,21 +90,15 @@ inline BrdfTerms evalPreviewSurface(const PreviewSurface& m, const Vec3d& N, con
   const double roughness = std::max(0.001, double(m.roughness));
   const double fresnel = schlickFresnel(EdotH);
 
-  const Vec3d diffuseColor(m.diffuseColor);
-  Vec3d d = diffuseColor * (1.0 / kPi);
-  Vec3d F0(m.specularColor), F90{1, 1, 1};
-  if (!m.useSpecularWorkflow) {
-    const double R = (1.0 - m.ior) / (1.0 + m.ior);
-    const Vec3d specColor = lerp(double(m.metallic), Vec3d{1, 1, 1}, diffuseColor);
-    F0 = lerp(double(m.metallic), specColor * (R * R), specColor);
-    F90 = specColor;
-    d *= 1.0 - m.metallic;
-  }
-  const Vec3d F = lerp(fresnel, F0, F90);
+  Vec3d d = Vec3d(m.diffuseColor) * (1.0 / kPi);
+  if (!m.useSpecularWorkflow) d *= 1.0 - m.metallic;
+  const SpecularColors c = specularColors(m);
+  const Vec3d F = lerp(fresnel, c.f0, c.f90);
+  d = d * (Vec3d{1, 1, 1} - F);
+  if (isMirror(m)) return {Rgb(d * NdotL), Rgb()};
   const double DG = ggxDistribution(roughness, NdotH * NdotH, dot(NxH, NxH)) *
                     schlickSmithG(roughness, NdotL, NdotE);
   const Vec3d s = F * (DG / (4.0 * NdotE * NdotL));
-  d = d * (Vec3d{1, 1, 1} - F);
   return {Rgb(d * NdotL), Rgb(s * NdotL)};
 }
 

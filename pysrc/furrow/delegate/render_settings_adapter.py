@@ -22,6 +22,7 @@ class GrooveSettingsData:
     max_oversampling: int = 4
     chordal_tolerance: float = 1e-3
     footprint_filter: str = "parallelogram"
+    max_depth: int = 8
 
     def with_overrides(self, overrides: dict) -> "GrooveSettingsData":
         """overrides: effect name -> True (simulate where needed) / False (off)."""
@@ -54,6 +55,7 @@ def _groove_settings(prim) -> GrooveSettingsData:
     data.max_oversampling = int(get("groove:maxOversampling", 4))
     data.chordal_tolerance = float(get("groove:chordalTolerance", 1e-3))
     data.footprint_filter = str(get("groove:footprintFilter", "parallelogram"))
+    data.max_depth = int(get("groove:maxDepth", 8))
     return data
 
 

@@ -235,7 +235,8 @@ class SceneDelegate:
         _core.set_groove_settings(core, disabled=sorted(gs.disabled),
                                   oversampling_tolerance=gs.oversampling_tolerance,
                                   max_oversampling=gs.max_oversampling,
-                                  footprint_filter=gs.footprint_filter)
+                                  footprint_filter=gs.footprint_filter,
+                                  max_depth=gs.max_depth)
         self.chordal_tolerance = gs.chordal_tolerance
         cam, cam_path, res = self.frame_camera(camera_path, resolution)
         source = "--res" if resolution else "the render settings' resolution"

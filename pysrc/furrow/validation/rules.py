@@ -283,6 +283,16 @@ def lower_bound(name: str, bound: float,
     return check
 
 
+def int_range(name: str, lo: int, hi: int) -> Callable[[Usd.Prim], list[Finding]]:
+    """A check that integer attribute `name` lies in [lo, hi]."""
+    def check(prim: Usd.Prim) -> list[Finding]:
+        value = prim.GetAttribute(name).Get()
+        if value is None or lo <= value <= hi:
+            return []
+        return [Finding(name, f"is {show(value)}; it must be in [{lo}, {hi}]")]
+    return check
+
+
 def at_stage_times(check, attrs=()) -> Callable[[Usd.Prim], list[Finding]]:
     """A scene check (scene_checks.py) at the default time and every authored
     time sample of `attrs` and of the prim's xformOps."""
@@ -371,6 +381,10 @@ RULES = (
          "groove:maxOversampling is >= 1.",
          "set groove:maxOversampling >= 1 (default 4)",
          lower_bound("groove:maxOversampling", 1, strict=False)),
+    Rule("MaxDepth", RENDER, "OutOfRange",
+         "groove:maxDepth is in [0, 64].",
+         "set groove:maxDepth in [0, 64] (default 8)",
+         int_range("groove:maxDepth", 0, 64)),
     Rule("ChordalTolerance", RENDER, "OutOfRange",
          "groove:chordalTolerance is finite and >= 1e-7 (paths are stored as float).",
          "set groove:chordalTolerance >= 1e-7 (default 0.001)",

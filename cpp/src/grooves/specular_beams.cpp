@@ -1,0 +1,228 @@
+// Paper section 6.1 on a unified cross-section (specular_beams.h).
+//
+// The paper re-runs the whole algorithm for each reflected footprint with
+// E = -Er, inverting the masking order when Er comes from under the surface
+// and keeping only the facets on the visible side of the same groove. On a
+// cross-section the same question has an exact answer that needs neither
+// rule: every ray of a beam is parallel, so along the coordinate across the
+// beam (perp) the first facet a ray meets after leaving its source changes
+// only where a projected facet end falls. Between two such breakpoints one
+// facet is hit (or none: the sub-beam leaves the surface, 6.2), and because
+// the rays are parallel the source part maps affinely onto the hit part. So
+// a beam is split into sub-beams at the breakpoints and each one recurses
+// with depth - 1, carrying the affine map back to the primary footprint,
+// which weighs it exactly as facetRatios weighs the direct ratios. Rays
+// from below the surface (transmission) follow the same rule.
+#include "grooves/specular_beams.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace furrow {
+namespace {
+
+// Sub-beams smaller than this share of the footprint are dropped (counted):
+// each carries at most this much energy, and a V groove at grazing light
+// would otherwise split without bound.
+constexpr double kMinBeamMeasure = 1e-9;
+// A footprint follows at most this many beams (counted beyond): the
+// branching of deep chains over many facets is exponential in depth.
+constexpr size_t kMaxBeamsPerFootprint = 1 << 14;
+
+struct Frame {  // the coordinates across and along a beam in the (b, w) plane
+  Vec2d n;
+  double perp(const Vec2d& p) const { return n.x * p.y - n.y * p.x; }
+  double along(const Vec2d& p) const { return n.x * p.x + n.y * p.y; }
+};
+
+Vec2d pointOn(const UnifiedSection& sec, int facet, double u) {
+  const Vec2d a = sec.points[size_t(facet)], b = sec.points[size_t(facet) + 1];
+  return a + (b - a) * u;
+}
+
+// The pieces of a beam (facet i, parameters [u0, u1], 2-D direction n) by
+// the first thing each ray meets: facet j, -2 for the flat ground beyond
+// the section, -1 for nothing (the ray leaves the surface).
+void splitBeam(const UnifiedSection& sec, const Frame& f, int i, double p0, double p1,
+               double u0, double u1, BeamWork& w) {
+  const int nf = sec.facetCount();
+  const double lo = std::min(p0, p1), hi = std::max(p0, p1);
+  w.breaks.clear();
+  w.breaks.push_back(lo);
+  w.breaks.push_back(hi);
+  for (int k = 0; k <= nf; ++k)
+    if (w.perp[size_t(k)] > lo && w.perp[size_t(k)] < hi) w.breaks.push_back(w.perp[size_t(k)]);
+  std::sort(w.breaks.begin(), w.breaks.end());
+  const Vec2d first = sec.points.front(), last = sec.points.back();
+  const double span = std::max(last.x - first.x, 1e-300);
+  w.pieces.clear();
+  for (size_t k = 0; k + 1 < w.breaks.size(); ++k) {
+    const double xa = w.breaks[k], xb = w.breaks[k + 1];
+    if (!(xb > xa)) continue;
+    const double xm = 0.5 * (xa + xb);
+    const Vec2d src = pointOn(sec, i, u0 + (xm - p0) / (p1 - p0) * (u1 - u0));
+    const double a0 = f.along(src);
+    // A hit must lie ahead by more than rounding: the source's neighbours
+    // share its end points.
+    const double eps = 1e-9 * (span + std::abs(a0));
+    double best = INFINITY;
+    int hit = -1;
+    for (int j = 0; j < nf; ++j) {
+      if (j == i) continue;
+      const double pa = w.perp[size_t(j)], pb = w.perp[size_t(j) + 1];
+      if (!(std::min(pa, pb) < xm && xm < std::max(pa, pb))) continue;
+      const double a = f.along(pointOn(sec, j, (xm - pa) / (pb - pa)));
+      if (a > a0 + eps && a < best) {
+        best = a;
+        hit = j;
+      }
+    }
+    // The base surface goes on as flat ground (w = 0) past the section.
+    if (f.n.y != 0.0) {
+      const double s = -src.y / f.n.y;
+      const double b = src.x + s * f.n.x;
+      if (s > eps && (b < first.x || b > last.x) && a0 + s < best) hit = -2;
+    }
+    if (!w.pieces.empty() && w.pieces.back().facet == hit && w.pieces.back().x1 == xa)
+      w.pieces.back().x1 = xb;
+    else
+      w.pieces.push_back({xa, xb, hit});
+  }
+}
+
+// The lit measure of the hit part [va, vb] of facet j (parameter v, primary
+// position X = ka v + kb) under each light; appended to out.hitLit.
+void litMeasures(const SectionOptics& so, int j, double va, double vb, double ka, double kb,
+                 BeamOutputs& out) {
+  const int nf = so.section->facetCount();
+  const double lo = std::min(va, vb), hi = std::max(va, vb);
+  for (int k = 0; k < so.lightCount; ++k) {
+    double m = 0;
+    if (so.L[k].z > 0) {
+      const FacetInterval& l = so.lit[size_t(k) * size_t(nf) + size_t(j)];
+      const double c0 = std::max(lo, l.u0), c1 = std::min(hi, l.u1);
+      if (c1 > c0) m = footprintMeasure(so, ka * c0 + kb, ka * c1 + kb);
+    }
+    out.hitLit.push_back(m);
+  }
+}
+
+}  // namespace
+
+double footprintMeasure(const SectionOptics& so, double x0, double x1) {
+  const double lo = std::max(std::min(x0, x1), so.s0), hi = std::min(std::max(x0, x1), so.s1);
+  if (!(hi > lo)) return 0.0;
+  return so.weight ? std::max(0.0, so.weight->cdf(hi) - so.weight->cdf(lo))
+                   : (hi - lo) / (so.s1 - so.s0);
+}
+
+void reflectFromFacet(const SectionOptics& so, const GrooveSettings& settings,
+                      const TextureMetric& metric, int budget, int facet, double u0, double u1,
+                      double alpha,
+                      double beta, const Vec3d& E, double weight, bool groundRoot,
+                      BeamOutputs& out, BeamWork& w, GrooveCounters& counters) {
+  const UnifiedSection& sec = *so.section;
+  const FacetOptics* first = settings.opticsOf(so.material[facet]);
+  if (!first || !first->mirror) return;
+  if (budget < 1) {
+    ++counters.depthExhausted;
+    return;
+  }
+  double cosTheta;
+  const Vec3d D = metric.reflect(-E, sectionNormal(sec, facet, so.B0), cosTheta);
+  if (!(cosTheta > 0)) return;
+  w.stack.clear();
+  w.stack.push_back({facet, u0, u1, alpha, beta, D, first->reflectance(cosTheta) * weight, 1,
+                     groundRoot});
+  w.perp.resize(sec.points.size());
+  size_t followed = 0;
+  while (!w.stack.empty()) {
+    const BeamWork::Beam b = w.stack.back();
+    w.stack.pop_back();
+    if (++followed > kMaxBeamsPerFootprint) {
+      ++counters.beamsTruncated;
+      continue;
+    }
+    ++counters.beams;
+    counters.depthReached = std::max(counters.depthReached, uint64_t(b.depth));
+    const Vec2d d2{so.B0.x * b.dir.x + so.B0.y * b.dir.y, b.dir.z};
+    const double len = std::hypot(d2.x, d2.y);
+    const auto escape = [&](double m) {
+      out.escapes.push_back({b.dir, b.throughput * m, b.depth, b.groundRoot});
+      ++counters.beamEscapes;
+    };
+    if (!(len > 1e-300)) {  // along the grooves: nothing in the section is ahead
+      escape(footprintMeasure(so, b.alpha * b.u0 + b.beta, b.alpha * b.u1 + b.beta));
+      continue;
+    }
+    const Frame f{{d2.x / len, d2.y / len}};
+    for (size_t k = 0; k < sec.points.size(); ++k) w.perp[k] = f.perp(sec.points[k]);
+    const double p0 = f.perp(pointOn(sec, b.facet, b.u0)),
+                 p1 = f.perp(pointOn(sec, b.facet, b.u1));
+    if (!(std::abs(p1 - p0) > 0)) continue;  // edge-on: no width
+    splitBeam(sec, f, b.facet, p0, p1, b.u0, b.u1, w);
+    const auto uAt = [&](double x) { return b.u0 + (x - p0) / (p1 - p0) * (b.u1 - b.u0); };
+    for (const BeamWork::Piece& pc : w.pieces) {
+      const double ua = uAt(pc.x0), ub = uAt(pc.x1);
+      const double m = footprintMeasure(so, b.alpha * ua + b.beta, b.alpha * ub + b.beta);
+      if (!(m > kMinBeamMeasure)) {
+        counters.beamsNegligible += m > 0;
+        continue;
+      }
+      if (pc.facet == -1) {
+        escape(m);
+        continue;
+      }
+      // The hit facet's parameter v over the piece, and its primary map.
+      int32_t material;
+      Vec3d N;
+      double va = 0, vb = 1;
+      if (pc.facet >= 0) {
+        const double pa = w.perp[size_t(pc.facet)], pb = w.perp[size_t(pc.facet) + 1];
+        va = (pc.x0 - pa) / (pb - pa);
+        vb = (pc.x1 - pa) / (pb - pa);
+        material = so.material[pc.facet];
+        N = sectionNormal(sec, pc.facet, so.B0);
+      } else {
+        ++counters.beamsBeyondSection;
+        material = so.groundMaterial;
+        N = {0, 0, 1};
+      }
+      const double ka = vb != va ? b.alpha * (ub - ua) / (vb - va) : 0.0;
+      const double kb = b.alpha * ua + b.beta - ka * va;
+      BeamHit h;
+      h.normal = N;
+      h.wo = -b.dir;
+      h.throughput = b.throughput;
+      h.ratio = m;
+      h.material = material;
+      h.litOffset = int32_t(out.hitLit.size());
+      h.depth = b.depth;
+      h.ground = pc.facet < 0 || so.ground[pc.facet];
+      h.groundRoot = b.groundRoot;
+      out.hits.push_back(h);
+      if (pc.facet >= 0)
+        litMeasures(so, pc.facet, va, vb, ka, kb, out);
+      else  // beyond the section nothing is known to shadow the ground
+        for (int k = 0; k < so.lightCount; ++k) out.hitLit.push_back(so.L[k].z > 0 ? m : 0.0);
+      const FacetOptics* o = settings.opticsOf(material);
+      if (!o || !o->mirror) continue;
+      if (b.depth >= budget) {
+        ++counters.depthExhausted;
+        continue;
+      }
+      double c;
+      const Vec3d D2 = metric.reflect(b.dir, N, c);
+      if (!(c > 0)) continue;
+      const Vec3d thr = b.throughput * o->reflectance(c);
+      if (pc.facet < 0) {  // off the section: what the ground reflects leaves
+        out.escapes.push_back({D2, thr * m, b.depth + 1, b.groundRoot});
+        ++counters.beamEscapes;
+        continue;
+      }
+      w.stack.push_back({pc.facet, va, vb, ka, kb, D2, thr, b.depth + 1, b.groundRoot});
+    }
+  }
+}
+
+}  // namespace furrow

@@ -1,0 +1,103 @@
+// Paper section 6.1 on a segment footprint (parallel grooves): the recursive
+// beam algorithm on a unified cross-section. A beam is the part of one facet
+// that an earlier step saw (the footprint's visible portion, or what an
+// earlier beam hit), travelling in one direction; every ray of it is
+// parallel, so in the (b, w) plane the beam splits exactly where projected
+// facet ends fall, into sub-beams that hit one facet each (or leave the
+// surface: section 6.2, a scene ray). Pure functions on the caller's
+// scratch, no allocation once it has grown.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "grooves/cross_section.h"
+#include "grooves/effects.h"
+#include "grooves/facet_optics.h"
+#include "grooves/section_kernel.h"
+
+namespace furrow {
+
+// A facet seen along a beam after `depth` specular bounces: shaded by the
+// caller with the direct lights (its r_lit) times the chain's throughput.
+struct BeamHit {
+  Vec3d normal;      // texture space (a covector, as the facets' normals)
+  Vec3d wo;          // towards the previous bounce, texture space
+  Vec3d throughput;  // product of the Fresnel reflectances along the chain
+  double ratio = 0;  // footprint measure of the beam's part on this facet (masking only)
+  int32_t material = -1;
+  int32_t litOffset = 0;  // into BeamOutputs::hitLit, lightCount entries
+  int32_t depth = 0;
+  bool ground = false;
+  bool groundRoot = false;  // the chain started on a ground facet (6.2 compositing)
+};
+
+// A part of the footprint whose chain leaves the grooved surface (6.2): the
+// caller traces a scene ray in `dir` and adds weight x its radiance.
+struct BeamEscape {
+  Vec3d dir;     // texture space, away from the surface
+  Vec3d weight;  // throughput x footprint measure
+  int32_t depth = 0;  // specular bounces already made
+  bool groundRoot = false;
+};
+
+struct BeamOutputs {
+  std::vector<BeamHit> hits;
+  std::vector<double> hitLit;
+  std::vector<BeamEscape> escapes;
+  void clear() {
+    hits.clear();
+    hitLit.clear();
+    escapes.clear();
+  }
+};
+
+// One section's facets as the beams see them.
+struct SectionOptics {
+  const UnifiedSection* section = nullptr;
+  Vec2d B0;                         // the section plane's binormal (UV)
+  const int32_t* material = nullptr;  // core material per facet
+  const char* ground = nullptr;       // per facet: a ground facet
+  const FacetInterval* lit = nullptr; // lit[k * facets + j]: facet j under light k
+  const Vec3d* L = nullptr;           // towards each light, texture space
+  int lightCount = 0;
+  int32_t groundMaterial = -1;
+  // The footprint's measure on the primary base line: S = [s0, s1] and the
+  // box filter's trapezoid (facetRatios' weighting), or null: uniform.
+  double s0 = 0, s1 = 0;
+  const FootprintWeight* weight = nullptr;
+};
+
+struct BeamWork {
+  struct Beam {
+    int32_t facet;
+    double u0, u1;        // the part of the facet, facet parameter
+    double alpha, beta;   // primary base-line x = alpha u + beta
+    Vec3d dir;            // travelling direction, texture space
+    Vec3d throughput;
+    int32_t depth;
+    bool groundRoot;
+  };
+  std::vector<Beam> stack;
+  std::vector<double> perp;    // per section point: its coordinate across the beam
+  std::vector<double> breaks;
+  struct Piece {
+    double x0, x1;
+    int32_t facet;  // -1: leaves the surface, -2: flat ground beyond the section
+  };
+  std::vector<Piece> pieces;
+};
+
+// Starts the beam reflected by facet `facet` over its part [u0, u1] seen
+// from E (towards the viewer), whose primary base-line position is
+// x = alpha u + beta, scaled by `weight`; follows it and every sub-beam up
+// to `budget` bounces, appending hits and escapes to `out`.
+void reflectFromFacet(const SectionOptics& so, const GrooveSettings& settings,
+                      const TextureMetric& metric, int budget, int facet, double u0, double u1, double alpha,
+                      double beta, const Vec3d& E, double weight, bool groundRoot,
+                      BeamOutputs& out, BeamWork& work, GrooveCounters& counters);
+
+// The measure of the primary base-line range [x0, x1] (either order):
+// its part inside S, weighed as facetRatios weighs it.
+double footprintMeasure(const SectionOptics& so, double x0, double x1);
+
+}  // namespace furrow
