@@ -60,6 +60,7 @@ py::dict countersDict(const RenderResult& r) {
   c["beams_negligible"] = g.beamsNegligible;
   c["beams_truncated"] = g.beamsTruncated;
   c["beams_approximated"] = g.beamsApproximated;
+  c["sections_widened"] = g.sectionsWidened;
   c["depth_exhausted"] = g.depthExhausted;
   c["depth_reached"] = g.depthReached;
   return c;

@@ -126,6 +126,97 @@ void reflectVisibleFacets(const SectionOptics& so, const GrooveSettings& setting
   }
 }
 
+// 6.1 on the section in s.section, whose view-visible intervals are in
+// s.visible: every light's lit intervals, then the beams.
+void traceSectionBeams(const GrooveSurface& surf, const GrooveSettings& settings,
+                       const EffectPlan& plan, const GrooveQuery& q, const Vec2d& B0,
+                       double tView, double s0, double s1, const FootprintWeight* filterWeight,
+                       double weight, GrooveScratch& s, GrooveCounters& counters) {
+  const UnifiedSection& sec = s.section;
+  const size_t nf = size_t(sec.facetCount());
+  s.litAll.resize(nf * size_t(q.lightCount));
+  for (int k = 0; k < q.lightCount; ++k) {
+    FacetInterval* litK = s.litAll.data() + nf * size_t(k);
+    if (!(q.L[k].z > 0)) {
+      std::fill(litK, litK + nf, FacetInterval{0.0, 0.0});
+      continue;
+    }
+    occlusionIntervals(sec, projectionSlope(B0, q.L[k]), plan.enabled(Effect::Shadowing), s.lit);
+    std::copy(s.lit.begin(), s.lit.end(), litK);
+  }
+  SectionOptics so;
+  so.section = &sec;
+  so.B0 = B0;
+  so.material = s.sectionMaterial.data();
+  so.ground = s.sectionGround.data();
+  so.lit = s.litAll.data();
+  so.L = q.L;
+  so.lightCount = q.lightCount;
+  so.groundMaterial = surf.surfaceMaterial;
+  so.s0 = s0;
+  so.s1 = s1;
+  so.weight = filterWeight;
+  so.top = surf.h;
+  s.beamWork.reachNeeded = 0;
+  reflectVisibleFacets(so, settings, q, tView, weight, s, counters);
+}
+
+// Section 6.1 for one group after its direct ratios. The footprint's own
+// section holds every facet a beam can meet when nothing protrudes (a ray
+// leaving a groove upwards is free, one going down stays in its groove);
+// when some ray left it below a peak, the grooves parallel to the group
+// out to where it went are placed on a wider section and the beams traced
+// again there (counted; on a repeating pattern at most half a tile away,
+// where the grid lists each path once).
+void groupBeams(const GrooveSurface& surf, const GrooveSettings& settings,
+                const EffectPlan& plan, const GrooveQuery& q, const Vec2d& T0, const Vec2d& B0,
+                double tView, double s0, double s1, const FootprintWeight* filterWeight,
+                double weight, GrooveScratch& s, GrooveCounters& counters) {
+  if (!sectionMaterials(surf, settings, s)) return;
+  BeamOutputs& out = s.beams;
+  const size_t hits = out.hits.size(), lit = out.hitLit.size(), escapes = out.escapes.size();
+  traceSectionBeams(surf, settings, plan, q, B0, tView, s0, s1, filterWeight, weight, s,
+                    counters);
+  const double needed = s.beamWork.reachNeeded;
+  if (!(needed > 0) || !(surf.h > 0)) return;
+  out.hits.resize(hits);
+  out.hitLit.resize(lit);
+  out.escapes.resize(escapes);
+  ++counters.sectionsWidened;
+  const Vec2d cells = surf.grid.cellSize();
+  const double extent = std::hypot(cells.x * surf.grid.resU(), cells.y * surf.grid.resV());
+  const double R = std::min(needed + surf.w, surf.repeat ? 0.45 : extent + surf.w);
+  GrooveQuery wide = q;
+  wide.A1 = B0 * R;
+  wide.A2 = T0 * (std::abs(dot(q.A1, T0)) + std::abs(dot(q.A2, T0)));
+  wide.E = {0, 0, 1};
+  wide.lightCount = 0;
+  // The footprint's own grooves are still the caller's (s.found).
+  std::swap(s.found, s.wideFound);
+  const bool nearEnd = s.nearEnd, nearCrossing = s.nearCrossing;
+  GrooveCounters findCounters;
+  findGrooves(surf, plan, wide, s, findCounters);
+  s.group.clear();
+  for (size_t j = 0; j < s.found.size(); ++j)
+    if (std::abs(cross(s.found[j].at.T, T0)) <= kParallelSin) s.group.push_back(int32_t(j));
+  if (!s.group.empty()) {
+    placeGroup(surf, q, T0, B0, -R, R, s);
+    double bMin = s0, bMax = s1;
+    for (const PlacedProfile& pp : s.placed) {
+      bMin = std::min(bMin, pp.points[0].x);
+      bMax = std::max(bMax, pp.points[pp.count - 1].x);
+    }
+    unifySection(s.placed.data(), int(s.placed.size()), bMin, bMax, s.section);
+    sectionMaterials(surf, settings, s);
+    occlusionIntervals(s.section, tView, plan.enabled(Effect::Masking), s.visible);
+    traceSectionBeams(surf, settings, plan, q, B0, tView, s0, s1, filterWeight, weight, s,
+                      counters);
+  }
+  std::swap(s.found, s.wideFound);
+  s.nearEnd = nearEnd;
+  s.nearCrossing = nearCrossing;
+}
+
 // Steps 2a-2c for one group of parallel grooves; appends contributions
 // scaled by `weight`. Returns the group's groove coverage (sum of r_view
 // over non-ground facets, unweighted).
@@ -159,18 +250,14 @@ double evaluateGroup(const GrooveSurface& surf, const GrooveSettings& settings,
   const int nf = sec.facetCount();
   counters.facets += uint64_t(nf);
 
-  const bool beams = plan.enabled(Effect::Indirect) && sectionMaterials(surf, settings, s);
   counters.maskingSweeps += occlusionIntervals(sec, tView, plan.enabled(Effect::Masking), s.visible);
   s.ratios.resize(size_t(nf) * size_t(1 + q.lightCount));
   double* rView = s.ratios.data();
   facetRatios(sec, tView, s.visible.data(), nullptr, s0, s1, rView, filterWeight);
-  if (beams) s.litAll.resize(size_t(nf) * size_t(q.lightCount));
   for (int k = 0; k < q.lightCount; ++k) {
     double* rk = rView + size_t(nf) * size_t(k + 1);
-    FacetInterval* litK = beams ? s.litAll.data() + size_t(nf) * size_t(k) : nullptr;
     if (!(q.L[k].z > 0)) {  // light below the surface: nothing to compute
       std::fill(rk, rk + nf, 0.0);
-      if (litK) std::fill(litK, litK + nf, FacetInterval{0.0, 0.0});
       ++counters.lightsBelow;
       continue;
     }
@@ -181,22 +268,6 @@ double evaluateGroup(const GrooveSurface& surf, const GrooveSettings& settings,
     } else {
       std::copy(rView, rView + nf, rk);
     }
-    if (litK) std::copy(s.lit.begin(), s.lit.end(), litK);
-  }
-  if (beams) {
-    SectionOptics so;
-    so.section = &sec;
-    so.B0 = B0;
-    so.material = s.sectionMaterial.data();
-    so.ground = s.sectionGround.data();
-    so.lit = s.litAll.data();
-    so.L = q.L;
-    so.lightCount = q.lightCount;
-    so.groundMaterial = surf.surfaceMaterial;
-    so.s0 = s0;
-    so.s1 = s1;
-    so.weight = filterWeight;
-    reflectVisibleFacets(so, settings, q, tView, weight, s, counters);
   }
 
   double coverage = 0;
@@ -223,6 +294,8 @@ double evaluateGroup(const GrooveSurface& surf, const GrooveSettings& settings,
     accumulateFacet(s, firstOfGroup, key, normal, material, rView[i], rView + nf + i,
                     q.lightCount, weight, size_t(nf));
   }
+  if (plan.enabled(Effect::Indirect))
+    groupBeams(surf, settings, plan, q, T0, B0, tView, s0, s1, filterWeight, weight, s, counters);
   return coverage;
 }
 

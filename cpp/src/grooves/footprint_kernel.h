@@ -81,6 +81,7 @@ struct GrooveScratch {
   std::vector<char> sectionGround;
   std::vector<FacetInterval> litAll;
   BeamWork beamWork;
+  std::vector<FoundGroove> wideFound;  // the grooves of a widened section
 };
 
 // Adds one facet's ratios (r_view, and r_lit per light) times `weight` to

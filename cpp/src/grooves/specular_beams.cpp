@@ -43,8 +43,8 @@ Vec2d pointOn(const UnifiedSection& sec, int facet, double u) {
 // The pieces of a beam (facet i, parameters [u0, u1], 2-D direction n) by
 // the first thing each ray meets: facet j, -2 for the flat ground beyond
 // the section, -1 for nothing (the ray leaves the surface).
-void splitBeam(const UnifiedSection& sec, const Frame& f, int i, double p0, double p1,
-               double u0, double u1, BeamWork& w) {
+void splitBeam(const UnifiedSection& sec, double top, const Frame& f, int i, double p0,
+               double p1, double u0, double u1, BeamWork& w) {
   const int nf = sec.facetCount();
   const double lo = std::min(p0, p1), hi = std::max(p0, p1);
   w.breaks.clear();
@@ -81,7 +81,16 @@ void splitBeam(const UnifiedSection& sec, const Frame& f, int i, double p0, doub
     if (f.n.y != 0.0) {
       const double s = -src.y / f.n.y;
       const double b = src.x + s * f.n.x;
-      if (s > eps && (b < first.x || b > last.x) && a0 + s < best) hit = -2;
+      if (s > eps && (b < first.x || b > last.x) && a0 + s < best) {
+        hit = -2;
+        w.reachNeeded = std::max(w.reachNeeded, std::abs(b));
+      }
+    }
+    // Leaving the section's range below the highest peak: a protrusion
+    // out there may be in the way.
+    if (hit == -1 && top > 0 && src.y < top) {
+      const double b = f.n.y > 0 ? src.x + (top - src.y) / f.n.y * f.n.x : INFINITY;
+      if (!(b >= first.x && b <= last.x)) w.reachNeeded = std::max(w.reachNeeded, std::abs(b));
     }
     if (!w.pieces.empty() && w.pieces.back().facet == hit && w.pieces.back().x1 == xa)
       w.pieces.back().x1 = xb;
@@ -160,7 +169,7 @@ void reflectFromFacet(const SectionOptics& so, const GrooveSettings& settings,
     const double p0 = f.perp(pointOn(sec, b.facet, b.u0)),
                  p1 = f.perp(pointOn(sec, b.facet, b.u1));
     if (!(std::abs(p1 - p0) > 0)) continue;  // edge-on: no width
-    splitBeam(sec, f, b.facet, p0, p1, b.u0, b.u1, w);
+    splitBeam(sec, so.top, f, b.facet, p0, p1, b.u0, b.u1, w);
     const auto uAt = [&](double x) { return b.u0 + (x - p0) / (p1 - p0) * (b.u1 - b.u0); };
     for (const BeamWork::Piece& pc : w.pieces) {
       const double ua = uAt(pc.x0), ub = uAt(pc.x1);

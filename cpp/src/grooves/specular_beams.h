@@ -65,6 +65,9 @@ struct SectionOptics {
   // box filter's trapezoid (facetRatios' weighting), or null: uniform.
   double s0 = 0, s1 = 0;
   const FootprintWeight* weight = nullptr;
+  // The surface's highest peak h: a ray that leaves the section's b-range
+  // below it may meet a protrusion the section does not hold.
+  double top = 0;
 };
 
 struct BeamWork {
@@ -85,6 +88,10 @@ struct BeamWork {
     int32_t facet;  // -1: leaves the surface, -2: flat ground beyond the section
   };
   std::vector<Piece> pieces;
+  // The largest |b| (from the footprint centre) that some ray needed beyond
+  // the section's range (0: the section held everything the beams met);
+  // the caller may widen the section and trace again.
+  double reachNeeded = 0;
 };
 
 // Starts the beam reflected by facet `facet` over its part [u0, u1] seen

@@ -1,0 +1,93 @@
+"""An exact 2-D reference for mirror grooves (paper section 6.1), written
+independently of the renderer: rays of an orthographic camera whose view
+lies in the grooves' cross-section plane are traced one by one through the
+surface's world-space polyline (numpy, every reflection followed), each
+reflection scaled by the facet's Fresnel reflectance, until the ray leaves
+the surface and sees a uniform dome of radiance 1. A pixel column is the
+mean over its rays (the box filter), with `rays` rays per column at their
+strata's midpoints."""
+import numpy as np
+
+
+def section_polyline(groove_xs, profile, scale, half_width=1.0):
+    """The surface as one polyline over world x: ground from -half_width to
+    +half_width at height 0, with `profile` ((b, w) in UV units, b
+    increasing) placed at each groove centre x (world) and scaled by `scale`
+    (world units per UV unit). The grooves run along +v, so b = B . uv with
+    B = W x T points along -x. Grooves must not overlap."""
+    pts = [(-half_width, 0.0)]
+    for x in sorted(groove_xs):
+        for b, w in reversed(profile):
+            pts.append((x - scale * b, scale * w))
+    pts.append((half_width, 0.0))
+    return np.array(pts, dtype=np.float64)
+
+
+def trace(points, origins, direction, reflectance, max_depth):
+    """Radiance of rays from `origins` (n, 2) along unit `direction` (2,):
+    each hit multiplies by reflectance(cos_incidence); a ray that meets
+    nothing sees radiance 1; one that needs more than max_depth
+    reflections ends black (0)."""
+    n = len(origins)
+    org = np.asarray(origins, dtype=np.float64).copy()
+    d = np.tile(np.asarray(direction, dtype=np.float64), (n, 1))
+    throughput = np.ones(n)
+    result = np.zeros(n)
+    alive = np.ones(n, dtype=bool)
+    a, b = points[:-1], points[1:]
+    e = b - a
+    normal = np.stack([-e[:, 1], e[:, 0]], axis=1)
+    normal /= np.linalg.norm(normal, axis=1, keepdims=True)
+    last = np.full(n, -1)
+    for depth in range(max_depth + 2):
+        idx = np.nonzero(alive)[0]
+        if len(idx) == 0:
+            break
+        o, dd = org[idx], d[idx]
+        # ray o + t dd against segment a + s e: solve [dd, -e] (t, s) = a - o
+        den = dd[:, None, 0] * (-e[None, :, 1]) - dd[:, None, 1] * (-e[None, :, 0])
+        rx = a[None, :, 0] - o[:, None, 0]
+        ry = a[None, :, 1] - o[:, None, 1]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = (rx * (-e[None, :, 1]) - ry * (-e[None, :, 0])) / den
+            s = (dd[:, None, 0] * ry - dd[:, None, 1] * rx) / den
+        ok = (np.abs(den) > 1e-15) & (t > 1e-9) & (s >= 0) & (s <= 1)
+        ok &= np.arange(len(a))[None, :] != last[idx][:, None]
+        t = np.where(ok, t, np.inf)
+        j = np.argmin(t, axis=1)
+        tj = t[np.arange(len(idx)), j]
+        escaped = ~np.isfinite(tj)
+        result[idx[escaped]] = throughput[idx[escaped]]
+        alive[idx[escaped]] = False
+        hit = idx[~escaped]
+        if depth == max_depth:  # the budget is spent: what would follow is black
+            alive[hit] = False
+            break
+        jh = j[~escaped]
+        nrm = normal[jh]
+        dh = d[hit]
+        cos = -np.sum(dh * nrm, axis=1)
+        org[hit] = org[hit] + dh * tj[~escaped][:, None]
+        d[hit] = dh + 2.0 * cos[:, None] * nrm
+        throughput[hit] *= reflectance(np.abs(cos))
+        last[hit] = jh
+    return result
+
+
+def columns(points, tilt_deg, columns, x_range, rays=2048, reflectance=lambda c: 0.8,
+            max_depth=8):
+    """Per pixel column of an orthographic camera looking down, tilted by
+    tilt_deg about the groove direction (towards +x), whose columns split
+    the base line x in [x_range[0], x_range[1]] evenly: the mean radiance."""
+    t = np.radians(tilt_deg)
+    direction = np.array([-np.sin(t), -np.cos(t)])
+    lo, hi = x_range
+    edges = np.linspace(lo, hi, columns + 1)
+    out = np.zeros(columns)
+    for c in range(columns):
+        x0 = edges[c] + (np.arange(rays) + 0.5) / rays * (edges[c + 1] - edges[c])
+        # start well above the surface on the ray that crosses height 0 at x0
+        back = 10.0 / -direction[1]
+        origins = np.stack([x0, np.zeros(rays)], axis=1) - direction[None, :] * back
+        out[c] = trace(points, origins, direction, reflectance, max_depth).mean()
+    return out
