@@ -45,6 +45,10 @@ void findGrooves(const GrooveSurface& surface, const EffectPlan& plan, const Gro
     const double limit = std::max(cells.x * surface.grid.resU(), cells.y * surface.grid.resV());
     enlargeTowards(q.E, surface.h, limit, lo, hi);
     for (int k = 0; k < q.lightCount; ++k) enlargeTowards(q.L[k], surface.h, limit, lo, hi);
+    // Section 6: a peak may also stand in the way of what the ground
+    // between the grooves reflects (the mirror image of E).
+    if (plan.enabled(Effect::Indirect))
+      enlargeTowards(Vec3d{-q.E.x, -q.E.y, q.E.z}, surface.h, limit, lo, hi);
     ++counters.peakEnlargements;
   }
   const Vec2d boxCentre = (lo + hi) * 0.5;
