@@ -254,6 +254,15 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   for (int e = 0; e < kEffectCount; ++e) settings.allowed[size_t(e)] = !((off >> e) & 1);
   settings.oversamplingTolerance = (r.byte() & 1) ? 0.25 : 1e-3;
   settings.maxOversampling = r.range(1, 4);
+  // Section 6: up to 8 bounces over materials 0-3, some of them mirrors.
+  settings.maxDepth = r.range(0, 8);
+  const uint8_t mirrors = r.byte();
+  for (int m = 0; m < 4; ++m) {
+    // Reflectances in [0, 1] (what the facets can reflect; NaN -> 0).
+    const auto unitReal = [&] { const double x = std::fabs(r.real(1.0)); return x <= 1 ? x : 0.0; };
+    const double f0 = unitReal(), f90 = unitReal();
+    settings.optics.push_back({bool((mirrors >> m) & 1), {f0, f0, f0}, {f90, f90, f90}});
+  }
 
   GrooveQuery q;
   q.F = {origin.x + r.real(extent), origin.y + r.real(extent)};
@@ -266,7 +275,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   for (int k = 0; k < q.lightCount; ++k) L[k] = r.unit();
   q.L = L;
 
-  const EffectPlan plan = planEffects({s}, size_t(q.lightCount), settings);
+  EffectPlan plan = planEffects({s}, size_t(q.lightCount), settings);
+  planIndirect(plan, settings, {size_t(mirrors & 15 ? 1 : 0), 0, 0});
   GrooveScratch scratch;
   GrooveCounters counters;
   if (!evaluateFootprint(s, settings, plan, q, scratch, counters)) return 0;
@@ -292,6 +302,24 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
             "material id", f.material);
     }
   }
+  // Section 6: beams carry finite, non-negative shares of the footprint,
+  // and what leaves the surface never exceeds the footprint.
+  double escaped = 0;
+  for (const BeamEscape& e : scratch.beams.escapes) {
+    check(std::isfinite(e.weight.x) && e.weight.x >= 0, "escape weight", e.weight.x);
+    check(e.depth >= 1 && e.depth <= settings.maxDepth, "escape depth", e.depth);
+    escaped += std::max({e.weight.x, e.weight.y, e.weight.z});
+  }
+  for (const BeamHit& h : scratch.beams.hits) {
+    check(std::isfinite(h.ratio) && h.ratio >= 0 && h.ratio <= 1 + 1e-9, "beam ratio", h.ratio);
+    check(std::isfinite(h.throughput.x) && h.throughput.x >= 0, "throughput", h.throughput.x);
+    for (int k = 0; k < q.lightCount; ++k) {
+      const double l = scratch.beams.hitLit[size_t(h.litOffset + k)];
+      check(std::isfinite(l) && l >= 0 && l <= h.ratio + 1e-12, "beam r_lit", l);
+    }
+  }
+  if (valid && settings.allowed[size_t(Effect::Masking)])
+    check(escaped <= 1 + 1e-6, "sum of escapes", escaped);
   // With masking switched off (--effects masking=off, an ablation) facets
   // overlapping in projection are all counted: sums above 1 are expected.
   if (valid && settings.allowed[size_t(Effect::Masking)]) {

@@ -100,9 +100,11 @@ void splitBeam(const UnifiedSection& sec, double top, const Frame& f, int i, dou
 }
 
 // The lit measure of the hit part [va, vb] of facet j (parameter v, primary
-// position X = ka v + kb) under each light; appended to out.hitLit.
+// position X = ka v + kb, measure `whole`) under each light; appended to
+// out.hitLit. A lit part is never more than the whole: capped, as both
+// round differently at huge coordinates (docs/numerics.md).
 void litMeasures(const SectionOptics& so, int j, double va, double vb, double ka, double kb,
-                 BeamOutputs& out) {
+                 double whole, BeamOutputs& out) {
   const int nf = so.section->facetCount();
   const double lo = std::min(va, vb), hi = std::max(va, vb);
   for (int k = 0; k < so.lightCount; ++k) {
@@ -110,7 +112,7 @@ void litMeasures(const SectionOptics& so, int j, double va, double vb, double ka
     if (so.L[k].z > 0) {
       const FacetInterval& l = so.lit[size_t(k) * size_t(nf) + size_t(j)];
       const double c0 = std::max(lo, l.u0), c1 = std::min(hi, l.u1);
-      if (c1 > c0) m = footprintMeasure(so, ka * c0 + kb, ka * c1 + kb);
+      if (c1 > c0) m = std::min(whole, footprintMeasure(so, ka * c0 + kb, ka * c1 + kb));
     }
     out.hitLit.push_back(m);
   }
@@ -211,7 +213,7 @@ void reflectFromFacet(const SectionOptics& so, const GrooveSettings& settings,
       h.groundRoot = b.groundRoot;
       out.hits.push_back(h);
       if (pc.facet >= 0)
-        litMeasures(so, pc.facet, va, vb, ka, kb, out);
+        litMeasures(so, pc.facet, va, vb, ka, kb, m, out);
       else  // beyond the section nothing is known to shadow the ground
         for (int k = 0; k < so.lightCount; ++k) out.hitLit.push_back(so.L[k].z > 0 ? m : 0.0);
       const FacetOptics* o = settings.opticsOf(material);

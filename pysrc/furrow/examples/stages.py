@@ -9,7 +9,7 @@ import pathlib
 import sys
 
 import numpy as np
-from pxr import Gf, Sdf, UsdGeom, UsdRender
+from pxr import Gf, Sdf, UsdGeom, UsdLux, UsdRender
 
 from .. import authoring, patterns
 from .scenekit import (bind, distant_light, new_stage, perspective_camera, plane,
@@ -196,6 +196,58 @@ def fig16(path):
     return stage
 
 
+def _dome(stage, intensity, diffuse=1.0):
+    dome = UsdLux.DomeLight.Define(stage, "/World/Sky")
+    dome.CreateIntensityAttr(intensity)
+    dome.CreateDiffuseAttr(diffuse)
+    return dome
+
+
+def fig17(path):
+    """The paper's figure 17: figure 14's plane and grooves, polished
+    (metallic 1, roughness 0), so that the grooves inter-reflect (section
+    6.1) and reflect a sky (a DomeLight) and the far light (section 6.2)."""
+    stage = fig14(path)
+    bind(stage.GetPrimAtPath("/World/Plane"),
+         preview_material(stage, "/World/Looks/Polished", diffuseColor=(0.9, 0.82, 0.7),
+                          roughness=0.0, metallic=1.0))
+    _dome(stage, 0.6)
+    return stage
+
+
+def chrome(path):
+    """A brushed chrome plate (fine parallel V grooves, a mirror metal)
+    under a sky, reflecting a red ball and a blue box that stand on it.
+    The sky lights only what mirrors show (inputs:diffuse 0) and the ball
+    and box are matte, so that every pixel is noise-free at 1 spp but for
+    the silhouettes: what the grooves reflect is what is measured."""
+    stage = _stage(path)
+    plate = plane(stage, "/World/Plate", size=1.0)
+    bind(plate, preview_material(stage, "/World/Looks/Chrome", diffuseColor=(0.92, 0.93, 0.95),
+                                 roughness=0.0, metallic=1.0))
+    brushed = patterns.author_pattern(stage, "/World/Grooves/Brushed",
+                                      patterns.parallel(400, angle_deg=0.0),
+                                      patterns.v_profile(0.0015, 0.0006))
+    authoring.apply_groove_surface(plate.GetPrim(), [brushed])
+    ball = UsdGeom.Sphere.Define(stage, "/World/Ball")
+    ball.CreateRadiusAttr(0.25)
+    UsdGeom.XformCommonAPI(ball).SetTranslate((-0.3, 0.3, 0.25))
+    bind(ball, preview_material(stage, "/World/Looks/Red", diffuseColor=(0.7, 0.08, 0.05),
+                                roughness=0.4, useSpecularWorkflow=1,
+                                specularColor=(0.0, 0.0, 0.0)))
+    box = UsdGeom.Cube.Define(stage, "/World/Box")
+    box.CreateSizeAttr(0.35)
+    UsdGeom.XformCommonAPI(box).SetTranslate((0.35, 0.45, 0.175))
+    UsdGeom.XformCommonAPI(box).SetRotate((0.0, 0.0, 25.0))
+    bind(box, preview_material(stage, "/World/Looks/Blue", diffuseColor=(0.08, 0.15, 0.6),
+                               roughness=0.5, useSpecularWorkflow=1,
+                               specularColor=(0.0, 0.0, 0.0)))
+    _dome(stage, 1.0, diffuse=0.0)
+    _shot(stage, (0.0, -1.7, 0.8), (640, 400), sun=(50.0, 130.0, 1.5, 1.0),
+          target=(0.0, 0.2, 0.1), focal=32.0)
+    return stage
+
+
 def scratches(path):
     """A scratched steel plate: random polyline scratches (ends, bends,
     crossings, T-junctions) of two depths under a sun and a lamp."""
@@ -219,7 +271,7 @@ def scratches(path):
 
 BUILDERS = {"default": default, "fig14": fig14, "vinyl": vinyl, "curved": curved,
             "facet_materials": facet_materials, "fig15": fig15, "fig16": fig16,
-            "scratches": scratches}
+            "scratches": scratches, "fig17": fig17, "chrome": chrome}
 
 
 def build_all(out_dir) -> list:
