@@ -261,7 +261,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     // Reflectances in [0, 1] (what the facets can reflect; NaN -> 0).
     const auto unitReal = [&] { const double x = std::fabs(r.real(1.0)); return x <= 1 ? x : 0.0; };
     const double f0 = unitReal(), f90 = unitReal();
-    settings.optics.push_back({bool((mirrors >> m) & 1), {f0, f0, f0}, {f90, f90, f90}});
+    FacetOptics o{bool((mirrors >> m) & 1), {f0, f0, f0}, {f90, f90, f90}};
+    if ((mirrors >> (m + 4)) & 1) {  // glass: refraction gain and index (1 to 3, or hostile)
+      o.transmit = unitReal();
+      o.ior = r.byte() & 1 ? 1.0 + 2.0 * unitReal() : r.real(1e6);
+    }
+    settings.optics.push_back(o);
   }
 
   GrooveQuery q;
@@ -276,7 +281,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   q.L = L;
 
   EffectPlan plan = planEffects({s}, size_t(q.lightCount), settings);
-  planIndirect(plan, settings, {size_t(mirrors & 15 ? 1 : 0), 0, 0});
+  planIndirect(plan, settings, {size_t(mirrors & 15 ? 1 : 0), 0, size_t(mirrors >> 4 ? 1 : 0)});
   GrooveScratch scratch;
   GrooveCounters counters;
   if (!evaluateFootprint(s, settings, plan, q, scratch, counters)) return 0;

@@ -91,3 +91,86 @@ def columns(points, tilt_deg, columns, x_range, rays=2048, reflectance=lambda c:
         origins = np.stack([x0, np.zeros(rays)], axis=1) - direction[None, :] * back
         out[c] = trace(points, origins, direction, reflectance, max_depth).mean()
     return out
+
+
+def schlick(f0, f90, cos):
+    m = np.clip(1.0 - cos, 0.0, 1.0)
+    return f0 + (f90 - f0) * m ** 5
+
+
+def trace_glass(points, origins, direction, ior, gain, f0, f90, max_depth, mirror=True):
+    """As trace() for a dielectric below the polyline (the solid is under
+    the surface): every hit splits a ray into a reflected one (Schlick's
+    Fresnel F with the cosine on the air side; only when `mirror`) and a
+    refracted one ((1 - F) x gain, Snell's law with index `ior`); total
+    internal reflection sends the refracted share back with the reflection.
+    A ray that meets nothing, on either side, sees radiance 1."""
+    a, b = points[:-1], points[1:]
+    e = b - a
+    normal = np.stack([-e[:, 1], e[:, 0]], axis=1)
+    normal /= np.linalg.norm(normal, axis=1, keepdims=True)  # towards the air
+    org = np.asarray(origins, dtype=np.float64)
+    d = np.tile(np.asarray(direction, dtype=np.float64), (len(org), 1))
+    w = np.ones(len(org))
+    src = np.arange(len(org))  # which primary ray each one belongs to
+    last = np.full(len(org), -1)
+    result = np.zeros(len(org))
+    for depth in range(max_depth + 1):
+        if len(org) == 0:
+            break
+        den = d[:, None, 0] * (-e[None, :, 1]) - d[:, None, 1] * (-e[None, :, 0])
+        rx = a[None, :, 0] - org[:, None, 0]
+        ry = a[None, :, 1] - org[:, None, 1]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = (rx * (-e[None, :, 1]) - ry * (-e[None, :, 0])) / den
+            s = (d[:, None, 0] * ry - d[:, None, 1] * rx) / den
+        ok = (np.abs(den) > 1e-15) & (t > 1e-9) & (s >= 0) & (s <= 1)
+        ok &= np.arange(len(a))[None, :] != last[:, None]
+        t = np.where(ok, t, np.inf)
+        j = np.argmin(t, axis=1)
+        tj = t[np.arange(len(org)), j]
+        esc = ~np.isfinite(tj)
+        np.add.at(result, src[esc], w[esc])
+        hit = ~esc
+        if depth == max_depth or not hit.any():
+            break
+        org, d, w, src, j, tj = org[hit], d[hit], w[hit], src[hit], j[hit], tj[hit]
+        p = org + d * tj[:, None]
+        n = normal[j]
+        dn = np.sum(d * n, axis=1)
+        inside = dn > 0
+        nn = np.where(inside[:, None], -n, n)  # on the incident side
+        ci = np.abs(dn)
+        eta = np.where(inside, ior, 1.0 / ior)
+        sin2 = eta ** 2 * (1.0 - ci ** 2)
+        tir = sin2 >= 1.0
+        ct = np.sqrt(np.clip(1.0 - sin2, 0.0, 1.0))
+        F = schlick(f0, f90, np.where(inside & ~tir, ct, ci))
+        refl_w = (F if mirror else np.zeros_like(F)) + np.where(tir, (1 - F) * gain, 0.0)
+        refr_w = np.where(tir, 0.0, (1 - F) * gain)
+        r_dir = d - 2.0 * np.sum(d * nn, axis=1)[:, None] * nn
+        t_dir = eta[:, None] * d + (eta * ci - ct)[:, None] * nn
+        keep_r = refl_w * w > 1e-9
+        keep_t = refr_w * w > 1e-9
+        org = np.concatenate([p[keep_r], p[keep_t]])
+        d = np.concatenate([r_dir[keep_r], t_dir[keep_t]])
+        w = np.concatenate([(w * refl_w)[keep_r], (w * refr_w)[keep_t]])
+        src = np.concatenate([src[keep_r], src[keep_t]])
+        last = np.concatenate([j[keep_r], j[keep_t]])
+    return result
+
+
+def glass_columns(points, tilt_deg, columns, x_range, ior, gain, f0, f90, rays=512,
+                  max_depth=8, mirror=True):
+    """columns() for a glass surface (trace_glass)."""
+    t = np.radians(tilt_deg)
+    direction = np.array([-np.sin(t), -np.cos(t)])
+    edges = np.linspace(x_range[0], x_range[1], columns + 1)
+    out = np.zeros(columns)
+    for c in range(columns):
+        x0 = edges[c] + (np.arange(rays) + 0.5) / rays * (edges[c + 1] - edges[c])
+        back = 10.0 / -direction[1]
+        origins = np.stack([x0, np.zeros(rays)], axis=1) - direction[None, :] * back
+        out[c] = trace_glass(points, origins, direction, ior, gain, f0, f90, max_depth,
+                             mirror).mean()
+    return out

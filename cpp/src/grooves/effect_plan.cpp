@@ -82,26 +82,34 @@ EffectPlan planEffects(const std::vector<GrooveSurface>& surfaces, size_t lightC
 }
 
 void planIndirect(EffectPlan& plan, const GrooveSettings& st, const SpecularCounts& c) {
-  const size_t mirrors = c.mirrorGrooveSurfaces + c.mirrorMeshes;
+  const size_t specular = c.mirrorGrooveSurfaces + c.mirrorMeshes + c.transmissiveMaterials;
   std::string what;
+  const auto add = [&](const std::string& part) { what += (what.empty() ? "" : " and ") + part; };
   if (c.mirrorGrooveSurfaces > 0)
-    what = count(c.mirrorGrooveSurfaces, "grooved surface", "grooved surfaces") +
-           (c.mirrorGrooveSurfaces == 1 ? " has" : " have") + " mirror facets (roughness 0)";
+    add(count(c.mirrorGrooveSurfaces, "grooved surface", "grooved surfaces") +
+        (c.mirrorGrooveSurfaces == 1 ? " has" : " have") + " mirror facets (roughness 0)");
   if (c.mirrorMeshes > 0)
-    what += (what.empty() ? "" : " and ") + count(c.mirrorMeshes, "mesh", "meshes") +
-            (c.mirrorMeshes == 1 ? " has" : " have") + " a mirror material";
-  decide(plan, st, Effect::Indirect, mirrors > 0 && st.maxDepth > 0,
+    add(count(c.mirrorMeshes, "mesh", "meshes") + (c.mirrorMeshes == 1 ? " has" : " have") +
+        " a mirror material");
+  if (c.transmissiveMaterials > 0)
+    add(count(c.transmissiveMaterials, "material", "materials") +
+        (c.transmissiveMaterials == 1 ? " transmits" : " transmit") +
+        " (opacity < 1 without opacityThreshold)");
+  const std::string budget = "the bounce budget groove:maxDepth is 0";
+  decide(plan, st, Effect::Indirect, specular > 0 && st.maxDepth > 0,
          what + ": specular chains of up to " + std::to_string(st.maxDepth) +
              " bounces (section 6.1 in the grooves, 6.2 scene rays)",
-         mirrors == 0 ? "no material is a mirror (roughness 0)"
-                      : "the bounce budget groove:maxDepth is 0");
-  const size_t i = size_t(Effect::Transmission);
-  plan.on[i] = false;
-  plan.reason[i] = c.transmissiveMaterials == 0
-                       ? "no material transmits (opacity < 1 without opacityThreshold)"
-                       : count(c.transmissiveMaterials, "material", "materials") +
-                             " would transmit (opacity < 1), but transmission (section 6) is "
-                             "not implemented yet: rendered opaque";
+         specular == 0 ? "no material is a mirror (roughness 0) or transmits (opacity < 1)"
+                       : budget);
+  decide(plan, st, Effect::Transmission,
+         c.transmissiveMaterials > 0 && st.maxDepth > 0 && plan.enabled(Effect::Indirect),
+         count(c.transmissiveMaterials, "material", "materials") +
+             (c.transmissiveMaterials == 1 ? " transmits" : " transmit") +
+             ": refraction gain 1 - opacity, index ior (section 6.1, Et)",
+         c.transmissiveMaterials == 0
+             ? "no material transmits (opacity < 1 without opacityThreshold)"
+         : st.maxDepth == 0 ? budget
+                            : "indirect is switched off, and transmission is part of it");
 }
 
 }  // namespace furrow

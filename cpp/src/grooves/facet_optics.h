@@ -15,12 +15,49 @@ namespace furrow {
 struct FacetOptics {
   bool mirror = false;  // roughness 0: an ideal mirror (paper 6.1)
   Vec3d f0, f90;        // Storm's specular colours (preview_surface.h)
+  // Transmission (docs/conventions.md): the refraction gain (1 - opacity
+  // without an opacityThreshold, 0 = opaque) and the glass index.
+  double transmit = 0;
+  double ior = 1.5;
+  bool specular() const { return mirror || transmit > 0; }
   // Storm's mix(F0, F90, (1 - cos)^5), cos = cosine of incidence.
   Vec3d reflectance(double cosTheta) const {
     const double m = std::max(0.0, 1.0 - cosTheta), m2 = m * m;
     return lerp(m2 * m2 * m, f0, f90);
   }
 };
+
+// How a specular facet splits a beam arriving at cosine `cosIn` (> 0) on
+// the side `inside` (true: from within the solid, whose index is o.ior):
+// the reflected and refracted weights and the refraction's cosine. The
+// Fresnel term takes the cosine on the air side (Schlick's rule for light
+// leaving the denser medium); total internal reflection sends the share
+// that would refract back with the reflection. A mirror reflects F; a
+// transmissive facet refracts (1 - F) x gain, and reflects F only when it
+// is smooth (a rough one's reflection is its GGX lobe, lit directly).
+struct Split {
+  Vec3d reflect, refract;
+  double cosOut = 0;  // cosine of the refracted direction (0: none)
+  double eta = 1;     // n_incident / n_transmitted
+};
+inline Split splitAt(const FacetOptics& o, double cosIn, bool inside) {
+  Split s;
+  s.eta = inside ? o.ior : 1.0 / std::max(o.ior, 1e-6);
+  const double sin2 = s.eta * s.eta * std::max(0.0, 1.0 - cosIn * cosIn);
+  const bool tir = sin2 >= 1.0;
+  s.cosOut = tir ? 0.0 : std::sqrt(1.0 - sin2);
+  const Vec3d F = o.reflectance(inside && !tir ? s.cosOut : cosIn);
+  const Vec3d one{1, 1, 1};
+  if (o.mirror) s.reflect = F;
+  if (o.transmit > 0) {
+    const Vec3d t = (one - F) * o.transmit;
+    if (tir)
+      s.reflect = s.reflect + t;
+    else
+      s.refract = t;
+  }
+  return s;
+}
 
 // Texture space (U, V, W) maps to world by a matrix M (grooved_shading.cpp);
 // lengths and angles there follow the metric G = M^T M. Directions are
@@ -51,6 +88,19 @@ struct TextureMetric {
     }
     cosTheta = -dn / std::sqrt(nn * dd);
     return D - gn * (2.0 * dn / nn);
+  }
+  // The refracted direction of D through the facet with normal N (either
+  // side), in the world's metric: eta d + (eta cos_i - cos_t) n for unit
+  // world d, n with n on the incident side (Snell's law, as pbrt-v4).
+  Vec3d refract(const Vec3d& D, const Vec3d& N, double eta, double cosOut) const {
+    const Vec3d gn = apply(gInv, N);
+    const double nn = dot(N, gn), dd = dot(D, apply(g, D));
+    if (!(nn > 0) || !(dd > 0)) return D;
+    const double ln = std::sqrt(nn), ld = std::sqrt(dd);
+    const double dn = dot(D, N) / (ld * ln);  // cosine with N (< 0: against it)
+    const double side = dn < 0 ? 1.0 : -1.0;  // n on the incident side = side * N
+    const double cosIn = -dn * side;
+    return D * (eta / ld) + gn * (side * (eta * cosIn - cosOut) / ln);
   }
 };
 

@@ -51,6 +51,14 @@ void findGrooves(const GrooveSurface& surface, const EffectPlan& plan, const Gro
       enlargeTowards(Vec3d{-q.E.x, -q.E.y, q.E.z}, surface.h, limit, lo, hi);
     ++counters.peakEnlargements;
   }
+  // Section 6: what the ground between the grooves refracts runs on
+  // under the surface (away from the viewer) and may meet a groove's wall
+  // from inside down to depth d; d tan(theta) bounds it for ior >= 1.
+  if (plan.enabled(Effect::Transmission) && surface.d > 0) {
+    const Vec2d cells = surface.grid.cellSize();
+    const double limit = std::max(cells.x * surface.grid.resU(), cells.y * surface.grid.resV());
+    enlargeTowards(Vec3d{-q.E.x, -q.E.y, q.E.z}, surface.d, limit, lo, hi);
+  }
   const Vec2d boxCentre = (lo + hi) * 0.5;
   const double reach2 = 0.25 * dot(hi - lo, hi - lo);
   const uint32_t stamp = s.stamp;

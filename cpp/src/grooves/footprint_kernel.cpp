@@ -97,7 +97,7 @@ bool sectionMaterials(const GrooveSurface& surf, const GrooveSettings& settings,
     s.sectionMaterial[i] = material;
     s.sectionGround[i] = src.groove < 0;
     const FacetOptics* o = settings.opticsOf(material);
-    mirror = mirror || (o && o->mirror);
+    mirror = mirror || (o && o->specular());
   }
   return mirror;
 }
@@ -113,16 +113,16 @@ void reflectVisibleFacets(const SectionOptics& so, const GrooveSettings& setting
   for (int i = 0; i < sec.facetCount(); ++i) {
     const FacetOptics* o = settings.opticsOf(so.material[i]);
     const FacetInterval& vis = s.visible[size_t(i)];
-    if (!o || !o->mirror || !(vis.u0 < vis.u1)) continue;
+    if (!o || !o->specular() || !(vis.u0 < vis.u1)) continue;
     const Vec2d a = sec.points[size_t(i)], b = sec.points[size_t(i) + 1];
     const double xi = a.x - a.y * tView, xj = b.x - b.y * tView;
     if (!(xj > xi)) continue;  // edge-on or facing away
     const double lo = std::max(xi + vis.u0 * (xj - xi), so.s0);
     const double hi = std::min(xi + vis.u1 * (xj - xi), so.s1);
     if (!(hi > lo)) continue;
-    reflectFromFacet(so, settings, metric, settings.maxDepth - q.bounces, i, (lo - xi) / (xj - xi),
-                     (hi - xi) / (xj - xi),
-                     xj - xi, xi, q.E, weight, so.ground[i] != 0, s.beams, s.beamWork, counters);
+    scatterFromFacet(so, settings, metric, settings.maxDepth - q.bounces, i, (lo - xi) / (xj - xi),
+                     (hi - xi) / (xj - xi), xj - xi, xi, q.E, weight, so.ground[i] != 0, s.beams,
+                     s.beamWork, counters);
   }
 }
 
@@ -157,17 +157,20 @@ void traceSectionBeams(const GrooveSurface& surf, const GrooveSettings& settings
   so.s1 = s1;
   so.weight = filterWeight;
   so.top = surf.h;
+  so.bottom = -surf.d;
   s.beamWork.reachNeeded = 0;
   reflectVisibleFacets(so, settings, q, tView, weight, s, counters);
 }
 
 // Section 6.1 for one group after its direct ratios. The footprint's own
-// section holds every facet a beam can meet when nothing protrudes (a ray
-// leaving a groove upwards is free, one going down stays in its groove);
-// when some ray left it below a peak, the grooves parallel to the group
-// out to where it went are placed on a wider section and the beams traced
-// again there (counted; on a repeating pattern at most half a tile away,
-// where the grid lists each path once).
+// section holds every facet a reflected beam can meet when nothing
+// protrudes (a ray leaving a groove upwards is free, one going down stays in
+// its groove); when some ray left it inside the layer where the surface
+// lies (below a peak, or refracted into the solid above the deepest
+// groove), the grooves parallel to the group out to where it went are
+// placed on a wider section and the beams traced again there (counted; on
+// a repeating pattern at most half a tile away, where the grid lists each
+// path once).
 void groupBeams(const GrooveSurface& surf, const GrooveSettings& settings,
                 const EffectPlan& plan, const GrooveQuery& q, const Vec2d& T0, const Vec2d& B0,
                 double tView, double s0, double s1, const FootprintWeight* filterWeight,
@@ -178,7 +181,7 @@ void groupBeams(const GrooveSurface& surf, const GrooveSettings& settings,
   traceSectionBeams(surf, settings, plan, q, B0, tView, s0, s1, filterWeight, weight, s,
                     counters);
   const double needed = s.beamWork.reachNeeded;
-  if (!(needed > 0) || !(surf.h > 0)) return;
+  if (!(needed > 0)) return;
   out.hits.resize(hits);
   out.hitLit.resize(lit);
   out.escapes.resize(escapes);
@@ -392,32 +395,39 @@ bool evaluateSingle(const GrooveSurface& surf, const GrooveSettings& settings,
 }
 
 // Section 6.2 for a flat facet of normal N covering `ratio` of the
-// footprint: what its mirror reflects leaves the surface (nothing of the
-// grooves is in the way on plain ground; on the polygon path this is the
-// first bounce only, counted as approximated).
-void reflectFlat(const GrooveSettings& settings, const EffectPlan& plan, const GrooveQuery& q,
+// footprint: what it reflects and refracts leaves the surface (nothing of
+// the grooves is in the way on plain ground; on the polygon path this is
+// the first bounce only, counted as approximated).
+void scatterFlat(const GrooveSettings& settings, const EffectPlan& plan, const GrooveQuery& q,
                  const Vec3d& N, int32_t material, double ratio, bool ground, GrooveScratch& s,
                  GrooveCounters& counters) {
   const FacetOptics* o = settings.opticsOf(material);
-  if (!plan.enabled(Effect::Indirect) || !o || !o->mirror || !(ratio > 0)) return;
+  if (!plan.enabled(Effect::Indirect) || !o || !o->specular() || !(ratio > 0)) return;
   if (settings.maxDepth - q.bounces < 1) {
     ++counters.depthExhausted;
     return;
   }
   static const TextureMetric kOrthonormal;
+  const TextureMetric& metric = q.metric ? *q.metric : kOrthonormal;
   double c;
-  const Vec3d D = (q.metric ? *q.metric : kOrthonormal).reflect(-q.E, N, c);
+  const Vec3d R = metric.reflect(-q.E, N, c);
   if (!(c > 0)) return;
-  s.beams.escapes.push_back({D, o->reflectance(c) * ratio, 1, ground});
-  ++counters.beamEscapes;
-  counters.depthReached = std::max(counters.depthReached, uint64_t(1));
+  const Split sp = splitAt(*o, c, false);
+  const auto send = [&](const Vec3d& dir, const Vec3d& w) {
+    if (!(w.x > 0 || w.y > 0 || w.z > 0)) return;
+    s.beams.escapes.push_back({dir, w * ratio, 1, ground});
+    ++counters.beamEscapes;
+    counters.depthReached = std::max(counters.depthReached, uint64_t(1));
+  };
+  send(R, sp.reflect);
+  if (sp.cosOut > 0) send(metric.refract(-q.E, N, sp.eta, sp.cosOut), sp.refract);
 }
 
 // The plain surface over a footprint (or part of one) with `weight`.
 void addPlainGround(const GrooveSurface& surf, const GrooveSettings& settings,
                     const EffectPlan& plan, GrooveScratch& s, const GrooveQuery& q,
                     double weight, GrooveCounters& counters) {
-  reflectFlat(settings, plan, q, {0, 0, 1}, surf.surfaceMaterial, weight, true, s, counters);
+  scatterFlat(settings, plan, q, {0, 0, 1}, surf.surfaceMaterial, weight, true, s, counters);
   FacetContribution fc;
   fc.normal = {0, 0, 1};
   fc.material = surf.surfaceMaterial;
@@ -521,7 +531,7 @@ bool evaluateSection5(const GrooveSurface& surf, const GrooveSettings& settings,
   for (size_t f = firstFacet; f < s.facets.size(); ++f) {
     const FacetContribution& fc = s.facets[f];
     const size_t escapes = s.beams.escapes.size();
-    reflectFlat(settings, plan, q, fc.normal, fc.material, fc.rView, fc.ground, s, counters);
+    scatterFlat(settings, plan, q, fc.normal, fc.material, fc.rView, fc.ground, s, counters);
     counters.beamsApproximated += s.beams.escapes.size() - escapes;
   }
   return true;

@@ -43,8 +43,8 @@ Vec2d pointOn(const UnifiedSection& sec, int facet, double u) {
 // The pieces of a beam (facet i, parameters [u0, u1], 2-D direction n) by
 // the first thing each ray meets: facet j, -2 for the flat ground beyond
 // the section, -1 for nothing (the ray leaves the surface).
-void splitBeam(const UnifiedSection& sec, double top, const Frame& f, int i, double p0,
-               double p1, double u0, double u1, BeamWork& w) {
+void splitBeam(const UnifiedSection& sec, double top, double bottom, const Frame& f, int i,
+               double p0, double p1, double u0, double u1, BeamWork& w) {
   const int nf = sec.facetCount();
   const double lo = std::min(p0, p1), hi = std::max(p0, p1);
   w.breaks.clear();
@@ -86,10 +86,12 @@ void splitBeam(const UnifiedSection& sec, double top, const Frame& f, int i, dou
         w.reachNeeded = std::max(w.reachNeeded, std::abs(b));
       }
     }
-    // Leaving the section's range below the highest peak: a protrusion
-    // out there may be in the way.
-    if (hit == -1 && top > 0 && src.y < top) {
-      const double b = f.n.y > 0 ? src.x + (top - src.y) / f.n.y * f.n.x : INFINITY;
+    // Leaving the section's range inside the layer [bottom, top] where the
+    // surface lies (below the highest peak, or within the solid above the
+    // deepest groove): a groove out there may be in the way.
+    if (hit == -1 && (f.n.y > 0 ? src.y < top : src.y > bottom)) {
+      const double b = f.n.y != 0.0 ? src.x + ((f.n.y > 0 ? top : bottom) - src.y) / f.n.y * f.n.x
+                                    : INFINITY;
       if (!(b >= first.x && b <= last.x)) w.reachNeeded = std::max(w.reachNeeded, std::abs(b));
     }
     if (!w.pieces.empty() && w.pieces.back().facet == hit && w.pieces.back().x1 == xa)
@@ -127,25 +129,45 @@ double footprintMeasure(const SectionOptics& so, double x0, double x1) {
                    : (hi - lo) / (so.s1 - so.s0);
 }
 
-void reflectFromFacet(const SectionOptics& so, const GrooveSettings& settings,
+void scatterFromFacet(const SectionOptics& so, const GrooveSettings& settings,
                       const TextureMetric& metric, int budget, int facet, double u0, double u1,
-                      double alpha,
-                      double beta, const Vec3d& E, double weight, bool groundRoot,
+                      double alpha, double beta, const Vec3d& E, double weight, bool groundRoot,
                       BeamOutputs& out, BeamWork& w, GrooveCounters& counters) {
   const UnifiedSection& sec = *so.section;
-  const FacetOptics* first = settings.opticsOf(so.material[facet]);
-  if (!first || !first->mirror) return;
-  if (budget < 1) {
-    ++counters.depthExhausted;
-    return;
-  }
-  double cosTheta;
-  const Vec3d D = metric.reflect(-E, sectionNormal(sec, facet, so.B0), cosTheta);
-  if (!(cosTheta > 0)) return;
   w.stack.clear();
-  w.stack.push_back({facet, u0, u1, alpha, beta, D, first->reflectance(cosTheta) * weight, 1,
-                     groundRoot});
   w.perp.resize(sec.points.size());
+  // The beams a specular facet sends on from its part [va, vb] (primary map
+  // X = ka v + kb, measure m) that direction D reached after `depth`
+  // bounces with throughput thr: reflected and refracted by splitAt; off
+  // the section (facet < 0) they leave the surface at once.
+  const auto scatter = [&](int j, const Vec3d& N, int32_t material, double va, double vb,
+                           double ka, double kb, const Vec3d& D, const Vec3d& thr, int depth,
+                           bool root, double m) {
+    const FacetOptics* o = settings.opticsOf(material);
+    if (!o || !o->specular()) return;
+    if (depth >= budget) {
+      ++counters.depthExhausted;
+      return;
+    }
+    double c;
+    const Vec3d R = metric.reflect(D, N, c);
+    const bool inside = c < 0;  // arriving from within the solid
+    if (!(std::abs(c) > 0)) return;
+    const Split sp = splitAt(*o, std::abs(c), inside);
+    const auto send = [&](const Vec3d& dir, const Vec3d& weightOf) {
+      if (!(weightOf.x > 0 || weightOf.y > 0 || weightOf.z > 0)) return;
+      if (j < 0) {
+        out.escapes.push_back({dir, thr * weightOf * m, depth + 1, root});
+        ++counters.beamEscapes;
+        return;
+      }
+      w.stack.push_back({j, va, vb, ka, kb, dir, thr * weightOf, depth + 1, root});
+    };
+    send(R, sp.reflect);
+    if (sp.cosOut > 0) send(metric.refract(D, N, sp.eta, sp.cosOut), sp.refract);
+  };
+  scatter(facet, sectionNormal(sec, facet, so.B0), so.material[facet], u0, u1, alpha, beta, -E,
+          Vec3d{weight, weight, weight}, 0, groundRoot, 0.0);
   size_t followed = 0;
   while (!w.stack.empty()) {
     const BeamWork::Beam b = w.stack.back();
@@ -171,7 +193,7 @@ void reflectFromFacet(const SectionOptics& so, const GrooveSettings& settings,
     const double p0 = f.perp(pointOn(sec, b.facet, b.u0)),
                  p1 = f.perp(pointOn(sec, b.facet, b.u1));
     if (!(std::abs(p1 - p0) > 0)) continue;  // edge-on: no width
-    splitBeam(sec, so.top, f, b.facet, p0, p1, b.u0, b.u1, w);
+    splitBeam(sec, so.top, so.bottom, f, b.facet, p0, p1, b.u0, b.u1, w);
     const auto uAt = [&](double x) { return b.u0 + (x - p0) / (p1 - p0) * (b.u1 - b.u0); };
     for (const BeamWork::Piece& pc : w.pieces) {
       const double ua = uAt(pc.x0), ub = uAt(pc.x1);
@@ -216,22 +238,8 @@ void reflectFromFacet(const SectionOptics& so, const GrooveSettings& settings,
         litMeasures(so, pc.facet, va, vb, ka, kb, m, out);
       else  // beyond the section nothing is known to shadow the ground
         for (int k = 0; k < so.lightCount; ++k) out.hitLit.push_back(so.L[k].z > 0 ? m : 0.0);
-      const FacetOptics* o = settings.opticsOf(material);
-      if (!o || !o->mirror) continue;
-      if (b.depth >= budget) {
-        ++counters.depthExhausted;
-        continue;
-      }
-      double c;
-      const Vec3d D2 = metric.reflect(b.dir, N, c);
-      if (!(c > 0)) continue;
-      const Vec3d thr = b.throughput * o->reflectance(c);
-      if (pc.facet < 0) {  // off the section: what the ground reflects leaves
-        out.escapes.push_back({D2, thr * m, b.depth + 1, b.groundRoot});
-        ++counters.beamEscapes;
-        continue;
-      }
-      w.stack.push_back({pc.facet, va, vb, ka, kb, D2, thr, b.depth + 1, b.groundRoot});
+      scatter(pc.facet, N, material, va, vb, ka, kb, b.dir, b.throughput, b.depth, b.groundRoot,
+              m);
     }
   }
 }

@@ -68,6 +68,7 @@ struct SectionOptics {
   // The surface's highest peak h: a ray that leaves the section's b-range
   // below it may meet a protrusion the section does not hold.
   double top = 0;
+  double bottom = 0;  // the deepest point -d (<= 0)
 };
 
 struct BeamWork {
@@ -94,13 +95,13 @@ struct BeamWork {
   double reachNeeded = 0;
 };
 
-// Starts the beam reflected by facet `facet` over its part [u0, u1] seen
-// from E (towards the viewer), whose primary base-line position is
-// x = alpha u + beta, scaled by `weight`; follows it and every sub-beam up
-// to `budget` bounces, appending hits and escapes to `out`.
-void reflectFromFacet(const SectionOptics& so, const GrooveSettings& settings,
-                      const TextureMetric& metric, int budget, int facet, double u0, double u1, double alpha,
-                      double beta, const Vec3d& E, double weight, bool groundRoot,
+// Starts the beams that facet `facet` reflects and refracts over its part
+// [u0, u1] seen from E (towards the viewer), whose primary base-line
+// position is x = alpha u + beta, scaled by `weight`; follows them and every
+// sub-beam up to `budget` bounces, appending hits and escapes to `out`.
+void scatterFromFacet(const SectionOptics& so, const GrooveSettings& settings,
+                      const TextureMetric& metric, int budget, int facet, double u0, double u1,
+                      double alpha, double beta, const Vec3d& E, double weight, bool groundRoot,
                       BeamOutputs& out, BeamWork& work, GrooveCounters& counters);
 
 // The measure of the primary base-line range [x0, x1] (either order):

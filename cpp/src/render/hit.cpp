@@ -104,7 +104,8 @@ SurfaceInteraction makeInteraction(const Scene& scene, const Accel& accel, const
     si.dpdv = inst.toWorld.vector(si.dpdv);
   }
   si.wo = -rayDir;
-  if (dot(si.ng, si.wo) < 0) si.ng = -si.ng;  // surfaces are two-sided
+  si.frontFacing = dot(si.ng, si.wo) >= 0;
+  if (!si.frontFacing) si.ng = -si.ng;  // surfaces are two-sided
   if (dot(si.ns, si.ng) < 0) si.ns = -si.ns;
   if (!si.hasUV) arbitraryFrame(si.ns, si.dpdu, si.dpdv);
   return si;

@@ -16,6 +16,18 @@ namespace {
 
 Vec3d reflect(const Vec3d& d, const Vec3d& n) { return d - n * (2.0 * dot(d, n)); }
 
+// A material's specular optics (what the kernel's FacetOptics holds):
+// mirror at roughness 0, refraction gain 1 - opacity and glass index ior as
+// hdPrman translates UsdPreviewSurface (docs/conventions.md). Cut-out
+// materials arrive with opacity 1 (evaluateMaterial).
+FacetOptics opticsOf(const PreviewSurface& m) {
+  const SpecularColors c = specularColors(m);
+  FacetOptics o{isMirror(m), c.f0, c.f90};
+  o.transmit = std::clamp(1.0 - double(m.opacity), 0.0, 1.0);
+  o.ior = m.ior;
+  return o;
+}
+
 // Self-intersection offset for a secondary ray leaving si towards dir:
 // proportional to the coordinates' magnitude (float BVH precision), to the
 // side of the geometric normal that dir goes.
@@ -42,13 +54,38 @@ RayDifferential Integrator::reflected(const SurfaceInteraction& si, const RayDif
                                       const Vec3d& n, const Vec3d& dir) const {
   // Flat-mirror differentials (pbrt-v4's SurfaceInteraction::SpawnRay for
   // specular reflection, dn/dx = 0): origins at the footprint's corners,
-  // the offset directions reflected like the ray, shifted onto `dir`.
+  // the offset directions reflected like the ray, shifted onto `dir`. A
+  // refracted ray (dir on the far side) keeps the offsets unreflected.
   const Vec3d org = offsetTowards(si, dir);
-  const Vec3d base = reflect(in.ray.dir, n);
+  const bool through = dot(dir, si.ng) * dot(in.ray.dir, si.ng) > 0;
+  const auto turn = [&](const Vec3d& d) { return through ? d : reflect(d, n); };
+  const Vec3d base = turn(in.ray.dir);
   const auto aux = [&](const Vec3d& dp, const Ray& r) {
-    return Ray{org + dp, normalize(dir + (reflect(r.dir, n) - base)), 0.0, INFINITY};
+    return Ray{org + dp, normalize(dir + (turn(r.dir) - base)), 0.0, INFINITY};
   };
   return {Ray{org, dir, 0.0, INFINITY}, aux(si.dpdx, in.rx), aux(si.dpdy, in.ry)};
+}
+
+Rgb Integrator::specular(const SurfaceInteraction& si, const RayDifferential& ray,
+                         const PreviewSurface& m, int depth, Rng& rng,
+                         IntegratorScratch& ts) const {
+  FacetOptics o = opticsOf(m);
+  if (!plan_.enabled(Effect::Transmission)) o.transmit = 0;
+  if (!o.specular() || !bounces(depth)) return {};
+  const double c = dot(si.wo, si.ns);
+  if (!(c > 0)) return {};
+  // Leaving a closed object (its back face) the indices swap.
+  const Split sp = splitAt(o, c, !si.frontFacing);
+  Rgb L;
+  if (sp.reflect.x > 0 || sp.reflect.y > 0 || sp.reflect.z > 0)
+    L += Rgb(sp.reflect) *
+         trace(reflected(si, ray, si.ns, reflect(-si.wo, si.ns)), depth + 1, rng, ts);
+  if (sp.cosOut > 0 && (sp.refract.x > 0 || sp.refract.y > 0 || sp.refract.z > 0)) {
+    // Snell's law with n on the incident side (pbrt-v4's Refract).
+    const Vec3d t = -si.wo * sp.eta + si.ns * (sp.eta * c - sp.cosOut);
+    L += Rgb(sp.refract) * trace(reflected(si, ray, si.ns, normalize(t)), depth + 1, rng, ts);
+  }
+  return L;
 }
 
 Rgb Integrator::trace(const RayDifferential& r, int depth, Rng& rng, IntegratorScratch& ts) const {
@@ -77,15 +114,7 @@ Rgb Integrator::shade(SurfaceInteraction& si, const RayDifferential& ray, int de
     const GroovedRadiance g =
         shadeGrooved(scene_, surface, grooves_, plan_, si, lights, n, depth, gs, ts.grooveCounters);
     const PreviewSurface& base = scene_.material(surface.surfaceMaterial);
-    if (g.plain) {
-      Rgb L = shadePlain(base, si, lights, n);
-      if (isMirror(base) && bounces(depth)) {
-        const Vec3d dir = reflect(-si.wo, si.ns);
-        L += Rgb(mirrorReflectance(base, dot(si.wo, si.ns))) *
-             trace(reflected(si, ray, si.ns, dir), depth + 1, rng, ts);
-      }
-      return L;
-    }
+    if (g.plain) return shadePlain(base, si, lights, n) + specular(si, ray, base, depth, rng, ts);
     // 6.2: what the beams that leave the surface see, each after its own
     // bounces inside the grooves.
     Rgb L = g.radiance;
@@ -102,21 +131,15 @@ Rgb Integrator::shade(SurfaceInteraction& si, const RayDifferential& ray, int de
   // Textures first: a normal map bends the shading normal the lights see.
   const PreviewSurface m = evaluateMaterial(scene_, mesh.materialOf(size_t(si.triangle)), si);
   const int n = sampleLightsMis(scene_, rtc_, si, m, rng, lights, c.shadowRays);
-  Rgb L = shadePlain(m, si, lights, n);
-  if (isMirror(m) && bounces(depth)) {
-    const Vec3d dir = reflect(-si.wo, si.ns);
-    L += Rgb(mirrorReflectance(m, dot(si.wo, si.ns))) *
-         trace(reflected(si, ray, si.ns, dir), depth + 1, rng, ts);
-  }
-  return L;
+  return shadePlain(m, si, lights, n) + specular(si, ray, m, depth, rng, ts);
 }
 
 std::vector<FacetOptics> materialOptics(const Scene& scene) {
   std::vector<FacetOptics> out(scene.materials.size());
   for (size_t i = 0; i < out.size(); ++i) {
-    const PreviewSurface& m = scene.materials[i];
-    const SpecularColors c = specularColors(m);
-    out[i] = {isMirror(m), c.f0, c.f90};
+    PreviewSurface m = scene.materials[i];
+    if (scene.hasCutOut(int(i))) m.opacity = 1;
+    out[i] = opticsOf(m);
   }
   return out;
 }

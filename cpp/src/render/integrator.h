@@ -55,6 +55,10 @@ class Integrator {
   RayDifferential reflected(const SurfaceInteraction& si, const RayDifferential& in,
                             const Vec3d& n, const Vec3d& dir) const;
   bool bounces(int depth) const;
+  // What a plain specular surface of material m reflects and refracts
+  // (mirror at roughness 0, glass at opacity < 1).
+  Rgb specular(const SurfaceInteraction& si, const RayDifferential& ray, const PreviewSurface& m,
+               int depth, Rng& rng, IntegratorScratch& ts) const;
 
   const Scene& scene_;
   const Accel& accel_;

@@ -42,6 +42,10 @@ Rgb color(const Scene& scene, int input, const TextureLookup& at) {
 
 PreviewSurface evaluateMaterial(const Scene& scene, int material, SurfaceInteraction& si) {
   PreviewSurface m = scene.material(material);
+  // With an opacityThreshold what is not cut out is opaque (hdPrman's
+  // opacityAdjusted): opacity < 1 means transmission only without one.
+  const bool cutOut = scene.hasCutOut(material);
+  if (cutOut) m.opacity = 1;
   const MaterialInputs* in = inputsOf(scene, material);
   if (!in) return m;
   const TextureLookup at = lookupAt(si);
@@ -50,7 +54,7 @@ PreviewSurface evaluateMaterial(const Scene& scene, int material, SurfaceInterac
   if (in->specularColor >= 0) m.specularColor = color(scene, in->specularColor, at);
   if (in->roughness >= 0) m.roughness = scalar(scene, in->roughness, at);
   if (in->metallic >= 0) m.metallic = scalar(scene, in->metallic, at);
-  if (in->opacity >= 0) m.opacity = scalar(scene, in->opacity, at);
+  if (in->opacity >= 0 && !cutOut) m.opacity = scalar(scene, in->opacity, at);
   if (in->normal >= 0 && si.hasUV) {
     const Rgb t = color(scene, in->normal, at);
     const Vec3d n = si.ns, tu = normalize(si.dpdu - n * dot(n, si.dpdu));

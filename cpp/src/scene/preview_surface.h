@@ -78,7 +78,9 @@ inline Vec3d mirrorReflectance(const PreviewSurface& m, double cosTheta) {
 // frame. Returns zero for light or eye below the facet. Evaluated in double:
 // near-mirror roughness makes D huge, and float would turn 0 * inf into NaN.
 // A mirror (isMirror) keeps its diffuse term; its specular term is the
-// reflected ray's.
+// reflected ray's. opacity < 1 (without a cut-out threshold: callers pass 1
+// there) scales the diffuse term, as hdPrman scales diffuseGain; the rest
+// is refracted (section 6).
 inline BrdfTerms evalPreviewSurface(const PreviewSurface& m, const Vec3d& N, const Vec3d& E,
                                     const Vec3d& L) {
   const double NdotL = dot(N, L), NdotE = dot(N, E);
@@ -92,6 +94,7 @@ inline BrdfTerms evalPreviewSurface(const PreviewSurface& m, const Vec3d& N, con
 
   Vec3d d = Vec3d(m.diffuseColor) * (1.0 / kPi);
   if (!m.useSpecularWorkflow) d *= 1.0 - m.metallic;
+  d *= double(m.opacity);  // hdPrman's diffuseGain x opacity: the rest is transmitted
   const SpecularColors c = specularColors(m);
   const Vec3d F = lerp(fresnel, c.f0, c.f90);
   d = d * (Vec3d{1, 1, 1} - F);
