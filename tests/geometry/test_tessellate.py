@@ -3,10 +3,23 @@ method's one approximation), with the grooves method's scale interpolation."""
 import numpy as np
 import pytest
 
-from furrow.geometry.pieces import straight_pieces
-from furrow.geometry.tessellate import bernstein, bezier_polyline
-from furrow import patterns
+from furrow import _core, patterns
+from furrow.geometry import groove_arrays
 from surfaces import grooves
+
+
+def bezier_polyline(control, scales, tol):
+    return _core.geometry_bezier_polyline(np.asarray(control, float), np.asarray(scales, float),
+                                          tol)
+
+
+def straight_pieces(gdata, tol):
+    return _core.geometry_straight_pieces(*groove_arrays(gdata), tol)
+
+
+def bernstein(s, t):
+    u = 1.0 - t
+    return s[0] * u ** 3 + s[1] * 3 * u * u * t + s[2] * 3 * u * t * t + s[3] * t ** 3
 
 
 def _curve(c, t):
@@ -30,21 +43,24 @@ def test_polyline_within_tolerance(tol):
     dense = _curve(c, np.linspace(0, 1, 4001))
     assert _distance_to_polyline(dense, pts).max() <= tol
     assert np.allclose(pts[[0, -1]], c[[0, 3]])
-    t = np.linspace(0, 1, 7)
-    assert np.isclose(bernstein(np.array([1.0, 2.0, 0.5, 1.0]), t), bernstein([1, 2, .5, 1], t)).all()
     assert sc[0] == 1.0 and sc[-1] == 1.0
+    # the scales are the Bernstein interpolation at each point's parameter
+    t = np.linspace(0, 1, 4001)
+    dense_s = bernstein([1.0, 2.0, 0.5, 1.0], t)
+    nearest = np.linalg.norm(dense[:, None, :] - pts[None, :, :], axis=2).argmin(axis=0)
+    assert np.abs(dense_s[nearest] - sc).max() < 2e-3
 
 
 def test_tighter_tolerance_more_pieces_and_periodic_closing():
     circles = patterns.circles(2, 0.2, 0.3)
     g = grooves(circles.paths, [patterns.v_profile(0.01, 0.005)], cubic=True, periodic=True)
     coarse, fine = straight_pieces(g, 1e-2), straight_pieces(g, 1e-4)
-    assert len(fine) > 4 * len(coarse)
+    assert len(fine["p0"]) > 4 * len(coarse["p0"])
     for pieces in (coarse, fine):  # each closed loop ends where it starts
         for path in (0, 1):
-            mine = pieces.path == path
-            assert np.allclose(pieces.p1[mine][-1], pieces.p0[mine][0])
-            assert np.allclose(pieces.p1[mine][:-1], pieces.p0[mine][1:])
+            mine = pieces["path"] == path
+            assert np.allclose(pieces["p1"][mine][-1], pieces["p0"][mine][0])
+            assert np.allclose(pieces["p1"][mine][:-1], pieces["p0"][mine][1:])
 
 
 def test_bezier_circle_geometry_follows_the_curve_within_the_tolerance():

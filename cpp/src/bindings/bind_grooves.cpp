@@ -14,17 +14,37 @@
 namespace py = pybind11;
 
 namespace furrow {
-namespace {
 
-using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
-using IntArray = py::array_t<int32_t, py::array::c_style | py::array::forcecast>;
-
-std::vector<Vec2d> toVec2(const DoubleArray& a, const char* name) {
+std::vector<Vec2d> toPointList(const DoubleArray& a, const char* name) {
   const std::vector<double> flat = toVector<double>(a, 2, name);
   std::vector<Vec2d> out(flat.size() / 2);
   for (size_t i = 0; i < out.size(); ++i) out[i] = {flat[2 * i], flat[2 * i + 1]};
   return out;
 }
+
+GrooveSurfaceInput grooveSurfaceInput(const DoubleArray& profilePoints,
+                                      const IntArray& profileCounts, const IntArray& facetMaterials,
+                                      const DoubleArray& pathPoints, const IntArray& pathCounts,
+                                      const IntArray& pathProfiles, const DoubleArray& pathScales,
+                                      const IntArray& pathCubic, const IntArray& pathPeriodic,
+                                      bool repeat, int surfaceMaterial) {
+  GrooveSurfaceInput in;
+  in.profilePoints = toPointList(profilePoints, "profile_points");
+  in.profileCounts = toVector<int32_t>(profileCounts, 1, "profile_counts");
+  in.facetMaterials = toVector<int32_t>(facetMaterials, 1, "facet_materials");
+  in.pathPoints = toPointList(pathPoints, "path_points");
+  in.pathCounts = toVector<int32_t>(pathCounts, 1, "path_counts");
+  in.pathProfiles = toVector<int32_t>(pathProfiles, 1, "path_profiles");
+  in.pathScales = toVector<double>(pathScales, 1, "path_scales");
+  for (int32_t v : toVector<int32_t>(pathCubic, 1, "path_cubic")) in.pathCubic.push_back(v != 0);
+  for (int32_t v : toVector<int32_t>(pathPeriodic, 1, "path_periodic"))
+    in.pathPeriodic.push_back(v != 0);
+  in.repeat = repeat;
+  in.surfaceMaterial = surfaceMaterial;
+  return in;
+}
+
+namespace {
 
 int addGrooveSurface(Scene& s, const DoubleArray& profilePoints, const IntArray& profileCounts,
                      const IntArray& facetMaterials, const DoubleArray& pathPoints,
@@ -32,21 +52,11 @@ int addGrooveSurface(Scene& s, const DoubleArray& profilePoints, const IntArray&
                      const DoubleArray& pathScales, const IntArray& pathCubic,
                      const IntArray& pathPeriodic, std::pair<int, int> grid, bool repeat,
                      int surfaceMaterial) {
-  GrooveSurfaceInput in;
-  in.profilePoints = toVec2(profilePoints, "profile_points");
-  in.profileCounts = toVector<int32_t>(profileCounts, 1, "profile_counts");
-  in.facetMaterials = toVector<int32_t>(facetMaterials, 1, "facet_materials");
-  in.pathPoints = toVec2(pathPoints, "path_points");
-  in.pathCounts = toVector<int32_t>(pathCounts, 1, "path_counts");
-  in.pathProfiles = toVector<int32_t>(pathProfiles, 1, "path_profiles");
-  in.pathScales = toVector<double>(pathScales, 1, "path_scales");
-  for (int32_t v : toVector<int32_t>(pathCubic, 1, "path_cubic")) in.pathCubic.push_back(v != 0);
-  for (int32_t v : toVector<int32_t>(pathPeriodic, 1, "path_periodic"))
-    in.pathPeriodic.push_back(v != 0);
+  GrooveSurfaceInput in = grooveSurfaceInput(profilePoints, profileCounts, facetMaterials,
+                                             pathPoints, pathCounts, pathProfiles, pathScales,
+                                             pathCubic, pathPeriodic, repeat, surfaceMaterial);
   in.gridU = grid.first;
   in.gridV = grid.second;
-  in.repeat = repeat;
-  in.surfaceMaterial = surfaceMaterial;
   try {
     s.grooveSurfaces.push_back(buildGrooveSurface(in));
   } catch (const std::invalid_argument& e) {

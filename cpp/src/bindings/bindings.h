@@ -5,11 +5,14 @@
 #include <string>
 #include <vector>
 
+#include "grooves/build_groove_surface.h"
+
 namespace furrow {
 
 void bindScene(pybind11::module_& m);
 void bindRender(pybind11::module_& m);
 void bindGrooves(pybind11::module_& m);
+void bindGeometry(pybind11::module_& m);  // bind_geometry.cpp: the geometry method's builder
 
 using FloatArray = pybind11::array_t<float, pybind11::array::c_style | pybind11::array::forcecast>;
 using UIntArray = pybind11::array_t<uint32_t, pybind11::array::c_style | pybind11::array::forcecast>;
@@ -24,6 +27,19 @@ std::vector<T> toVector(const A& a, size_t group, const char* name) {
                                 " is not a multiple of " + std::to_string(group));
   return std::vector<T>(a.data(), a.data() + n);
 }
+
+using DoubleArray = pybind11::array_t<double, pybind11::array::c_style | pybind11::array::forcecast>;
+using IntArray = pybind11::array_t<int32_t, pybind11::array::c_style | pybind11::array::forcecast>;
+
+// (n, 2) arrays as points.
+std::vector<Vec2d> toPointList(const DoubleArray& a, const char* name);
+// The flat arrays of a GrooveSurfaceData (groove_adapter.py); grid unset.
+GrooveSurfaceInput grooveSurfaceInput(const DoubleArray& profilePoints,
+                                      const IntArray& profileCounts, const IntArray& facetMaterials,
+                                      const DoubleArray& pathPoints, const IntArray& pathCounts,
+                                      const IntArray& pathProfiles, const DoubleArray& pathScales,
+                                      const IntArray& pathCubic, const IntArray& pathPeriodic,
+                                      bool repeat, int surfaceMaterial);
 
 }  // namespace furrow
 

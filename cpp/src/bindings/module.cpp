@@ -13,5 +13,6 @@ PYBIND11_MODULE(_core, m) {
   furrow::bindScene(m);
   furrow::bindRender(m);
   furrow::bindGrooves(m);
+  furrow::bindGeometry(m);
   furrow::bindKernel(m);
 }

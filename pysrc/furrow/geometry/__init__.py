@@ -1,5 +1,6 @@
 """The geometry method: grooves built into the mesh as triangles
-(docs/geometry.md), the reference the grooves method is measured against."""
-from .build import GrooveGeometry, build_groove_geometry
+(docs/geometry.md), the reference the grooves method is measured against.
+The builder is C++ (cpp/src/geometry)."""
+from .build import GrooveGeometry, build_groove_geometry, groove_arrays
 
-__all__ = ["GrooveGeometry", "build_groove_geometry"]
+__all__ = ["GrooveGeometry", "build_groove_geometry", "groove_arrays"]

@@ -1,0 +1,136 @@
+// A conforming complex of convex cells in UV space (geometry method,
+// docs/geometry.md): the base triangles, split by every groove's lines
+// until each cell is one plane of the heightfield rule.
+//
+// Cells are convex polygons given as lists of vertex ids; every vertex is
+// shared by id, and every cell edge (u, w) is exactly an edge of the cell(s)
+// across it: when a split creates a vertex on an edge, the vertex is
+// inserted into the neighbouring cells' boundaries too (they stay convex:
+// the vertex is collinear). So the lifted mesh has no T-junctions (no
+// cracks), and a wall between two cells is found on their common edge.
+//
+// Adjacency is topological (edge -> cells, by vertex id), so cells of base
+// triangles that overlap in UV (mirrored or stacked UV layouts) never
+// interact; only the splitting lines look at coordinates. Each cell keeps
+// its base triangle and its groove memberships (strip, facet); splits copy
+// both. While carving, a bounding circle per cell and a uniform grid of
+// buckets find the cells near a strip without looking at every cell.
+//
+// Storage: vertex lists live in one arena in blocks of 4, 8, 16, ...
+// slots, recycled through free lists when cells die; memberships are a
+// shared singly linked list (a split's two parts share their parent's), so
+// no cell costs a heap allocation of its own.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "core/vec.h"
+#include "geometry/edge_map.h"
+#include "geometry/strip.h"
+
+namespace furrow::geometry {
+
+struct Member {
+  int32_t strip = -1, facet = -1;  // strip -1: the ground (no groove)
+  bool ground() const { return strip < 0; }
+  bool operator==(const Member& o) const { return strip == o.strip && facet == o.facet; }
+  bool operator!=(const Member& o) const { return !(*this == o); }
+};
+
+class CellComplex {
+ public:
+  explicit CellComplex(double eps) : eps(eps) {}
+  const double eps;  // signed distances within eps count as on a line
+
+  int32_t addVertex(double u, double v) {
+    us.push_back(u);
+    vs.push_back(v);
+    return int32_t(us.size()) - 1;
+  }
+  Vec2d vertex(int32_t v) const { return {us[size_t(v)], vs[size_t(v)]}; }
+
+  // A new cell with vertices verts[0..n) (convex, either orientation).
+  int32_t addCell(const int32_t* verts, int n, int32_t tri, int32_t members);
+  void kill(int32_t c);
+  bool alive(int32_t c) const { return cells_[size_t(c)].n > 0; }
+  size_t cellCount() const { return cells_.size(); }  // ever created
+  int size(int32_t c) const { return int(cells_[size_t(c)].n); }
+  const int32_t* verts(int32_t c) const { return arena_.data() + cells_[size_t(c)].start; }
+  int32_t tri(int32_t c) const { return cells_[size_t(c)].tri; }
+  int32_t membersOf(int32_t c) const { return cells_[size_t(c)].members; }
+  Vec2d centroid(int32_t c) const;
+
+  // Memberships in the order they were added.
+  void members(int32_t c, std::vector<Member>& out) const;
+  void addMember(int32_t c, Member m);
+  // A new membership list holding `ms` in order.
+  int32_t makeMembers(const std::vector<Member>& ms);
+
+  // Split cell c by `line`: {negative part, positive part}; a part is -1
+  // when empty, and the cell is returned unchanged when the line does not
+  // cross it (vertices within eps count as on it).
+  std::pair<int32_t, int32_t> split(int32_t c, const Line& line);
+  // True when the cell lies (within eps) on the line's positive side.
+  bool outside(int32_t c, const Line& line) const;
+  // Put vertex k (on segment a-b) into every live cell with edge a-b.
+  void insertOnEdge(int32_t a, int32_t b, int32_t k);
+  // Remove the first occurrence of vertex v from cell c's list.
+  void removeVertex(int32_t c, int32_t v);
+
+  // Carving queries: bounding circles of the live cells (and all later
+  // ones), and when cellSize > 0 their index in square buckets of cellSize
+  // over [lo, hi]; endQueries() frees both.
+  void beginQueries(Vec2d lo, Vec2d hi, double cellSize);
+  void endQueries();
+  // Live cells whose bounding circle meets the box tRange x bRange of the
+  // frame (origin, t, b), ascending; box: that region's UV bounding box.
+  void near(Vec2d origin, Vec2d t, Vec2d b, Vec2d tRange, Vec2d bRange, const Vec2d box[2],
+            std::vector<int32_t>& out);
+
+  size_t bytes() const;
+
+  std::vector<double> us, vs;  // vertex coordinates
+  EdgeMap edges;
+
+ private:
+  struct Cell {
+    uint32_t start = 0, n = 0, cap = 0;
+    int32_t tri = -1, members = -1;
+  };
+  struct MemberNode {
+    Member m;
+    int32_t next;
+  };
+  struct BucketNode {
+    int32_t cell, next;
+  };
+  uint32_t allocBlock(uint32_t cap);
+  void freeBlock(uint32_t start, uint32_t cap);
+  void circle(int32_t c);
+  void registerCell(int32_t c);
+  void bucketRange(double ulo, double vlo, double uhi, double vhi, int r[4]) const;
+
+  std::vector<Cell> cells_;
+  std::vector<int32_t> arena_;
+  std::vector<std::vector<uint32_t>> freeBlocks_;  // by log2(cap / 4)
+  std::vector<MemberNode> memberNodes_;
+  // Carving index (empty outside carving).
+  bool tracking_ = false;
+  std::vector<double> cu_, cv_, cr_;
+  bool grid_ = false;
+  double gridU_ = 0, gridV_ = 0, gridSize_ = 1;
+  int gridN_ = 0;
+  std::vector<int32_t> bucketHead_;
+  std::vector<BucketNode> bucketNodes_;
+  std::vector<int32_t> large_;  // cells spanning too many buckets: always candidates
+  // Scratch of split().
+  std::vector<double> vals_;
+  std::vector<int32_t> neg_, pos_;
+  struct Cut {
+    int32_t v, w, k;
+  };
+  std::vector<Cut> cuts_;
+  std::vector<int32_t> edgeCells_;
+};
+
+}  // namespace furrow::geometry
