@@ -62,6 +62,7 @@ class Run:
     max_abs: float = float("nan")
     refined_pixels: int = 0
     memory_bytes: int = 0
+    build_seconds: float = 0.0  # geometry runs: building their triangles (not render seconds)
     extra: dict = field(default_factory=dict)
 
 
@@ -227,6 +228,8 @@ def run_accuracy(stage_path, out_dir, resolution=None, reference_spp=4096, max_s
     if not m_delegate.geometry_info:
         raise FurrowError("the stage has no grooved mesh to compare", file=stage_path)
     triangles = sum(i["triangles"] for i in m_delegate.geometry_info)
+    build_seconds = sum(i["build_seconds"] for i in m_delegate.geometry_info)
+    peak_bytes = max(i["peak_bytes"] for i in m_delegate.geometry_info)
     chordal = m_delegate.chordal_tolerance
 
     geo_spp = [s for s in GEOMETRY_SPP if s <= max_spp]
@@ -256,7 +259,8 @@ def run_accuracy(stage_path, out_dir, resolution=None, reference_spp=4096, max_s
             label = "geometry adaptive" if adaptive else "geometry"
             bar.step(f"{label} {spp} spp")
             image, stats = _render(_core, m_scene, spp, 0, threads, adaptive)
-            measure(Run("geometry", label, spp, adaptive), image, stats)
+            measure(Run("geometry", label, spp, adaptive, build_seconds=build_seconds), image,
+                    stats)
 
     for tol in floor_tols:  # the tessellation's own error, at the stage's tolerance and 1e-4
         bar.step(f"geometry: tessellating to {tol:g}")
@@ -265,7 +269,9 @@ def run_accuracy(stage_path, out_dir, resolution=None, reference_spp=4096, max_s
         for spp in floor_spp:
             bar.step(f"{label} {spp} spp")
             image, stats = _render(_core, f_scene, spp, 0, threads)
-            measure(Run("geometry", label, spp), image, stats)
+            measure(Run("geometry", label, spp,
+                        build_seconds=sum(i["build_seconds"] for i in f_delegate.geometry_info)),
+                    image, stats)
             runs[-1].extra["triangles"] = sum(i["triangles"] for i in f_delegate.geometry_info)
         del f_scene
 
@@ -290,6 +296,7 @@ def run_accuracy(stage_path, out_dir, resolution=None, reference_spp=4096, max_s
     summary = _summary(runs, configs[0][0], ref_stats)
     summary.update(stage=str(stage_path), resolution=(w, h), reference_spp=reference_spp,
                    triangles=triangles, chordal_tolerance=chordal, bench_seconds=bench_seconds,
+                   geometry_build_seconds=build_seconds, geometry_peak_bytes=peak_bytes,
                    threads=ref_stats["threads"], geometry_load_seconds=m_load,
                    grooves_load_seconds=g_load, reference_seconds=ref_stats["render_seconds"])
     _write_csv(out / "accuracy.csv", runs)
@@ -373,7 +380,9 @@ def _summary_lines(s):
         line += f"; at least {m['gain_above']:.2f}x ({m['above_label']} is not accurate enough)"
     lines.append(line)
     lines.append(f"  scene translation: geometry {s['geometry_load_seconds']:.1f} s (building the "
-                 f"triangles), grooves {s['grooves_load_seconds']:.1f} s; not in render seconds")
+                 f"triangles {s['geometry_build_seconds']:.3f} s, peak "
+                 f"{s['geometry_peak_bytes'] / max(1, s['triangles']):.0f} bytes a triangle), "
+                 f"grooves {s['grooves_load_seconds']:.1f} s; not in render seconds")
     lines.append(f"  bench time {s['bench_seconds']:.1f} s (reference {s['reference_seconds']:.1f} s)")
     return lines
 
@@ -384,12 +393,13 @@ def _write_csv(path, runs):
         w = csv.writer(f)
         w.writerow(["method", "label", "spp", "adaptive", "oversampling_tolerance",
                     "max_oversampling", "effects", "render_seconds", "rel_rmse", "max_abs_error",
-                    "refined_pixels", "memory_bytes"])
+                    "refined_pixels", "memory_bytes", "build_seconds"])
         for r in runs:
             w.writerow([r.method, r.label, r.spp, int(r.adaptive),
                         "" if math.isnan(r.tolerance) else f"{r.tolerance:g}",
                         r.max_k or "", r.effects, f"{r.render_seconds:.6f}", f"{r.rel_rmse:.6g}",
-                        f"{r.max_abs:.6g}", r.refined_pixels, r.memory_bytes])
+                        f"{r.max_abs:.6g}", r.refined_pixels, r.memory_bytes,
+                        f"{r.build_seconds:.6f}" if r.method == "geometry" else ""])
     os.replace(tmp, path)
 
 
@@ -398,14 +408,15 @@ def _write_md(path, runs, s):
     lines = ["# Accuracy against render time", "",
              "\n".join("    " + line for line in _summary_lines(s)), "",
              "| method | spp | adaptive | oversampling (tol, k) | effects | render s | "
-             "rel. RMSE | max abs err | refined px | memory KiB |",
-             "|---|---:|:-:|---|---|---:|---:|---:|---:|---:|"]
+             "rel. RMSE | max abs err | refined px | memory KiB | build s |",
+             "|---|---:|:-:|---|---|---:|---:|---:|---:|---:|---:|"]
     for r in runs:
         over = "" if r.method == "geometry" else f"{r.tolerance:g}, {r.max_k}"
         lines.append(f"| {r.label} | {r.spp} | {'yes' if r.adaptive else ''} | {over} | "
                      f"{r.effects if r.method == 'grooves' else ''} | {r.render_seconds:.3f} | "
                      f"{r.rel_rmse:.4f} | {r.max_abs:.4f} | {r.refined_pixels or ''} | "
-                     f"{r.memory_bytes / 1024:.1f} |")
+                     f"{r.memory_bytes / 1024:.1f} | "
+                     f"{f'{r.build_seconds:.3f}' if r.method == 'geometry' else ''} |")
     lines += ["", "## Gain at equal error (cf. the paper's Table 1)", "",
               "| | target rel. RMSE | grooves s | geometry spp | geometry s | time gain | "
               "memory gain |", "|---|---:|---:|---:|---:|---:|---:|"]
@@ -433,7 +444,8 @@ def _write_png(path, runs, s):
     labels = list(dict.fromkeys(r.label for r in runs))
     series = [(label, [(r.render_seconds, r.rel_rmse) for r in runs if r.label == label])
               for label in labels]
-    title = f"{pathlib.Path(s['stage']).name} {s['resolution'][0]}x{s['resolution'][1]}"
+    title = (f"{pathlib.Path(s['stage']).name} {s['resolution'][0]}x{s['resolution'][1]}, "
+             f"geometry build {s['geometry_build_seconds']:.3f} s")
     img = loglog_plot(series, "render seconds", "relative RMSE", title)
     publish_image(path, img)
 

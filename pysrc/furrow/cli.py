@@ -13,6 +13,7 @@ from . import __version__
 from .contract import (EXIT_CODES_HELP, MAX_PIXELS_PER_SIDE, MAX_SEED, MAX_SPP, MAX_THREADS,
                        MIN_CHORDAL_TOLERANCE, integer, real)
 from .errors import EXIT_INVALID, FurrowError
+from .resources import format_bytes
 from .frames import has_frame_token
 
 EXIT_CODES = """exit codes:
@@ -162,8 +163,12 @@ def summary_line(stats, frame=None) -> str:
     outs = ", ".join(o for p in stats["products"] for o in p["outputs"])
     w, h = stats["resolution"]
     at = "" if frame is None else f"frame {frame:g}: "
-    return (f"{at}{outs} ({w}x{h}, {stats['spp']} spp, load {stats['load_seconds']:.3f} s, "
-            f"render {stats['render_seconds']:.3f} s)")
+    geo = stats.get("geometry")
+    build = "" if not geo else (f" (geometry build {geo['build_seconds']:.3f} s, "
+                                f"{geo['triangles']} triangles, peak "
+                                f"{format_bytes(geo['peak_bytes'])})")
+    return (f"{at}{outs} ({w}x{h}, {stats['spp']} spp, load {stats['load_seconds']:.3f} s"
+            f"{build}, render {stats['render_seconds']:.3f} s)")
 
 
 def _run_render(args) -> int:

@@ -388,5 +388,9 @@ def _stats(req, delegate, scene, core_stats, load_seconds, w, h, cam_path) -> di
             "wall_triangles": sum(i["wall_triangles"] for i in delegate.geometry_info),
             "chordal_tolerance": delegate.chordal_tolerance,
             "grooved_meshes": len(delegate.geometry_info),
+            # The builder's cost (cpp/src/geometry): seconds over all grooved
+            # meshes (part of load_seconds), and the largest of their peaks.
+            "build_seconds": sum(i["build_seconds"] for i in delegate.geometry_info),
+            "peak_bytes": max((i["peak_bytes"] for i in delegate.geometry_info), default=0),
         }
     return stats

@@ -180,3 +180,47 @@ def test_shading_normals_follow_the_facets_when_the_mesh_has_normals():
     ng /= np.linalg.norm(ng, axis=1, keepdims=True)
     cos = np.abs(np.einsum("tj,tkj->tk", ng, geo.normals.astype(float)))
     assert cos.min() > 1 - 1e-5, "a flat mesh's corner normals are its facets' normals"
+
+
+def _area(geo):
+    W = geo.points[geo.indices].astype(float)
+    return 0.5 * np.linalg.norm(np.cross(W[:, 1] - W[:, 0], W[:, 2] - W[:, 0]), axis=1).sum()
+
+
+@pytest.mark.parametrize("profile, facets", [
+    (P.v_profile(0.03, 0.02), lambda w, d: 2 * np.hypot(w / 2, d)),   # two slopes
+    (P.square_profile(0.03, 0.02), lambda w, d: w + 2 * d),          # floor and two walls
+])
+def test_area_is_the_profile_length_times_the_groove_length(profile, facets):
+    """20 parallel grooves across the unit plane, 0.05 apart: the built
+    surface's area is the ground left between them plus each groove's
+    profile length (width w, depth d) times its length 1, computed from the
+    profile alone."""
+    n, w, d = 20, 0.03, 0.02
+    geo = build_groove_geometry(plane_mesh(), grooves(P.parallel(n).paths, [profile]), 1e-3)
+    expected = 1.0 - n * w + n * facets(w, d)
+    assert _area(geo) == pytest.approx(expected, rel=1e-6)
+
+
+def test_builds_are_deterministic_and_report_their_cost():
+    g = _tiles_and_scratches()
+    a, b = (build_groove_geometry(plane_mesh(**SKEWED), g, 1e-3) for _ in range(2))
+    for name in ("points", "indices", "triangle_materials"):
+        assert np.array_equal(getattr(a, name), getattr(b, name)), name
+    assert a.info["build_seconds"] > 0
+    # the builder's own structures at their largest: at least the triangles it returns
+    assert a.info["peak_bytes"] >= a.indices.nbytes + a.points.nbytes
+
+
+@pytest.mark.slow
+def test_a_200k_crossing_tiled_floor_builds_watertight():
+    """448 x 448 tiles: 447 x 447 = 199,809 crossings of V joints, the floor
+    of issue 14 (its <= 30 s and <= 200 bytes a triangle are benchmarks,
+    not timed here): it builds, without walls, and closed."""
+    g = grooves(P.tiles(448, 448).paths, [P.v_profile(0.001, 0.0005)])
+    mesh = plane_mesh()
+    geo = build_groove_geometry(mesh, g, 1e-3)
+    assert geo.info["wall_triangles"] == 0
+    assert geo.info["triangles"] > 8 * 199_809
+    open_edges, shared_more = _boundary_edges_inside(mesh, geo, to_uvh(mesh, geo))
+    assert open_edges == 0 and shared_more == 0

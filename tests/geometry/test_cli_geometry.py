@@ -25,7 +25,7 @@ def _stage(tmp_path, curved=False):
     return str(tmp_path / "g.usda")
 
 
-def test_render_geometry_reports_triangles_and_tolerance(tmp_path):
+def test_render_geometry_reports_triangles_and_tolerance(tmp_path, capsys):
     stage = _stage(tmp_path, curved=True)
     stats = tmp_path / "s.json"
     rc = main(["render", stage, "--method", "geometry", "--chordal-tolerance", "5e-4",
@@ -36,6 +36,10 @@ def test_render_geometry_reports_triangles_and_tolerance(tmp_path):
     assert st["method"] == "geometry" and st["adaptive"] is True
     assert st["geometry"]["triangles"] > 0
     assert st["geometry"]["chordal_tolerance"] == 5e-4
+    assert st["geometry"]["build_seconds"] > 0
+    err = capsys.readouterr().err  # the summary line names the builder's cost
+    assert f"geometry build {st['geometry']['build_seconds']:.3f} s" in err
+    assert st["geometry"]["peak_bytes"] >= 12 * st["geometry"]["triangles"]
     assert st["memory_bytes"]["grooves"] == 0 and st["memory_bytes"]["meshes"] > 0
     coarse = tmp_path / "c.json"
     main(["render", stage, "--method", "geometry", "--chordal-tolerance", "5e-3", "--res", "8",
@@ -66,7 +70,9 @@ def test_bench_accuracy_writes_csv_table_and_plot(tmp_path, capsys):
     assert {("geometry", 1), ("geometry", 16), ("geometry adaptive", 16)} <= methods
     assert any(r["method"] == "grooves" and r["effects"] == "off" for r in rows)
     assert all(float(r["rel_rmse"]) >= 0 for r in rows)
+    assert all(float(r["build_seconds"]) > 0 for r in rows if r["method"] == "geometry")
+    assert all(r["build_seconds"] == "" for r in rows if r["method"] == "grooves")
     md = (out / "accuracy.md").read_text()
-    assert "| geometry adaptive |" in md and "accuracy.png" in md
+    assert "| geometry adaptive |" in md and "accuracy.png" in md and "| build s |" in md
     png = (out / "accuracy.png").read_bytes()
     assert png[:8] == b"\x89PNG\r\n\x1a\n"

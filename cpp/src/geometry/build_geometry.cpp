@@ -151,7 +151,7 @@ GrooveGeometry buildGrooveGeometry(const MeshInput& mesh, const GrooveSurfaceInp
     sample(complexBytes());
     resolve(cx, strips, winner);
     sample(complexBytes());
-    info.merges = mergeCells(cx, winner, base);
+    info.merges = mergeCells(cx, winner, base, strips);
     splitTwistingJumps(cx, winner, strips);
     sample(complexBytes());
     for (int32_t c = 0; c < int32_t(cx.cellCount()); ++c) info.cells += cx.alive(c);

@@ -1,6 +1,6 @@
 // Phase 1: carve every strip's groove into the cell complex (docs/geometry.md).
 //
-// For each strip, the cells near it (bounding circles, then the boundary
+// For each strip, the cells near it (a bucket grid, then the boundary
 // half-planes) are split by the strip boundary (the end lines and the two
 // outer breaklines); the part inside is split by the inner breaklines
 // b = s b_k, and each resulting cell records (strip, facet k). Splits are
@@ -16,6 +16,10 @@
 namespace furrow::geometry {
 namespace {
 
+// Buckets of the carving grid span this many typical strip widths: a strip
+// visits a few rows of them, a cell between two grooves one row.
+constexpr double kBucketWidths = 2.0;
+
 // Facet k, or the nearest non-vertical facet before it (a cell can only land
 // on a vertical facet's zero-width region through rounding).
 int solid(const Strip& s, int k) {
@@ -27,12 +31,7 @@ int solid(const Strip& s, int k) {
 void carveStrip(CellComplex& cx, const std::vector<Strip>& strips, int32_t index,
                 std::vector<int32_t>& near) {
   const Strip& s = strips[size_t(index)];
-  Vec2d box[2] = {s.polygon[0], s.polygon[0]};
-  for (const Vec2d& p : s.polygon) {
-    box[0] = {std::min(box[0].x, p.x), std::min(box[0].y, p.y)};
-    box[1] = {std::max(box[1].x, p.x), std::max(box[1].y, p.y)};
-  }
-  cx.near(s.p0, s.T, s.B, {s.tLo, s.tHi}, {s.bLo, s.bHi}, box, near);
+  cx.near(s.polygon.data(), int(s.polygon.size()), near);
   const int last = s.profileCount - 2;  // facets 0 .. last
   for (int32_t c : near) {
     if (!cx.alive(c)) continue;
@@ -60,7 +59,7 @@ void carveStrip(CellComplex& cx, const std::vector<Strip>& strips, int32_t index
 void carve(CellComplex& cx, const std::vector<Strip>& strips) {
   double cellSize = 0;  // no grid for a few strips
   Vec2d lo{INFINITY, INFINITY}, hi{-INFINITY, -INFINITY};
-  if (strips.size() > 32) {  // bucket the cells by the typical strip size
+  if (strips.size() > 32) {  // bucket the cells by the typical strip width
     std::vector<double> sizes;
     sizes.reserve(strips.size());
     for (const Strip& s : strips) {
@@ -71,13 +70,13 @@ void carve(CellComplex& cx, const std::vector<Strip>& strips) {
       }
       lo = {std::min(lo.x, a.x), std::min(lo.y, a.y)};
       hi = {std::max(hi.x, b.x), std::max(hi.y, b.y)};
-      sizes.push_back(std::max(b.x - a.x, b.y - a.y));
+      sizes.push_back(s.bHi - s.bLo);
     }
     std::sort(sizes.begin(), sizes.end());
     const size_t n = sizes.size();
     const double median = n % 2 ? sizes[n / 2] : 0.5 * (sizes[n / 2 - 1] + sizes[n / 2]);
     const double extent = std::max(hi.x - lo.x, hi.y - lo.y);
-    cellSize = std::max({median, extent / 512.0, 1e-12});
+    cellSize = std::max({kBucketWidths * median, extent / 512.0, 1e-12});
   }
   cx.beginQueries(lo, hi, cellSize);
   std::vector<int32_t> near;

@@ -7,7 +7,6 @@
 namespace furrow::geometry {
 namespace {
 
-constexpr int kLargeCellBuckets = 64;
 
 int blockClass(uint32_t cap) {
   int k = 0;
@@ -35,7 +34,11 @@ void CellComplex::freeBlock(uint32_t start, uint32_t cap) {
 }
 
 int32_t CellComplex::addCell(const int32_t* verts, int n, int32_t tri, int32_t members) {
-  const int32_t c = int32_t(cells_.size());
+  int32_t c = int32_t(cells_.size());
+  if (reuseIds_ && !freeCells_.empty()) {
+    c = freeCells_.back();
+    freeCells_.pop_back();
+  }
   Cell cell;
   cell.cap = 4u << blockClass(uint32_t(n));
   cell.start = allocBlock(cell.cap);
@@ -43,13 +46,11 @@ int32_t CellComplex::addCell(const int32_t* verts, int n, int32_t tri, int32_t m
   cell.tri = tri;
   cell.members = members;
   std::copy(verts, verts + n, arena_.begin() + cell.start);
-  cells_.push_back(cell);
+  if (size_t(c) == cells_.size()) cells_.push_back(cell);
+  else cells_[size_t(c)] = cell;
   const int32_t* v = arena_.data() + cell.start;
   for (int i = 0; i < n; ++i) edges.add(edgeKey(v[i], v[(i + 1) % n]), c);
-  if (tracking_) {
-    circle(c);
-    if (grid_) registerCell(c);
-  }
+  if (tracking_) registerCell(c);
   return c;
 }
 
@@ -60,6 +61,7 @@ void CellComplex::kill(int32_t c) {
   for (int i = 0; i < n; ++i) edges.remove(edgeKey(v[i], v[(i + 1) % n]), c);
   freeBlock(cell.start, cell.cap);
   cell.n = 0;
+  if (reuseIds_) freeCells_.push_back(c);
 }
 
 Vec2d CellComplex::centroid(int32_t c) const {
@@ -174,113 +176,128 @@ void CellComplex::removeVertex(int32_t c, int32_t vid) {
 
 // -- carving queries ---------------------------------------------------------
 
-void CellComplex::circle(int32_t c) {
-  if (cu_.size() <= size_t(c)) {
-    const size_t cap = std::max<size_t>(1024, 2 * size_t(c));
-    cu_.resize(cap);
-    cv_.resize(cap);
-    cr_.resize(cap);
-  }
-  const Vec2d m = centroid(c);
-  double r = 0;
-  const int32_t* v = verts(c);
-  for (int i = 0, n = size(c); i < n; ++i)
-    r = std::max(r, std::hypot(us[size_t(v[i])] - m.x, vs[size_t(v[i])] - m.y));
-  cu_[size_t(c)] = m.x;
-  cv_[size_t(c)] = m.y;
-  cr_[size_t(c)] = r;
+int CellComplex::bucketIndex(double x, double origin) const {
+  return int(std::clamp(std::floor((x - origin) / gridSize_), 0.0, double(gridN_ - 1)));
 }
 
-void CellComplex::bucketRange(double ulo, double vlo, double uhi, double vhi, int r[4]) const {
-  auto index = [&](double x, double origin) {
-    return int(std::clamp(std::trunc((x - origin) / gridSize_), 0.0, double(gridN_ - 1)));
-  };
-  r[0] = index(ulo, gridU_);
-  r[1] = index(uhi, gridU_);
-  r[2] = index(vlo, gridV_);
-  r[3] = index(vhi, gridV_);
+// row(j, i0, i1) for every bucket row j that the convex polygon covers (with
+// margin_ all round), i0..i1 its buckets in that row. The first and last
+// rows and columns extend to infinity (indices are clamped).
+template <class F>
+void CellComplex::rasterize(const Vec2d* poly, int n, F&& row) const {
+  double vlo = INFINITY, vhi = -INFINITY;
+  for (int k = 0; k < n; ++k) {
+    vlo = std::min(vlo, poly[k].y);
+    vhi = std::max(vhi, poly[k].y);
+  }
+  const int j0 = bucketIndex(vlo - margin_, gridV_), j1 = bucketIndex(vhi + margin_, gridV_);
+  for (int j = j0; j <= j1; ++j) {
+    const double lo = j == 0 ? -INFINITY : gridV_ + j * gridSize_ - margin_;
+    const double hi = j == gridN_ - 1 ? INFINITY : gridV_ + (j + 1) * gridSize_ + margin_;
+    double ulo = INFINITY, uhi = -INFINITY;
+    auto take = [&](double u) {
+      ulo = std::min(ulo, u);
+      uhi = std::max(uhi, u);
+    };
+    for (int k = 0; k < n; ++k) {  // the u extent of the polygon within the slab
+      const Vec2d p = poly[k], q = poly[(k + 1) % n];
+      if (p.y >= lo && p.y <= hi) take(p.x);
+      for (double y : {lo, hi})
+        if ((p.y < y && y < q.y) || (q.y < y && y < p.y))
+          take(p.x + (y - p.y) / (q.y - p.y) * (q.x - p.x));
+    }
+    if (ulo <= uhi) row(j, bucketIndex(ulo - margin_, gridU_), bucketIndex(uhi + margin_, gridU_));
+  }
 }
 
 void CellComplex::registerCell(int32_t c) {
-  const double u = cu_[size_t(c)], v = cv_[size_t(c)], rad = cr_[size_t(c)];
-  int r[4];
-  bucketRange(u - rad, v - rad, u + rad, v + rad, r);
-  if (int64_t(r[1] - r[0] + 1) * (r[3] - r[2] + 1) > kLargeCellBuckets) {
-    large_.push_back(c);
-    return;
-  }
-  for (int i = r[0]; i <= r[1]; ++i)
-    for (int j = r[2]; j <= r[3]; ++j) {
-      int32_t& head = bucketHead_[size_t(i) * size_t(gridN_) + size_t(j)];
+  const int32_t* v = verts(c);
+  const int n = size(c);
+  poly_.resize(size_t(n));
+  for (int i = 0; i < n; ++i) poly_[size_t(i)] = vertex(v[i]);
+  auto add = [&](int32_t& head) {
+    int32_t e;
+    if (freeNodes_.empty()) {
+      e = int32_t(bucketNodes_.size());
       bucketNodes_.push_back({c, head});
-      head = int32_t(bucketNodes_.size()) - 1;
+    } else {
+      e = freeNodes_.back();
+      freeNodes_.pop_back();
+      bucketNodes_[size_t(e)] = {c, head};
     }
+    head = e;
+  };
+  rasterize(poly_.data(), n, [&](int j, int i0, int i1) {
+    int32_t* tree = bucketHead_.data() + size_t(j) * 2 * size_t(treeLeaves_);
+    // the canonical nodes of the run [i0, i1]
+    for (int l = i0 + treeLeaves_, r = i1 + treeLeaves_ + 1; l < r; l >>= 1, r >>= 1) {
+      if (l & 1) add(tree[l++]);
+      if (r & 1) add(tree[--r]);
+    }
+  });
 }
 
 void CellComplex::beginQueries(Vec2d lo, Vec2d hi, double cellSize) {
   tracking_ = true;
-  grid_ = cellSize > 0;
-  if (grid_) {
+  if (cellSize > 0) {
     gridU_ = lo.x;
     gridV_ = lo.y;
     gridSize_ = cellSize;
     gridN_ = std::max(1, int(std::ceil(std::max(hi.x - lo.x, hi.y - lo.y) / cellSize)));
-    bucketHead_.assign(size_t(gridN_) * size_t(gridN_), -1);
+  } else {
+    gridU_ = gridV_ = 0;
+    gridSize_ = 1;
+    gridN_ = 1;
   }
+  treeLeaves_ = 1;
+  while (treeLeaves_ < gridN_) treeLeaves_ *= 2;
+  margin_ = 2 * eps + 1e-12 * gridSize_;
+  bucketHead_.assign(size_t(gridN_) * 2 * size_t(treeLeaves_), -1);
   for (int32_t c = 0; c < int32_t(cells_.size()); ++c)
-    if (alive(c)) {
-      circle(c);
-      if (grid_) registerCell(c);
-    }
+    if (alive(c)) registerCell(c);
 }
 
 void CellComplex::endQueries() {
-  tracking_ = grid_ = false;
-  for (auto* a : {&cu_, &cv_, &cr_}) std::vector<double>().swap(*a);
+  tracking_ = false;
+  reuseIds_ = true;
   std::vector<int32_t>().swap(bucketHead_);
   std::vector<BucketNode>().swap(bucketNodes_);
-  std::vector<int32_t>().swap(large_);
+  std::vector<int32_t>().swap(freeNodes_);
+  std::vector<uint32_t>().swap(stamp_);
 }
 
-void CellComplex::near(Vec2d origin, Vec2d t, Vec2d b, Vec2d tRange, Vec2d bRange,
-                       const Vec2d box[2], std::vector<int32_t>& out) {
+void CellComplex::near(const Vec2d* poly, int n, std::vector<int32_t>& out) {
   out.clear();
-  if (grid_) {
-    // Dead large cells are dropped from the list as they are met.
-    large_.erase(std::remove_if(large_.begin(), large_.end(), [&](int32_t c) { return !alive(c); }),
-                 large_.end());
-    out = large_;
-    int r[4];
-    bucketRange(box[0].x, box[0].y, box[1].x, box[1].y, r);
-    for (int i = r[0]; i <= r[1]; ++i)
-      for (int j = r[2]; j <= r[3]; ++j)
-        for (int32_t e = bucketHead_[size_t(i) * size_t(gridN_) + size_t(j)]; e >= 0;
-             e = bucketNodes_[size_t(e)].next)
-          out.push_back(bucketNodes_[size_t(e)].cell);
-    std::sort(out.begin(), out.end());
-    out.erase(std::unique(out.begin(), out.end()), out.end());
-  } else {
-    out.resize(cells_.size());
-    for (size_t c = 0; c < out.size(); ++c) out[c] = int32_t(c);
-  }
-  size_t kept = 0;
-  for (int32_t c : out) {
-    if (!alive(c)) continue;
-    const double du = cu_[size_t(c)] - origin.x, dv = cv_[size_t(c)] - origin.y, r = cr_[size_t(c)];
-    const double tt = du * t.x + dv * t.y, bb = du * b.x + dv * b.y;
-    if (tt >= tRange.x - r && tt <= tRange.y + r && bb >= bRange.x - r && bb <= bRange.y + r)
-      out[kept++] = c;
-  }
-  out.resize(kept);
+  if (stamp_.size() < cells_.size()) stamp_.resize(cells_.size() + cells_.size() / 2, 0);
+  const uint32_t q = ++query_;
+  rasterize(poly, n, [&](int j, int i0, int i1) {
+    int32_t* tree = bucketHead_.data() + size_t(j) * 2 * size_t(treeLeaves_);
+    // every node whose segment meets [i0, i1]: the ancestors of those leaves
+    for (int l = i0 + treeLeaves_, r = i1 + treeLeaves_; l >= 1; l >>= 1, r >>= 1)
+      for (int node = l; node <= r; ++node)
+        for (int32_t* link = &tree[node]; *link >= 0;) {  // dead cells are unlinked as met
+          const int32_t e = *link;
+          const int32_t c = bucketNodes_[size_t(e)].cell;
+          if (alive(c)) {
+            if (stamp_[size_t(c)] != q) {
+              stamp_[size_t(c)] = q;
+              out.push_back(c);
+            }
+            link = &bucketNodes_[size_t(e)].next;
+          } else {
+            *link = bucketNodes_[size_t(e)].next;
+            freeNodes_.push_back(e);
+          }
+        }
+  });
+  std::sort(out.begin(), out.end());
 }
 
 size_t CellComplex::bytes() const {
   size_t b = (us.capacity() + vs.capacity()) * sizeof(double) + edges.bytes() +
-             cells_.capacity() * sizeof(Cell) + arena_.capacity() * sizeof(int32_t) +
-             memberNodes_.capacity() * sizeof(MemberNode) +
-             (cu_.capacity() + cv_.capacity() + cr_.capacity()) * sizeof(double) +
-             bucketHead_.capacity() * sizeof(int32_t) + bucketNodes_.capacity() * sizeof(BucketNode) +
-             large_.capacity() * sizeof(int32_t);
+             cells_.capacity() * sizeof(Cell) + freeCells_.capacity() * sizeof(int32_t) + arena_.capacity() * sizeof(int32_t) +
+             memberNodes_.capacity() * sizeof(MemberNode) + bucketHead_.capacity() * sizeof(int32_t) + bucketNodes_.capacity() * sizeof(BucketNode) +
+             freeNodes_.capacity() * sizeof(int32_t) + stamp_.capacity() * sizeof(uint32_t);
   for (const auto& f : freeBlocks_) b += f.capacity() * sizeof(uint32_t);
   return b;
 }

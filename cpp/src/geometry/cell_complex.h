@@ -13,8 +13,13 @@
 // triangles that overlap in UV (mirrored or stacked UV layouts) never
 // interact; only the splitting lines look at coordinates. Each cell keeps
 // its base triangle and its groove memberships (strip, facet); splits copy
-// both. While carving, a bounding circle per cell and a uniform grid of
-// buckets find the cells near a strip without looking at every cell.
+// both. While carving, a grid index finds the cells that meet a strip
+// without looking at every cell: the polygons are rasterised into rows of
+// buckets, and each row holds the column runs of its cells in a segment
+// tree (a run in O(log n) canonical nodes, a query visits the ancestors of
+// its columns), so a long sliver between two grooves costs a few nodes, not
+// one per bucket, and a strip meets each cell of its rows at most a few
+// times.
 //
 // Storage: vertex lists live in one arena in blocks of 4, 8, 16, ...
 // slots, recycled through free lists when cells die; memberships are a
@@ -53,7 +58,7 @@ class CellComplex {
   int32_t addCell(const int32_t* verts, int n, int32_t tri, int32_t members);
   void kill(int32_t c);
   bool alive(int32_t c) const { return cells_[size_t(c)].n > 0; }
-  size_t cellCount() const { return cells_.size(); }  // ever created
+  size_t cellCount() const { return cells_.size(); }  // ids in use or dead
   int size(int32_t c) const { return int(cells_[size_t(c)].n); }
   const int32_t* verts(int32_t c) const { return arena_.data() + cells_[size_t(c)].start; }
   int32_t tri(int32_t c) const { return cells_[size_t(c)].tri; }
@@ -77,15 +82,15 @@ class CellComplex {
   // Remove the first occurrence of vertex v from cell c's list.
   void removeVertex(int32_t c, int32_t v);
 
-  // Carving queries: bounding circles of the live cells (and all later
-  // ones), and when cellSize > 0 their index in square buckets of cellSize
-  // over [lo, hi]; endQueries() frees both.
+  // Carving queries: index the live cells (and all later ones) in square
+  // buckets of cellSize over [lo, hi] (one bucket when cellSize <= 0);
+  // endQueries() frees the index, and from then on the ids of dead cells are
+  // reused (the later phases hold live cells only).
   void beginQueries(Vec2d lo, Vec2d hi, double cellSize);
   void endQueries();
-  // Live cells whose bounding circle meets the box tRange x bRange of the
-  // frame (origin, t, b), ascending; box: that region's UV bounding box.
-  void near(Vec2d origin, Vec2d t, Vec2d b, Vec2d tRange, Vec2d bRange, const Vec2d box[2],
-            std::vector<int32_t>& out);
+  // Live cells, ascending, listed in a bucket that the convex polygon
+  // poly[0..n) covers: every cell that meets it (and a few near it).
+  void near(const Vec2d* poly, int n, std::vector<int32_t>& out);
 
   size_t bytes() const;
 
@@ -106,23 +111,28 @@ class CellComplex {
   };
   uint32_t allocBlock(uint32_t cap);
   void freeBlock(uint32_t start, uint32_t cap);
-  void circle(int32_t c);
+  template <class F>
+  void rasterize(const Vec2d* poly, int n, F&& row) const;
   void registerCell(int32_t c);
-  void bucketRange(double ulo, double vlo, double uhi, double vhi, int r[4]) const;
+  int bucketIndex(double x, double origin) const;
 
   std::vector<Cell> cells_;
+  std::vector<int32_t> freeCells_;  // dead ids to reuse (after carving: no index holds ids)
+  bool reuseIds_ = false;
   std::vector<int32_t> arena_;
   std::vector<std::vector<uint32_t>> freeBlocks_;  // by log2(cap / 4)
   std::vector<MemberNode> memberNodes_;
   // Carving index (empty outside carving).
   bool tracking_ = false;
-  std::vector<double> cu_, cv_, cr_;
-  bool grid_ = false;
-  double gridU_ = 0, gridV_ = 0, gridSize_ = 1;
-  int gridN_ = 0;
-  std::vector<int32_t> bucketHead_;
+  double gridU_ = 0, gridV_ = 0, gridSize_ = 1, margin_ = 0;
+  int gridN_ = 1;
+  int treeLeaves_ = 1;              // columns rounded up to a power of two
+  std::vector<int32_t> bucketHead_;  // per row, 2 treeLeaves_ segment tree nodes
   std::vector<BucketNode> bucketNodes_;
-  std::vector<int32_t> large_;  // cells spanning too many buckets: always candidates
+  std::vector<int32_t> freeNodes_;
+  std::vector<uint32_t> stamp_;     // per cell: the last query that listed it
+  uint32_t query_ = 0;
+  std::vector<Vec2d> poly_;
   // Scratch of split().
   std::vector<double> vals_;
   std::vector<int32_t> neg_, pos_;

@@ -104,7 +104,8 @@ void dropStraight(CellComplex& cx, int32_t v, int32_t cell) {
 
 }  // namespace
 
-int mergeCells(CellComplex& cx, std::vector<Member>& winner, const BaseMesh& base) {
+int mergeCells(CellComplex& cx, std::vector<Member>& winner, const BaseMesh& base,
+               const std::vector<Strip>& strips) {
   int merges = 0;
   std::vector<uint64_t> work = cx.edges.sortedKeys();
   std::vector<int32_t> cells, pc, pd, ring;
@@ -126,11 +127,17 @@ int mergeCells(CellComplex& cx, std::vector<Member>& winner, const BaseMesh& bas
     }
     if (shared != 2) continue;
     if (!unionRing(cx, C, D, a, b, pc, pd, ring)) continue;
-    // Memberships: C's, then D's not in C's (only the walls' materials read them now).
+    // Memberships: C's, then D's not in C's, of strips with vertical facets
+    // (only the walls' materials read them now).
     cx.members(C, mc);
     cx.members(D, md);
-    for (const Member& m : md)
-      if (std::find(mc.begin(), mc.end(), m) == mc.end()) mc.push_back(m);
+    mc.insert(mc.end(), md.begin(), md.end());
+    size_t kept = 0;
+    for (size_t i = 0; i < mc.size(); ++i)
+      if (!strips[size_t(mc[i].strip)].vertical.empty() &&
+          std::find(mc.begin(), mc.begin() + std::ptrdiff_t(kept), mc[i]) == mc.begin() + std::ptrdiff_t(kept))
+        mc[kept++] = mc[i];
+    mc.resize(kept);
     const Member w = winner[size_t(C)];
     const int32_t tri = cx.tri(C);
     cx.kill(C);

@@ -31,8 +31,11 @@ int subdivide(CellComplex& cx, const std::vector<Strip>& strips);
 void carve(CellComplex& cx, const std::vector<Strip>& strips);
 // Phase 2: winner[c] for every live cell (indexed by cell id; ground or a member).
 void resolve(CellComplex& cx, const std::vector<Strip>& strips, std::vector<Member>& winner);
-// Phase 2b: returns the number of merges; updates winner.
-int mergeCells(CellComplex& cx, std::vector<Member>& winner, const BaseMesh& base);
+// Phase 2b: returns the number of merges; updates winner. A merged cell keeps
+// only the memberships of strips with vertical facets (all that the walls'
+// materials read after the rule is resolved).
+int mergeCells(CellComplex& cx, std::vector<Member>& winner, const BaseMesh& base,
+               const std::vector<Strip>& strips);
 // Split every edge whose jump changes sign along it at the crossing.
 void splitTwistingJumps(CellComplex& cx, const std::vector<Member>& winner,
                         const std::vector<Strip>& strips);

@@ -9,12 +9,16 @@
 // A cell with fewer than two planes needs nothing. Otherwise it is split
 // until one plane realises H on the whole cell: first along the zero line of
 // a plane that changes sign inside the cell, then (signs now constant) along
-// the equality line of two competing planes that cross inside it (the
-// penetrating planes when some plane is negative, else all). An affine
-// function keeps its sign on a convex cell when it does at the vertices, so
-// the tests on the vertices are exact; the winner is read at the centroid.
+// the equality line of two competing planes (the penetrating planes when
+// some plane is negative, else all) that win at different vertices and
+// cross inside it. An affine function keeps its sign on a convex cell when
+// it does at the vertices, so the tests on the vertices are exact: when one
+// plane wins at every vertex it wins on the whole cell (its difference to
+// any other plane has one sign at the vertices), so only the planes that win
+// somewhere need comparing. The winner is read at the centroid.
 // Signs are decided on signed distances (value / |gradient|) with the
 // complex's eps, like every split.
+#include <algorithm>
 #include <cmath>
 
 #include "geometry/phases.h"
@@ -24,7 +28,7 @@ namespace {
 
 // Zero set of an affine height as a unit-normal line; false when constant.
 bool lineOf(double gu, double gv, double c, Line& out) {
-  const double n = std::hypot(gu, gv);
+  const double n = std::sqrt(gu * gu + gv * gv);
   if (n <= 1e-300) return false;
   out = {gu / n, gv / n, c / n};
   return true;
@@ -54,12 +58,28 @@ int sign(const CellComplex& cx, int32_t c, const Plane& p) {
   return 0;
 }
 
-// A line along which two of the planes swap order inside cell c.
+// A line along which two of the planes that win at the cell's vertices (the
+// lowest when `lowest`, else the highest) swap order inside cell c.
 bool crossing(const CellComplex& cx, int32_t c, const std::vector<const Plane*>& planes,
-              Line& out) {
-  for (size_t i = 0; i < planes.size(); ++i)
-    for (size_t j = i + 1; j < planes.size(); ++j) {
-      const Plane &p = *planes[i], &q = *planes[j];
+              bool lowest, std::vector<size_t>& winners, Line& out) {
+  winners.clear();
+  const int32_t* v = cx.verts(c);
+  for (int k = 0, n = cx.size(c); k < n; ++k) {
+    const double u = cx.us[size_t(v[k])], w = cx.vs[size_t(v[k])];
+    size_t best = 0;
+    double hb = planes[0]->at(u, w);
+    for (size_t i = 1; i < planes.size(); ++i) {
+      const double h = planes[i]->at(u, w);
+      if (lowest ? h < hb : h > hb) {
+        best = i;
+        hb = h;
+      }
+    }
+    if (std::find(winners.begin(), winners.end(), best) == winners.end()) winners.push_back(best);
+  }
+  for (size_t i = 0; i < winners.size(); ++i)
+    for (size_t j = i + 1; j < winners.size(); ++j) {
+      const Plane &p = *planes[winners[i]], &q = *planes[winners[j]];
       if (!lineOf(p.gu - q.gu, p.gv - q.gv, p.c - q.c, out)) continue;
       double lo, hi;
       range(cx, c, out, lo, hi);
@@ -77,6 +97,7 @@ void resolve(CellComplex& cx, const std::vector<Strip>& strips, std::vector<Memb
   std::vector<Member> members;
   std::vector<const Plane*> planes, competing;
   std::vector<int> signs;
+  std::vector<size_t> winners;
   while (!stack.empty()) {
     const int32_t c = stack.back();
     stack.pop_back();
@@ -103,7 +124,8 @@ void resolve(CellComplex& cx, const std::vector<Strip>& strips, std::vector<Memb
       competing.clear();
       for (size_t i = 0; i < planes.size(); ++i)
         if (signs[i] < 0) competing.push_back(planes[i]);
-      found = crossing(cx, c, competing.empty() ? planes : competing, split);
+      found = competing.empty() ? crossing(cx, c, planes, false, winners, split)
+                                : crossing(cx, c, competing, true, winners, split);
     }
     if (found) {
       const auto [a, b] = cx.split(c, split);
