@@ -32,9 +32,11 @@ BYTES_PER_FACE_VERTEX = 192
 # A groove path vertex: the adapter's float64 arrays, the core's float32
 # copy, its pieces and bounds.
 BYTES_PER_PATH_VERTEX = 128
-# A straight groove piece of the geometry method (furrow.geometry): its wall
-# strips, cells and triangles in Python and the core (measured ~130 KB on
-# stages/curved.usda, about 70 triangles a piece).
+# A straight groove piece of the geometry method (cpp/src/geometry): its
+# strips, cells and triangles in the builder and the core. Measured on the C++
+# builder: ~600 bytes a triangle at its peak (geometry.peak_bytes) and 10 to
+# 2 200 triangles a piece (figure 14: 14, a 448 x 448 tiled floor: 2 200), so
+# 128 KB a piece stays a bound for all but the densest crossings.
 BYTES_PER_GEOMETRY_PIECE = 128 * 1024
 # An authored groove path vertex: numpy pattern arrays, the Vt arrays and the
 # layer's text while it is exported (measured ~150 on `author parallel`).

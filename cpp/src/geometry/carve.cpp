@@ -76,7 +76,10 @@ void carve(CellComplex& cx, const std::vector<Strip>& strips) {
     const size_t n = sizes.size();
     const double median = n % 2 ? sizes[n / 2] : 0.5 * (sizes[n / 2 - 1] + sizes[n / 2]);
     const double extent = std::max(hi.x - lo.x, hi.y - lo.y);
-    cellSize = std::max({kBucketWidths * median, extent / 512.0, 1e-12});
+    // at most ~4 sqrt(strips) buckets a side: a few long strips (figure 14)
+    // would otherwise pay for rows that no cell needs
+    const double most = std::min(512.0, std::ceil(4.0 * std::sqrt(double(strips.size()))));
+    cellSize = std::max({kBucketWidths * median, extent / most, 1e-12});
   }
   cx.beginQueries(lo, hi, cellSize);
   std::vector<int32_t> near;
