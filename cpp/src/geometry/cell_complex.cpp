@@ -1,0 +1,305 @@
+// The conforming cell complex (cell_complex.h).
+#include "geometry/cell_complex.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace furrow::geometry {
+namespace {
+
+
+int blockClass(uint32_t cap) {
+  int k = 0;
+  while ((4u << k) < cap) ++k;
+  return k;
+}
+
+}  // namespace
+
+uint32_t CellComplex::allocBlock(uint32_t cap) {
+  const size_t k = size_t(blockClass(cap));
+  if (freeBlocks_.size() <= k) freeBlocks_.resize(k + 1);
+  if (!freeBlocks_[k].empty()) {
+    const uint32_t s = freeBlocks_[k].back();
+    freeBlocks_[k].pop_back();
+    return s;
+  }
+  const uint32_t s = uint32_t(arena_.size());
+  arena_.resize(arena_.size() + (size_t(4) << k));
+  return s;
+}
+
+void CellComplex::freeBlock(uint32_t start, uint32_t cap) {
+  freeBlocks_[size_t(blockClass(cap))].push_back(start);
+}
+
+int32_t CellComplex::addCell(const int32_t* verts, int n, int32_t tri, int32_t members) {
+  int32_t c = int32_t(cells_.size());
+  if (reuseIds_ && !freeCells_.empty()) {
+    c = freeCells_.back();
+    freeCells_.pop_back();
+  }
+  Cell cell;
+  cell.cap = 4u << blockClass(uint32_t(n));
+  cell.start = allocBlock(cell.cap);
+  cell.n = uint32_t(n);
+  cell.tri = tri;
+  cell.members = members;
+  std::copy(verts, verts + n, arena_.begin() + cell.start);
+  if (size_t(c) == cells_.size()) cells_.push_back(cell);
+  else cells_[size_t(c)] = cell;
+  const int32_t* v = arena_.data() + cell.start;
+  for (int i = 0; i < n; ++i) edges.add(edgeKey(v[i], v[(i + 1) % n]), c);
+  if (tracking_) registerCell(c);
+  return c;
+}
+
+void CellComplex::kill(int32_t c) {
+  Cell& cell = cells_[size_t(c)];
+  const int32_t* v = arena_.data() + cell.start;
+  const int n = int(cell.n);
+  for (int i = 0; i < n; ++i) edges.remove(edgeKey(v[i], v[(i + 1) % n]), c);
+  freeBlock(cell.start, cell.cap);
+  cell.n = 0;
+  if (reuseIds_) freeCells_.push_back(c);
+}
+
+Vec2d CellComplex::centroid(int32_t c) const {
+  const int32_t* v = verts(c);
+  const int n = size(c);
+  double su = 0, sv = 0;
+  for (int i = 0; i < n; ++i) su += us[size_t(v[i])];
+  for (int i = 0; i < n; ++i) sv += vs[size_t(v[i])];
+  return {su / n, sv / n};
+}
+
+void CellComplex::members(int32_t c, std::vector<Member>& out) const {
+  out.clear();
+  for (int32_t m = cells_[size_t(c)].members; m >= 0; m = memberNodes_[size_t(m)].next)
+    out.push_back(memberNodes_[size_t(m)].m);
+  std::reverse(out.begin(), out.end());
+}
+
+void CellComplex::addMember(int32_t c, Member m) {
+  memberNodes_.push_back({m, cells_[size_t(c)].members});
+  cells_[size_t(c)].members = int32_t(memberNodes_.size()) - 1;
+}
+
+int32_t CellComplex::makeMembers(const std::vector<Member>& ms) {
+  int32_t head = -1;
+  for (const Member& m : ms) {
+    memberNodes_.push_back({m, head});
+    head = int32_t(memberNodes_.size()) - 1;
+  }
+  return head;
+}
+
+bool CellComplex::outside(int32_t c, const Line& l) const {
+  const int32_t* v = verts(c);
+  for (int i = 0, n = size(c); i < n; ++i)
+    if (l.at(us[size_t(v[i])], vs[size_t(v[i])]) < -eps) return false;
+  return true;
+}
+
+std::pair<int32_t, int32_t> CellComplex::split(int32_t c, const Line& l) {
+  const int n = size(c);
+  const int32_t* v = verts(c);
+  vals_.resize(size_t(n));
+  double lo = INFINITY, hi = -INFINITY;
+  for (int i = 0; i < n; ++i) {
+    vals_[size_t(i)] = l.at(us[size_t(v[i])], vs[size_t(v[i])]);
+    lo = std::min(lo, vals_[size_t(i)]);
+    hi = std::max(hi, vals_[size_t(i)]);
+  }
+  if (lo >= -eps) return {-1, c};
+  if (hi <= eps) return {c, -1};
+  neg_.clear();
+  pos_.clear();
+  cuts_.clear();
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1) % n;
+    const int32_t a = v[i], b = v[j];
+    const double fa = vals_[size_t(i)], fb = vals_[size_t(j)];
+    if (fa <= eps) neg_.push_back(a);
+    if (fa >= -eps) pos_.push_back(a);
+    if ((fa < -eps && fb > eps) || (fa > eps && fb < -eps)) {
+      const double t = fa / (fa - fb);
+      const int32_t k = addVertex(us[size_t(a)] + t * (us[size_t(b)] - us[size_t(a)]),
+                                  vs[size_t(a)] + t * (vs[size_t(b)] - vs[size_t(a)]));
+      neg_.push_back(k);
+      pos_.push_back(k);
+      cuts_.push_back({a, b, k});
+    }
+  }
+  const int32_t tri = cells_[size_t(c)].tri, members = cells_[size_t(c)].members;
+  kill(c);
+  for (const Cut& cut : cuts_) insertOnEdge(cut.v, cut.w, cut.k);
+  const int32_t a = addCell(neg_.data(), int(neg_.size()), tri, members);
+  const int32_t b = addCell(pos_.data(), int(pos_.size()), tri, members);
+  return {a, b};
+}
+
+void CellComplex::insertOnEdge(int32_t a, int32_t b, int32_t k) {
+  const uint64_t key = edgeKey(a, b);
+  edges.cells(key, edgeCells_);
+  edges.erase(key);
+  for (int32_t d : edgeCells_) {
+    Cell& cell = cells_[size_t(d)];
+    if (cell.n == cell.cap) {  // move to a block twice the size
+      const uint32_t start = allocBlock(2 * cell.cap);
+      std::copy(arena_.begin() + cell.start, arena_.begin() + cell.start + cell.n,
+                arena_.begin() + start);
+      freeBlock(cell.start, cell.cap);
+      cell.start = start;
+      cell.cap *= 2;
+    }
+    int32_t* v = arena_.data() + cell.start;
+    const uint32_t n = cell.n;
+    const uint32_t i = uint32_t(std::find(v, v + n, a) - v);
+    const uint32_t at = v[(i + 1) % n] == b ? i + 1 : i;
+    std::copy_backward(v + at, v + n, v + n + 1);
+    v[at] = k;
+    ++cell.n;
+    edges.add(edgeKey(a, k), d);
+    edges.add(edgeKey(k, b), d);
+  }
+}
+
+void CellComplex::removeVertex(int32_t c, int32_t vid) {
+  Cell& cell = cells_[size_t(c)];
+  int32_t* v = arena_.data() + cell.start;
+  int32_t* it = std::find(v, v + cell.n, vid);
+  if (it == v + cell.n) return;
+  std::copy(it + 1, v + cell.n, it);
+  --cell.n;
+}
+
+// -- carving queries ---------------------------------------------------------
+
+int CellComplex::bucketIndex(double x, double origin) const {
+  return int(std::clamp(std::floor((x - origin) / gridSize_), 0.0, double(gridN_ - 1)));
+}
+
+// row(j, i0, i1) for every bucket row j that the convex polygon covers (with
+// margin_ all round), i0..i1 its buckets in that row. The first and last
+// rows and columns extend to infinity (indices are clamped).
+template <class F>
+void CellComplex::rasterize(const Vec2d* poly, int n, F&& row) const {
+  double vlo = INFINITY, vhi = -INFINITY;
+  for (int k = 0; k < n; ++k) {
+    vlo = std::min(vlo, poly[k].y);
+    vhi = std::max(vhi, poly[k].y);
+  }
+  const int j0 = bucketIndex(vlo - margin_, gridV_), j1 = bucketIndex(vhi + margin_, gridV_);
+  for (int j = j0; j <= j1; ++j) {
+    const double lo = j == 0 ? -INFINITY : gridV_ + j * gridSize_ - margin_;
+    const double hi = j == gridN_ - 1 ? INFINITY : gridV_ + (j + 1) * gridSize_ + margin_;
+    double ulo = INFINITY, uhi = -INFINITY;
+    auto take = [&](double u) {
+      ulo = std::min(ulo, u);
+      uhi = std::max(uhi, u);
+    };
+    for (int k = 0; k < n; ++k) {  // the u extent of the polygon within the slab
+      const Vec2d p = poly[k], q = poly[(k + 1) % n];
+      if (p.y >= lo && p.y <= hi) take(p.x);
+      for (double y : {lo, hi})
+        if ((p.y < y && y < q.y) || (q.y < y && y < p.y))
+          take(p.x + (y - p.y) / (q.y - p.y) * (q.x - p.x));
+    }
+    if (ulo <= uhi) row(j, bucketIndex(ulo - margin_, gridU_), bucketIndex(uhi + margin_, gridU_));
+  }
+}
+
+void CellComplex::registerCell(int32_t c) {
+  const int32_t* v = verts(c);
+  const int n = size(c);
+  poly_.resize(size_t(n));
+  for (int i = 0; i < n; ++i) poly_[size_t(i)] = vertex(v[i]);
+  auto add = [&](int32_t& head) {
+    int32_t e;
+    if (freeNodes_.empty()) {
+      e = int32_t(bucketNodes_.size());
+      bucketNodes_.push_back({c, head});
+    } else {
+      e = freeNodes_.back();
+      freeNodes_.pop_back();
+      bucketNodes_[size_t(e)] = {c, head};
+    }
+    head = e;
+  };
+  rasterize(poly_.data(), n, [&](int j, int i0, int i1) {
+    int32_t* tree = bucketHead_.data() + size_t(j) * 2 * size_t(treeLeaves_);
+    // the canonical nodes of the run [i0, i1]
+    for (int l = i0 + treeLeaves_, r = i1 + treeLeaves_ + 1; l < r; l >>= 1, r >>= 1) {
+      if (l & 1) add(tree[l++]);
+      if (r & 1) add(tree[--r]);
+    }
+  });
+}
+
+void CellComplex::beginQueries(Vec2d lo, Vec2d hi, double cellSize) {
+  tracking_ = true;
+  if (cellSize > 0) {
+    gridU_ = lo.x;
+    gridV_ = lo.y;
+    gridSize_ = cellSize;
+    gridN_ = std::max(1, int(std::ceil(std::max(hi.x - lo.x, hi.y - lo.y) / cellSize)));
+  } else {
+    gridU_ = gridV_ = 0;
+    gridSize_ = 1;
+    gridN_ = 1;
+  }
+  treeLeaves_ = 1;
+  while (treeLeaves_ < gridN_) treeLeaves_ *= 2;
+  margin_ = 2 * eps + 1e-12 * gridSize_;
+  bucketHead_.assign(size_t(gridN_) * 2 * size_t(treeLeaves_), -1);
+  for (int32_t c = 0; c < int32_t(cells_.size()); ++c)
+    if (alive(c)) registerCell(c);
+}
+
+void CellComplex::endQueries() {
+  tracking_ = false;
+  reuseIds_ = true;
+  std::vector<int32_t>().swap(bucketHead_);
+  std::vector<BucketNode>().swap(bucketNodes_);
+  std::vector<int32_t>().swap(freeNodes_);
+  std::vector<uint32_t>().swap(stamp_);
+}
+
+void CellComplex::near(const Vec2d* poly, int n, std::vector<int32_t>& out) {
+  out.clear();
+  if (stamp_.size() < cells_.size()) stamp_.resize(cells_.size() + cells_.size() / 2, 0);
+  const uint32_t q = ++query_;
+  rasterize(poly, n, [&](int j, int i0, int i1) {
+    int32_t* tree = bucketHead_.data() + size_t(j) * 2 * size_t(treeLeaves_);
+    // every node whose segment meets [i0, i1]: the ancestors of those leaves
+    for (int l = i0 + treeLeaves_, r = i1 + treeLeaves_; l >= 1; l >>= 1, r >>= 1)
+      for (int node = l; node <= r; ++node)
+        for (int32_t* link = &tree[node]; *link >= 0;) {  // dead cells are unlinked as met
+          const int32_t e = *link;
+          const int32_t c = bucketNodes_[size_t(e)].cell;
+          if (alive(c)) {
+            if (stamp_[size_t(c)] != q) {
+              stamp_[size_t(c)] = q;
+              out.push_back(c);
+            }
+            link = &bucketNodes_[size_t(e)].next;
+          } else {
+            *link = bucketNodes_[size_t(e)].next;
+            freeNodes_.push_back(e);
+          }
+        }
+  });
+  std::sort(out.begin(), out.end());
+}
+
+size_t CellComplex::bytes() const {
+  size_t b = (us.capacity() + vs.capacity()) * sizeof(double) + edges.bytes() +
+             cells_.capacity() * sizeof(Cell) + freeCells_.capacity() * sizeof(int32_t) + arena_.capacity() * sizeof(int32_t) +
+             memberNodes_.capacity() * sizeof(MemberNode) + bucketHead_.capacity() * sizeof(int32_t) + bucketNodes_.capacity() * sizeof(BucketNode) +
+             freeNodes_.capacity() * sizeof(int32_t) + stamp_.capacity() * sizeof(uint32_t);
+  for (const auto& f : freeBlocks_) b += f.capacity() * sizeof(uint32_t);
+  return b;
+}
+
+}  // namespace furrow::geometry
