@@ -146,3 +146,53 @@ def test_no_mirror_no_indirect_work(tmp_path):
     off = render(RenderRequest(stage=str(path), outputs=[], resolution=(32, 32),
                                effects={"indirect": False}))
     assert np.array_equal(out.image, off.image)
+
+
+def glass_reference(profile, tilt, ior, opacity, max_depth=8, count=20):
+    u = (np.arange(count) + 0.5) / count
+    points = mirror_2d.section_polyline(2 * u - 1, profile, 2.0)
+    f0 = ((1 - ior) / (1 + ior)) ** 2  # Storm's metallic workflow, metallic 0
+    return mirror_2d.glass_columns(points, tilt, RES, (-0.4, 0.4), ior, 1 - opacity, f0, 1.0,
+                                   max_depth=max_depth)
+
+
+GLASS_CASES = [("V45", 0.0, 1.5), ("V45", 30.0, 1.5), ("V45", 30.0, 3.0), ("deepV", 0.0, 1.5),
+               ("deepV", 30.0, 3.0), ("bump", 30.0, 1.5), ("bump", 70.0, 3.0),
+               ("box", 30.0, 1.5), ("asymmetric", 30.0, 1.5), ("W", 30.0, 1.0)]
+
+
+@pytest.mark.parametrize("name,tilt,ior", GLASS_CASES)
+def test_glass_grooves_match_the_2d_reference(tmp_path, name, tilt, ior):
+    """Transmission (6.1, Et) through a grooved dielectric (opacity 0.3:
+    refraction gain 0.7), rays from inside the solid, total internal
+    reflection at ior 3, no bending at ior 1."""
+    glass = dict(diffuseColor=(0.0, 0.0, 0.0), roughness=0.0, metallic=0.0, ior=ior,
+                 opacity=0.3)
+    path = tmp_path / "g.usda"
+    mirror_stage(path, PROFILES[name], tilt=tilt, material=glass)
+    cols, stats = render_columns(path)
+    assert stats["effects"]["transmission"]["enabled"]
+    assert rel_rmse(cols, glass_reference(PROFILES[name], tilt, ior, 0.3)) <= 0.01
+
+
+def test_total_internal_reflection_is_counted_in_the_reflection(tmp_path):
+    """ior 3 bumps at a grazing view: much of what enters is reflected inside;
+    the image stays finite and below what a lossless interface returns."""
+    glass = dict(diffuseColor=(0.0, 0.0, 0.0), roughness=0.0, metallic=0.0, ior=3.0,
+                 opacity=0.0)
+    path = tmp_path / "g.usda"
+    mirror_stage(path, PROFILES["bump"], tilt=85.0, material=glass, max_depth=64)
+    img = render(RenderRequest(stage=str(path), outputs=[], resolution=(32, 32))).image
+    assert np.all(np.isfinite(img)) and img[..., :3].max() <= 1.0 + 1e-5
+
+
+def test_switching_transmission_off(tmp_path):
+    glass = dict(diffuseColor=(0.0, 0.0, 0.0), roughness=0.0, metallic=0.0, ior=1.5,
+                 opacity=0.0)
+    path = tmp_path / "g.usda"
+    mirror_stage(path, PROFILES["V45"], tilt=30.0, material=glass)
+    on, _ = render_columns(path)
+    off, stats = render_columns(path, effects={"transmission": False})
+    assert not stats["effects"]["transmission"]["enabled"]
+    assert "switched off" in stats["effects"]["transmission"]["reason"]
+    assert off.max() < on.max()  # only the Fresnel reflection is left

@@ -28,6 +28,7 @@ py::dict countersDict(const RenderResult& r) {
   c["hits"] = r.counters.hits;
   c["shadow_rays"] = r.counters.shadowRays;
   c["scene_rays"] = r.counters.sceneRays;
+  c["escapes_sampled"] = r.counters.escapesSampled;
   c["refined_pixels"] = r.counters.refinedPixels;
   c["edge_pixels"] = r.counters.edgePixels;
   c["footprints_shaded"] = g.footprints;
@@ -61,6 +62,7 @@ py::dict countersDict(const RenderResult& r) {
   c["beams_truncated"] = g.beamsTruncated;
   c["beams_approximated"] = g.beamsApproximated;
   c["sections_widened"] = g.sectionsWidened;
+  c["inside_views"] = g.insideViews;
   c["depth_exhausted"] = g.depthExhausted;
   c["depth_reached"] = g.depthReached;
   return c;

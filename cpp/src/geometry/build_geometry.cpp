@@ -224,9 +224,20 @@ GrooveGeometry buildGrooveGeometry(const MeshInput& mesh, const GrooveSurfaceInp
   if (keepUvs) out.uvs.reserve(6 * kept);
   for (size_t t = 0; t < nTri; ++t) {
     if (!keep[t]) continue;
+    const bool lifted3 = t < nCell + nWall;
+    if (lifted3) {
+      // Wound outwards, so that a renderer knows which side is inside
+      // (glass, section 6): a lifted cell is a graph over the base, its
+      // outward side the base's up; a wall faces its lower cell.
+      uint32_t* ix = &tris.index[3 * t];
+      const Vec3d nTex = t < nCell ? Vec3d{0.0, 0.0, 1.0}
+                                   : Vec3d{tris.wallDir[t - nCell].y, -tris.wallDir[t - nCell].x, 0.0};
+      const Vec3d outward = base.worldNormal(size_t(srcTri[t]), lifted.uv[ix[0]], nTex);
+      if (dot(cross(points[ix[1]] - points[ix[0]], points[ix[2]] - points[ix[0]]), outward) < 0)
+        std::swap(ix[1], ix[2]);
+    }
     for (int c = 0; c < 3; ++c) out.indices.push_back(tris.index[3 * t + size_t(c)]);
     out.materials.push_back(tris.material[t]);
-    const bool lifted3 = t < nCell + nWall;
     if (base.hasNormals()) {
       // Each facet's texture-space normal through the interpolated frame.
       for (int c = 0; c < 3; ++c) {

@@ -143,7 +143,12 @@ void buildWalls(const CellComplex& cx, const std::vector<Member>& winner,
       return lifted.add({mu, mv}, hm / double(coords.size()), cx.tri(p.C));
     }, out.index);
     out.material.insert(out.material.end(), size_t(k), mat);
-    out.wallDir.insert(out.wallDir.end(), size_t(k), B - A);
+    // Oriented so that its right-hand side (the wall's texture-space
+    // normal, build_geometry.cpp) is the lower cell's: a wall faces the air
+    // above the lower side, which is where glass is entered from (section 6).
+    const Vec2d c = cx.centroid(hc < hd ? p.C : p.D);
+    const bool lowerOnLeft = cross(B - A, c - A) > 0;
+    out.wallDir.insert(out.wallDir.end(), size_t(k), lowerOnLeft ? A - B : B - A);
   }
 }
 

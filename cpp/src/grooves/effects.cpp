@@ -48,6 +48,7 @@ void GrooveCounters::add(const GrooveCounters& o) {
   beamsNegligible += o.beamsNegligible;
   beamsTruncated += o.beamsTruncated;
   beamsApproximated += o.beamsApproximated;
+  insideViews += o.insideViews;
   sectionsWidened += o.sectionsWidened;
   depthExhausted += o.depthExhausted;
   depthReached = depthReached > o.depthReached ? depthReached : o.depthReached;

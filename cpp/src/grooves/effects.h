@@ -88,6 +88,7 @@ struct GrooveCounters {
   uint64_t beamsNegligible = 0;       // parts below 1e-9 of the footprint, dropped
   uint64_t beamsTruncated = 0;        // beyond 16384 beams in one footprint, dropped
   uint64_t beamsApproximated = 0;     // polygon-path facets reflected without inter-reflection
+  uint64_t insideViews = 0;           // footprints seen from within the solid (through glass)
   uint64_t sectionsWidened = 0;       // sections re-placed wider for beams leaving them below a peak
   uint64_t depthExhausted = 0;        // chains cut by the bounce budget (they end black)
   uint64_t depthReached = 0;          // the deepest bounce (a maximum, not a sum)

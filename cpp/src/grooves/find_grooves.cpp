@@ -39,6 +39,13 @@ void findGrooves(const GrooveSurface& surface, const EffectPlan& plan, const Gro
   const double ex = std::abs(q.A1.x) + std::abs(q.A2.x) + surface.w;
   const double ey = std::abs(q.A1.y) + std::abs(q.A2.y) + surface.w;
   Vec2d lo{q.F.x - ex, q.F.y - ey}, hi{q.F.x + ex, q.F.y + ey};
+  if (q.E.z < 0 && surface.d > 0) {
+    // Seen from within the solid (section 6) the grooves' depths stand up
+    // towards the viewer as peaks do from above.
+    const Vec2d cells = surface.grid.cellSize();
+    const double limit = std::max(cells.x * surface.grid.resU(), cells.y * surface.grid.resV());
+    enlargeTowards(Vec3d{q.E.x, q.E.y, -q.E.z}, surface.d, limit, lo, hi);
+  }
   if (plan.enabled(Effect::Peaks) && surface.h > 0) {
     // Beyond the grid's own extent an enlargement finds nothing new.
     const Vec2d cells = surface.grid.cellSize();

@@ -63,6 +63,11 @@ void placeGroup(const GrooveSurface& surf, const GrooveQuery& q, const Vec2d& T0
   });
 }
 
+// w -> -w: the section seen from below as if from above (section 6).
+void flipHeights(UnifiedSection& sec) {
+  for (Vec2d& p : sec.points) p.y = -p.y;
+}
+
 // 4.3 for one direction: the visible intervals of every facet, or all of
 // every facet when nothing can be occluded from there (no sweep at all).
 bool occlusionIntervals(const UnifiedSection& sec, double t, bool enabled,
@@ -176,9 +181,13 @@ void groupBeams(const GrooveSurface& surf, const GrooveSettings& settings,
                 double tView, double s0, double s1, const FootprintWeight* filterWeight,
                 double weight, GrooveScratch& s, GrooveCounters& counters) {
   if (!sectionMaterials(surf, settings, s)) return;
+  // tView is the slope the view sweep used (of the flipped section for a
+  // view from inside); on the real section a point projects with -tView.
+  const bool inside = q.E.z < 0;
+  const double tReal = inside ? -tView : tView;
   BeamOutputs& out = s.beams;
   const size_t hits = out.hits.size(), lit = out.hitLit.size(), escapes = out.escapes.size();
-  traceSectionBeams(surf, settings, plan, q, B0, tView, s0, s1, filterWeight, weight, s,
+  traceSectionBeams(surf, settings, plan, q, B0, tReal, s0, s1, filterWeight, weight, s,
                     counters);
   const double needed = s.beamWork.reachNeeded;
   if (!(needed > 0)) return;
@@ -211,8 +220,10 @@ void groupBeams(const GrooveSurface& surf, const GrooveSettings& settings,
     }
     unifySection(s.placed.data(), int(s.placed.size()), bMin, bMax, s.section);
     sectionMaterials(surf, settings, s);
+    if (inside) flipHeights(s.section);
     occlusionIntervals(s.section, tView, plan.enabled(Effect::Masking), s.visible);
-    traceSectionBeams(surf, settings, plan, q, B0, tView, s0, s1, filterWeight, weight, s,
+    if (inside) flipHeights(s.section);
+    traceSectionBeams(surf, settings, plan, q, B0, tReal, s0, s1, filterWeight, weight, s,
                       counters);
   }
   std::swap(s.found, s.wideFound);
@@ -236,7 +247,13 @@ double evaluateGroup(const GrooveSurface& surf, const GrooveSettings& settings,
   if (trapezoid && !(fw.halfWidth() > 1e-200)) fw = {pm, 0.0};
   const FootprintWeight* filterWeight = trapezoid ? &fw : nullptr;
   const double s0 = -pm, s1 = pm;
-  const double tView = projectionSlope(B0, q.E);
+  // Section 6: a view from within the solid (a ray through glass meeting
+  // the surface from below, E.w < 0) sees the heightfield from underneath:
+  // the first crossing from below, which is the view from above of the
+  // section with w -> -w (the paper's inverted masking order). Such a view
+  // is evaluated on the flipped section; no light reaches it directly.
+  const bool inside = q.E.z < 0;
+  const double tView = projectionSlope(B0, inside ? Vec3d{q.E.x, q.E.y, -q.E.z} : q.E);
   double tMax = std::abs(tView);
   for (int k = 0; k < q.lightCount; ++k)
     if (q.L[k].z > 0) tMax = std::max(tMax, std::abs(projectionSlope(B0, q.L[k])));
@@ -249,6 +266,7 @@ double evaluateGroup(const GrooveSurface& surf, const GrooveSettings& settings,
     bMax = std::max(bMax, pp.points[pp.count - 1].x);
   }
   unifySection(s.placed.data(), int(s.placed.size()), bMin, bMax, s.section);
+  if (inside) flipHeights(s.section);
   const UnifiedSection& sec = s.section;
   const int nf = sec.facetCount();
   counters.facets += uint64_t(nf);
@@ -259,7 +277,7 @@ double evaluateGroup(const GrooveSurface& surf, const GrooveSettings& settings,
   facetRatios(sec, tView, s.visible.data(), nullptr, s0, s1, rView, filterWeight);
   for (int k = 0; k < q.lightCount; ++k) {
     double* rk = rView + size_t(nf) * size_t(k + 1);
-    if (!(q.L[k].z > 0)) {  // light below the surface: nothing to compute
+    if (inside || !(q.L[k].z > 0)) {  // light below the surface: nothing to compute
       std::fill(rk, rk + nf, 0.0);
       ++counters.lightsBelow;
       continue;
@@ -293,10 +311,12 @@ double evaluateGroup(const GrooveSurface& surf, const GrooveSettings& settings,
       const bool mirrored = dot(g.at.T, T0) < 0;  // as placed by placeGroup
       key = (int64_t(profile) * 2 + (mirrored ? 1 : 0)) * (int64_t(1) << 32) + src.facet;
     }
-    const Vec3d normal = key < 0 ? Vec3d{0, 0, 1} : sectionNormal(sec, i, B0);
+    Vec3d normal = key < 0 ? Vec3d{0, 0, 1} : sectionNormal(sec, i, B0);
+    if (inside) normal.z = -normal.z;  // back from the flipped section: facing the viewer below
     accumulateFacet(s, firstOfGroup, key, normal, material, rView[i], rView + nf + i,
                     q.lightCount, weight, size_t(nf));
   }
+  if (inside) flipHeights(s.section);  // the beams follow the real surface
   if (plan.enabled(Effect::Indirect))
     groupBeams(surf, settings, plan, q, T0, B0, tView, s0, s1, filterWeight, weight, s, counters);
   return coverage;
@@ -339,9 +359,14 @@ void eraseGroundRooted(std::vector<Record>& records, size_t first) {
 bool evaluateSingle(const GrooveSurface& surf, const GrooveSettings& settings,
                     const EffectPlan& plan, const GrooveQuery& q,
                     double weight, GrooveScratch& s, GrooveCounters& counters) {
-  if (wantsSection5(plan, s, counters) &&
-      evaluateSection5(surf, settings, plan, q, weight, s, counters))
-    return true;
+  // The polygon path takes views from above only; one from within the
+  // solid is evaluated by groups (counted as a fallback).
+  if (wantsSection5(plan, s, counters)) {
+    if (q.E.z < 0)
+      ++counters.section5Fallbacks;
+    else if (evaluateSection5(surf, settings, plan, q, weight, s, counters))
+      return true;
+  }
   const size_t nFound = s.found.size(), firstFacet = s.facets.size();
   const size_t firstHit = s.beams.hits.size(), firstEscape = s.beams.escapes.size();
   s.grouped.assign(nFound, 0);
@@ -566,9 +591,53 @@ void accumulateFacet(GrooveScratch& s, size_t first, int64_t key, const Vec3d& n
     s.rLit[size_t(fc.litOffset + k)] += rLit[size_t(k) * litStride] * weight;
 }
 
+namespace {
+
+// 6.2: parts that leave the surface in the same direction after the same
+// number of bounces see the same scene: one scene ray for all of them.
+// Directions of one facet orientation reached along different chains agree
+// to rounding; sorted, then merged within 1e-12 (a deterministic order).
+void mergeEscapes(std::vector<BeamEscape>& escapes) {
+  if (escapes.size() < 2) return;
+  const auto before = [](const BeamEscape& a, const BeamEscape& b) {
+    if (a.depth != b.depth) return a.depth < b.depth;
+    if (a.dir.x != b.dir.x) return a.dir.x < b.dir.x;
+    if (a.dir.y != b.dir.y) return a.dir.y < b.dir.y;
+    return a.dir.z < b.dir.z;
+  };
+  std::sort(escapes.begin(), escapes.end(), before);
+  size_t kept = 0;
+  for (size_t i = 1; i < escapes.size(); ++i) {
+    BeamEscape& k = escapes[kept];
+    const BeamEscape& e = escapes[i];
+    const Vec3d d = e.dir - k.dir;
+    if (e.depth == k.depth && dot(d, d) <= 1e-24 * dot(k.dir, k.dir)) {
+      k.weight += e.weight;
+      k.groundRoot = k.groundRoot && e.groundRoot;
+    } else {
+      escapes[++kept] = e;
+    }
+  }
+  escapes.resize(kept + 1);
+}
+
+bool evaluate(const GrooveSurface& surf, const GrooveSettings& settings, const EffectPlan& plan,
+              const GrooveQuery& q, GrooveScratch& s, GrooveCounters& counters);
+
+}  // namespace
+
 bool evaluateFootprint(const GrooveSurface& surf, const GrooveSettings& settings,
                        const EffectPlan& plan, const GrooveQuery& q, GrooveScratch& s,
                        GrooveCounters& counters) {
+  const bool any = evaluate(surf, settings, plan, q, s, counters);
+  mergeEscapes(s.beams.escapes);
+  return any;
+}
+
+namespace {
+
+bool evaluate(const GrooveSurface& surf, const GrooveSettings& settings, const EffectPlan& plan,
+              const GrooveQuery& q, GrooveScratch& s, GrooveCounters& counters) {
   ++counters.footprints;
   s.facets.clear();
   s.rLit.clear();
@@ -619,5 +688,7 @@ bool evaluateFootprint(const GrooveSurface& surf, const GrooveSettings& settings
     }
   return any || !s.facets.empty();
 }
+
+}  // namespace
 
 }  // namespace furrow

@@ -15,8 +15,10 @@ struct TextureFrame {
   double inv[3][3];  // M^-1
   bool valid = false;
 
+  // W is the surface's outward normal: seen from within its solid (glass,
+  // section 6) the view has E.w < 0 and the grooves open away from it.
   explicit TextureFrame(const SurfaceInteraction& si)
-      : col{si.dpdu, si.dpdv, si.ns * si.uvToWorldScale()} {
+      : col{si.dpdu, si.dpdv, (si.frontFacing ? si.ns : -si.ns) * si.uvToWorldScale()} {
     const Vec3d r0 = cross(col[1], col[2]), r1 = cross(col[2], col[0]), r2 = cross(col[0], col[1]);
     const double det = dot(col[0], r0);
     if (!(std::abs(det) > 1e-300)) return;

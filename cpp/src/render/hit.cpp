@@ -104,8 +104,10 @@ SurfaceInteraction makeInteraction(const Scene& scene, const Accel& accel, const
     si.dpdv = inst.toWorld.vector(si.dpdv);
   }
   si.wo = -rayDir;
-  si.frontFacing = dot(si.ng, si.wo) >= 0;
-  if (!si.frontFacing) si.ng = -si.ng;  // surfaces are two-sided
+  // The outward side is the authored normals' (the winding's without them,
+  // as USD's orientation sets it): glass is entered there (section 6).
+  si.frontFacing = dot(si.ns, si.wo) >= 0;
+  if (dot(si.ng, si.wo) < 0) si.ng = -si.ng;  // surfaces are two-sided
   if (dot(si.ns, si.ng) < 0) si.ns = -si.ns;
   if (!si.hasUV) arbitraryFrame(si.ns, si.dpdu, si.dpdv);
   return si;

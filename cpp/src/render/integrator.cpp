@@ -16,6 +16,9 @@ namespace {
 
 Vec3d reflect(const Vec3d& d, const Vec3d& n) { return d - n * (2.0 * dot(d, n)); }
 
+// Escapes of a grooved footprint below the camera level traced exactly.
+constexpr int kEscapesTraced = 4;
+
 // A material's specular optics (what the kernel's FacetOptics holds):
 // mirror at roughness 0, refraction gain 1 - opacity and glass index ior as
 // hdPrman translates UsdPreviewSurface (docs/conventions.md). Cut-out
@@ -40,7 +43,8 @@ Vec3d offsetTowards(const SurfaceInteraction& si, const Vec3d& dir) {
 
 IntegratorScratch::IntegratorScratch(size_t lightCount, int maxDepth)
     : lights(size_t(std::max(0, maxDepth)) + 1, std::vector<LightSample>(2 * lightCount + 1)),
-      grooves(size_t(std::max(0, maxDepth)) + 1) {}
+      grooves(size_t(std::max(0, maxDepth)) + 1),
+      escapeOrder(size_t(std::max(0, maxDepth)) + 1) {}
 
 Integrator::Integrator(const Scene& scene, const Accel& accel, const EffectPlan& plan,
                        const GrooveSettings& grooves)
@@ -108,6 +112,7 @@ Rgb Integrator::shade(SurfaceInteraction& si, const RayDifferential& ray, int de
   LightSample* lights = ts.lights[size_t(depth)].data();
   const Mesh& mesh = scene_.meshes[size_t(si.mesh)];
   if (mesh.grooveSurface >= 0 && si.hasUV) {
+    ts.grooveCounters.insideViews += !si.frontFacing;  // through glass, from below
     const int n = sampleLights(scene_, rtc_, si, rng, lights, c.shadowRays);
     const GrooveSurface& surface = scene_.grooveSurfaces[size_t(mesh.grooveSurface)];
     GrooveScratch& gs = ts.grooves[size_t(depth)];
@@ -118,13 +123,49 @@ Rgb Integrator::shade(SurfaceInteraction& si, const RayDifferential& ray, int de
     // 6.2: what the beams that leave the surface see, each after its own
     // bounces inside the grooves.
     Rgb L = g.radiance;
-    for (const BeamEscape& e : gs.beams.escapes) {
-      if (!(e.weight.x > 0 || e.weight.y > 0 || e.weight.z > 0)) continue;
-      if (depth + e.depth > grooves_.maxDepth) continue;  // the kernel keeps the budget
+    const auto traceEscape = [&](const BeamEscape& e, double scale) {
       // The differentials reflect about the mirror that sends wo to dir.
       const Vec3d h = normalize(e.dir + si.wo);
-      L += Rgb(e.weight) * trace(reflected(si, ray, length(h) > 0 ? h : si.ns, e.dir),
-                                 depth + e.depth, rng, ts);
+      return Rgb(e.weight * scale) *
+             trace(reflected(si, ray, length(h) > 0 ? h : si.ns, e.dir), depth + e.depth, rng, ts);
+    };
+    std::vector<int32_t>& order = ts.escapeOrder[size_t(depth)];
+    order.clear();
+    for (size_t i = 0; i < gs.beams.escapes.size(); ++i) {
+      const BeamEscape& e = gs.beams.escapes[i];
+      if (!(e.weight.x > 0 || e.weight.y > 0 || e.weight.z > 0)) continue;
+      if (depth + e.depth > grooves_.maxDepth) continue;  // the kernel keeps the budget
+      order.push_back(int32_t(i));
+    }
+    const auto weightOf = [&](int32_t i) {
+      const Vec3d& w = gs.beams.escapes[size_t(i)].weight;
+      return std::max({w.x, w.y, w.z});
+    };
+    // A footprint seen by a camera ray traces every escape (exact). Deeper,
+    // a grooved footprint seen through glass may split into hundreds of
+    // escapes at every level: the kEscapesTraced heaviest are traced, and
+    // one of the rest chosen in proportion to its weight stands for all of
+    // them (weighted by their sum over its own: unbiased, noise only there).
+    if (depth == 0 || order.size() <= size_t(kEscapesTraced) + 1) {
+      for (int32_t i : order) L += traceEscape(gs.beams.escapes[size_t(i)], 1.0);
+      return L;
+    }
+    std::partial_sort(order.begin(), order.begin() + kEscapesTraced, order.end(),
+                      [&](int32_t a, int32_t b) { return weightOf(a) > weightOf(b) ||
+                                                         (weightOf(a) == weightOf(b) && a < b); });
+    for (int k = 0; k < kEscapesTraced; ++k) L += traceEscape(gs.beams.escapes[size_t(order[size_t(k)])], 1.0);
+    double rest = 0;
+    for (size_t k = size_t(kEscapesTraced); k < order.size(); ++k) rest += weightOf(order[k]);
+    if (rest > 0) {
+      double u = rng.uniform() * rest;
+      size_t pick = order.size() - 1;
+      for (size_t k = size_t(kEscapesTraced); k < order.size(); ++k)
+        if ((u -= weightOf(order[k])) < 0) {
+          pick = k;
+          break;
+        }
+      ++c.escapesSampled;
+      L += traceEscape(gs.beams.escapes[size_t(order[pick])], rest / weightOf(order[pick]));
     }
     return L;
   }

@@ -31,6 +31,7 @@ struct RayDifferential {
 struct IntegratorScratch {
   std::vector<std::vector<LightSample>> lights;  // [depth]: a light and a BSDF sample per light
   std::vector<GrooveScratch> grooves;            // [depth]
+  std::vector<std::vector<int32_t>> escapeOrder; // [depth]: the escapes a footprint traces
   RenderCounters counters;
   GrooveCounters grooveCounters;
   IntegratorScratch(size_t lightCount, int maxDepth);

@@ -19,7 +19,7 @@ struct SurfaceInteraction {
   int mesh = -1;
   int triangle = -1;  // the primitive: a triangle, or a face of a subdivision surface
   int instance = -1;  // the Instance placing the mesh, -1 = the world
-  bool frontFacing = true;  // the ray met the side the winding's normal points to
+  bool frontFacing = true;  // the ray met the outward side (authored normals, else the winding)
   bool hasUV = false;
   bool hasDisplayColor = false;
 

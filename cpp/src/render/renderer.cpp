@@ -348,6 +348,7 @@ RenderResult render(const Scene& scene, const RenderSettings& settings) {
     out.counters.hits += ts.counters.hits;
     out.counters.shadowRays += ts.counters.shadowRays;
     out.counters.sceneRays += ts.counters.sceneRays;
+    out.counters.escapesSampled += ts.counters.escapesSampled;
     out.counters.refinedPixels += ts.counters.refinedPixels;
     out.counters.edgePixels += ts.counters.edgePixels;
     out.grooveCounters.add(ts.grooveCounters);

@@ -62,6 +62,7 @@ struct RenderCounters {
   uint64_t hits = 0;
   uint64_t shadowRays = 0;
   uint64_t sceneRays = 0;      // section 6.2 and mirror reflections: secondary rays traced
+  uint64_t escapesSampled = 0; // below the camera level: one escape chosen for the lightest ones
   uint64_t refinedPixels = 0;  // adaptive: pixels re-sampled at full spp
   uint64_t edgePixels = 0;     // coverage edges re-sampled with edgeSpp
 };

@@ -167,10 +167,6 @@ class MaterialTable:
             if inp and (_source(inp)[0] is not None or
                         (inp.Get() is not None and inp.Get() != default)):
                 self._ignored.add(f"UsdPreviewSurface inputs:{name}", shader.GetPrim())
-        if "opacity" in inputs or p.opacity < 1:
-            if threshold <= 0:
-                self._ignored.add("UsdPreviewSurface opacity without opacityThreshold "
-                                  "(rendered opaque)", shader.GetPrim())
         if inputs or threshold > 0:
             self._core.set_material_inputs(mid, inputs, opacity_threshold=threshold)
         return mid

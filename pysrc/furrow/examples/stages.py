@@ -9,7 +9,7 @@ import pathlib
 import sys
 
 import numpy as np
-from pxr import Gf, Sdf, UsdGeom, UsdLux, UsdRender
+from pxr import Gf, Sdf, UsdGeom, UsdLux, UsdRender, UsdShade
 
 from .. import authoring, patterns
 from .scenekit import (bind, distant_light, new_stage, perspective_camera, plane,
@@ -196,6 +196,13 @@ def fig16(path):
     return stage
 
 
+# A glowing surface that takes no light samples: black diffuse and specular
+# colour, smooth (what little Storm's F90 = 1 reflects at grazing angles is a
+# mirror ray, not a sampled lobe), so that it is noise-free at 1 spp.
+_GLOW = dict(diffuseColor=(0.0, 0.0, 0.0), useSpecularWorkflow=1, specularColor=(0.0, 0.0, 0.0),
+             roughness=0.0)
+
+
 def _dome(stage, intensity, diffuse=1.0):
     dome = UsdLux.DomeLight.Define(stage, "/World/Sky")
     dome.CreateIntensityAttr(intensity)
@@ -218,33 +225,106 @@ def fig17(path):
 def chrome(path):
     """A brushed chrome plate (fine parallel V grooves, a mirror metal)
     under a sky, reflecting a red ball and a blue box that stand on it.
-    The sky lights only what mirrors show (inputs:diffuse 0) and the ball
-    and box are matte, so that every pixel is noise-free at 1 spp but for
-    the silhouettes: what the grooves reflect is what is measured."""
+    The ball and the box glow (_GLOW) and the sky lights only what mirrors
+    show (inputs:diffuse 0), so that no pixel needs light samples: what the
+    grooves reflect is what is measured."""
     stage = _stage(path)
     plate = plane(stage, "/World/Plate", size=1.0)
     bind(plate, preview_material(stage, "/World/Looks/Chrome", diffuseColor=(0.92, 0.93, 0.95),
                                  roughness=0.0, metallic=1.0))
     brushed = patterns.author_pattern(stage, "/World/Grooves/Brushed",
-                                      patterns.parallel(400, angle_deg=0.0),
+                                      patterns.parallel(400, angle_deg=0.0, length=1.2),
                                       patterns.v_profile(0.0015, 0.0006))
     authoring.apply_groove_surface(plate.GetPrim(), [brushed])
     ball = UsdGeom.Sphere.Define(stage, "/World/Ball")
     ball.CreateRadiusAttr(0.25)
     UsdGeom.XformCommonAPI(ball).SetTranslate((-0.3, 0.3, 0.25))
-    bind(ball, preview_material(stage, "/World/Looks/Red", diffuseColor=(0.7, 0.08, 0.05),
-                                roughness=0.4, useSpecularWorkflow=1,
-                                specularColor=(0.0, 0.0, 0.0)))
+    bind(ball, preview_material(stage, "/World/Looks/Red", emissiveColor=(0.7, 0.08, 0.05),
+                                **_GLOW))
     box = UsdGeom.Cube.Define(stage, "/World/Box")
     box.CreateSizeAttr(0.35)
     UsdGeom.XformCommonAPI(box).SetTranslate((0.35, 0.45, 0.175))
     UsdGeom.XformCommonAPI(box).SetRotate((0.0, 0.0, 25.0))
-    bind(box, preview_material(stage, "/World/Looks/Blue", diffuseColor=(0.08, 0.15, 0.6),
-                               roughness=0.5, useSpecularWorkflow=1,
-                               specularColor=(0.0, 0.0, 0.0)))
+    bind(box, preview_material(stage, "/World/Looks/Blue", emissiveColor=(0.08, 0.15, 0.6),
+                               **_GLOW))
     _dome(stage, 1.0, diffuse=0.0)
     _shot(stage, (0.0, -1.7, 0.8), (640, 400), sun=(50.0, 130.0, 1.5, 1.0),
           target=(0.0, 0.2, 0.1), focal=32.0)
+    return stage
+
+
+def _slab_body(stage, path, half, thickness):
+    """The bottom and four sides of a box whose top face is the grooved
+    plane [-half, half]^2 at z = 0, wound so that their normals point out."""
+    lo, hi = (-half, -half, -thickness), (half, half, 0.0)
+    corners = [(x, y, z) for z in (lo[2], hi[2]) for y in (lo[1], hi[1]) for x in (lo[0], hi[0])]
+    # corner index = x + 2 y + 4 z (0 = low, 1 = high); faces counter-clockwise from outside
+    faces = [(0, 2, 3, 1), (0, 1, 5, 4), (1, 3, 7, 5), (3, 2, 6, 7), (2, 0, 4, 6)]
+    body = UsdGeom.Mesh.Define(stage, path)
+    body.CreateSubdivisionSchemeAttr(UsdGeom.Tokens.none)  # a box, not its limit surface
+    body.CreatePointsAttr(corners)
+    body.CreateFaceVertexCountsAttr([4] * len(faces))
+    body.CreateFaceVertexIndicesAttr([i for f in faces for i in f])
+    return body
+
+
+def _backdrop(stage, path, half, z, waves):
+    """A glowing square [-half, half]^2 at height z whose colour runs in
+    `waves` smooth warm-cool waves across x: a grid mesh with per-vertex
+    displayColor read by the emission (UsdPrimvarReader_float3), so that it
+    has no hard edge to alias wherever refraction moves it."""
+    n = 64 * waves + 1
+    xs = np.linspace(-half, half, n)
+    points = [(x, y, z) for y in (-half, half) for x in xs]
+    faces = [(i, i + 1, n + i + 1, n + i) for i in range(n - 1)]
+    mesh = UsdGeom.Mesh.Define(stage, path)
+    mesh.CreateSubdivisionSchemeAttr(UsdGeom.Tokens.none)  # a polygon mesh: colours interpolate
+    mesh.CreatePointsAttr(points)
+    mesh.CreateFaceVertexCountsAttr([4] * len(faces))
+    mesh.CreateFaceVertexIndicesAttr([i for f in faces for i in f])
+    t = 0.5 - 0.5 * np.cos(np.linspace(0.0, 2.0 * np.pi * waves, n))
+    warm, cool = np.array([0.9, 0.55, 0.2]), np.array([0.15, 0.3, 0.8])
+    colors = [tuple(cool + (warm - cool) * f) for f in np.concatenate([t, t])]
+    UsdGeom.PrimvarsAPI(mesh).CreatePrimvar("displayColor", Sdf.ValueTypeNames.Color3fArray,
+                                            UsdGeom.Tokens.vertex).Set(colors)
+    look = preview_material(stage, "/World/Looks/Backdrop", **_GLOW)
+    surface = UsdShade.Shader(stage.GetPrimAtPath("/World/Looks/Backdrop/Surface"))
+    reader = UsdShade.Shader.Define(stage, "/World/Looks/Backdrop/Color")
+    reader.CreateIdAttr("UsdPrimvarReader_float3")
+    reader.CreateInput("varname", Sdf.ValueTypeNames.Token).Set("displayColor")
+    surface.CreateInput("emissiveColor", Sdf.ValueTypeNames.Color3f).ConnectToSource(
+        reader.CreateOutput("result", Sdf.ValueTypeNames.Float3))
+    bind(mesh, look)
+    return mesh
+
+
+def fig20(path):
+    """The paper's figure 20 analogue: a slab of clear glass (opacity 0, ior
+    1.5, roughness 0) engraved with concentric V grooves, over a glowing backdrop of smooth
+    colour waves and under a sky that only mirrors show, so that what
+    the glass reflects and refracts (section 6.1, Et) is all there is."""
+    stage = _stage(path)
+    glass = preview_material(stage, "/World/Looks/Glass", diffuseColor=(0.0, 0.0, 0.0),
+                             roughness=0.0, metallic=0.0, ior=1.5, opacity=0.0)
+    top = plane(stage, "/World/Slab/Top", size=0.6)
+    bind(top, glass)
+    bind(_slab_body(stage, "/World/Slab/Body", 0.6, 0.15), glass)
+    rings = patterns.circles(40, 0.08, 0.45)
+    engraving = authoring.define_profile(stage, "/World/Grooves/Engraving",
+                                         patterns.v_profile(0.006, 0.004))
+    gset = authoring.define_groove_set(stage, "/World/Grooves/Rings", rings.paths, [engraving],
+                                       type=rings.type, wrap=rings.wrap)
+    authoring.apply_groove_surface(top.GetPrim(), [gset])
+    _backdrop(stage, "/World/Backdrop", half=1.6, z=-0.5, waves=3)
+    _dome(stage, 0.8, diffuse=0.0)
+    cam = perspective_camera(stage, "/World/Camera", eye=(0.0, -1.5, 1.3), target=(0, 0, -0.1),
+                             focal=35.0)
+    rs = _render_settings(stage, cam, (512, 384))
+    # The paper's figure 20 follows 6 bounces; 4 see through the slab and
+    # back (in, off the far side, out) and keep the cost of the chains
+    # that glass splits at every face in bounds.
+    rs.GetPrim().ApplyAPI("GrooveRenderSettingsAPI")
+    rs.GetPrim().CreateAttribute("groove:maxDepth", Sdf.ValueTypeNames.Int).Set(4)
     return stage
 
 
@@ -271,7 +351,8 @@ def scratches(path):
 
 BUILDERS = {"default": default, "fig14": fig14, "vinyl": vinyl, "curved": curved,
             "facet_materials": facet_materials, "fig15": fig15, "fig16": fig16,
-            "scratches": scratches, "fig17": fig17, "chrome": chrome}
+            "scratches": scratches, "fig17": fig17, "fig20": fig20,
+            "chrome": chrome}
 
 
 def build_all(out_dir) -> list:
