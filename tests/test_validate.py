@@ -256,6 +256,8 @@ DEFECTS = [
            attr(R, "groove:oversamplingTolerance", NAN)),
     Defect("furrow:MaxOversampling", R, "groove:maxOversampling",
            attr(R, "groove:maxOversampling", 0)),
+    Defect("furrow:MaxDepth", R, "groove:maxDepth", attr(R, "groove:maxDepth", 65)),
+    Defect("furrow:MaxDepth", R, "groove:maxDepth", attr(R, "groove:maxDepth", -1)),
     Defect("furrow:ChordalTolerance", R, "groove:chordalTolerance",
            attr(R, "groove:chordalTolerance", -0.001)),
     Defect("furrow:GridResolution", M, "groove:gridResolution",

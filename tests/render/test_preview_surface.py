@@ -15,7 +15,7 @@ def glslfx(diffuse, specular, rough, metallic, ior, spec_wf, N, E, L):
         return np.zeros(3), np.zeros(3)
     H = (E + L) / np.linalg.norm(E + L)
     NdotH, EdotH = max(N @ H, 0), max(E @ H, 0)
-    rough = max(rough, 0.001)
+    rough_in, rough = rough, max(rough, 0.001)
     fres = max(0.0, 1 - EdotH) ** 5
     d = np.array(diffuse) / math.pi
     F0, F90 = np.array(specular, float), np.ones(3)
@@ -32,6 +32,8 @@ def glslfx(diffuse, specular, rough, metallic, ior, spec_wf, N, E, L):
     G = NdotE / (NdotE * (1 - k) + k) * NdotL / (NdotL * (1 - k) + k)
     s = F * D * G / (4 * NdotE * NdotL)
     d = d * (1 - F)
+    if np.float32(rough_in) == 0:  # float roughness 0: an ideal mirror, its lobe the reflected ray
+        s = np.zeros(3)
     return d * NdotL, s * NdotL
 
 
@@ -56,6 +58,20 @@ def test_matches_glslfx(diffuse, specular, rough, metallic, ior, spec_wf, E, L):
     wd, ws = glslfx(diffuse, specular, rough, metallic, ior, spec_wf, N, E, L)
     assert np.allclose(d, wd, rtol=2e-4, atol=1e-6)
     assert np.allclose(s, ws, rtol=2e-3, atol=1e-5)
+
+
+@settings(max_examples=100, deadline=None)
+@given(diffuse=color, opacity=st.floats(0, 1), E=hemi, L=hemi)
+def test_glass_scales_the_diffuse_term_by_opacity(diffuse, opacity, E, L):
+    """hdPrman's diffuseGain x opacity: the rest is refracted (section 6)."""
+    p = _core.PreviewSurface()
+    p.diffuse_color = list(diffuse)
+    N = [0.0, 0.0, 1.0]
+    d1, s1 = p.evaluate(N, list(E), list(L))
+    p.opacity = opacity
+    d, s = p.evaluate(N, list(E), list(L))
+    assert np.allclose(d, np.array(d1) * opacity, rtol=1e-6, atol=1e-9)
+    assert np.allclose(s, s1)
 
 
 def test_below_the_horizon_reflects_nothing():
