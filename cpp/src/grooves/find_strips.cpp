@@ -1,8 +1,12 @@
-// Paper 5.1: the straight strips of every path piece that reaches a
-// section-5 footprint's region, and what the footprint holds (crossings,
-// intersected and isolated ends, corners: the paper's distance test).
+// Paper 5.1: a footprint's region (what can be seen through it or shadow
+// what is seen), the straight strips of every path piece that reaches it,
+// and what the footprint holds (crossings, intersected and isolated ends,
+// corners: the paper's distance test). This is the detection itself: a
+// footprint takes the polygon path only when these strips hold a crossing
+// or an end, so one grid visit both decides and feeds the path.
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "grooves/footprint_kernel.h"
 #include "grooves/intersections.h"
@@ -15,6 +19,32 @@ double halfWidth(const GrooveSurface& surf, const Strip& st) {
   return st.scale * std::max(std::abs(pr.bMin), std::abs(pr.bMax));
 }
 
+// Does the strip's band, b in scale [bMin, bMax] and l in [l0, l1], meet
+// the box (centre c, half-extents e)? Two rectangles are disjoint iff one
+// of their four edge normals separates them (B, T, and the UV axes, on
+// which the band's extent is an interval sum; l may be unbounded).
+bool meetsBox(const GrooveSurface& surf, const Strip& st, const Vec2d& c, const Vec2d& e) {
+  const GrooveProfileData& pr = surf.profiles[size_t(st.profile)];
+  const double b0 = st.scale * pr.bMin, b1 = st.scale * pr.bMax;
+  const Vec2d d = c - st.O;
+  const double rb = std::abs(st.B.x) * e.x + std::abs(st.B.y) * e.y;
+  const double b = dot(d, st.B);
+  if (b + rb < b0 || b - rb > b1) return false;
+  const double rl = std::abs(st.T.x) * e.x + std::abs(st.T.y) * e.y;
+  const double l = dot(d, st.T);
+  if (l + rl < st.l0 || l - rl > st.l1) return false;
+  // Along a UV axis: O + T l + B b over the band (a zero tangent component
+  // contributes nothing, also over an unbounded l).
+  auto apart = [&](double o, double t, double bb, double lo, double hi) {
+    const double l0 = t == 0 ? 0 : std::min(t * st.l0, t * st.l1);
+    const double l1 = t == 0 ? 0 : std::max(t * st.l0, t * st.l1);
+    const double m0 = o + l0 + std::min(bb * b0, bb * b1), m1 = o + l1 + std::max(bb * b0, bb * b1);
+    return m1 < lo || m0 > hi;
+  };
+  return !apart(st.O.x, st.T.x, st.B.x, c.x - e.x, c.x + e.x) &&
+         !apart(st.O.y, st.T.y, st.B.y, c.y - e.y, c.y + e.y);
+}
+
 // Distance from point p to the strip's centre line over [l0, l1].
 double distanceToPath(const Strip& st, const Vec2d& p) {
   const Vec2d d = p - st.O;
@@ -24,6 +54,60 @@ double distanceToPath(const Strip& st, const Vec2d& p) {
 }
 
 }  // namespace
+
+bool section5Region(const GrooveSurface& surf, const GrooveQuery& q, const ConvexPolygon& foot,
+                    Vec2d& lo, Vec2d& hi) {
+  Vec2d footLo, footHi;
+  foot.bounds(footLo, footHi);
+  lo = footLo;
+  hi = footHi;
+  // Within ~0.06 degrees of grazing (tan > 1e3) the projections onto the
+  // UV plane stretch the faces by more than 1e3 against the footprint and
+  // the polygons lose the precision the section-4 sweeps keep: such a
+  // footprint is evaluated by groups (docs/numerics.md), and detected in its
+  // own box.
+  auto grazing = [](const Vec3d& d) { return !(d.z * kMaxSection5Slope > std::hypot(d.x, d.y)); };
+  bool steep = grazing(q.E);
+  for (int k = 0; k < q.lightCount; ++k) steep = steep || (q.L[k].z > 0 && grazing(q.L[k]));
+  if (steep) return false;
+  // Points at heights z in [-d, h] seen through the footprint lie at
+  // p + z e, their shadowers up to (h + d) further towards each light (5.1:
+  // w'_E against the view, w_L towards the lights).
+  // The box [lo, hi] swept by direction d's UV slope over heights [z0, z1]
+  // (finite: steeper directions returned above).
+  auto sweep = [](Vec2d a, Vec2d b, const Vec3d& d, double z0, double z1) {
+    if (d.z > 0) {
+      const double kx = d.x / d.z, ky = d.y / d.z;
+      a = {a.x + std::min(kx * z0, kx * z1), a.y + std::min(ky * z0, ky * z1)};
+      b = {b.x + std::max(kx * z0, kx * z1), b.y + std::max(ky * z0, ky * z1)};
+    }
+    return std::pair<Vec2d, Vec2d>{a, b};
+  };
+  const auto [vlo, vhi] = sweep(footLo, footHi, q.E, -surf.d, surf.h);
+  lo = vlo;
+  hi = vhi;
+  double lightReach = 0;
+  for (int k = 0; k < q.lightCount; ++k) {
+    const Vec3d& L = q.L[k];
+    if (!(L.z > 0)) continue;
+    const auto [llo, lhi] = sweep(vlo, vhi, L, 0.0, surf.h + surf.d);
+    lo = {std::min(lo.x, llo.x), std::min(lo.y, llo.y)};
+    hi = {std::max(hi.x, lhi.x), std::max(hi.y, lhi.y)};
+    lightReach = std::max(lightReach, std::hypot(L.x / L.z, L.y / L.z) * (surf.h + surf.d));
+  }
+  if (!surf.repeat) {
+    // Nothing but ground lies beyond the grooves, and of that only the
+    // strip a shadow ray needs to leave the solid: the region ends there.
+    const Vec2d cells = surf.grid.cellSize();
+    const double m = surf.w + lightReach;
+    const Vec2d glo = surf.grid.origin() - q.F - Vec2d{m, m};
+    const Vec2d ghi = surf.grid.origin() - q.F +
+                      Vec2d{cells.x * surf.grid.resU() + m, cells.y * surf.grid.resV() + m};
+    lo = {std::min(std::max(lo.x, glo.x), footLo.x), std::min(std::max(lo.y, glo.y), footLo.y)};
+    hi = {std::max(std::min(hi.x, ghi.x), footHi.x), std::max(std::min(hi.y, ghi.y), footHi.y)};
+  }
+  return true;
+}
 
 Section5Kinds findStrips(const GrooveSurface& surf, const GrooveQuery& q, const Vec2d& lo,
                          const Vec2d& hi, IntersectionScratch& s) {
@@ -43,8 +127,7 @@ Section5Kinds findStrips(const GrooveSurface& surf, const GrooveQuery& q, const 
   };
   std::sort(s.pieceKeys.begin(), s.pieceKeys.end(), less);
   s.pieceKeys.erase(std::unique(s.pieceKeys.begin(), s.pieceKeys.end(), same), s.pieceKeys.end());
-  const Vec2d centre = (lo + hi) * 0.5;
-  const double reach = length(hi - lo) * 0.5;
+  const Vec2d centre = (lo + hi) * 0.5, half = (hi - lo) * 0.5;
   for (const IntersectionScratch::PieceKey& pk : s.pieceKeys) {
     const uint32_t piece = pk.piece;
     const Vec2d shift = pk.shift;
@@ -82,7 +165,14 @@ Section5Kinds findStrips(const GrooveSurface& surf, const GrooveQuery& q, const 
     st.B = {-st.T.y, st.T.x};
     st.end0 = first;
     st.end1 = last;
-    if (distanceToPath(st, centre) > reach + halfWidth(surf, st)) continue;
+    // A polyline segment joins the next at a joint: where the one's end
+    // wall reaches the region, the other (holding the joint point, within
+    // w of the region) is part of the surface there too, even if its band
+    // misses the region itself.
+    const bool joint = !cubic && (!first || !last);
+    if (!meetsBox(surf, st, centre, half) &&
+        !(joint && meetsBox(surf, st, centre, half + Vec2d{surf.w, surf.w})))
+      continue;
     s.strips.push_back(st);
   }
 

@@ -3,18 +3,11 @@
 // crossings or ends take the polygon path of section 5 (intersections.h).
 #include <algorithm>
 #include <cmath>
-#include <utility>
 
 #include "grooves/footprint_kernel.h"
 
 namespace furrow {
 namespace {
-
-// The polygon path's cost grows with the square of the faces; beyond this
-// many strips in one footprint's region (far views of dense tilings) the
-// footprint is evaluated by groups as in section 4 and counted.
-constexpr int kMaxSection5Strips = 48;
-constexpr double kMaxSection5Slope = 1e3;
 
 // 4.2: place each groove of a group on the common cross-section plane of
 // the reference groove: scale, mirror when its tangent opposes T0, and
@@ -172,21 +165,6 @@ double evaluateGroup(const GrooveSurface& surf, const GrooveSettings& settings,
 bool evaluateSection5(const GrooveSurface& surf, const EffectPlan& plan, const GrooveQuery& q,
                       double weight, GrooveScratch& s, GrooveCounters& counters);
 
-// 5.1: does the footprint hold non-parallel grooves (crossings, bends of a
-// path) or a path end, and is the effect switched on? Counted either way.
-bool wantsSection5(const EffectPlan& plan, const GrooveScratch& s, GrooveCounters& counters) {
-  bool end = s.nearEnd, crossing = s.nearCrossing;
-  const size_t n = s.found.size();
-  for (size_t i = 0; i < n; ++i) {
-    end = end || s.found[i].end;
-    crossing = crossing || s.found[i].bend;
-    for (size_t j = i + 1; j < n && !crossing; ++j)
-      crossing = std::abs(cross(s.found[i].at.T, s.found[j].at.T)) > kParallelSin;
-  }
-  if (end || crossing) ++counters.intersectionOrEnd;
-  return (crossing && plan.enabled(Effect::Intersections)) || (end && plan.enabled(Effect::Ends));
-}
-
 // A footprint: by polygons (section 5) where it holds crossings or ends,
 // else grouped into parallel grooves, each group evaluated on its unified
 // cross-section (section 4). Returns false when no groove reaches it.
@@ -197,8 +175,9 @@ bool wantsSection5(const EffectPlan& plan, const GrooveScratch& s, GrooveCounter
 bool evaluateSingle(const GrooveSurface& surf, const GrooveSettings& settings,
                     const EffectPlan& plan, const GrooveQuery& q,
                     double weight, GrooveScratch& s, GrooveCounters& counters) {
-  if (wantsSection5(plan, s, counters) && evaluateSection5(surf, plan, q, weight, s, counters))
-    return true;
+  const bool section5 = (plan.enabled(Effect::Intersections) && surf.anyNonParallel) ||
+                        (plan.enabled(Effect::Ends) && surf.anyEnds);
+  if (section5 && evaluateSection5(surf, plan, q, weight, s, counters)) return true;
   const size_t nFound = s.found.size(), firstFacet = s.facets.size();
   s.grouped.assign(nFound, 0);
   double groundKeep = 1.0, coverageSum = 0.0;
@@ -250,23 +229,13 @@ void addPlainGround(const GrooveSurface& surf, GrooveScratch& s, const GrooveQue
   s.facets.push_back(fc);
 }
 
-// 5: the polygon path for one footprint holding crossings or ends. Returns
-// false when its region holds too many strips for polygons (the caller
-// then evaluates it by groups, as in section 4).
+// 5: detection (5.1) and, where the footprint holds crossings or ends, the
+// polygon path. Returns false when it holds neither, when that effect is
+// switched off, or when polygons cannot take it (grazing, too many strips):
+// the caller then evaluates it by groups, as in section 4.
 bool evaluateSection5(const GrooveSurface& surf, const EffectPlan& plan, const GrooveQuery& q,
                       double weight, GrooveScratch& s, GrooveCounters& counters) {
   IntersectionScratch& x = s.section5;
-  // Within ~0.06 degrees of grazing (tan > 1e3) the projections onto the
-  // UV plane stretch the faces by more than 1e3 against the footprint and
-  // the polygons lose the precision the section-4 sweeps keep: such a
-  // footprint is evaluated by groups and counted (docs/numerics.md).
-  auto grazing = [](const Vec3d& d) { return !(d.z * kMaxSection5Slope > std::hypot(d.x, d.y)); };
-  bool steep = grazing(q.E);
-  for (int k = 0; k < q.lightCount; ++k) steep = steep || (q.L[k].z > 0 && grazing(q.L[k]));
-  if (steep) {
-    ++counters.section5Fallbacks;
-    return false;
-  }
   // The footprint polygon (5.2): the pixel's projected quadrilateral, exact
   // for the box filter (the paper approximates it by a rhombus).
   ConvexPolygon foot;
@@ -276,46 +245,16 @@ bool evaluateSection5(const GrooveSurface& surf, const EffectPlan& plan, const G
   foot.push(q.A2 - q.A1);
   if (cross(foot.v[1] - foot.v[0], foot.v[2] - foot.v[0]) < 0) std::reverse(foot.v, foot.v + 4);
   if (!(foot.area() > 0)) return false;
-  // The region whose faces can be seen in the footprint or shadow what is
-  // seen: points at heights z in [-d, h] seen through it lie at p + z e,
-  // their shadowers up to (h + d) further towards each light (5.1: w'_E
-  // against the view, w_L towards the lights).
-  Vec2d footLo, footHi;
-  foot.bounds(footLo, footHi);
-  // The box [lo, hi] swept by direction d's UV slope over heights [z0, z1]
-  // (finite: steeper directions took the fallback above).
-  auto sweep = [](Vec2d lo, Vec2d hi, const Vec3d& d, double z0, double z1) {
-    if (d.z > 0) {
-      const double kx = d.x / d.z, ky = d.y / d.z;
-      lo = {lo.x + std::min(kx * z0, kx * z1), lo.y + std::min(ky * z0, ky * z1)};
-      hi = {hi.x + std::max(kx * z0, kx * z1), hi.y + std::max(ky * z0, ky * z1)};
-    }
-    return std::pair<Vec2d, Vec2d>{lo, hi};
-  };
-  const auto [vlo, vhi] = sweep(footLo, footHi, q.E, -surf.d, surf.h);
-  Vec2d lo = vlo, hi = vhi;
-  double lightReach = 0;
-  for (int k = 0; k < q.lightCount; ++k) {
-    const Vec3d& L = q.L[k];
-    if (!(L.z > 0)) continue;
-    const auto [llo, lhi] = sweep(vlo, vhi, L, 0.0, surf.h + surf.d);
-    lo = {std::min(lo.x, llo.x), std::min(lo.y, llo.y)};
-    hi = {std::max(hi.x, lhi.x), std::max(hi.y, lhi.y)};
-    lightReach = std::max(lightReach, std::hypot(L.x / L.z, L.y / L.z) * (surf.h + surf.d));
-  }
-  if (!surf.repeat) {
-    // Nothing but ground lies beyond the grooves, and of that only the
-    // strip a shadow ray needs to leave the solid: the region ends there.
-    const Vec2d cells = surf.grid.cellSize();
-    const double m = surf.w + lightReach;
-    const Vec2d glo = surf.grid.origin() - q.F - Vec2d{m, m};
-    const Vec2d ghi = surf.grid.origin() - q.F +
-                      Vec2d{cells.x * surf.grid.resU() + m, cells.y * surf.grid.resV() + m};
-    lo = {std::min(std::max(lo.x, glo.x), footLo.x), std::min(std::max(lo.y, glo.y), footLo.y)};
-    hi = {std::max(std::min(hi.x, ghi.x), footHi.x), std::max(std::min(hi.y, ghi.y), footHi.y)};
-  }
+  Vec2d lo, hi;
+  const bool polygons = section5Region(surf, q, foot, lo, hi);
   const Section5Kinds kinds = findStrips(surf, q, lo, hi, x);
-  if (x.strips.size() > size_t(kMaxSection5Strips)) {
+  const bool crossing = kinds.crossings > 0;
+  const bool end = kinds.intersectedEnds + kinds.isolatedEnds + kinds.corners > 0;
+  if (!crossing && !end) return false;
+  ++counters.intersectionOrEnd;
+  if (!((crossing && plan.enabled(Effect::Intersections)) || (end && plan.enabled(Effect::Ends))))
+    return false;
+  if (!polygons || x.strips.size() > size_t(kMaxSection5Strips)) {
     ++counters.section5Fallbacks;
     return false;
   }
@@ -324,10 +263,6 @@ bool evaluateSection5(const GrooveSurface& surf, const EffectPlan& plan, const G
   counters.intersectedEnds += uint64_t(kinds.intersectedEnds);
   counters.isolatedEnds += uint64_t(kinds.isolatedEnds);
   counters.corners += uint64_t(kinds.corners);
-  if (x.strips.empty()) {  // no groove reaches the region: the plain ground
-    addPlainGround(surf, s, q, weight);
-    return true;
-  }
   ConvexPolygon region;
   region.push(lo);
   region.push({hi.x, lo.y});
@@ -375,7 +310,7 @@ bool evaluateFootprint(const GrooveSurface& surf, const GrooveSettings& settings
   s.facets.clear();
   s.rLit.clear();
   findGrooves(surf, plan, q, s, counters);
-  if (s.found.empty() && !s.nearEnd && !s.nearCrossing) return false;
+  if (s.found.empty() && !s.pastEnd) return false;
   ++counters.footprintsWithGrooves;
   counters.grooves += s.found.size();
 
@@ -411,7 +346,7 @@ bool evaluateFootprint(const GrooveSurface& surf, const GrooveSettings& settings
       GrooveCounters scratchCounters;  // sub-footprints are not footprints
       findGrooves(surf, plan, sub, s, scratchCounters);
       counters.peakEnlargements += scratchCounters.peakEnlargements;
-      if ((!s.found.empty() || s.nearEnd || s.nearCrossing) &&
+      if ((!s.found.empty() || s.pastEnd) &&
           evaluateSingle(surf, settings, plan, sub, w, s, counters)) {
         any = true;
         continue;

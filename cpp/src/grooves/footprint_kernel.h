@@ -46,8 +46,6 @@ struct FoundGroove {
   int32_t path = -1;
   Vec2d shift;     // UV tile offset of the path (repeat)
   PathPoint at;    // nearest point, tangent, scale
-  bool end = false;   // a path end point lies in the enlarged box
-  bool bend = false;  // another piece of the path, not parallel, is near too
 };
 
 struct GrooveScratch {
@@ -56,7 +54,9 @@ struct GrooveScratch {
   std::vector<double> rLit;
   // internal, reused between footprints
   std::vector<FoundGroove> found;
-  bool nearEnd = false, nearCrossing = false;  // 5.1, in the enlarged box
+  // The footprint centre lies beyond the end of a piece whose end point is
+  // in the 4.1 box: section 4 drops that piece, section 5 may render it.
+  bool pastEnd = false;
   std::vector<uint32_t> pathStamp;
   std::vector<int32_t> pathSlot;
   uint32_t stamp = 0;

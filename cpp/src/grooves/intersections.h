@@ -98,9 +98,23 @@ struct IntersectionScratch {
   FragmentSet lit;
 };
 
-// 5.1: strips of every piece reaching the enlarged box of the footprint
-// (all pieces, also joints of polylines and several passes of one path);
-// returns the footprint's classification.
+// The polygon path's limits: within ~0.06 degrees of grazing (tan > 1e3)
+// for the view or a light, or with more strips than this in the region, a
+// footprint is evaluated by groups as in section 4 (docs/numerics.md).
+constexpr double kMaxSection5Slope = 1e3;
+constexpr int kMaxSection5Strips = 48;
+
+// 5.1: the region of the footprint polygon `foot` (UV, relative to the
+// footprint centre) whose faces can be seen through it or shadow what is
+// seen: its box swept by the view over heights [-d, h] and then towards
+// each light over (h + d), bounded by the grid's extent. False within
+// ~0.06 degrees of grazing, with [lo, hi] the footprint's own box.
+bool section5Region(const GrooveSurface& surf, const GrooveQuery& q, const ConvexPolygon& foot,
+                    Vec2d& lo, Vec2d& hi);
+
+// 5.1: strips of every piece reaching the box [lo, hi] (relative to the
+// footprint centre; all pieces, also joints of polylines and several
+// passes of one path); returns the footprint's classification.
 Section5Kinds findStrips(const GrooveSurface& surf, const GrooveQuery& q, const Vec2d& lo,
                          const Vec2d& hi, IntersectionScratch& s);
 
