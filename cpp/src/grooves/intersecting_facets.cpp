@@ -39,17 +39,16 @@ double heightAt(const Candidate& c, const Vec2d& p) { return c.ax * p.x + c.ay *
 
 // Does candidate j win over f (the heightfield rule, docs/grooves.md) on
 // part of f's region? Writes that part's half-plane (eval <= 0 inside) or
-// sets `all` when j wins wherever both exist.
-bool beats(const Candidate& j, int ji, const Candidate& f, int fi, double tolZ, HalfPlane& h,
-           bool& all) {
+// sets `all` when j wins wherever both exist; lo, hi: the bounds of f's
+// region.
+bool beats(const Candidate& j, int ji, const Candidate& f, int fi, const Vec2d& lo,
+           const Vec2d& hi, double tolZ, HalfPlane& h, bool& all) {
   all = false;
   if (f.cls < 0 && j.cls >= 0) return false;  // only a deeper cut wins over a cut
   if (f.cls >= 0 && j.cls < 0) { all = true; return true; }  // a cut removes any relief
   // Both cuts: j wins where z_j < z_f. Both reliefs: where z_j > z_f.
   const double sgn = f.cls < 0 ? 1.0 : -1.0;
   h = {sgn * (j.ax - f.ax), sgn * (j.ay - f.ay), sgn * (j.az - f.az)};
-  Vec2d lo, hi;
-  f.region.bounds(lo, hi);
   const double span = std::abs(h.a) * (hi.x - lo.x) + std::abs(h.b) * (hi.y - lo.y);
   if (span > tolZ) return true;
   // The same plane over f (coplanar facets, or ground-level facets): a
@@ -61,6 +60,41 @@ bool beats(const Candidate& j, int ji, const Candidate& f, int fi, double tolZ, 
   const bool jWins = f.strip < 0 || (j.strip >= 0 && ji < fi);
   all = jWins;
   return jWins;
+}
+
+// The runs of one strip's candidates that form one convex cut (slopes
+// non-decreasing in b) or one concave relief (non-increasing): consecutive
+// profile facets, with no wall (a jump) between them. Over such a run the height is the maximum (cut) or minimum (relief)
+// of its facets' planes, so where it is deeper (higher) than a facet's
+// plane it is so for every one of its planes: the parts where the run's
+// candidates win over a facet are one convex region, the run's band cut by
+// each candidate's half-plane (a candidate that cannot win there rules out
+// the whole run: the others' planes lie beyond its own).
+void buildChains(const ConvexPolygon& region, IntersectionScratch& s) {
+  s.chains.clear();
+  const int nc = int(s.candidates.size());
+  for (int i = 1; i < nc;) {  // candidate 0 is the ground
+    const Candidate& a = s.candidates[size_t(i)];
+    int e = i + 1;
+    while (a.cls != 0 && e < nc) {
+      const Candidate& p = s.candidates[size_t(e - 1)];
+      const Candidate& c = s.candidates[size_t(e)];
+      const bool curving = a.cls < 0 ? c.slope >= p.slope : c.slope <= p.slope;
+      if (c.strip != a.strip || c.cls != a.cls || c.facet != p.facet + 1 || c.b0 != p.b1 ||
+          !curving)
+        break;
+      ++e;
+    }
+    IntersectionScratch::Chain ch;
+    ch.first = i;
+    ch.end = e;
+    ch.region = e == i + 1 ? a.region
+                           : stripFacetRegion(region, s.strips[size_t(a.strip)], a.b0,
+                                              s.candidates[size_t(e - 1)].b1);
+    ch.region.bounds(ch.lo, ch.hi);
+    s.chains.push_back(ch);
+    i = e;
+  }
 }
 
 void addFace(const ConvexPolygon& p, const Candidate& c, std::vector<Face>& faces) {
@@ -259,15 +293,21 @@ void buildFaces(const GrooveSurface& surf, const ConvexPolygon& region, double m
         c.facet = k;
         c.material = surf.facetMaterials[size_t(pr.firstFacet + k)];
         c.key = int64_t(profile) * 2 * (int64_t(1) << 32) + k;
+        c.b0 = bs[q];
+        c.b1 = bs[q + 1];
+        c.slope = slope;
         s.candidates.push_back(c);
       }
     }
   }
 
-  // Top facets: each candidate minus where another wins. The ground loses
-  // to every groove facet, so it is the region minus each strip's whole
-  // extent (one subtraction per strip, not per facet); facets of one strip
-  // meet only along their breaklines, so they never subtract each other.
+  buildChains(region, s);
+
+  // Top facets: each candidate minus where another wins, one subtraction
+  // per run of another strip (buildChains). The ground loses to every
+  // groove facet, so it is the region minus each strip's whole extent (one
+  // subtraction per strip, not per facet); facets of one strip meet only
+  // along their breaklines, so they never subtract each other.
   const int nc = int(s.candidates.size());
   for (int fi = 0; fi < nc; ++fi) {
     const Candidate& f = s.candidates[size_t(fi)];
@@ -288,18 +328,19 @@ void buildFaces(const GrooveSurface& surf, const ConvexPolygon& region, double m
     }
     Vec2d flo, fhi;
     f.region.bounds(flo, fhi);
-    for (int ji = 0; ji < nc && !s.fragments.items.empty(); ++ji) {
-      if (ji == fi) continue;
-      const Candidate& j = s.candidates[size_t(ji)];
-      if (j.strip == f.strip) continue;
-      Vec2d jlo, jhi;
-      j.region.bounds(jlo, jhi);
-      if (jhi.x <= flo.x || jlo.x >= fhi.x || jhi.y <= flo.y || jlo.y >= fhi.y) continue;
-      HalfPlane h;
-      bool all;
-      if (!beats(j, ji, f, fi, tolZ, h, all)) continue;
-      const ConvexPolygon won = all ? j.region : clip(j.region, h);
-      if (won.empty()) continue;
+    for (const IntersectionScratch::Chain& ch : s.chains) {
+      if (s.fragments.items.empty()) break;
+      if (s.candidates[size_t(ch.first)].strip == f.strip) continue;
+      if (ch.hi.x <= flo.x || ch.lo.x >= fhi.x || ch.hi.y <= flo.y || ch.lo.y >= fhi.y) continue;
+      ConvexPolygon won = ch.region;
+      bool wins = true;
+      for (int ji = ch.first; ji < ch.end && wins && !won.empty(); ++ji) {
+        HalfPlane h;
+        bool all;
+        wins = beats(s.candidates[size_t(ji)], ji, f, fi, flo, fhi, tolZ, h, all);
+        if (wins && !all) won = clip(won, h);
+      }
+      if (!wins || won.empty()) continue;
       counters.sectionsSubtracted += 1;
       counters.polygonClips += uint64_t(s.fragments.subtract(won));
     }

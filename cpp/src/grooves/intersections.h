@@ -72,8 +72,18 @@ struct IntersectionScratch {
     int32_t strip = -1, facet = -1; // -1 strip: ground
     int32_t material = -1;
     int64_t key = -1;
+    double b0 = 0, b1 = 0, slope = 0;  // the strip's b-range and dz/db
   };
   std::vector<Candidate> candidates;
+  // Runs of one strip's candidates that together are one convex cut (or
+  // one concave relief): where such a run wins over a facet it wins on one
+  // convex region, subtracted once (5.3).
+  struct Chain {
+    int32_t first = 0, end = 0;  // candidates [first, end)
+    ConvexPolygon region;        // the run's band in the footprint's region
+    Vec2d lo, hi;                // its bounds
+  };
+  std::vector<Chain> chains;
   FragmentSet fragments;
   std::vector<Face> faces;
   // Walls: lines already processed (to build each wall once).
