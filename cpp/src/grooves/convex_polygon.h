@@ -18,8 +18,22 @@ namespace furrow {
 // lost), never written out of bounds.
 struct ConvexPolygon {
   static constexpr int kMaxVertices = 24;
-  Vec2d v[kMaxVertices];
+  // Only v[0, n) is ever read: the storage is left uninitialised and copies
+  // take the n vertices (the kernel makes and copies many of these small
+  // polygons per footprint; zeroing and copying all 24 cost more than the
+  // clipping itself).
+  union {
+    Vec2d v[kMaxVertices];
+  };
   int n = 0;
+
+  ConvexPolygon() {}
+  ConvexPolygon(const ConvexPolygon& o) : n(o.n) { std::copy(o.v, o.v + o.n, v); }
+  ConvexPolygon& operator=(const ConvexPolygon& o) {
+    n = o.n;
+    std::copy(o.v, o.v + o.n, v);
+    return *this;
+  }
 
   bool empty() const { return n < 3; }
   void push(const Vec2d& p) {

@@ -10,6 +10,7 @@
 //                            the other grooves' sections, walls, ends
 //   polygon_occlusion.cpp    5.4-5.5 masking, shadowing, ratio by area
 #pragma once
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -40,13 +41,31 @@ struct Strip {
 // A planar convex face of the surface in 3-D texture space relative to the
 // footprint centre: n . X = c, outward normal n.
 struct Face {
-  Vec3d v[ConvexPolygon::kMaxVertices];
+  union {  // v[0, n) only, as ConvexPolygon's storage
+    Vec3d v[ConvexPolygon::kMaxVertices];
+  };
   int n = 0;
   Vec3d normal;
   double c = 0;
   int32_t material = -1;
   int64_t key = -1;  // merge key as FacetContribution::key (-1 ground)
   bool ground = false;
+
+  Face() {}
+  Face(const Face& o)
+      : n(o.n), normal(o.normal), c(o.c), material(o.material), key(o.key), ground(o.ground) {
+    std::copy(o.v, o.v + o.n, v);
+  }
+  Face& operator=(const Face& o) {
+    n = o.n;
+    normal = o.normal;
+    c = o.c;
+    material = o.material;
+    key = o.key;
+    ground = o.ground;
+    std::copy(o.v, o.v + o.n, v);
+    return *this;
+  }
 };
 
 // Section-5 classification of one footprint (counted in --stats).
