@@ -100,11 +100,29 @@ int FragmentSet::subtract(const ConvexPolygon& qIn) {
   if (q.empty() || !(q.area() > 1e-24 * extent * extent)) return 0;
   next.clear();
   int cut = 0;
+  // An edge of either polygon with the other wholly outside it (up to
+  // rounding: polygons that share an edge) separates them: the fragment is
+  // kept whole, not split along q's edges into pieces and a sliver. Edges
+  // shorter than 1e-9 of the extent (rounding's own, between vertices a
+  // clip put nearly together) have no reliable direction and are not used.
+  const double tol = 1e-12 * extent;
+  auto separates = [tol](const ConvexPolygon& a, const ConvexPolygon& b) {
+    for (int i = 0; i < a.n; ++i) {
+      const HalfPlane h = edgeHalfPlane(a, i);
+      const double len = std::max(std::abs(h.a), std::abs(h.b));
+      if (!(len > 1e3 * tol)) continue;
+      const double t = -tol * len;
+      int k = 0;
+      while (k < b.n && h.eval(b.v[k]) >= t) ++k;
+      if (k == b.n) return true;
+    }
+    return false;
+  };
   for (const ConvexPolygon& f : items) {
     Vec2d lo, hi;
     f.bounds(lo, hi);
     if (hi.x <= qlo.x || lo.x >= qhi.x || hi.y <= qlo.y || lo.y >= qhi.y ||
-        items.size() + next.size() > kMaxFragments) {
+        items.size() + next.size() > kMaxFragments || separates(q, f) || separates(f, q)) {
       next.push_back(f);
       continue;
     }
