@@ -121,8 +121,13 @@ struct IntersectionScratch {
   std::vector<Span> placedSpans;  // points of each placed profile
   UnifiedSection sectionA, sectionB;  // the two sides of a wall line
   std::vector<double> breaks;
-  // Occlusion (5.4): per face its view projection and state.
+  // Occlusion (5.4): per face its view projection and its bounds, and the
+  // same towards each light.
+  struct Box {
+    Vec2d lo, hi;
+  };
   std::vector<ConvexPolygon> viewProj, lightProj;
+  std::vector<Box> viewBox, lightBox;
   std::vector<int32_t> targets, shadowers;
   FragmentSet lit;
 };

@@ -44,11 +44,30 @@ ConvexPolygon project(const Face& f, const Projector& P) {
   return out;
 }
 
-bool boxesMeet(const ConvexPolygon& a, const ConvexPolygon& b) {
-  Vec2d alo, ahi, blo, bhi;
-  a.bounds(alo, ahi);
-  b.bounds(blo, bhi);
-  return !(ahi.x <= blo.x || alo.x >= bhi.x || ahi.y <= blo.y || alo.y >= bhi.y);
+using Box = IntersectionScratch::Box;
+
+Box boxOf(const ConvexPolygon& p) {
+  Box b;
+  p.bounds(b.lo, b.hi);
+  return b;
+}
+
+bool boxesMeet(const Box& a, const Box& b) {
+  return !(a.hi.x <= b.lo.x || a.lo.x >= b.hi.x || a.hi.y <= b.lo.y || a.lo.y >= b.hi.y);
+}
+
+// Where face g lies against the plane of face f, which faces the viewer (or
+// the light): +1 wholly on the viewer's side (g hides f wherever their
+// projections overlap), -1 wholly beyond it or in it (g cannot hide f), 0
+// across it (the order depends on where: decided over the overlap).
+int sideOf(const Face& g, const Face& f, double tol) {
+  bool front = false, back = false;
+  for (int i = 0; i < g.n; ++i) {
+    const double e = dot(f.normal, g.v[i]) - f.c;
+    front = front || e > tol;
+    back = back || e < -tol;
+  }
+  return front == back ? (front ? 0 : -1) : (front ? 1 : -1);
 }
 
 }  // namespace
@@ -63,13 +82,16 @@ void polygonRatios(const GrooveSurface& surf, const EffectPlan& plan, const Groo
   const double tolZ = 1e-12 * std::max(surf.h + surf.d, 1e-300);
   const double tolA = 1e-14 * footArea;
   s.viewProj.resize(nf);
+  s.viewBox.resize(nf);
   s.targets.clear();
+  const Box footBox = boxOf(foot);
   for (size_t i = 0; i < nf; ++i) {
     const Face& f = s.faces[i];
     s.viewProj[i].n = 0;
     if (!(dot(f.normal, q.E) > 0)) continue;  // self-masked or edge-on (5.2)
     s.viewProj[i] = project(f, view);
-    if (!s.viewProj[i].empty() && boxesMeet(s.viewProj[i], foot)) s.targets.push_back(int32_t(i));
+    s.viewBox[i] = boxOf(s.viewProj[i]);
+    if (!s.viewProj[i].empty() && boxesMeet(s.viewBox[i], footBox)) s.targets.push_back(int32_t(i));
   }
   const bool masking = plan.enabled(Effect::Masking), shadowing = plan.enabled(Effect::Shadowing);
   const size_t firstFacet = out.facets.size();
@@ -83,13 +105,25 @@ void polygonRatios(const GrooveSurface& surf, const EffectPlan& plan, const Groo
     s.fragments.items.clear();
     s.fragments.items.push_back(C);
     if (masking) {
+      const Box Cbox = boxOf(C);
       for (int32_t gi : s.targets) {
-        if (gi == ti || !boxesMeet(s.viewProj[size_t(gi)], C)) continue;
+        if (gi == ti || !boxesMeet(s.viewBox[size_t(gi)], Cbox)) continue;
+        // A face wholly in front of f's plane hides its whole projection
+        // (clipped by the fragments, all inside C); one wholly behind hides
+        // nothing; only one across the plane needs the overlap's depth.
+        const Face& g = s.faces[size_t(gi)];
+        const int side = sideOf(g, f, tolZ);
+        if (side < 0) continue;
+        if (side > 0) {
+          s.fragments.subtract(s.viewProj[size_t(gi)]);
+          ++counters.polygonMaskings;
+          continue;
+        }
         const ConvexPolygon Q = intersect(s.viewProj[size_t(gi)], C);
         ++counters.polygonClips;
         if (Q.empty() || !(Q.area() > tolA)) continue;
         const Vec2d c = Q.centroid();
-        if (view.height(s.faces[size_t(gi)], c) > view.height(f, c) + tolZ) {
+        if (view.height(g, c) > view.height(f, c) + tolZ) {
           s.fragments.subtract(Q);
           ++counters.polygonMaskings;
         }
@@ -109,24 +143,37 @@ void polygonRatios(const GrooveSurface& surf, const EffectPlan& plan, const Groo
         // Every face's projection towards this light, once per footprint
         // (empty for faces turned away from it: they cannot shadow).
         const size_t base = size_t(k) * nf;
-        if (s.lightProj.size() < base + nf) s.lightProj.resize(base + nf);
+        if (s.lightProj.size() < base + nf) {
+          s.lightProj.resize(base + nf);
+          s.lightBox.resize(base + nf);
+        }
         if (!lightProjected[k]) {
           for (size_t gi = 0; gi < nf; ++gi) {
             s.lightProj[base + gi].n = 0;
             if (dot(s.faces[gi].normal, L) > 0) s.lightProj[base + gi] = project(s.faces[gi], light);
+            s.lightBox[base + gi] = boxOf(s.lightProj[base + gi]);
           }
           lightProjected[k] = true;
         }
         const ConvexPolygon& Pf = s.lightProj[base + size_t(ti)];
+        const Box& fBox = s.lightBox[base + size_t(ti)];
         for (size_t gi = 0; gi < nf && !Pf.empty(); ++gi) {
           const Face& g = s.faces[gi];
           const ConvexPolygon& Pg = s.lightProj[base + gi];
-          if (gi == size_t(ti) || Pg.empty() || !boxesMeet(Pg, Pf)) continue;
-          const ConvexPolygon Q = intersect(Pg, Pf);
-          ++counters.polygonClips;
-          if (Q.empty() || !(Q.area() > 1e-14 * std::max(Pf.area(), 1e-300))) continue;
-          const Vec2d c = Q.centroid();
-          if (!(light.height(g, c) > light.height(f, c) + tolZ)) continue;
+          if (gi == size_t(ti) || Pg.empty() || !boxesMeet(s.lightBox[base + gi], fBox)) continue;
+          // As for masking: a face wholly on the light's side of f's plane
+          // shadows f wherever their projections overlap (its whole
+          // projection, carried onto f's plane, clipped by the fragments).
+          const int side = sideOf(g, f, tolZ);
+          if (side < 0) continue;
+          ConvexPolygon Q = Pg;
+          if (side == 0) {
+            Q = intersect(Pg, Pf);
+            ++counters.polygonClips;
+            if (Q.empty() || !(Q.area() > 1e-14 * std::max(Pf.area(), 1e-300))) continue;
+            const Vec2d c = Q.centroid();
+            if (!(light.height(g, c) > light.height(f, c) + tolZ)) continue;
+          }
           // The shadow on f's plane, seen from the view.
           ConvexPolygon onView;
           for (int v = 0; v < Q.n; ++v) {
