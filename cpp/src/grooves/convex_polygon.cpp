@@ -1,5 +1,7 @@
 #include "grooves/convex_polygon.h"
 
+#include <utility>
+
 namespace furrow {
 
 double ConvexPolygon::area() const {
@@ -57,6 +59,35 @@ ConvexPolygon clip(const ConvexPolygon& in, const HalfPlane& h) {
   }
   return out;
 }
+
+namespace {
+
+// clip(in, h) and clip(in, -h) in one pass, vertex for vertex the same: the
+// part with h.eval <= 0 into `inside`, the part with h.eval >= 0 into
+// `outside` (a vertex on the line is in both).
+void split(const ConvexPolygon& in, const HalfPlane& h, ConvexPolygon& inside,
+           ConvexPolygon& outside) {
+  inside.n = outside.n = 0;
+  if (in.n == 0) return;
+  double dPrev = h.eval(in.v[in.n - 1]);
+  Vec2d prev = in.v[in.n - 1];
+  for (int i = 0; i < in.n; ++i) {
+    const Vec2d cur = in.v[i];
+    const double d = h.eval(cur);
+    const bool crossIn = (dPrev <= 0) != (d <= 0), crossOut = (dPrev >= 0) != (d >= 0);
+    if (crossIn || crossOut) {
+      const Vec2d x = prev + (cur - prev) * (dPrev / (dPrev - d));
+      if (crossIn) inside.push(x);
+      if (crossOut) outside.push(x);
+    }
+    if (d <= 0) inside.push(cur);
+    if (d >= 0) outside.push(cur);
+    prev = cur;
+    dPrev = d;
+  }
+}
+
+}  // namespace
 
 HalfPlane edgeHalfPlane(const ConvexPolygon& p, int i) {
   const Vec2d a = p.v[i], b = p.v[(i + 1) % p.n];
@@ -127,13 +158,12 @@ int FragmentSet::subtract(const ConvexPolygon& qIn) {
       continue;
     }
     ++cut;
-    ConvexPolygon rest = f;
-    for (int i = 0; i < q.n && !rest.empty(); ++i) {
-      const HalfPlane in = edgeHalfPlane(q, i);
-      const HalfPlane out{-in.a, -in.b, -in.c};
-      ConvexPolygon outside = clip(rest, out);
+    ConvexPolygon bufA = f, bufB, outside;
+    ConvexPolygon *rest = &bufA, *inside = &bufB;
+    for (int i = 0; i < q.n && !rest->empty(); ++i) {
+      split(*rest, edgeHalfPlane(q, i), *inside, outside);
       if (!outside.empty() && outside.area() > 0) next.push_back(outside);
-      rest = clip(rest, in);
+      std::swap(rest, inside);
     }
   }
   items.swap(next);
