@@ -55,12 +55,22 @@ double distanceToPath(const Strip& st, const Vec2d& p) {
 
 }  // namespace
 
+bool Section5Region::needs(const GrooveQuery& q, const Vec3d& n, const Vec2d& flo,
+                           const Vec2d& fhi) const {
+  for (int k = 0; k < q.lightCount; ++k)
+    if (q.L[k].z > 0 && dot(n, q.L[k]) > 0) return true;
+  return dot(n, q.E) > 0 && !(fhi.x < seenLo.x || flo.x > seenHi.x || fhi.y < seenLo.y ||
+                              flo.y > seenHi.y);
+}
+
 bool section5Region(const GrooveSurface& surf, const GrooveQuery& q, const ConvexPolygon& foot,
-                    Vec2d& lo, Vec2d& hi) {
+                    Section5Region& r) {
   Vec2d footLo, footHi;
   foot.bounds(footLo, footHi);
-  lo = footLo;
-  hi = footHi;
+  Vec2d& lo = r.lo;
+  Vec2d& hi = r.hi;
+  lo = r.seenLo = footLo;
+  hi = r.seenHi = footHi;
   // Within ~0.06 degrees of grazing (tan > 1e3) the projections onto the
   // UV plane stretch the faces by more than 1e3 against the footprint and
   // the polygons lose the precision the section-4 sweeps keep: such a
@@ -106,6 +116,8 @@ bool section5Region(const GrooveSurface& surf, const GrooveQuery& q, const Conve
     lo = {std::min(std::max(lo.x, glo.x), footLo.x), std::min(std::max(lo.y, glo.y), footLo.y)};
     hi = {std::max(std::min(hi.x, ghi.x), footHi.x), std::max(std::min(hi.y, ghi.y), footHi.y)};
   }
+  r.seenLo = {std::max(vlo.x, lo.x), std::max(vlo.y, lo.y)};
+  r.seenHi = {std::min(vhi.x, hi.x), std::min(vhi.y, hi.y)};
   return true;
 }
 

@@ -245,9 +245,9 @@ bool evaluateSection5(const GrooveSurface& surf, const EffectPlan& plan, const G
   foot.push(q.A2 - q.A1);
   if (cross(foot.v[1] - foot.v[0], foot.v[2] - foot.v[0]) < 0) std::reverse(foot.v, foot.v + 4);
   if (!(foot.area() > 0)) return false;
-  Vec2d lo, hi;
-  const bool polygons = section5Region(surf, q, foot, lo, hi);
-  const Section5Kinds kinds = findStrips(surf, q, lo, hi, x);
+  Section5Region region;
+  const bool polygons = section5Region(surf, q, foot, region);
+  const Section5Kinds kinds = findStrips(surf, q, region.lo, region.hi, x);
   const bool crossing = kinds.crossings > 0;
   const bool end = kinds.intersectedEnds + kinds.isolatedEnds + kinds.corners > 0;
   if (!crossing && !end) return false;
@@ -263,12 +263,7 @@ bool evaluateSection5(const GrooveSurface& surf, const EffectPlan& plan, const G
   counters.intersectedEnds += uint64_t(kinds.intersectedEnds);
   counters.isolatedEnds += uint64_t(kinds.isolatedEnds);
   counters.corners += uint64_t(kinds.corners);
-  ConvexPolygon region;
-  region.push(lo);
-  region.push({hi.x, lo.y});
-  region.push(hi);
-  region.push({lo.x, hi.y});
-  buildFaces(surf, region, foot.area(), x, counters);
+  buildFaces(surf, q, region, foot.area(), x, counters);
   counters.facets += x.faces.size();
   polygonRatios(surf, plan, q, foot, weight, x, s, counters);
   return true;

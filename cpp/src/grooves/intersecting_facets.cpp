@@ -151,9 +151,9 @@ int32_t sourceMaterial(const GrooveSurface& surf, const std::vector<Strip>& stri
 // differ, a vertical face from the lower to the higher one, facing the lower
 // side. `material` >= 0 names a profile wall's own material; otherwise the
 // wall takes the material of the higher side's facet (the cut material).
-void wallsOnLine(const GrooveSurface& surf, const Vec2d& a, const Vec2d& m, double u0, double u1,
-                 int32_t material, int64_t key, double tolZ, IntersectionScratch& s,
-                 GrooveCounters& counters) {
+void wallsOnLine(const GrooveSurface& surf, const GrooveQuery& q, const Section5Region& r,
+                 const Vec2d& a, const Vec2d& m, double u0, double u1, int32_t material,
+                 int64_t key, double tolZ, IntersectionScratch& s, GrooveCounters& counters) {
   const int n = int(s.strips.size());
   lineSection(surf, s.strips.data(), n, a, m, +1, u0, u1, s, s.sectionA);
   lineSection(surf, s.strips.data(), n, a, m, -1, u0, u1, s, s.sectionB);
@@ -205,6 +205,9 @@ void wallsOnLine(const GrooveSurface& surf, const Vec2d& a, const Vec2d& m, doub
       if (f.n < 3) continue;
       const Vec2d out = leftHigher ? left * -1.0 : left;
       f.normal = {out.x, out.y, 0.0};
+      if (!r.needs(q, f.normal, {std::min(Pa.x, Pb.x), std::min(Pa.y, Pb.y)},
+                   {std::max(Pa.x, Pb.x), std::max(Pa.y, Pb.y)}))
+        continue;
       f.c = dot(f.normal, f.v[0]);
       const FacetSource top = leftHigher ? sa : sb;
       f.material = material >= 0 ? material : sourceMaterial(surf, s.strips, top);
@@ -245,13 +248,17 @@ int freshIntervals(const IntersectionScratch& s, const Vec2d& a, const Vec2d& m,
 
 }  // namespace
 
-void buildFaces(const GrooveSurface& surf, const ConvexPolygon& region, double minArea,
-                IntersectionScratch& s, GrooveCounters& counters) {
+void buildFaces(const GrooveSurface& surf, const GrooveQuery& q, const Section5Region& r,
+                double minArea, IntersectionScratch& s, GrooveCounters& counters) {
   s.candidates.clear();
   s.faces.clear();
   s.wallLines.clear();
-  Vec2d rlo, rhi;
-  region.bounds(rlo, rhi);
+  ConvexPolygon region;
+  region.push(r.lo);
+  region.push({r.hi.x, r.lo.y});
+  region.push(r.hi);
+  region.push({r.lo.x, r.hi.y});
+  const Vec2d rlo = r.lo, rhi = r.hi;
   const double extent = std::max(rhi.x - rlo.x, rhi.y - rlo.y);
   const double tolZ = 1e-12 * std::max({surf.h + surf.d, extent, 1e-300});
   const double tolXY = 1e-12 * std::max(extent, 1e-300);
@@ -328,6 +335,9 @@ void buildFaces(const GrooveSurface& surf, const ConvexPolygon& region, double m
     }
     Vec2d flo, fhi;
     f.region.bounds(flo, fhi);
+    // A facet neither seen nor turned towards a light is of no use (it
+    // still cuts the others, as a candidate of its chain).
+    if (!r.needs(q, Vec3d{-f.ax, -f.ay, 1.0}, flo, fhi)) continue;
     for (const IntersectionScratch::Chain& ch : s.chains) {
       if (s.fragments.items.empty()) break;
       if (s.candidates[size_t(ch.first)].strip == f.strip) continue;
@@ -363,7 +373,8 @@ void buildFaces(const GrooveSurface& surf, const ConvexPolygon& region, double m
       s.wallLines.push_back({a, m, u0, u1});
       for (int k = 0; k < nf; ++k)
         if (fresh[k][1] > fresh[k][0])
-          wallsOnLine(surf, a, m, fresh[k][0], fresh[k][1], material, key, tolZ, s, counters);
+          wallsOnLine(surf, q, r, a, m, fresh[k][0], fresh[k][1], material, key, tolZ, s,
+                      counters);
     };
     const double L0 = std::isfinite(st.l0) ? st.l0 : -1e300, L1 = std::isfinite(st.l1) ? st.l1 : 1e300;
     for (int k = 0; k + 1 < pr.pointCount; ++k) {

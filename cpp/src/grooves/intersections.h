@@ -140,11 +140,20 @@ constexpr int kMaxSection5Strips = 48;
 
 // 5.1: the region of the footprint polygon `foot` (UV, relative to the
 // footprint centre) whose faces can be seen through it or shadow what is
-// seen: its box swept by the view over heights [-d, h] and then towards
-// each light over (h + d), bounded by the grid's extent. False within
-// ~0.06 degrees of grazing, with [lo, hi] the footprint's own box.
+// seen: [seenLo, seenHi] its box swept by the view over heights [-d, h],
+// [lo, hi] that swept on towards each light over (h + d), both bounded by
+// the grid's extent.
+struct Section5Region {
+  Vec2d lo, hi, seenLo, seenHi;
+  // Can a face with (outward) normal n over the bounds [flo, fhi] matter:
+  // turned towards the viewer within what can be seen, or towards a light
+  // above the surface (a shadower)?
+  bool needs(const GrooveQuery& q, const Vec3d& n, const Vec2d& flo, const Vec2d& fhi) const;
+};
+// False within ~0.06 degrees of grazing, with [lo, hi] the footprint's own
+// box (where the detection looks).
 bool section5Region(const GrooveSurface& surf, const GrooveQuery& q, const ConvexPolygon& foot,
-                    Vec2d& lo, Vec2d& hi);
+                    Section5Region& r);
 
 // 5.1: strips of every piece reaching the box [lo, hi] (relative to the
 // footprint centre; all pieces, also joints of polylines and several
@@ -160,13 +169,14 @@ void lineSection(const GrooveSurface& surf, const Strip* strips, int count, cons
                  const Vec2d& m, int side, double s0, double s1, IntersectionScratch& s,
                  UnifiedSection& out);
 
-// 5.2-5.3: the faces of the surface over the region `region` (UV, relative
-// to the footprint centre): top facets as the heightfield rule leaves them
-// (each facet minus the parts other grooves cut away or cover), the ground,
-// and the vertical walls (profile walls, straight ends, cuts of protrusions).
-// minArea: the footprint's area, the scale below which slivers are dropped.
-void buildFaces(const GrooveSurface& surf, const ConvexPolygon& region, double minArea,
-                IntersectionScratch& s, GrooveCounters& counters);
+// 5.2-5.3: the faces of the surface over the region [r.lo, r.hi] (UV,
+// relative to the footprint centre) that can matter (r.needs): top facets
+// as the heightfield rule leaves them (each facet minus the parts other
+// grooves cut away or cover), the ground, and the vertical walls (profile
+// walls, straight ends, cuts of protrusions). minArea: the footprint's
+// area, the scale below which slivers are dropped.
+void buildFaces(const GrooveSurface& surf, const GrooveQuery& q, const Section5Region& r,
+                double minArea, IntersectionScratch& s, GrooveCounters& counters);
 
 // 5.4-5.5: each face's share of the footprint polygon `foot` (UV, relative
 // to the centre), visible from E (masking) and lit by each light
