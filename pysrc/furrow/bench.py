@@ -67,7 +67,7 @@ class Run:
 
 def add_bench_parser(sub):
     bench = sub.add_parser("bench", help="benchmarks: accuracy against render time, overhead, "
-                           "farm throughput, instancing")
+                           "farm throughput, instancing, section-5 cost")
     kinds = bench.add_subparsers(dest="bench", required=True, metavar="BENCH",
                                  parser_class=type(bench))
     p = kinds.add_parser("accuracy", help="error vs render time, grooves vs geometry",
@@ -94,6 +94,8 @@ def add_bench_parser(sub):
     add_farm_bench_parser(kinds)
     from .bench_instancing import add_instancing_parser
     add_instancing_parser(kinds)
+    from .bench_section5 import add_section5_parser
+    add_section5_parser(kinds)
 
 
 # -- metrics --------------------------------------------------------------------

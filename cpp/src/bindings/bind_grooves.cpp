@@ -130,6 +130,7 @@ py::object evaluateFootprintPy(const Scene& s, int surface, const std::vector<do
   d["masking_sweeps"] = counters.maskingSweeps;
   d["shadow_sweeps"] = counters.shadowSweeps;
   d["sub_footprints"] = counters.subFootprints;
+  d["section5_footprints"] = counters.section5Footprints;
   return d;
 }
 
