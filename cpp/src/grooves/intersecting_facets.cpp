@@ -26,21 +26,13 @@ using Candidate = IntersectionScratch::Candidate;
 // The half-plane of UV points where l <= x . d + c (a strip bound).
 HalfPlane bound(const Vec2d& d, double c) { return {d.x, d.y, -c}; }
 
-// The part of the region along the strip's length [l0, l1] (its straight
-// ends), once per strip.
-ConvexPolygon stripLength(const ConvexPolygon& region, const Strip& st) {
-  const double lo = dot(st.T, st.O);
-  ConvexPolygon r = region;
+ConvexPolygon stripFacetRegion(const ConvexPolygon& region, const Strip& st, double bA, double bB) {
+  const double bo = dot(st.B, st.O), lo = dot(st.T, st.O);
+  ConvexPolygon r = clip(region, bound(st.B * -1.0, -(bo + bA)));  // b >= bA
+  r = clip(r, bound(st.B, bo + bB));                               // b <= bB
   if (std::isfinite(st.l0)) r = clip(r, bound(st.T * -1.0, -(lo + st.l0)));
   if (std::isfinite(st.l1)) r = clip(r, bound(st.T, lo + st.l1));
   return r;
-}
-
-// The strip's band bA <= b <= bB within its part `length` of the region.
-ConvexPolygon stripBand(const ConvexPolygon& length, const Strip& st, double bA, double bB) {
-  const double bo = dot(st.B, st.O);
-  const ConvexPolygon r = clip(length, bound(st.B * -1.0, -(bo + bA)));  // b >= bA
-  return clip(r, bound(st.B, bo + bB));                                  // b <= bB
 }
 
 double heightAt(const Candidate& c, const Vec2d& p) { return c.ax * p.x + c.ay * p.y + c.az; }
@@ -78,7 +70,7 @@ bool beats(const Candidate& j, int ji, const Candidate& f, int fi, const Vec2d& 
 // candidates win over a facet are one convex region, the run's band cut by
 // each candidate's half-plane (a candidate that cannot win there rules out
 // the whole run: the others' planes lie beyond its own).
-void buildChains(IntersectionScratch& s) {
+void buildChains(const ConvexPolygon& region, IntersectionScratch& s) {
   s.chains.clear();
   const int nc = int(s.candidates.size());
   for (int i = 1; i < nc;) {  // candidate 0 is the ground
@@ -96,10 +88,9 @@ void buildChains(IntersectionScratch& s) {
     IntersectionScratch::Chain ch;
     ch.first = i;
     ch.end = e;
-    const size_t k = size_t(a.strip);
     ch.region = e == i + 1 ? a.region
-                           : stripBand(s.stripLengths[k], s.strips[k], a.b0,
-                                       s.candidates[size_t(e - 1)].b1);
+                           : stripFacetRegion(region, s.strips[size_t(a.strip)], a.b0,
+                                              s.candidates[size_t(e - 1)].b1);
     ch.region.bounds(ch.lo, ch.hi);
     s.chains.push_back(ch);
     i = e;
@@ -277,10 +268,8 @@ void buildFaces(const GrooveSurface& surf, const GrooveQuery& q, const Section5R
   ground.material = surf.surfaceMaterial;
   s.candidates.push_back(ground);
   bool protrusions = false;
-  s.stripLengths.resize(s.strips.size());
   for (size_t i = 0; i < s.strips.size(); ++i) {
     const Strip& st = s.strips[i];
-    s.stripLengths[i] = stripLength(region, st);
     const int32_t profile = st.profile;
     const GrooveProfileData& pr = surf.profiles[size_t(profile)];
     const Vec2d* p = &surf.profilePoints[size_t(pr.firstPoint)];
@@ -298,7 +287,7 @@ void buildFaces(const GrooveSurface& surf, const GrooveQuery& q, const Section5R
       const double slope = (w1 - w0) / (b1 - b0);
       for (int q = 0; q < parts; ++q) {
         Candidate c;
-        c.region = stripBand(s.stripLengths[i], st, bs[q], bs[q + 1]);
+        c.region = stripFacetRegion(region, st, bs[q], bs[q + 1]);
         if (c.region.empty()) continue;
         const double mid = w0 + slope * (0.5 * (bs[q] + bs[q + 1]) - b0);
         c.cls = mid < 0 ? -1 : (mid > 0 ? 1 : 0);
@@ -319,7 +308,7 @@ void buildFaces(const GrooveSurface& surf, const GrooveQuery& q, const Section5R
     }
   }
 
-  buildChains(s);
+  buildChains(region, s);
 
   // Top facets: each candidate minus where another wins, one subtraction
   // per run of another strip (buildChains). The ground loses to every
@@ -332,11 +321,10 @@ void buildFaces(const GrooveSurface& surf, const GrooveQuery& q, const Section5R
     s.fragments.items.clear();
     s.fragments.items.push_back(f.region);
     if (f.strip < 0) {
-      for (size_t i = 0; i < s.strips.size(); ++i) {
-        const Strip& st = s.strips[i];
+      for (const Strip& st : s.strips) {
         const GrooveProfileData& pr = surf.profiles[size_t(st.profile)];
         const ConvexPolygon whole =
-            stripBand(s.stripLengths[i], st, st.scale * pr.bMin, st.scale * pr.bMax);
+            stripFacetRegion(region, st, st.scale * pr.bMin, st.scale * pr.bMax);
         if (whole.empty()) continue;
         counters.sectionsSubtracted += 1;
         counters.polygonClips += uint64_t(s.fragments.subtract(whole));

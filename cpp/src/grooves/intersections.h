@@ -93,7 +93,6 @@ struct IntersectionScratch {
     int64_t key = -1;
     double b0 = 0, b1 = 0, slope = 0;  // the strip's b-range and dz/db
   };
-  std::vector<ConvexPolygon> stripLengths;  // per strip: the region along [l0, l1]
   std::vector<Candidate> candidates;
   // Runs of one strip's candidates that together are one convex cut (or
   // one concave relief): where such a run wins over a facet it wins on one
