@@ -56,14 +56,20 @@ void findGrooves(const GrooveSurface& surface, const EffectPlan& plan, const Gro
     const PathPiece pc = surface.piece(piece, surface.cubic(path));
     const Vec2d F = q.F - shift;
     const PathPoint at = nearestPoint(pc, F);
-    if (!surface.periodic(path)) {
-      // Section 4 ends a groove at footprint resolution: a footprint centre
-      // beyond an end of its path, along the end tangent, is not in that
-      // groove (section 5 renders the end exactly where it is in reach).
-      const bool first = surface.startsPath(path, piece), last = surface.endsPath(path, piece);
+    // Section 4 ends a groove at footprint resolution: a footprint centre
+    // beyond an end of its piece, along the end tangent, is not in that
+    // piece, at a path end and at a polyline's joint (the next segment
+    // holds it, or it lies in the corner beyond both): the piece's tangent
+    // line must not carry the groove on past where it turns. Section 5
+    // renders ends and joints exactly where they are in reach.
+    const bool open = !surface.periodic(path), jointed = !pc.cubic;
+    const bool startEnds = at.t == 0.0 && (jointed || (open && surface.startsPath(path, piece)));
+    const bool endEnds = at.t == 1.0 && (jointed || (open && surface.endsPath(path, piece)));
+    if (startEnds || endEnds) {
       const double along = dot(F - at.P, at.T);
-      if ((first && at.t == 0.0 && along < 0) || (last && at.t == 1.0 && along > 0)) {
-        s.pastEnd = s.pastEnd || pieceEndInBox(pc, first, last, lo - shift, hi - shift);
+      if ((startEnds && along < 0) || (endEnds && along > 0)) {
+        const Vec2d e = at.P + shift;
+        s.pastEnd = s.pastEnd || (e.x >= lo.x && e.x <= hi.x && e.y >= lo.y && e.y <= hi.y);
         return;
       }
     }

@@ -190,9 +190,21 @@ Section5Kinds findStrips(const GrooveSurface& surf, const GrooveQuery& q, const 
 
   Section5Kinds k;
   const size_t n = s.strips.size();
+  // Where a polyline turns, even by less than kParallelSin, its segments
+  // leave the notch and overlap of their straight ends (docs/grooves.md),
+  // which one straight section-4 groove does not have.
+  auto joined = [&](const Strip& a, const Strip& b) {
+    const Vec2d d = a.O + a.T * a.l1 - (b.O + b.T * b.l0);
+    const double tol = 1e-9 * halfWidth(surf, a);
+    return a.path == b.path && std::isfinite(a.l1) && std::isfinite(b.l0) && dot(d, d) <= tol * tol;
+  };
   for (size_t i = 0; i < n; ++i)
-    for (size_t j = i + 1; j < n; ++j)
-      if (std::abs(cross(s.strips[i].T, s.strips[j].T)) > kParallelSin) ++k.crossings;
+    for (size_t j = i + 1; j < n; ++j) {
+      const Strip &a = s.strips[i], &b = s.strips[j];
+      const double turn = std::abs(cross(a.T, b.T));
+      if (turn > kParallelSin) ++k.crossings;
+      else if (turn > 1e-12 && (joined(a, b) || joined(b, a))) ++k.bends;
+    }
   // An end matters where its end wall (the end line, a half-width either
   // side of the end point) reaches the region.
   auto inBox = [&](const Vec2d& p, double r) {

@@ -248,7 +248,7 @@ bool evaluateSection5(const GrooveSurface& surf, const EffectPlan& plan, const G
   Section5Region region;
   const bool polygons = section5Region(surf, q, foot, region);
   const Section5Kinds kinds = findStrips(surf, q, region.lo, region.hi, x);
-  const bool crossing = kinds.crossings > 0;
+  const bool crossing = kinds.crossings + kinds.bends > 0;
   const bool end = kinds.intersectedEnds + kinds.isolatedEnds + kinds.corners > 0;
   if (!crossing && !end) return false;
   ++counters.intersectionOrEnd;

@@ -54,8 +54,9 @@ struct GrooveScratch {
   std::vector<double> rLit;
   // internal, reused between footprints
   std::vector<FoundGroove> found;
-  // The footprint centre lies beyond the end of a piece whose end point is
-  // in the 4.1 box: section 4 drops that piece, section 5 may render it.
+  // The footprint centre lies beyond an end of a piece (a path end or a
+  // polyline joint) whose end point is in the 4.1 box: section 4 drops that
+  // piece, section 5 may render it.
   bool pastEnd = false;
   std::vector<uint32_t> pathStamp;
   std::vector<int32_t> pathSlot;

@@ -74,6 +74,7 @@ struct Section5Kinds {
   int intersectedEnds = 0;  // an end within the other groove (distance test)
   int isolatedEnds = 0;
   int corners = 0;          // two ends meeting
+  int bends = 0;            // polyline joints turning by less than a crossing's angle
 };
 
 struct IntersectionScratch {

@@ -95,11 +95,4 @@ inline PathPoint nearestPoint(const PathPiece& c, const Vec2d& F) {
   return r;
 }
 
-// Is an end point of the piece's path inside the box? (section 5 detection)
-inline bool pieceEndInBox(const PathPiece& c, bool first, bool last, const Vec2d& lo,
-                          const Vec2d& hi) {
-  auto in = [&](const Vec2d& p) { return p.x >= lo.x && p.x <= hi.x && p.y >= lo.y && p.y <= hi.y; };
-  return (first && in(c.p[0])) || (last && in(c.p[c.cubic ? 3 : 1]));
-}
-
 }  // namespace furrow
