@@ -1,5 +1,7 @@
 #include "grooves/convex_polygon.h"
 
+#include <utility>
+
 namespace furrow {
 
 double ConvexPolygon::area() const {
@@ -58,6 +60,35 @@ ConvexPolygon clip(const ConvexPolygon& in, const HalfPlane& h) {
   return out;
 }
 
+namespace {
+
+// clip(in, h) and clip(in, -h) in one pass, vertex for vertex the same: the
+// part with h.eval <= 0 into `inside`, the part with h.eval >= 0 into
+// `outside` (a vertex on the line is in both).
+void split(const ConvexPolygon& in, const HalfPlane& h, ConvexPolygon& inside,
+           ConvexPolygon& outside) {
+  inside.n = outside.n = 0;
+  if (in.n == 0) return;
+  double dPrev = h.eval(in.v[in.n - 1]);
+  Vec2d prev = in.v[in.n - 1];
+  for (int i = 0; i < in.n; ++i) {
+    const Vec2d cur = in.v[i];
+    const double d = h.eval(cur);
+    const bool crossIn = (dPrev <= 0) != (d <= 0), crossOut = (dPrev >= 0) != (d >= 0);
+    if (crossIn || crossOut) {
+      const Vec2d x = prev + (cur - prev) * (dPrev / (dPrev - d));
+      if (crossIn) inside.push(x);
+      if (crossOut) outside.push(x);
+    }
+    if (d <= 0) inside.push(cur);
+    if (d >= 0) outside.push(cur);
+    prev = cur;
+    dPrev = d;
+  }
+}
+
+}  // namespace
+
 HalfPlane edgeHalfPlane(const ConvexPolygon& p, int i) {
   const Vec2d a = p.v[i], b = p.v[(i + 1) % p.n];
   const Vec2d e = b - a;
@@ -100,22 +131,39 @@ int FragmentSet::subtract(const ConvexPolygon& qIn) {
   if (q.empty() || !(q.area() > 1e-24 * extent * extent)) return 0;
   next.clear();
   int cut = 0;
+  // An edge of either polygon with the other wholly outside it (up to
+  // rounding: polygons that share an edge) separates them: the fragment is
+  // kept whole, not split along q's edges into pieces and a sliver. Edges
+  // shorter than 1e-9 of the extent (rounding's own, between vertices a
+  // clip put nearly together) have no reliable direction and are not used.
+  const double tol = 1e-12 * extent;
+  auto separates = [tol](const ConvexPolygon& a, const ConvexPolygon& b) {
+    for (int i = 0; i < a.n; ++i) {
+      const HalfPlane h = edgeHalfPlane(a, i);
+      const double len = std::max(std::abs(h.a), std::abs(h.b));
+      if (!(len > 1e3 * tol)) continue;
+      const double t = -tol * len;
+      int k = 0;
+      while (k < b.n && h.eval(b.v[k]) >= t) ++k;
+      if (k == b.n) return true;
+    }
+    return false;
+  };
   for (const ConvexPolygon& f : items) {
     Vec2d lo, hi;
     f.bounds(lo, hi);
     if (hi.x <= qlo.x || lo.x >= qhi.x || hi.y <= qlo.y || lo.y >= qhi.y ||
-        items.size() + next.size() > kMaxFragments) {
+        items.size() + next.size() > kMaxFragments || separates(q, f) || separates(f, q)) {
       next.push_back(f);
       continue;
     }
     ++cut;
-    ConvexPolygon rest = f;
-    for (int i = 0; i < q.n && !rest.empty(); ++i) {
-      const HalfPlane in = edgeHalfPlane(q, i);
-      const HalfPlane out{-in.a, -in.b, -in.c};
-      ConvexPolygon outside = clip(rest, out);
+    ConvexPolygon bufA = f, bufB, outside;
+    ConvexPolygon *rest = &bufA, *inside = &bufB;
+    for (int i = 0; i < q.n && !rest->empty(); ++i) {
+      split(*rest, edgeHalfPlane(q, i), *inside, outside);
       if (!outside.empty() && outside.area() > 0) next.push_back(outside);
-      rest = clip(rest, in);
+      std::swap(rest, inside);
     }
   }
   items.swap(next);

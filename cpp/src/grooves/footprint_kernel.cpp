@@ -3,18 +3,11 @@
 // crossings or ends take the polygon path of section 5 (intersections.h).
 #include <algorithm>
 #include <cmath>
-#include <utility>
 
 #include "grooves/footprint_kernel.h"
 
 namespace furrow {
 namespace {
-
-// The polygon path's cost grows with the square of the faces; beyond this
-// many strips in one footprint's region (far views of dense tilings) the
-// footprint is evaluated by groups as in section 4 and counted.
-constexpr int kMaxSection5Strips = 48;
-constexpr double kMaxSection5Slope = 1e3;
 
 // 4.2: place each groove of a group on the common cross-section plane of
 // the reference groove: scale, mirror when its tangent opposes T0, and
@@ -205,7 +198,6 @@ void groupBeams(const GrooveSurface& surf, const GrooveSettings& settings,
   wide.lightCount = 0;
   // The footprint's own grooves are still the caller's (s.found).
   std::swap(s.found, s.wideFound);
-  const bool nearEnd = s.nearEnd, nearCrossing = s.nearCrossing;
   GrooveCounters findCounters;
   findGrooves(surf, plan, wide, s, findCounters);
   s.group.clear();
@@ -227,8 +219,6 @@ void groupBeams(const GrooveSurface& surf, const GrooveSettings& settings,
                       counters);
   }
   std::swap(s.found, s.wideFound);
-  s.nearEnd = nearEnd;
-  s.nearCrossing = nearCrossing;
 }
 
 // Steps 2a-2c for one group of parallel grooves; appends contributions
@@ -326,21 +316,6 @@ bool evaluateSection5(const GrooveSurface& surf, const GrooveSettings& settings,
                       const EffectPlan& plan, const GrooveQuery& q, double weight,
                       GrooveScratch& s, GrooveCounters& counters);
 
-// 5.1: does the footprint hold non-parallel grooves (crossings, bends of a
-// path) or a path end, and is the effect switched on? Counted either way.
-bool wantsSection5(const EffectPlan& plan, const GrooveScratch& s, GrooveCounters& counters) {
-  bool end = s.nearEnd, crossing = s.nearCrossing;
-  const size_t n = s.found.size();
-  for (size_t i = 0; i < n; ++i) {
-    end = end || s.found[i].end;
-    crossing = crossing || s.found[i].bend;
-    for (size_t j = i + 1; j < n && !crossing; ++j)
-      crossing = std::abs(cross(s.found[i].at.T, s.found[j].at.T)) > kParallelSin;
-  }
-  if (end || crossing) ++counters.intersectionOrEnd;
-  return (crossing && plan.enabled(Effect::Intersections)) || (end && plan.enabled(Effect::Ends));
-}
-
 // Drops the beam records from `first` on whose chain started on the ground.
 template <class Record>
 void eraseGroundRooted(std::vector<Record>& records, size_t first) {
@@ -359,14 +334,12 @@ void eraseGroundRooted(std::vector<Record>& records, size_t first) {
 bool evaluateSingle(const GrooveSurface& surf, const GrooveSettings& settings,
                     const EffectPlan& plan, const GrooveQuery& q,
                     double weight, GrooveScratch& s, GrooveCounters& counters) {
-  // The polygon path takes views from above only; one from within the
-  // solid is evaluated by groups (counted as a fallback).
-  if (wantsSection5(plan, s, counters)) {
-    if (q.E.z < 0)
-      ++counters.section5Fallbacks;
-    else if (evaluateSection5(surf, settings, plan, q, weight, s, counters))
-      return true;
-  }
+  // The polygon path takes views from above only: one from within the
+  // solid (section 6, through glass) is evaluated by groups.
+  const bool section5 = q.E.z >= 0 &&
+                        ((plan.enabled(Effect::Intersections) && surf.anyNonParallel) ||
+                         (plan.enabled(Effect::Ends) && surf.anyEnds));
+  if (section5 && evaluateSection5(surf, settings, plan, q, weight, s, counters)) return true;
   const size_t nFound = s.found.size(), firstFacet = s.facets.size();
   const size_t firstHit = s.beams.hits.size(), firstEscape = s.beams.escapes.size();
   s.grouped.assign(nFound, 0);
@@ -463,24 +436,14 @@ void addPlainGround(const GrooveSurface& surf, const GrooveSettings& settings,
   s.facets.push_back(fc);
 }
 
-// 5: the polygon path for one footprint holding crossings or ends. Returns
-// false when its region holds too many strips for polygons (the caller
-// then evaluates it by groups, as in section 4).
+// 5: detection (5.1) and, where the footprint holds crossings or ends, the
+// polygon path. Returns false when it holds neither, when that effect is
+// switched off, or when polygons cannot take it (grazing, too many strips):
+// the caller then evaluates it by groups, as in section 4.
 bool evaluateSection5(const GrooveSurface& surf, const GrooveSettings& settings,
                       const EffectPlan& plan, const GrooveQuery& q, double weight,
                       GrooveScratch& s, GrooveCounters& counters) {
   IntersectionScratch& x = s.section5;
-  // Within ~0.06 degrees of grazing (tan > 1e3) the projections onto the
-  // UV plane stretch the faces by more than 1e3 against the footprint and
-  // the polygons lose the precision the section-4 sweeps keep: such a
-  // footprint is evaluated by groups and counted (docs/numerics.md).
-  auto grazing = [](const Vec3d& d) { return !(d.z * kMaxSection5Slope > std::hypot(d.x, d.y)); };
-  bool steep = grazing(q.E);
-  for (int k = 0; k < q.lightCount; ++k) steep = steep || (q.L[k].z > 0 && grazing(q.L[k]));
-  if (steep) {
-    ++counters.section5Fallbacks;
-    return false;
-  }
   // The footprint polygon (5.2): the pixel's projected quadrilateral, exact
   // for the box filter (the paper approximates it by a rhombus).
   ConvexPolygon foot;
@@ -490,46 +453,16 @@ bool evaluateSection5(const GrooveSurface& surf, const GrooveSettings& settings,
   foot.push(q.A2 - q.A1);
   if (cross(foot.v[1] - foot.v[0], foot.v[2] - foot.v[0]) < 0) std::reverse(foot.v, foot.v + 4);
   if (!(foot.area() > 0)) return false;
-  // The region whose faces can be seen in the footprint or shadow what is
-  // seen: points at heights z in [-d, h] seen through it lie at p + z e,
-  // their shadowers up to (h + d) further towards each light (5.1: w'_E
-  // against the view, w_L towards the lights).
-  Vec2d footLo, footHi;
-  foot.bounds(footLo, footHi);
-  // The box [lo, hi] swept by direction d's UV slope over heights [z0, z1]
-  // (finite: steeper directions took the fallback above).
-  auto sweep = [](Vec2d lo, Vec2d hi, const Vec3d& d, double z0, double z1) {
-    if (d.z > 0) {
-      const double kx = d.x / d.z, ky = d.y / d.z;
-      lo = {lo.x + std::min(kx * z0, kx * z1), lo.y + std::min(ky * z0, ky * z1)};
-      hi = {hi.x + std::max(kx * z0, kx * z1), hi.y + std::max(ky * z0, ky * z1)};
-    }
-    return std::pair<Vec2d, Vec2d>{lo, hi};
-  };
-  const auto [vlo, vhi] = sweep(footLo, footHi, q.E, -surf.d, surf.h);
-  Vec2d lo = vlo, hi = vhi;
-  double lightReach = 0;
-  for (int k = 0; k < q.lightCount; ++k) {
-    const Vec3d& L = q.L[k];
-    if (!(L.z > 0)) continue;
-    const auto [llo, lhi] = sweep(vlo, vhi, L, 0.0, surf.h + surf.d);
-    lo = {std::min(lo.x, llo.x), std::min(lo.y, llo.y)};
-    hi = {std::max(hi.x, lhi.x), std::max(hi.y, lhi.y)};
-    lightReach = std::max(lightReach, std::hypot(L.x / L.z, L.y / L.z) * (surf.h + surf.d));
-  }
-  if (!surf.repeat) {
-    // Nothing but ground lies beyond the grooves, and of that only the
-    // strip a shadow ray needs to leave the solid: the region ends there.
-    const Vec2d cells = surf.grid.cellSize();
-    const double m = surf.w + lightReach;
-    const Vec2d glo = surf.grid.origin() - q.F - Vec2d{m, m};
-    const Vec2d ghi = surf.grid.origin() - q.F +
-                      Vec2d{cells.x * surf.grid.resU() + m, cells.y * surf.grid.resV() + m};
-    lo = {std::min(std::max(lo.x, glo.x), footLo.x), std::min(std::max(lo.y, glo.y), footLo.y)};
-    hi = {std::max(std::min(hi.x, ghi.x), footHi.x), std::max(std::min(hi.y, ghi.y), footHi.y)};
-  }
-  const Section5Kinds kinds = findStrips(surf, q, lo, hi, x);
-  if (x.strips.size() > size_t(kMaxSection5Strips)) {
+  Section5Region region;
+  const bool polygons = section5Region(surf, q, foot, region);
+  const Section5Kinds kinds = findStrips(surf, q, region.lo, region.hi, x);
+  const bool crossing = kinds.crossings + kinds.bends > 0;
+  const bool end = kinds.intersectedEnds + kinds.isolatedEnds + kinds.corners > 0;
+  if (!crossing && !end) return false;
+  ++counters.intersectionOrEnd;
+  if (!((crossing && plan.enabled(Effect::Intersections)) || (end && plan.enabled(Effect::Ends))))
+    return false;
+  if (!polygons || x.strips.size() > size_t(kMaxSection5Strips)) {
     ++counters.section5Fallbacks;
     return false;
   }
@@ -538,16 +471,7 @@ bool evaluateSection5(const GrooveSurface& surf, const GrooveSettings& settings,
   counters.intersectedEnds += uint64_t(kinds.intersectedEnds);
   counters.isolatedEnds += uint64_t(kinds.isolatedEnds);
   counters.corners += uint64_t(kinds.corners);
-  if (x.strips.empty()) {  // no groove reaches the region: the plain ground
-    addPlainGround(surf, settings, plan, s, q, weight, counters);
-    return true;
-  }
-  ConvexPolygon region;
-  region.push(lo);
-  region.push({hi.x, lo.y});
-  region.push(hi);
-  region.push({lo.x, hi.y});
-  buildFaces(surf, region, foot.area(), x, counters);
+  buildFaces(surf, q, region, foot.area(), x, counters);
   counters.facets += x.faces.size();
   const size_t firstFacet = s.facets.size();
   polygonRatios(surf, plan, q, foot, weight, x, s, counters);
@@ -643,7 +567,7 @@ bool evaluate(const GrooveSurface& surf, const GrooveSettings& settings, const E
   s.rLit.clear();
   s.beams.clear();
   findGrooves(surf, plan, q, s, counters);
-  if (s.found.empty() && !s.nearEnd && !s.nearCrossing) return false;
+  if (s.found.empty() && !s.pastEnd) return false;
   ++counters.footprintsWithGrooves;
   counters.grooves += s.found.size();
 
@@ -679,7 +603,7 @@ bool evaluate(const GrooveSurface& surf, const GrooveSettings& settings, const E
       GrooveCounters scratchCounters;  // sub-footprints are not footprints
       findGrooves(surf, plan, sub, s, scratchCounters);
       counters.peakEnlargements += scratchCounters.peakEnlargements;
-      if ((!s.found.empty() || s.nearEnd || s.nearCrossing) &&
+      if ((!s.found.empty() || s.pastEnd) &&
           evaluateSingle(surf, settings, plan, sub, w, s, counters)) {
         any = true;
         continue;

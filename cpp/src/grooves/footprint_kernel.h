@@ -51,8 +51,6 @@ struct FoundGroove {
   int32_t path = -1;
   Vec2d shift;     // UV tile offset of the path (repeat)
   PathPoint at;    // nearest point, tangent, scale
-  bool end = false;   // a path end point lies in the enlarged box
-  bool bend = false;  // another piece of the path, not parallel, is near too
 };
 
 struct GrooveScratch {
@@ -62,7 +60,10 @@ struct GrooveScratch {
   BeamOutputs beams;  // section 6: facets seen after bounces, parts leaving the surface
   // internal, reused between footprints
   std::vector<FoundGroove> found;
-  bool nearEnd = false, nearCrossing = false;  // 5.1, in the enlarged box
+  // The footprint centre lies beyond an end of a piece (a path end or a
+  // polyline joint) whose end point is in the 4.1 box: section 4 drops that
+  // piece, section 5 may render it.
+  bool pastEnd = false;
   std::vector<uint32_t> pathStamp;
   std::vector<int32_t> pathSlot;
   uint32_t stamp = 0;

@@ -10,6 +10,7 @@
 //                            the other grooves' sections, walls, ends
 //   polygon_occlusion.cpp    5.4-5.5 masking, shadowing, ratio by area
 #pragma once
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -40,13 +41,31 @@ struct Strip {
 // A planar convex face of the surface in 3-D texture space relative to the
 // footprint centre: n . X = c, outward normal n.
 struct Face {
-  Vec3d v[ConvexPolygon::kMaxVertices];
+  union {  // v[0, n) only, as ConvexPolygon's storage
+    Vec3d v[ConvexPolygon::kMaxVertices];
+  };
   int n = 0;
   Vec3d normal;
   double c = 0;
   int32_t material = -1;
   int64_t key = -1;  // merge key as FacetContribution::key (-1 ground)
   bool ground = false;
+
+  Face() {}
+  Face(const Face& o)
+      : n(o.n), normal(o.normal), c(o.c), material(o.material), key(o.key), ground(o.ground) {
+    std::copy(o.v, o.v + o.n, v);
+  }
+  Face& operator=(const Face& o) {
+    n = o.n;
+    normal = o.normal;
+    c = o.c;
+    material = o.material;
+    key = o.key;
+    ground = o.ground;
+    std::copy(o.v, o.v + o.n, v);
+    return *this;
+  }
 };
 
 // Section-5 classification of one footprint (counted in --stats).
@@ -55,6 +74,7 @@ struct Section5Kinds {
   int intersectedEnds = 0;  // an end within the other groove (distance test)
   int isolatedEnds = 0;
   int corners = 0;          // two ends meeting
+  int bends = 0;            // polyline joints turning by less than a crossing's angle
 };
 
 struct IntersectionScratch {
@@ -72,8 +92,18 @@ struct IntersectionScratch {
     int32_t strip = -1, facet = -1; // -1 strip: ground
     int32_t material = -1;
     int64_t key = -1;
+    double b0 = 0, b1 = 0, slope = 0;  // the strip's b-range and dz/db
   };
   std::vector<Candidate> candidates;
+  // Runs of one strip's candidates that together are one convex cut (or
+  // one concave relief): where such a run wins over a facet it wins on one
+  // convex region, subtracted once (5.3).
+  struct Chain {
+    int32_t first = 0, end = 0;  // candidates [first, end)
+    ConvexPolygon region;        // the run's band in the footprint's region
+    Vec2d lo, hi;                // its bounds
+  };
+  std::vector<Chain> chains;
   FragmentSet fragments;
   std::vector<Face> faces;
   // Walls: lines already processed (to build each wall once).
@@ -92,15 +122,43 @@ struct IntersectionScratch {
   std::vector<Span> placedSpans;  // points of each placed profile
   UnifiedSection sectionA, sectionB;  // the two sides of a wall line
   std::vector<double> breaks;
-  // Occlusion (5.4): per face its view projection and state.
+  // Occlusion (5.4): per face its view projection and its bounds, and the
+  // same towards each light.
+  struct Box {
+    Vec2d lo, hi;
+  };
   std::vector<ConvexPolygon> viewProj, lightProj;
+  std::vector<Box> viewBox, lightBox;
   std::vector<int32_t> targets, shadowers;
   FragmentSet lit;
 };
 
-// 5.1: strips of every piece reaching the enlarged box of the footprint
-// (all pieces, also joints of polylines and several passes of one path);
-// returns the footprint's classification.
+// The polygon path's limits: within ~0.06 degrees of grazing (tan > 1e3)
+// for the view or a light, or with more strips than this in the region, a
+// footprint is evaluated by groups as in section 4 (docs/numerics.md).
+constexpr double kMaxSection5Slope = 1e3;
+constexpr int kMaxSection5Strips = 48;
+
+// 5.1: the region of the footprint polygon `foot` (UV, relative to the
+// footprint centre) whose faces can be seen through it or shadow what is
+// seen: [seenLo, seenHi] its box swept by the view over heights [-d, h],
+// [lo, hi] that swept on towards each light over (h + d), both bounded by
+// the grid's extent.
+struct Section5Region {
+  Vec2d lo, hi, seenLo, seenHi;
+  // Can a face with (outward) normal n over the bounds [flo, fhi] matter:
+  // turned towards the viewer within what can be seen, or towards a light
+  // above the surface (a shadower)?
+  bool needs(const GrooveQuery& q, const Vec3d& n, const Vec2d& flo, const Vec2d& fhi) const;
+};
+// False within ~0.06 degrees of grazing, with [lo, hi] the footprint's own
+// box (where the detection looks).
+bool section5Region(const GrooveSurface& surf, const GrooveQuery& q, const ConvexPolygon& foot,
+                    Section5Region& r);
+
+// 5.1: strips of every piece reaching the box [lo, hi] (relative to the
+// footprint centre; all pieces, also joints of polylines and several
+// passes of one path); returns the footprint's classification.
 Section5Kinds findStrips(const GrooveSurface& surf, const GrooveQuery& q, const Vec2d& lo,
                          const Vec2d& hi, IntersectionScratch& s);
 
@@ -112,13 +170,14 @@ void lineSection(const GrooveSurface& surf, const Strip* strips, int count, cons
                  const Vec2d& m, int side, double s0, double s1, IntersectionScratch& s,
                  UnifiedSection& out);
 
-// 5.2-5.3: the faces of the surface over the region `region` (UV, relative
-// to the footprint centre): top facets as the heightfield rule leaves them
-// (each facet minus the parts other grooves cut away or cover), the ground,
-// and the vertical walls (profile walls, straight ends, cuts of protrusions).
-// minArea: the footprint's area, the scale below which slivers are dropped.
-void buildFaces(const GrooveSurface& surf, const ConvexPolygon& region, double minArea,
-                IntersectionScratch& s, GrooveCounters& counters);
+// 5.2-5.3: the faces of the surface over the region [r.lo, r.hi] (UV,
+// relative to the footprint centre) that can matter (r.needs): top facets
+// as the heightfield rule leaves them (each facet minus the parts other
+// grooves cut away or cover), the ground, and the vertical walls (profile
+// walls, straight ends, cuts of protrusions). minArea: the footprint's
+// area, the scale below which slivers are dropped.
+void buildFaces(const GrooveSurface& surf, const GrooveQuery& q, const Section5Region& r,
+                double minArea, IntersectionScratch& s, GrooveCounters& counters);
 
 // 5.4-5.5: each face's share of the footprint polygon `foot` (UV, relative
 // to the centre), visible from E (masking) and lit by each light
