@@ -8,6 +8,7 @@
 #include "grooves/build_groove_surface.h"
 #include "grooves/effect_plan.h"
 #include "grooves/footprint_kernel.h"
+#include "render/integrator.h"
 #include "render/rates.h"
 #include "scene/scene.h"
 
@@ -115,10 +116,14 @@ py::object evaluateFootprintPy(const Scene& s, int surface, const std::vector<do
   q.L = L.data();
   q.lightCount = int(L.size());
   const GrooveSurface& g = s.grooveSurfaces[size_t(surface)];
-  const EffectPlan plan = planEffects(s.grooveSurfaces, L.size(), s.grooveSettings);
+  // The scene's materials' optics, as a render has them (section 6).
+  GrooveSettings settings = s.grooveSettings;
+  settings.optics = materialOptics(s);
+  EffectPlan plan = planEffects(s.grooveSurfaces, L.size(), settings);
+  planIndirect(plan, s, settings);
   GrooveScratch scratch;
   GrooveCounters counters;
-  if (!evaluateFootprint(g, s.grooveSettings, plan, q, scratch, counters)) return py::none();
+  if (!evaluateFootprint(g, settings, plan, q, scratch, counters)) return py::none();
   const size_t n = scratch.facets.size(), nl = L.size();
   py::array_t<double> normal({n, size_t(3)}), rView(n), rLit({n, nl});
   py::array_t<int32_t> material(n);
@@ -144,6 +149,16 @@ py::object evaluateFootprintPy(const Scene& s, int surface, const std::vector<do
   d["shadow_sweeps"] = counters.shadowSweeps;
   d["sub_footprints"] = counters.subFootprints;
   d["section5_footprints"] = counters.section5Footprints;
+  // Section 6: the parts that leave the surface (texture-space direction,
+  // weight, bounces) and the counters of the beams.
+  py::list escapes;
+  for (const BeamEscape& e : scratch.beams.escapes)
+    escapes.append(py::make_tuple(py::make_tuple(e.dir.x, e.dir.y, e.dir.z),
+                                  py::make_tuple(e.weight.x, e.weight.y, e.weight.z), e.depth));
+  d["escapes"] = escapes;
+  d["beam_hits"] = scratch.beams.hits.size();
+  d["beams"] = counters.beams;
+  d["sections_widened"] = counters.sectionsWidened;
   return d;
 }
 

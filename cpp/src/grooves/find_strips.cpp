@@ -168,7 +168,12 @@ Section5Kinds findStrips(const GrooveSurface& surf, const GrooveQuery& q, const 
       st.l1 = len;
     } else {
       // A curved piece is straight within the footprint (4.2): its tangent
-      // line at the nearest point, ending only at a path end.
+      // line at the nearest point, ending only at a path end. Where that
+      // point is the piece's joint with the next and the footprint lies
+      // beyond it, the next piece holds the curve there (its tangent line
+      // is the right one; this one's would cross the neighbouring grooves).
+      const double along = dot(F + centre - at.P, at.T);
+      if ((at.t >= 1.0 && !last && along > 0) || (at.t <= 0.0 && !first && along < 0)) continue;
       st.T = at.T;
       st.O = at.P - F;
       st.l0 = first ? std::min(0.0, dot(pc.p[0] - at.P, at.T)) : -INFINITY;
@@ -198,9 +203,16 @@ Section5Kinds findStrips(const GrooveSurface& surf, const GrooveQuery& q, const 
     const double tol = 1e-9 * halfWidth(surf, a);
     return a.path == b.path && std::isfinite(a.l1) && std::isfinite(b.l0) && dot(d, d) <= tol * tol;
   };
+  // Two pieces of one curved path near the footprint are the curve on
+  // either side of a smooth joint (each is its own tangent line here, 4.2),
+  // not a crossing: a Bezier circle's joints would otherwise send every
+  // footprint near them to the polygon path. (A curved path that crosses
+  // itself is not split, docs/grooves.md.)
+  auto curved = [](const Strip& a) { return std::isinf(a.l0) || std::isinf(a.l1); };
   for (size_t i = 0; i < n; ++i)
     for (size_t j = i + 1; j < n; ++j) {
       const Strip &a = s.strips[i], &b = s.strips[j];
+      if (a.path == b.path && curved(a) && curved(b)) continue;
       const double turn = std::abs(cross(a.T, b.T));
       if (turn > kParallelSin) ++k.crossings;
       else if (turn > 1e-12 && (joined(a, b) || joined(b, a))) ++k.bends;
