@@ -158,7 +158,8 @@ def glass_reference(profile, tilt, ior, opacity, max_depth=8, count=20):
 
 GLASS_CASES = [("V45", 0.0, 1.5), ("V45", 30.0, 1.5), ("V45", 30.0, 3.0), ("deepV", 0.0, 1.5),
                ("deepV", 30.0, 3.0), ("bump", 30.0, 1.5), ("bump", 70.0, 3.0),
-               ("box", 30.0, 1.5), ("asymmetric", 30.0, 1.5), ("W", 30.0, 1.0)]
+               ("box", 30.0, 1.5), ("asymmetric", 30.0, 1.5), ("asymmetric", 70.0, 1.5),
+               ("W", 30.0, 1.0)]
 
 
 @pytest.mark.parametrize("name,tilt,ior", GLASS_CASES)

@@ -190,12 +190,15 @@ void groupBeams(const GrooveSurface& surf, const GrooveSettings& settings,
   ++counters.sectionsWidened;
   const Vec2d cells = surf.grid.cellSize();
   const double extent = std::hypot(cells.x * surf.grid.resU(), cells.y * surf.grid.resV());
-  const double R = std::min(needed + surf.w, surf.repeat ? 0.45 : extent + surf.w);
+  // Wider than the footprint's own section on both sides (which its 4.1
+  // box's enlargements may have made lopsided), and found with the same
+  // enlargements: a superset of the grooves traced so far.
+  const double held = std::max(std::abs(s.section.points.front().x),
+                               std::abs(s.section.points.back().x));
+  const double R = std::min(std::max(needed, held) + surf.w, surf.repeat ? 0.45 : extent + surf.w);
   GrooveQuery wide = q;
   wide.A1 = B0 * R;
   wide.A2 = T0 * (std::abs(dot(q.A1, T0)) + std::abs(dot(q.A2, T0)));
-  wide.E = {0, 0, 1};
-  wide.lightCount = 0;
   // The footprint's own grooves are still the caller's (s.found).
   std::swap(s.found, s.wideFound);
   GrooveCounters findCounters;
