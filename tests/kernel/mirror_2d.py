@@ -23,6 +23,24 @@ def section_polyline(groove_xs, profile, scale, half_width=1.0):
     return np.array(pts, dtype=np.float64)
 
 
+def first_hits(a, e, org, d, last):
+    """For rays org + t d (n, 2) against the segments a + s e: the index of
+    the first segment each meets (t > 1e-9, not the one it leaves from,
+    `last`) and its t (inf: none)."""
+    # solve [d, -e] (t, s) = a - o per ray and segment
+    den = d[:, None, 0] * (-e[None, :, 1]) - d[:, None, 1] * (-e[None, :, 0])
+    rx = a[None, :, 0] - org[:, None, 0]
+    ry = a[None, :, 1] - org[:, None, 1]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = (rx * (-e[None, :, 1]) - ry * (-e[None, :, 0])) / den
+        s = (d[:, None, 0] * ry - d[:, None, 1] * rx) / den
+    ok = (np.abs(den) > 1e-15) & (t > 1e-9) & (s >= 0) & (s <= 1)
+    ok &= np.arange(len(a))[None, :] != last[:, None]
+    t = np.where(ok, t, np.inf)
+    j = np.argmin(t, axis=1)
+    return j, t[np.arange(len(org)), j]
+
+
 def trace(points, origins, direction, reflectance, max_depth):
     """Radiance of rays from `origins` (n, 2) along unit `direction` (2,):
     each hit multiplies by reflectance(cos_incidence); a ray that meets
@@ -43,19 +61,7 @@ def trace(points, origins, direction, reflectance, max_depth):
         idx = np.nonzero(alive)[0]
         if len(idx) == 0:
             break
-        o, dd = org[idx], d[idx]
-        # ray o + t dd against segment a + s e: solve [dd, -e] (t, s) = a - o
-        den = dd[:, None, 0] * (-e[None, :, 1]) - dd[:, None, 1] * (-e[None, :, 0])
-        rx = a[None, :, 0] - o[:, None, 0]
-        ry = a[None, :, 1] - o[:, None, 1]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            t = (rx * (-e[None, :, 1]) - ry * (-e[None, :, 0])) / den
-            s = (dd[:, None, 0] * ry - dd[:, None, 1] * rx) / den
-        ok = (np.abs(den) > 1e-15) & (t > 1e-9) & (s >= 0) & (s <= 1)
-        ok &= np.arange(len(a))[None, :] != last[idx][:, None]
-        t = np.where(ok, t, np.inf)
-        j = np.argmin(t, axis=1)
-        tj = t[np.arange(len(idx)), j]
+        j, tj = first_hits(a, e, org[idx], d[idx], last[idx])
         escaped = ~np.isfinite(tj)
         result[idx[escaped]] = throughput[idx[escaped]]
         alive[idx[escaped]] = False
@@ -118,17 +124,7 @@ def trace_glass(points, origins, direction, ior, gain, f0, f90, max_depth, mirro
     for depth in range(max_depth + 1):
         if len(org) == 0:
             break
-        den = d[:, None, 0] * (-e[None, :, 1]) - d[:, None, 1] * (-e[None, :, 0])
-        rx = a[None, :, 0] - org[:, None, 0]
-        ry = a[None, :, 1] - org[:, None, 1]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            t = (rx * (-e[None, :, 1]) - ry * (-e[None, :, 0])) / den
-            s = (d[:, None, 0] * ry - d[:, None, 1] * rx) / den
-        ok = (np.abs(den) > 1e-15) & (t > 1e-9) & (s >= 0) & (s <= 1)
-        ok &= np.arange(len(a))[None, :] != last[:, None]
-        t = np.where(ok, t, np.inf)
-        j = np.argmin(t, axis=1)
-        tj = t[np.arange(len(org)), j]
+        j, tj = first_hits(a, e, org, d, last)
         esc = ~np.isfinite(tj)
         np.add.at(result, src[esc], w[esc])
         hit = ~esc
