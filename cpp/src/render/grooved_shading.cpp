@@ -102,12 +102,12 @@ GroovedRadiance shadeGrooved(const Scene& scene, const GrooveSurface& surface,
   for (const FacetContribution& f : scratch.facets)
     facet(out.radiance, scene.material(f.material),
           f.ground ? si.ns : frame.normalToWorld(f.normal), si.wo, f.rView,
-          &scratch.rLit[size_t(f.litOffset)]);
+          scratch.rLit.data() + f.litOffset);  // (no lights: an empty vector's data)
   // Section 6.1: the facets the beams meet, lit by the same light samples.
   for (const BeamHit& h : scratch.beams.hits) {
     Rgb seen;
     facet(seen, scene.material(h.material), h.ground ? si.ns : frame.normalToWorld(h.normal),
-          frame.vectorToWorld(h.wo), h.ratio, &scratch.beams.hitLit[size_t(h.litOffset)]);
+          frame.vectorToWorld(h.wo), h.ratio, scratch.beams.hitLit.data() + h.litOffset);
     out.radiance += seen * Rgb(h.throughput);
   }
   for (BeamEscape& e : scratch.beams.escapes) e.dir = frame.vectorToWorld(e.dir);
