@@ -27,14 +27,14 @@ const MaterialInputs* inputsOf(const Scene& scene, int material) {
 
 float scalar(const Scene& scene, int input, const TextureLookup& at) {
   float v[3];
-  scene.textures->evaluate(scene.textureInputs[size_t(input)], at, v);
+  evaluateInput(scene.textures.get(), scene.textureInputs[size_t(input)], at, v);
   return v[0];
 }
 
 Rgb color(const Scene& scene, int input, const TextureLookup& at) {
   const TextureInput& in = scene.textureInputs[size_t(input)];
   float v[3];
-  scene.textures->evaluate(in, at, v);
+  evaluateInput(scene.textures.get(), in, at, v);
   return in.channels == 1 ? Rgb{v[0], v[0], v[0]} : Rgb{v[0], v[1], v[2]};
 }
 

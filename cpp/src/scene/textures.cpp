@@ -37,17 +37,21 @@ int TextureCache::add(const std::string& path) {
   return int(files_.size()) - 1;
 }
 
+void evaluateInput(const TextureCache* cache, const TextureInput& in, const TextureLookup& at,
+                   float* out) {
+  if (in.source != InputSource::DisplayColor && cache) return cache->evaluate(in, at, out);
+  float v[4] = {in.fallback[0], in.fallback[1], in.fallback[2], in.fallback[3]};
+  if (in.source == InputSource::DisplayColor && at.hasDisplayColor) {
+    v[0] = at.displayColor.x;
+    v[1] = at.displayColor.y;
+    v[2] = at.displayColor.z;
+  }
+  for (int c = 0; c < in.channels; ++c) out[c] = v[c];
+}
+
 void TextureCache::evaluate(const TextureInput& in, const TextureLookup& at, float* out) const {
   float v[4] = {in.fallback[0], in.fallback[1], in.fallback[2], in.fallback[3]};
-  if (in.source == InputSource::DisplayColor) {
-    if (at.hasDisplayColor) {
-      v[0] = at.displayColor.x;
-      v[1] = at.displayColor.y;
-      v[2] = at.displayColor.z;
-    }
-    for (int c = 0; c < in.channels; ++c) out[c] = v[c];
-    return;
-  }
+  if (in.source == InputSource::DisplayColor) return evaluateInput(nullptr, in, at, out);
   const double* m = in.xf;
   auto apply = [m](const Vec2d& p) { return Vec2d{m[0] * p.x + m[1] * p.y, m[2] * p.x + m[3] * p.y}; };
   const Vec2d st = apply(at.st) + Vec2d{m[4], m[5]};

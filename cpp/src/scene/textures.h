@@ -68,4 +68,9 @@ class TextureCache {
   std::vector<std::string> files_;
 };
 
+// A material input at a hit: a primvar reader's (displayColor, no cache
+// needed) or a texture's through the cache; the fallback where neither.
+void evaluateInput(const TextureCache* cache, const TextureInput& in, const TextureLookup& at,
+                   float* out);
+
 }  // namespace furrow
