@@ -170,12 +170,10 @@ TextureInput textureInput(Scene& s, const std::string& source, const std::string
                           const std::vector<double>& bias, const std::vector<double>& fallback,
                           int wrapS, int wrapT, bool srgb, const std::vector<double>& xf) {
   TextureInput in;
-  // Every input is evaluated through the cache (material_eval.cpp), a
-  // primvar reader's too: created with the first input of either kind.
-  if (!s.textures) s.textures = std::make_shared<TextureCache>();
   if (source == "displayColor") {
-    in.source = InputSource::DisplayColor;
+    in.source = InputSource::DisplayColor;  // evaluateInput reads it without the cache
   } else if (source == "texture") {
+    if (!s.textures) s.textures = std::make_shared<TextureCache>();
     in.texture = s.textures->add(file);
   } else {
     throw py::value_error("source: 'texture' or 'displayColor'");
