@@ -100,7 +100,7 @@ bool sectionMaterials(const GrooveSurface& surf, const GrooveSettings& settings,
   return mirror;
 }
 
-// 6.1, first bounce: the beam from every mirror facet's part that the
+// 6.1, first bounce: the beams from every specular facet's part that the
 // viewer sees inside the footprint S.
 void reflectVisibleFacets(const SectionOptics& so, const GrooveSettings& settings,
                           const GrooveQuery& q, double tView, double weight, GrooveScratch& s,

@@ -67,13 +67,6 @@ inline SpecularColors specularColors(const PreviewSurface& m) {
 // reach it only along the reflected rays the integrator traces.
 inline bool isMirror(const PreviewSurface& m) { return !(m.roughness > 0.0f); }
 
-// Storm's Fresnel mix(F0, F90, (1 - E.H)^5) for the mirror direction (H =
-// N, so E.H = cos of the angle of incidence).
-inline Vec3d mirrorReflectance(const PreviewSurface& m, double cosTheta) {
-  const SpecularColors c = specularColors(m);
-  return lerp(schlickFresnel(cosTheta), c.f0, c.f90);
-}
-
 // N, E (towards the eye), L (towards the light): unit vectors in any common
 // frame. Returns zero for light or eye below the facet. Evaluated in double:
 // near-mirror roughness makes D huge, and float would turn 0 * inf into NaN.

@@ -36,7 +36,7 @@ bool Scene::cutOutAt(int material, const Vec2d& st) const {
     TextureLookup at;  // a point lookup: filters run before any footprint is known
     at.st = st;
     float v[3];
-    textures->evaluate(textureInputs[size_t(in.opacity)], at, v);
+    evaluateInput(textures.get(), textureInputs[size_t(in.opacity)], at, v);
     opacity = v[0];
   }
   return opacity < in.opacityThreshold;

@@ -51,7 +51,6 @@ void evaluateInput(const TextureCache* cache, const TextureInput& in, const Text
 
 void TextureCache::evaluate(const TextureInput& in, const TextureLookup& at, float* out) const {
   float v[4] = {in.fallback[0], in.fallback[1], in.fallback[2], in.fallback[3]};
-  if (in.source == InputSource::DisplayColor) return evaluateInput(nullptr, in, at, out);
   const double* m = in.xf;
   auto apply = [m](const Vec2d& p) { return Vec2d{m[0] * p.x + m[1] * p.y, m[2] * p.x + m[3] * p.y}; };
   const Vec2d st = apply(at.st) + Vec2d{m[4], m[5]};

@@ -57,7 +57,8 @@ class TextureCache {
   TextureCache(const TextureCache&) = delete;
   TextureCache& operator=(const TextureCache&) = delete;
   int add(const std::string& path);  // the file's index (each file once)
-  // Writes input.channels values at the lookup into out.
+  // Writes input.channels values of a texture input at the lookup into
+  // out (primvar readers: evaluateInput, which needs no cache).
   void evaluate(const TextureInput& input, const TextureLookup& at, float* out) const;
   size_t memoryBytes() const;   // the cache's resident texels
   size_t fileCount() const { return files_.size(); }
