@@ -8,6 +8,8 @@ Python runs signal handlers only in the main thread and only between
 bytecodes, so a long core call runs in a worker thread (run_interruptible)
 while the main thread waits in short joins: the handler raises there, and
 the core is told to stop through its CancelToken (polled once per tile).
+USD's stage open cannot be cancelled: it runs in a worker that an
+interrupt abandons (run_abandoning).
 """
 import contextlib
 import signal
@@ -63,20 +65,16 @@ def deferred():
             signal.raise_signal(signum)
 
 
-def run_interruptible(core_call, *args, **kwargs):
-    """core_call(*args, cancel=token, **kwargs) in a worker thread (it must
-    release the GIL), returning its result. Any exception in the main thread
-    while it runs (Interrupted, KeyboardInterrupt) cancels the token and waits
-    for the core to return before propagating."""
-    from . import _core  # loaded by the commands that render only (it takes ~0.3 s)
-    token = _core.CancelToken()
-    if threading.current_thread() is not threading.main_thread():
-        return core_call(*args, cancel=token, **kwargs)  # signals cannot reach this thread
+def _in_worker(call, stop):
+    """call() in a daemon worker thread while the main thread waits in short
+    joins, so that a signal handler runs (and raises) between them; any
+    exception in the main thread meanwhile calls stop(worker) before it
+    propagates. The worker's result or exception is the caller's."""
     result = {}
 
     def work():
         try:
-            result["value"] = core_call(*args, cancel=token, **kwargs)
+            result["value"] = call()
         except BaseException as e:  # handed to the main thread below
             result["error"] = e
 
@@ -87,8 +85,33 @@ def run_interruptible(core_call, *args, **kwargs):
             worker.join(0.02)  # the signal handler runs (and raises) between joins
     finally:
         if worker.is_alive():
-            token.cancel()
-            worker.join()
+            stop(worker)
     if "error" in result:
         raise result["error"]
     return result["value"]
+
+
+def run_interruptible(core_call, *args, **kwargs):
+    """core_call(*args, cancel=token, **kwargs) in a worker thread (it must
+    release the GIL), returning its result. Any exception in the main thread
+    while it runs (Interrupted, KeyboardInterrupt) cancels the token and waits
+    for the core to return before propagating."""
+    from . import _core  # loaded by the commands that render only (it takes ~0.3 s)
+    token = _core.CancelToken()
+    if threading.current_thread() is not threading.main_thread():
+        return core_call(*args, cancel=token, **kwargs)  # signals cannot reach this thread
+    def stop(worker):
+        token.cancel()
+        worker.join()
+    return _in_worker(lambda: core_call(*args, cancel=token, **kwargs), stop)
+
+
+def run_abandoning(call, *args):
+    """call(*args) for a long library call that releases the GIL but cannot
+    be cancelled (USD opening a stage of 10^6 prims takes seconds): in a
+    worker thread, so that an interrupt propagates at once. The worker is
+    left behind, a daemon that dies with the process (an interrupted command
+    exits through os._exit, cli.run); it only ever reads."""
+    if threading.current_thread() is not threading.main_thread():
+        return call(*args)
+    return _in_worker(lambda: call(*args), lambda worker: None)

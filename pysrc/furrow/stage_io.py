@@ -8,6 +8,7 @@ import tempfile
 from pxr import Sdf, Tf, Usd
 
 from .errors import EXIT_UNREADABLE, FurrowError
+from .interrupts import run_abandoning
 
 
 def open_stage(path) -> Usd.Stage:
@@ -16,10 +17,12 @@ def open_stage(path) -> Usd.Stage:
     if not p.is_file():
         raise FurrowError("no such file" if not p.exists() else "not a file", file=str(path),
                           exit_code=EXIT_UNREADABLE)
+    def _open():
+        layer = Sdf.Layer.FindOrOpen(str(p))
+        return Usd.Stage.Open(layer) if layer else None
     try:
         with _usd_warnings_silenced():
-            layer = Sdf.Layer.FindOrOpen(str(p))
-            stage = Usd.Stage.Open(layer) if layer else None
+            stage = run_abandoning(_open)  # SIGINT/SIGTERM within 0.5 s, also here
     except Tf.ErrorException as e:
         raise FurrowError(f"cannot be parsed as USD ({_parser_message(e)})",
                           file=str(path), exit_code=EXIT_UNREADABLE) from None

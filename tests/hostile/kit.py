@@ -1,6 +1,6 @@
 """The hostile-input corpus's tools (issue 13): a small valid scene to break,
-and `furrow` run as users run it, in a child process under a 2 GiB address
-space limit, whose exit status, stderr, peak memory and leftover files are
+and `furrow` run as users run it, in a child process under a 2 GiB memory
+limit, whose exit status, stderr, peak memory and leftover files are
 then checked against the input contract (docs/input-contract.md)."""
 from __future__ import annotations
 
@@ -19,12 +19,19 @@ from pxr import Gf, UsdGeom, UsdRender
 from furrow import authoring
 from stagekit import bind, distant_light, new_stage, perspective_camera, plane, preview_material
 
-MEMORY_LIMIT = 2 << 30   # bytes of address space of every child (RLIMIT_AS)
+MEMORY_LIMIT = 2 << 30   # bytes of memory of every child (RLIMIT_DATA)
 RES = (8, 8)             # the base scene's render settings resolution
 
 
 def _limit_memory():
-    resource.setrlimit(resource.RLIMIT_AS, (MEMORY_LIMIT, MEMORY_LIMIT))
+    """RLIMIT_DATA bounds the memory a child can write (heap and anonymous
+    mappings, so numpy, std::vector and USD's data all count): a runaway
+    allocation fails there as it would on a full machine. Address space
+    (RLIMIT_AS) is not the measure: usd-core reserves ~745 MB of it that it
+    never touches (two PROT_NONE regions, measured in /proc/PID/maps: 384 MB
+    at `import pxr`, 361 MB when a stage opens), so under a 2 GiB RLIMIT_AS a
+    stage needing 1.3 GB inside USD cannot open at all (docs/input-contract.md)."""
+    resource.setrlimit(resource.RLIMIT_DATA, (MEMORY_LIMIT, MEMORY_LIMIT))
 
 
 @dataclass

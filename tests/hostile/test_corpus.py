@@ -1,5 +1,5 @@
 """The hostile-input corpus (issue 13): every case runs `furrow` in a child
-process (kit.run: 2 GiB address space) and must end with the documented exit
+process (kit.run: 2 GiB of memory) and must end with the documented exit
 code, one error line naming what is wrong, no traceback, no signal death, no
 output or temporary file left behind on failure, and peak memory under the
 limit (kit.check). Stage cases break one thing of kit.base_stage; the
@@ -548,16 +548,12 @@ def test_author_count_10_8_refuses_in_under_a_second(tmp_path):
 
 @pytest.mark.parametrize("count", [
     10 ** 5,
-    pytest.param(10 ** 6, marks=[pytest.mark.slow, pytest.mark.skipif(
-        not os.environ.get("FURROW_SLOW_TESTS"),
-        reason="10^6 prims take ~40 s and 1.4 GB inside USD; FURROW_SLOW_TESTS=1 runs it"),
-        # Open problem: without a limit the render takes ~40 s and 1.4 GB, under
-        # the 2 GiB RLIMIT_AS it had not finished after 600 s (not diagnosed).
-        pytest.mark.xfail(reason="does not finish under the 2 GiB limit", strict=False)]),
+    pytest.param(10 ** 6, marks=pytest.mark.slow),
 ])
 def test_many_prims(tmp_path, count):
     """`count` prims (authored as text, the fastest for USD to read) over the
-    base stage: rendered within the memory limit."""
+    base stage: rendered within the memory limit. 10^6 prims peak at ~1.3-1.45
+    GB resident, nearly all inside USD (its open alone: 1.27 GB, 8 s)."""
     stage = base_stage(tmp_path / "scene.usda")
     big = tmp_path / "many.usda"
     big.write_text('#usda 1.0\n(\n    subLayers = [@scene.usda@]\n)\ndef "Many" {\n'
