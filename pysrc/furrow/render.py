@@ -263,6 +263,10 @@ def _render_products(req, stage, delegate, scene, products, outputs, stats_path,
                 raise FurrowError(f"{req.bucket[1]} buckets are more than the image's "
                                   f"{res[1]} rows")
         times = shutter_times(req, stage, cam_path, spec)
+        if stats is None and cam.exposure_scale == 0:  # before the work, as the lights
+            scene.warnings.append(f"the camera's linear exposure scale is 0 "
+                                  f"({cam_path or 'framing camera'}): the image can only be "
+                                  "black")
         rgba, core_stats, render_seconds = None, None, 0.0
         if spec.needs_aovs or not times:  # AOVs are of the frame's instant, unblurred
             rgba, core_stats = _render_view(req, delegate, scene, spec, rect, spec.needs_aovs)
@@ -298,6 +302,9 @@ def _render_products(req, stage, delegate, scene, products, outputs, stats_path,
                 write_output(path, spec.channels, pixels, rect, res, meta, outputs)
         written.append(product)
         if stats is None:
+            if not scene.warnings and not req.bucket and _black_where_covered(rgba):
+                scene.warnings.append("every surface the camera sees rendered black (no light "
+                                      "reaches it, or its materials reflect none of it)")
             image, stats = rgba, _stats(req, delegate, scene, core_stats, load_seconds, w, h,
                                         cam_path)
             stats["render_seconds"] = render_seconds
@@ -318,6 +325,14 @@ def _render_products(req, stage, delegate, scene, products, outputs, stats_path,
     if scene.ignored.summary():
         warnings.append(scene.ignored.summary())
     return RenderOutcome(image, stats, warnings)
+
+
+def _black_where_covered(rgba) -> bool:
+    """Whether the image has covered pixels and all of them are black: the
+    lights that exist reach nothing the camera sees (below every horizon,
+    shadowed), which the checks before the render cannot tell."""
+    covered = rgba[..., 3] > 0
+    return bool(covered.any()) and not rgba[..., :3][covered].any()
 
 
 def bucket_rows(rect, index, count) -> tuple:

@@ -292,7 +292,22 @@ CASES = [
     Case("light-intensity-string", 1, (SUN, "inputs:intensity"),
          edit=foreign_type(SUN, "inputs:intensity", Sdf.ValueTypeNames.String, "bright"),
          rule="furrow:LightValues"),
+    # UsdGeomCamera's exposure scales every pixel: NaN or inf must not reach them
+    camera("exposure", NAN, "is nan; allowed range [-128, 128]"),
+    camera("exposure", 200.0, "allowed range [-128, 128]"),
+    camera("exposure:iso", -5.0, "is -5"),
+    camera("exposure:time", INF, "is inf"),
+    camera("exposure:fStop", 0.0, "allowed range (0, inf)"),
+    camera("exposure:responsivity", NAN, "is nan"),
+    Case("camera-exposure-overflow", 1, (f"{CAM}.exposure", "linear exposure scale of inf"),
+         edit=both(set_attr(CAM, "exposure:iso", 3e38), set_attr(CAM, "exposure:time", 3e38)),
+         rule="furrow:CameraValues"),
     # scenes that can only render black: exit 0, one warning line
+    Case("camera-iso-0", 0, ("warning", "linear exposure scale is 0", "can only be black"),
+         edit=set_attr(CAM, "exposure:iso", 0.0)),
+    # The only light comes from below the plane: black only once rendered.
+    Case("light-from-below", 0, ("warning", "every surface the camera sees rendered black"),
+         edit=xform(SUN, "rotateX", 180.0)),
     Case("light-intensity-0", 0, ("warning", "zero emission", "can only be black"),
          edit=set_attr(SUN, "inputs:intensity", 0.0)),
     # No light at all: usdrecord's camera headlight (issue 11), with a warning.

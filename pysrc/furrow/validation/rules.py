@@ -396,8 +396,10 @@ RULES = (
     # What the renderer reads besides groove data (docs/input-contract.md).
     Rule("CameraValues", ("Camera",), "OutOfRange",
          "A camera's focalLength and apertures are finite and > 0, its aperture offsets "
-         "finite, its clippingRange finite with 0 <= near < far and its world transform "
-         "invertible, at every authored time.",
+         "finite, its clippingRange finite with 0 <= near < far, its exposure in [-128, 128] "
+         "with exposure:iso, exposure:time and exposure:responsivity finite and >= 0, "
+         "exposure:fStop finite and > 0 and their linear exposure scale finite, and its "
+         "world transform invertible, at every authored time.",
          "author finite values in the allowed range (see the message)",
          at_stage_times(scene_checks.camera_findings, scene_checks.CAMERA_ATTRS)),
     Rule("LightValues", ("DistantLight", "SphereLight"), "OutOfRange",

@@ -141,7 +141,8 @@ def _self_and_ancestors(prim):
 
 CAMERA_ATTRS = ("focalLength", "horizontalAperture", "verticalAperture",
                 "horizontalApertureOffset", "verticalApertureOffset", "clippingRange",
-                "projection")
+                "projection", "exposure", "exposure:iso", "exposure:time", "exposure:fStop",
+                "exposure:responsivity")
 
 
 def camera_findings(prim: Usd.Prim, times) -> list:
@@ -171,7 +172,31 @@ def camera_findings(prim: Usd.Prim, times) -> list:
                                                      f"{_at(time)}; allowed: finite "
                                                      "0 <= near < far"))
             break
-    return findings + world_transform_findings(prim, times)
+    return findings + exposure_findings(prim, times) + world_transform_findings(prim, times)
+
+
+def exposure_findings(prim: Usd.Prim, times) -> list:
+    """UsdGeomCamera's exposure: the image is scaled by
+    ComputeLinearExposureScale = time * iso / 100 * 2^exposure * responsivity
+    / fStop^2, so exposure is bounded as a light's, iso, time and
+    responsivity are finite and >= 0 (0 renders black, with a warning),
+    exposure:fStop finite and > 0, and their product finite (a NaN or
+    infinite scale would reach every pixel)."""
+    findings = (_scalar(prim, "exposure", times, *EXPOSURE_RANGE)
+                + _scalar(prim, "exposure:iso", times, 0, INF)
+                + _scalar(prim, "exposure:time", times, 0, INF)
+                + _scalar(prim, "exposure:fStop", times, 0, INF, lo_open=True)
+                + _scalar(prim, "exposure:responsivity", times, 0, INF))
+    if findings:
+        return findings
+    camera = UsdGeom.Camera(prim)
+    for time in times:
+        scale = camera.ComputeLinearExposureScale(time)
+        if not math.isfinite(scale):
+            return [Finding("exposure", f"gives a linear exposure scale of {show(scale)}"
+                                        f"{_at(time)} (time * iso / 100 * 2^exposure * "
+                                        "responsivity / fStop^2); allowed: finite")]
+    return []
 
 
 # --- lights ----------------------------------------------------------------
