@@ -52,6 +52,26 @@ def light(kind, path="/World/Lamp", **attrs):
     return edit
 
 
+def shaped_lamp(name, value):
+    """An edit: a SphereLight with ShapingAPI's inputs:shaping:NAME = value."""
+    def edit(stage):
+        prim = UsdLux.SphereLight.Define(stage, "/World/Lamp").GetPrim()
+        UsdGeom.XformCommonAPI(prim).SetTranslate(Gf.Vec3d(0, 0, 2))
+        UsdLux.ShapingAPI.Apply(prim)
+        prim.GetAttribute(f"inputs:shaping:{name}").Set(value)
+    return edit
+
+
+def surface_input(name, value, type_name):
+    """An edit: the base material's UsdPreviewSurface input NAME = value."""
+    return lambda stage: stage.GetPrimAtPath("/World/Mat/Surface").CreateAttribute(
+        f"inputs:{name}", type_name).Set(value)
+
+
+def settings_attr(name, value, type_name):
+    return lambda stage: stage.GetPrimAtPath(SETTINGS).CreateAttribute(name, type_name).Set(value)
+
+
 def foreign_type(path, name, type_name, value):
     """An edit: author attribute `name` with a type its schema does not declare."""
     def edit(stage):  # in the layer: the stage refuses a value of the wrong type
@@ -302,6 +322,47 @@ CASES = [
     Case("camera-exposure-overflow", 1, (f"{CAM}.exposure", "linear exposure scale of inf"),
          edit=both(set_attr(CAM, "exposure:iso", 3e38), set_attr(CAM, "exposure:time", 3e38)),
          rule="furrow:CameraValues"),
+    # every UsdLux light family, ShapingAPI and colorTemperature (a NaN one
+    # crashed UsdLux's blackbody table lookup: signal 11)
+    *[Case(f"light-{kind}-{name.split('__')[-1]}-{value}", 1,
+           (f"/World/Lamp.{name.replace('__', ':')}", fragment),
+           edit=light(kind, **{name: value}), rule="furrow:LightValues")
+      for kind, name, value, fragment in [
+          ("RectLight", "inputs__width", NAN, "is nan"),
+          ("RectLight", "inputs__height", -1.0, "allowed range (0, inf)"),
+          ("DiskLight", "inputs__radius", INF, "is inf"),
+          ("CylinderLight", "inputs__length", NAN, "is nan"),
+          ("CylinderLight", "inputs__radius", 0.0, "allowed range (0, inf)"),
+          ("DomeLight", "inputs__intensity", NAN, "is nan"),
+          ("SphereLight", "inputs__colorTemperature", NAN, "is nan"),
+          ("SphereLight", "inputs__colorTemperature", -100.0, "allowed range [0, inf)")]],
+    *[Case(f"light-shaping-{name}-{value}", 1, (f"/World/Lamp.inputs:shaping:{name}", fragment),
+           edit=shaped_lamp(name, value), rule="furrow:LightValues")
+      for name, value, fragment in [("cone:angle", NAN, "is nan"),
+                                    ("cone:angle", -30.0, "allowed range [0, 180]"),
+                                    ("cone:softness", INF, "is inf"),
+                                    ("focus", NAN, "is nan")]],
+    # materials: every UsdPreviewSurface input the core reads
+    *[Case(f"material-{name}-{value}", 1, (f"/World/Mat/Surface.inputs:{name}", fragment),
+           edit=surface_input(name, value, type_name), rule="furrow:PreviewSurfaceValues")
+      for name, value, type_name, fragment in [
+          ("opacityThreshold", NAN, Sdf.ValueTypeNames.Float, "nan"),
+          ("useSpecularWorkflow", 7, Sdf.ValueTypeNames.Int, "[0, 1]"),
+          ("normal", Gf.Vec3f(NAN, 0, 1), Sdf.ValueTypeNames.Normal3f, "nan")]],
+    # render settings (and products, which share UsdRenderSettingsBase)
+    *[Case(f"settings-{name}-{value}", 1, (f"{SETTINGS}.{name}", fragment),
+           edit=settings_attr(name, value, type_name), rule="furrow:RenderSettingsValues")
+      for name, value, type_name, fragment in [
+          ("pixelAspectRatio", NAN, Sdf.ValueTypeNames.Float, "is nan"),
+          ("pixelAspectRatio", 0.0, Sdf.ValueTypeNames.Float, "allowed range (0, inf)"),
+          ("dataWindowNDC", Gf.Vec4f(NAN, 0, 1, 1), Sdf.ValueTypeNames.Float4, "nan"),
+          ("dataWindowNDC", Gf.Vec4f(1, 1, 0, 0), Sdf.ValueTypeNames.Float4, "xmin < xmax"),
+          ("aspectRatioConformPolicy", "nope", Sdf.ValueTypeNames.Token, "expandAperture")]],
+    # depth of field and shutter
+    camera("fStop", NAN, "is nan"),
+    camera("fStop", -2.0, "allowed range [0, inf)"),
+    camera("focusDistance", NAN, "is nan"),
+    camera("shutter:open", NAN, "is nan"),
     # scenes that can only render black: exit 0, one warning line
     Case("camera-iso-0", 0, ("warning", "linear exposure scale is 0", "can only be black"),
          edit=set_attr(CAM, "exposure:iso", 0.0)),

@@ -402,16 +402,20 @@ RULES = (
          "world transform invertible, at every authored time.",
          "author finite values in the allowed range (see the message)",
          at_stage_times(scene_checks.camera_findings, scene_checks.CAMERA_ATTRS)),
-    Rule("LightValues", ("DistantLight", "SphereLight"), "OutOfRange",
+    Rule("LightValues", ("LightAPI",), "OutOfRange",
          "A light's intensity, diffuse and specular are finite and >= 0, exposure in "
          "[-128, 128], color components finite and >= 0 with intensity * 2^exposure * color "
-         "within float range, a DistantLight's angle in [0, 180] degrees, a SphereLight's "
-         "radius >= 0, and its world transform invertible, at every authored time.",
+         "within float range, colorTemperature finite and >= 0, a DistantLight's angle in "
+         "[0, 180] degrees, a SphereLight's radius >= 0, the width, height, radius and "
+         "length of rect, disk and cylinder lights finite and > 0, ShapingAPI's cone angle "
+         "in [0, 180] degrees with softness >= 0 and finite focus and focusTint, and its "
+         "world transform invertible, at every authored time.",
          "author finite values in the allowed range (see the message)",
          at_stage_times(scene_checks.light_findings, scene_checks.LIGHT_ATTRS)),
     Rule("PreviewSurfaceValues", ("Shader",), "OutOfRange",
          "A UsdPreviewSurface's diffuseColor, emissiveColor and specularColor are finite and "
-         ">= 0, its roughness, metallic and opacity in [0, 1], its ior finite and >= 0.",
+         ">= 0, its roughness, metallic, opacity and opacityThreshold in [0, 1], its ior "
+         "finite and >= 0, its normal finite, its useSpecularWorkflow 0 or 1.",
          "author finite values in the allowed range (see the message)",
          at_stage_times(scene_checks.preview_surface_findings,
                         tuple(scene_checks.PREVIEW_SURFACE_RANGES))),
@@ -420,10 +424,17 @@ RULES = (
          "their product.",
          "replace NaN and infinite xformOp values with finite numbers",
          at_stage_times(scene_checks.local_transform_findings)),
-    Rule("RenderSettingsResolution", ("RenderSettings",), "OutOfRange",
-         "A RenderSettings resolution has both sides in [1, 65536] pixels.",
+    Rule("RenderSettingsResolution", ("RenderSettingsBase",), "OutOfRange",
+         "A RenderSettings or RenderProduct resolution has both sides in [1, 65536] pixels.",
          "set resolution to (width, height) with 1 <= each <= 65536",
          at_stage_times(scene_checks.resolution_findings, ("resolution",))),
+    Rule("RenderSettingsValues", ("RenderSettingsBase",), "OutOfRange",
+         "A RenderSettings or RenderProduct pixelAspectRatio is finite and > 0, its "
+         "dataWindowNDC finite with xmin < xmax and ymin < ymax, its "
+         "aspectRatioConformPolicy one of UsdRender's tokens, at every authored time.",
+         "author finite values in the allowed range (see the message)",
+         at_stage_times(scene_checks.render_settings_findings,
+                        scene_checks.RENDER_SETTINGS_ATTRS)),
 )
 
 RULES_BY_ID = {rule.id: rule for rule in RULES}

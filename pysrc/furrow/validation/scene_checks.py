@@ -142,18 +142,25 @@ def _self_and_ancestors(prim):
 CAMERA_ATTRS = ("focalLength", "horizontalAperture", "verticalAperture",
                 "horizontalApertureOffset", "verticalApertureOffset", "clippingRange",
                 "projection", "exposure", "exposure:iso", "exposure:time", "exposure:fStop",
-                "exposure:responsivity")
+                "exposure:responsivity", "fStop", "focusDistance", "shutter:open",
+                "shutter:close")
 
 
 def camera_findings(prim: Usd.Prim, times) -> list:
     """focalLength and apertures finite and > 0, offsets finite, projection
     perspective or orthographic, clippingRange finite with 0 <= near < far,
+    fStop and focusDistance finite and >= 0 (fStop 0: no depth of field),
+    shutter:open and shutter:close finite, the exposure (exposure_findings),
     an invertible world transform."""
     findings = (_scalar(prim, "focalLength", times, 0, INF, lo_open=True)
                 + _scalar(prim, "horizontalAperture", times, 0, INF, lo_open=True)
                 + _scalar(prim, "verticalAperture", times, 0, INF, lo_open=True)
                 + _scalar(prim, "horizontalApertureOffset", times, -INF, INF)
-                + _scalar(prim, "verticalApertureOffset", times, -INF, INF))
+                + _scalar(prim, "verticalApertureOffset", times, -INF, INF)
+                + _scalar(prim, "fStop", times, 0, INF)
+                + _scalar(prim, "focusDistance", times, 0, INF)
+                + _scalar(prim, "shutter:open", times, -INF, INF)
+                + _scalar(prim, "shutter:close", times, -INF, INF))
     projection = prim.GetAttribute("projection")
     for time in times if projection else ():
         value = projection.Get(time)
@@ -202,7 +209,15 @@ def exposure_findings(prim: Usd.Prim, times) -> list:
 # --- lights ----------------------------------------------------------------
 
 LIGHT_ATTRS = ("inputs:intensity", "inputs:exposure", "inputs:color", "inputs:diffuse",
-               "inputs:specular", "inputs:angle", "inputs:radius")
+               "inputs:specular", "inputs:colorTemperature", "inputs:angle", "inputs:radius",
+               "inputs:width", "inputs:height", "inputs:length", "inputs:shaping:cone:angle",
+               "inputs:shaping:cone:softness", "inputs:shaping:focus",
+               "inputs:shaping:focusTint")
+# The sizes of the area lights: > 0, since a zero area would divide their
+# normalized emission by 0 and emits nothing otherwise.
+_AREA_SIZES = ((UsdLux.RectLight, ("inputs:width", "inputs:height")),
+               (UsdLux.DiskLight, ("inputs:radius",)),
+               (UsdLux.CylinderLight, ("inputs:radius", "inputs:length")))
 # 2^128 is already beyond float: no finite emission needs a larger exposure.
 EXPOSURE_RANGE = (-128.0, 128.0)
 
@@ -210,17 +225,31 @@ EXPOSURE_RANGE = (-128.0, 128.0)
 def light_findings(prim: Usd.Prim, times) -> list:
     """intensity, diffuse, specular finite and >= 0, exposure in [-128, 128],
     color components finite and >= 0, their emission intensity * 2^exposure *
-    color within float range, DistantLight angle in [0, 180] degrees,
-    SphereLight radius >= 0, an invertible world transform."""
+    color within float range, colorTemperature finite and >= 0 (UsdLux clamps
+    it to its table's 1000-10000 K; a NaN crashes UsdLux's lookup), a
+    DistantLight's angle in [0, 180] degrees, a SphereLight's radius >= 0,
+    the sizes of rect, disk and cylinder lights finite and > 0, ShapingAPI's
+    cone angle in [0, 180] degrees, softness >= 0, focus finite and focus
+    tint finite and >= 0, an invertible world transform."""
     findings = (_scalar(prim, "inputs:intensity", times, 0, INF)
                 + _scalar(prim, "inputs:exposure", times, *EXPOSURE_RANGE)
                 + _components(prim, "inputs:color", times, 0, INF)
                 + _scalar(prim, "inputs:diffuse", times, 0, INF)
-                + _scalar(prim, "inputs:specular", times, 0, INF))
+                + _scalar(prim, "inputs:specular", times, 0, INF)
+                + _scalar(prim, "inputs:colorTemperature", times, 0, INF))
     if prim.IsA(UsdLux.DistantLight):
         findings += _scalar(prim, "inputs:angle", times, 0, 180)
     if prim.IsA(UsdLux.SphereLight):
         findings += _scalar(prim, "inputs:radius", times, 0, INF)
+    for schema, names in _AREA_SIZES:
+        if prim.IsA(schema):
+            findings += [f for name in names
+                         for f in _scalar(prim, name, times, 0, INF, lo_open=True)]
+    if prim.HasAPI(UsdLux.ShapingAPI):
+        findings += (_scalar(prim, "inputs:shaping:cone:angle", times, 0, 180)
+                     + _scalar(prim, "inputs:shaping:cone:softness", times, 0, INF)
+                     + _scalar(prim, "inputs:shaping:focus", times, -INF, INF)
+                     + _components(prim, "inputs:shaping:focusTint", times, 0, INF))
     if not findings:
         findings = _emission_range(prim, times)
     return findings + world_transform_findings(prim, times)
@@ -252,13 +281,15 @@ def _emission_range(prim, times) -> list:
 PREVIEW_SURFACE_RANGES = {
     "inputs:diffuseColor": (0, INF), "inputs:emissiveColor": (0, INF),
     "inputs:specularColor": (0, INF), "inputs:roughness": (0, 1), "inputs:metallic": (0, 1),
-    "inputs:opacity": (0, 1), "inputs:ior": (0, INF),
+    "inputs:opacity": (0, 1), "inputs:opacityThreshold": (0, 1), "inputs:ior": (0, INF),
+    "inputs:normal": (-INF, INF), "inputs:useSpecularWorkflow": (0, 1),
 }
 
 
 def preview_surface_findings(prim: Usd.Prim, times) -> list:
-    """A UsdPreviewSurface's colors finite and >= 0, roughness, metallic and
-    opacity in [0, 1], ior finite and >= 0 (other shaders are not read)."""
+    """A UsdPreviewSurface's colors finite and >= 0, roughness, metallic,
+    opacity and opacityThreshold in [0, 1], ior finite and >= 0, normal
+    finite, useSpecularWorkflow 0 or 1 (other shaders are not read)."""
     if prim.GetAttribute("info:id").Get() != "UsdPreviewSurface":
         return []
     return [f for name, (lo, hi) in PREVIEW_SURFACE_RANGES.items()
@@ -268,8 +299,41 @@ def preview_surface_findings(prim: Usd.Prim, times) -> list:
 # --- render settings, groove grid --------------------------------------------
 
 def resolution_findings(prim: Usd.Prim, times) -> list:
-    """UsdRenderSettings resolution: both sides in [1, 65536] pixels."""
+    """UsdRenderSettingsBase resolution: both sides in [1, 65536] pixels."""
     return _components(prim, "resolution", times, 1, MAX_PIXELS_PER_SIDE)
+
+
+RENDER_SETTINGS_ATTRS = ("pixelAspectRatio", "dataWindowNDC", "aspectRatioConformPolicy")
+
+
+def render_settings_findings(prim: Usd.Prim, times) -> list:
+    """UsdRenderSettingsBase (settings and products): pixelAspectRatio
+    finite and > 0, dataWindowNDC finite with xmin < xmax and ymin < ymax
+    (it may reach beyond [0, 1]: overscan), aspectRatioConformPolicy one of
+    the schema's allowed tokens."""
+    findings = _scalar(prim, "pixelAspectRatio", times, 0, INF, lo_open=True)
+    findings += _components(prim, "dataWindowNDC", times, -INF, INF)
+    window = prim.GetAttribute("dataWindowNDC")
+    for time in times if window and not findings else ():
+        value = window.Get(time)
+        if value is not None and not (value[0] < value[2] and value[1] < value[3]):
+            findings.append(Finding("dataWindowNDC", f"is {show(np.asarray(value))}"
+                                                     f"{_at(time)}; allowed: xmin < xmax and "
+                                                     "ymin < ymax (xmin, ymin, xmax, ymax)"))
+            break
+    return findings + _token(prim, "aspectRatioConformPolicy", times)
+
+
+def _token(prim, name, times) -> list:
+    """A finding when a token attribute holds a value outside its schema's
+    allowedTokens."""
+    attr = prim.GetAttribute(name)
+    allowed = list(attr.GetMetadata("allowedTokens") or []) if attr else []
+    for time in times if allowed else ():
+        value = attr.Get(time)
+        if value is not None and value not in allowed:
+            return [Finding(name, f"is '{value}'{_at(time)}; allowed: {', '.join(allowed)}")]
+    return []
 
 
 def grid_findings(prim: Usd.Prim, times) -> list:
