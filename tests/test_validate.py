@@ -190,6 +190,25 @@ def xform_op(value, time=None):
     return plant
 
 
+def gprim(kind, name, value):
+    """Plant a UsdGeom gprim of `kind` at /Shape with attribute `name` = value."""
+    return lambda stage: getattr(UsdGeom, kind).Define(stage, "/Shape").GetPrim() \
+        .GetAttribute(name).Set(value)
+
+
+def instancer(**attrs):
+    """Plant a PointInstancer of one sphere, two instances, with `attrs` set."""
+    def plant(stage):
+        pi = UsdGeom.PointInstancer.Define(stage, "/Instancer")
+        proto = UsdGeom.Sphere.Define(stage, "/Instancer/Protos/Ball")
+        pi.CreatePrototypesRel().SetTargets([proto.GetPath()])
+        pi.CreateProtoIndicesAttr([0, 0])
+        pi.CreatePositionsAttr([Gf.Vec3f(0, 0, 0), Gf.Vec3f(1, 0, 0)])
+        for name, value in attrs.items():
+            pi.GetPrim().GetAttribute(name).Set(value)
+    return plant
+
+
 P, S, M, R = "/Profiles/V", "/Sets/S", "/Plane", "/Render/Settings"
 BEZIER, PERIODIC_BEZIER = ("bezier", "nonperiodic"), ("bezier", "periodic")
 
@@ -310,6 +329,17 @@ DEFECTS = [
            preview_input("roughness", Sdf.ValueTypeNames.Float, 1.5)),
     Defect("furrow:PreviewSurfaceValues", "/Looks/Metal/Surface", "inputs:diffuseColor",
            preview_input("diffuseColor", Sdf.ValueTypeNames.Color3f, Gf.Vec3f(NAN, 0, 0))),
+    Defect("furrow:MeshValues", M, "faceVertexIndices", attr(M, "faceVertexIndices",
+                                                             Vt.IntArray([0, 1, 2, 99]))),
+    Defect("furrow:MeshValues", M, "points", attr(M, "points", Vt.Vec3fArray(
+        [Gf.Vec3f(NAN, 0, 0), Gf.Vec3f(1, 0, 0), Gf.Vec3f(1, 1, 0), Gf.Vec3f(0, 1, 0)]))),
+    Defect("furrow:MeshValues", M, "subdivisionScheme", attr(M, "subdivisionScheme", "nurbs")),
+    Defect("furrow:GprimValues", "/Shape", "radius", gprim("Sphere", "radius", NAN)),
+    Defect("furrow:GprimValues", "/Shape", "axis", gprim("Cylinder", "axis", "W")),
+    Defect("furrow:PointInstancerValues", "/Instancer", "protoIndices",
+           instancer(protoIndices=[0, 3])),
+    Defect("furrow:PointInstancerValues", "/Instancer", "scales",
+           instancer(scales=[Gf.Vec3f(1, 1, 1)])),
     Defect("furrow:FiniteTransform", "/Other", "xformOp:translate",
            xform_op(Gf.Vec3d(0, NAN, 0))),
     Defect("furrow:FiniteTransform", "/Other", "xformOp:translate",

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 from typing import Callable, Optional
 
 import pytest
-from pxr import Gf, Sdf, UsdGeom, UsdLux, Vt
+from pxr import Gf, Sdf, UsdGeom, UsdLux, UsdShade, Vt
 
 from furrow.validation import validate_file
 from hostile import kit
@@ -66,6 +66,66 @@ def surface_input(name, value, type_name):
     """An edit: the base material's UsdPreviewSurface input NAME = value."""
     return lambda stage: stage.GetPrimAtPath("/World/Mat/Surface").CreateAttribute(
         f"inputs:{name}", type_name).Set(value)
+
+
+def gprim(kind, **attrs):
+    """An edit: a UsdGeom gprim of `kind` above the plane with attributes set."""
+    def edit(stage):
+        prim = getattr(UsdGeom, kind).Define(stage, "/World/Shape").GetPrim()
+        UsdGeom.XformCommonAPI(prim).SetTranslate(Gf.Vec3d(0, 0, 0.3))
+        for name, value in attrs.items():
+            prim.GetAttribute(name).Set(value)
+    return edit
+
+
+def instancer(**attrs):
+    """An edit: a PointInstancer of two small spheres above the plane."""
+    def edit(stage):
+        pi = UsdGeom.PointInstancer.Define(stage, "/World/Instancer")
+        ball = UsdGeom.Sphere.Define(stage, "/World/Instancer/Protos/Ball")
+        ball.CreateRadiusAttr(0.05)
+        pi.CreatePrototypesRel().SetTargets([ball.GetPath()])
+        pi.CreateProtoIndicesAttr([0, 0])
+        pi.CreatePositionsAttr([Gf.Vec3f(0, 0, 0.2), Gf.Vec3f(0.2, 0, 0.2)])
+        for name, value in attrs.items():
+            pi.GetPrim().GetAttribute(name).Set(value)
+    return edit
+
+
+def cage(**attrs):
+    """An edit: a Catmull-Clark cube cage beside the grooved plane, with
+    face-varying indexed st, and attributes set ('st_indices': st's indices)."""
+    def edit(stage):
+        mesh = UsdGeom.Mesh.Define(stage, "/World/Cage")
+        mesh.CreatePointsAttr([Gf.Vec3f(x, y, z) for z in (0, 0.4)
+                               for x, y in ((-.2, -.2), (.2, -.2), (.2, .2), (-.2, .2))])
+        mesh.CreateFaceVertexCountsAttr([4] * 6)
+        mesh.CreateFaceVertexIndicesAttr([0, 3, 2, 1, 4, 5, 6, 7, 0, 1, 5, 4, 1, 2, 6, 5,
+                                          2, 3, 7, 6, 3, 0, 4, 7])
+        mesh.CreateSubdivisionSchemeAttr("catmullClark")
+        st = UsdGeom.PrimvarsAPI(mesh).CreatePrimvar("st", Sdf.ValueTypeNames.TexCoord2fArray,
+                                                     UsdGeom.Tokens.faceVarying)
+        st.Set([Gf.Vec2f(0, 0), Gf.Vec2f(1, 0), Gf.Vec2f(1, 1), Gf.Vec2f(0, 1)])
+        st.SetIndices(Vt.IntArray(attrs.pop("st_indices", [0, 1, 2, 3] * 6)))
+        for name, value in attrs.items():
+            mesh.GetPrim().GetAttribute(name).Set(value)
+    return edit
+
+
+def texture_file(name, content):
+    """An edit: the base material's diffuseColor from a UsdUVTexture reading
+    `name`, a file of `content` written beside the stage."""
+    def edit(stage):
+        folder = os.path.dirname(stage.GetRootLayer().realPath)
+        with open(os.path.join(folder, name), "wb") as f:
+            f.write(content)
+        tex = UsdShade.Shader.Define(stage, "/World/Mat/Tex")
+        tex.CreateIdAttr("UsdUVTexture")
+        tex.CreateInput("file", Sdf.ValueTypeNames.Asset).Set("./" + name)
+        out = tex.CreateOutput("rgb", Sdf.ValueTypeNames.Float3)
+        UsdShade.Shader(stage.GetPrimAtPath("/World/Mat/Surface")).CreateInput(
+            "diffuseColor", Sdf.ValueTypeNames.Color3f).ConnectToSource(out)
+    return edit
 
 
 def settings_attr(name, value, type_name):
@@ -455,6 +515,60 @@ CASES = [
          rule="furrow:CurveVertexCountsSum"),
     Case("set-profile-index-out-of-range", 1, (SET, "profileIndices"),
          edit=set_attr(SET, "profileIndices", Vt.IntArray([7])), rule="furrow:ProfileIndices"),
+    # implicit gprims: sizes and axis
+    *[Case(f"gprim-{kind}-{name}-{value}", 1, (f"/World/Shape.{name}", fragment),
+           edit=gprim(kind, **{name: value}), rule="furrow:GprimValues")
+      for kind, name, value, fragment in [
+          ("Sphere", "radius", NAN, "is nan"), ("Sphere", "radius", -1.0, "[0, inf)"),
+          ("Cube", "size", INF, "is inf"), ("Cylinder", "height", NAN, "is nan"),
+          ("Cone", "radius", -0.2, "[0, inf)"), ("Cylinder", "axis", "W", "X, Y, Z")]],
+    Case("gprim-cube-size-0", 0, (), edit=gprim("Cube", size=0.0)),
+    # point instancers: indices, per-instance arrays, zero scales (hidden)
+    *[Case(f"instancer-{name}-{label}", 1, (f"/World/Instancer.{name}", fragment),
+           edit=instancer(**{name: value}), rule="furrow:PointInstancerValues")
+      for name, label, value, fragment in [
+          ("protoIndices", "out-of-range", [0, 5], "allowed: [0, 1)"),
+          ("protoIndices", "negative", [-1, 0], "holds -1"),
+          ("positions", "nan", [Gf.Vec3f(NAN, 0, 0), Gf.Vec3f(0, 0, 0)], "non-finite"),
+          ("positions", "too-few", [Gf.Vec3f(0, 0, 0)], "1 entries for 2 protoIndices"),
+          ("orientations", "nan", [Gf.Quath(NAN, 0, 0, 0), Gf.Quath(1, 0, 0, 0)],
+           "non-finite"),
+          ("scales", "nan", [Gf.Vec3f(NAN, 1, 1), Gf.Vec3f(1, 1, 1)], "non-finite"),
+          ("velocities", "nan", [Gf.Vec3f(NAN, 0, 0), Gf.Vec3f(0, 0, 0)], "non-finite")]],
+    Case("instancer-scale-0-hides", 0, (),
+         edit=instancer(scales=[Gf.Vec3f(0, 0, 0), Gf.Vec3f(1, 1, 1)])),
+    # primvars the renderer reads, subdivision cages
+    Case("mesh-displayColor-nan", 1, (f"{PLANE}.primvars:displayColor", "non-finite"),
+         edit=lambda stage: UsdGeom.PrimvarsAPI(stage.GetPrimAtPath(PLANE)).CreatePrimvar(
+             "displayColor", Sdf.ValueTypeNames.Color3fArray, UsdGeom.Tokens.vertex).Set(
+             [Gf.Vec3f(NAN, 0, 0)] * 4), rule="furrow:MeshValues"),
+    Case("mesh-st-index-out-of-range", 1, (f"{PLANE}.primvars:st:indices", "holds 99"),
+         edit=lambda stage: UsdGeom.PrimvarsAPI(stage.GetPrimAtPath(PLANE)).GetPrimvar(
+             "st").SetIndices(Vt.IntArray([0, 1, 2, 99])), rule="furrow:MeshValues"),
+    *[Case(f"cage-{name}-{label}", 1, (f"/World/Cage.{name}", fragment),
+           edit=cage(**attrs), rule="furrow:MeshValues")
+      for name, label, attrs, fragment in [
+          ("primvars:st:indices", "negative", {"st_indices": [0, 1, 2, -1] + [0, 1, 2, 3] * 5},
+           "holds -1"),
+          ("creaseSharpnesses", "nan", {"creaseIndices": [0, 1], "creaseLengths": [2],
+                                        "creaseSharpnesses": [NAN]}, "holds nan"),
+          ("creaseLengths", "too-long", {"creaseIndices": [0, 1], "creaseLengths": [5],
+                                         "creaseSharpnesses": [1.0]}, "2 creaseIndices"),
+          ("creaseIndices", "out-of-range", {"creaseIndices": [0, 99], "creaseLengths": [2],
+                                             "creaseSharpnesses": [1.0]}, "[0, 8)"),
+          ("cornerIndices", "out-of-range", {"cornerIndices": [99], "cornerSharpnesses": [2.0]},
+           "holds 99"),
+          ("cornerSharpnesses", "nan", {"cornerIndices": [1], "cornerSharpnesses": [NAN]},
+           "holds nan"),
+          ("holeIndices", "out-of-range", {"holeIndices": [50]}, "[0, 6)"),
+          ("interpolateBoundary", "unknown", {"interpolateBoundary": "sideways"},
+           "edgeAndCorner"),
+          ("subdivisionScheme", "unknown", {"subdivisionScheme": "quadratic"}, "catmullClark")]],
+    # textures OpenImageIO cannot read: a warning and the fallback
+    Case("texture-garbage", 0, ("warning", "texture file './bad.png' cannot be read",
+                                "fallback"), edit=texture_file("bad.png", b"\x89PNG garbage")),
+    Case("texture-empty", 0, ("warning", "'./empty.exr' cannot be read"),
+         edit=texture_file("empty.exr", b"")),
     # --- paths, environment, output folders, concurrency ------------------------
     Case("unicode-and-spaces", 0, (), argv=unicode_paths,
          produced=("ünï cödé ✓/ïmage 1.exr", "ünï cödé ✓/stäts.json")),

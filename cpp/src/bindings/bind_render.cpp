@@ -256,6 +256,9 @@ void bindRender(py::module_& m) {
       "Write a multi-channel float EXR to exactly this path (furrow.outputs publishes it): pixels (H, W, C) over the data window at "
       "origin (x, y) inside a display window (width, height); attributes: str, int, float or "
       "16-number matrices");
+  m.def("image_header_error", &imageHeaderError, py::arg("path"),
+        py::call_guard<py::gil_scoped_release>(),
+        "Why OpenImageIO cannot read the image header of path ('' when it can)");
   m.def(
       "read_image",
       [](const std::string& path) {

@@ -90,6 +90,18 @@ void writeExr(const std::string& path, const ExrImage& image) {
   writeWith(path, spec, image.pixels.data());
 }
 
+std::string imageHeaderError(const std::string& path) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) {
+    const std::string why = OIIO::geterror();
+    return why.empty() ? "cannot be read as an image" : why;
+  }
+  const OIIO::ImageSpec& spec = in->spec();
+  in->close();
+  if (spec.width < 1 || spec.height < 1 || spec.nchannels < 1) return "has no pixels";
+  return {};
+}
+
 ExrImage readExr(const std::string& path) {
   auto in = OIIO::ImageInput::open(path);
   if (!in) throw std::runtime_error(path + ": " + OIIO::geterror());

@@ -40,4 +40,9 @@ void writeExr(const std::string& path, const ExrImage& image);
 // strings, numbers or matrices. Throws std::runtime_error on failure.
 ExrImage readExr(const std::string& path);
 
+// Why OpenImageIO cannot read the image's header (empty when it can): a
+// texture that is not an image, empty or a folder gets a warning and its
+// fallback instead of silently black lookups.
+std::string imageHeaderError(const std::string& path);
+
 }  // namespace furrow

@@ -13,7 +13,7 @@ import math
 import numpy as np
 from pxr import UsdGeom
 
-from .mesh_adapter import MeshData, _world
+from .mesh_adapter import MeshData, _world, flattened
 
 SEGMENTS = 96
 RINGS = 48
@@ -133,7 +133,7 @@ def translate_gprim(prim, time, matrix) -> MeshData:
     colors = np.zeros((0,), np.float32)
     pv = UsdGeom.PrimvarsAPI(prim).GetPrimvar("displayColor")
     if pv and pv.HasAuthoredValue() and pv.GetInterpolation() == UsdGeom.Tokens.constant:
-        values = pv.ComputeFlattened(time)
+        values = flattened(pv, time)
         if values is not None and len(values):
             colors = np.asarray(values[0], np.float32)
     return MeshData(world.astype(np.float32), tris.astype(np.uint32), normals,

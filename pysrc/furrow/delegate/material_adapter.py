@@ -192,9 +192,11 @@ class MaterialTable:
         fallback = [float(v) for v in _value(src, "fallback", (0.0, 0.0, 0.0, 1.0))]
         asset = _value(src, "file", Sdf.AssetPath(""))
         path = local_file(asset.resolvedPath) if isinstance(asset, Sdf.AssetPath) else ""
-        if not path:
-            shown = asset.path if isinstance(asset, Sdf.AssetPath) else asset
-            self._ignored.warn(f"{src.GetPath()}: texture file '{shown}' not found; using its "
+        shown = asset.path if isinstance(asset, Sdf.AssetPath) else asset
+        why = "not found" if not path else _core.image_header_error(path)
+        if why:
+            why = why if why == "not found" else f"cannot be read ({' '.join(why.split())})"
+            self._ignored.warn(f"{src.GetPath()}: texture file '{shown}' {why}; using its "
                                "fallback")
             self._set_constant(p, mid, name, fallback[first:first + count])
             return None

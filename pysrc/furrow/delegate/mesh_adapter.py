@@ -99,12 +99,33 @@ def read_topology(mesh: UsdGeom.Mesh, time):
     return pts, counts, fvi
 
 
+def flattened(pv: UsdGeom.Primvar, time):
+    """pv.ComputeFlattened(time), refused with the primvar named when an
+    index is out of range of its values (USD prints a multi-line warning and
+    returns None) or a value is not finite."""
+    values = pv.Get(time)
+    if values is None:
+        return None
+    prim, name = str(pv.GetAttr().GetPrim().GetPath()), pv.GetAttr().GetName()
+    indices = pv.GetIndices(time) if pv.IsIndexed() else None
+    if indices is not None and len(indices):
+        idx = np.asarray(indices, np.int64)
+        if idx.min() < 0 or idx.max() >= len(values):
+            bad = int(idx[(idx < 0) | (idx >= len(values))][0])
+            raise FurrowError(f"index {bad} is out of range of its {len(values)} values",
+                              prim=prim, prop=name + ":indices")
+    if not isinstance(values, str) and len(values) and \
+            not np.isfinite(np.asarray(values, np.float64)).all():
+        raise FurrowError("holds non-finite values", prim=prim, prop=name)
+    return pv.ComputeFlattened(time)
+
+
 def display_color(pv_api, time):
     """The displayColor primvar's (flattened values (K, 3), interpolation), or None."""
     pv = pv_api.GetPrimvar("displayColor")
     if not (pv and pv.HasAuthoredValue()):
         return None
-    values = pv.ComputeFlattened(time)
+    values = flattened(pv, time)
     if values is None or len(values) == 0:
         return None
     return np.asarray(values, np.float64).reshape(-1, 3), pv.GetInterpolation()
@@ -131,7 +152,7 @@ def translate_mesh(mesh: UsdGeom.Mesh, time, xform_cache, uv_primvar="st",
     pv_api = UsdGeom.PrimvarsAPI(prim)
     pv_n = pv_api.GetPrimvar("normals")
     if pv_n and pv_n.HasAuthoredValue():
-        nvals, ninterp = pv_n.ComputeFlattened(time), pv_n.GetInterpolation()
+        nvals, ninterp = flattened(pv_n, time), pv_n.GetInterpolation()
     else:
         nvals, ninterp = mesh.GetNormalsAttr().Get(time), mesh.GetNormalsInterpolation()
     if nvals is not None and len(nvals):
@@ -144,7 +165,7 @@ def translate_mesh(mesh: UsdGeom.Mesh, time, xform_cache, uv_primvar="st",
     uvs = np.zeros((0,), np.float32)
     pv_uv = pv_api.GetPrimvar(uv_primvar)
     if pv_uv and pv_uv.HasAuthoredValue():
-        uv = _expand(pv_uv.ComputeFlattened(time), pv_uv.GetInterpolation(), tri_fv, tri_face,
+        uv = _expand(flattened(pv_uv, time), pv_uv.GetInterpolation(), tri_fv, tri_face,
                      fvi, f"primvars:{uv_primvar}", path)
         if uv.shape[-1] != 2:
             raise FurrowError("UV primvar must have 2 components", prim=path,

@@ -26,7 +26,7 @@ from .instance_adapter import (Group, Proto, as_matrix, binding_key, compose,
                                instancer_placements)
 from .light_adapter import ADAPTERS as LIGHT_ADAPTERS, light_emits
 from .material_adapter import MaterialTable
-from .mesh_adapter import translate_mesh
+from .mesh_adapter import flattened, translate_mesh
 from .render_settings_adapter import find_render_settings
 from .skel_adapter import pose_skinned_meshes
 from .subdiv_adapter import add_subdiv, translate_subdiv
@@ -222,7 +222,11 @@ class SceneDelegate:
         return Proto(core_id, group.placements)
 
     def _place(self, proto: Proto, mats: np.ndarray):
-        if proto.core_id is not None:
+        # A zero scale hides an instance (pipelines scale instances to 0 to
+        # cull them, and Storm draws nothing there): its singular matrix is
+        # dropped, not refused.
+        mats = mats[np.abs(np.linalg.det(mats[:, :3, :3])) > 1e-300]
+        if proto.core_id is not None and len(mats):
             self._core.add_instances(proto.core_id, mats)
             self._instances += len(mats)
         for child, local in proto.placements:
@@ -367,7 +371,7 @@ class SceneDelegate:
                 self.ignored.add("triangleSubdivisionRule smooth (catmullClark's rule)", prim)
         opacity = UsdGeom.PrimvarsAPI(prim).GetPrimvar("displayOpacity")
         if opacity and opacity.HasAuthoredValue():
-            values = opacity.ComputeFlattened(self.time)
+            values = flattened(opacity, self.time)
             if values is not None and len(values) and min(values) < 1:
                 self.ignored.add("displayOpacity < 1 (rendered opaque)", prim)
 

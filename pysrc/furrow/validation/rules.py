@@ -419,6 +419,30 @@ RULES = (
          "author finite values in the allowed range (see the message)",
          at_stage_times(scene_checks.preview_surface_findings,
                         tuple(scene_checks.PREVIEW_SURFACE_RANGES))),
+    Rule("MeshValues", ("Mesh",), "BadMeshData",
+         "A Mesh's points and normals are finite, faceVertexCounts >= 3 sum to the length "
+         "of faceVertexIndices, which index the points; creases, corners and holes are "
+         "consistent and in range with finite sharpnesses >= 0; subdivisionScheme, "
+         "interpolateBoundary, faceVaryingLinearInterpolation and triangleSubdivisionRule "
+         "are the schema's tokens; every primvar is finite with indices in range; at every "
+         "authored time.",
+         "repair the mesh data as the message says",
+         at_stage_times(scene_checks.mesh_findings, scene_checks.MESH_ATTRS)),
+    Rule("GprimValues", scene_checks.GPRIM_TYPES, "OutOfRange",
+         "A Cube, Sphere, Cylinder, Cone, Capsule or Plane has finite sizes >= 0 (size, "
+         "radius, radiusTop, radiusBottom, height, width, length) and an axis of X, Y or Z, "
+         "at every authored time.",
+         "author finite values in the allowed range (see the message)",
+         at_stage_times(scene_checks.gprim_findings,
+                        scene_checks.GPRIM_SIZES + ("axis",))),
+    Rule("PointInstancerValues", ("PointInstancer",), "BadInstanceData",
+         "A PointInstancer's protoIndices index its prototypes, and positions, "
+         "orientations, scales, velocities, accelerations and angularVelocities are finite "
+         "with one entry per protoIndices entry (positions always, the others or none), at "
+         "every authored time.",
+         "author one finite entry per instance and indices into the prototypes relationship",
+         at_stage_times(scene_checks.point_instancer_findings,
+                        ("protoIndices",) + scene_checks.INSTANCER_ARRAYS)),
     Rule("FiniteTransform", ("Xformable",), "NonFiniteTransform",
          "Every xformOp of a prim holds finite values at every authored time, and so does "
          "their product.",

@@ -10,7 +10,7 @@ RANGE".
 import math
 
 import numpy as np
-from pxr import Usd, UsdGeom, UsdLux
+from pxr import Sdf, Usd, UsdGeom, UsdLux
 
 from ..contract import MAX_GRID_PER_SIDE, MAX_PIXELS_PER_SIDE, range_text
 from ..errors import FurrowError
@@ -294,6 +294,178 @@ def preview_surface_findings(prim: Usd.Prim, times) -> list:
         return []
     return [f for name, (lo, hi) in PREVIEW_SURFACE_RANGES.items()
             for f in _components(prim, name, times, lo, hi)]
+
+
+# --- implicit gprims and point instancers ------------------------------------
+
+# The size attributes of UsdGeom Cube, Sphere, Cylinder(_1), Cone, Capsule(_1)
+# and Plane that gprim_adapter.py tessellates from.
+GPRIM_SIZES = ("size", "radius", "radiusTop", "radiusBottom", "height", "width", "length")
+GPRIM_TYPES = ("Cube", "Sphere", "Cylinder", "Cylinder_1", "Cone", "Capsule", "Capsule_1",
+               "Plane")
+
+
+def gprim_findings(prim: Usd.Prim, times) -> list:
+    """Every size attribute finite and >= 0 (0: an empty surface), axis one
+    of X, Y, Z."""
+    findings = [f for name in GPRIM_SIZES for f in _scalar(prim, name, times, 0, INF)]
+    return findings + _token(prim, "axis", times)
+
+
+# Per-instance arrays of a PointInstancer: each empty or one entry per
+# protoIndices entry (UsdGeomPointInstancer's rule), every component finite.
+INSTANCER_ARRAYS = ("positions", "orientations", "orientationsf", "scales", "velocities",
+                    "accelerations", "angularVelocities")
+
+
+def point_instancer_findings(prim: Usd.Prim, times) -> list:
+    """protoIndices within the prototypes, the per-instance arrays finite
+    and as long as protoIndices (or empty; positions required)."""
+    count = len(UsdGeom.PointInstancer(prim).GetPrototypesRel().GetForwardedTargets())
+    ids_attr = prim.GetAttribute("protoIndices")
+    for time in times:
+        ids = ids_attr.Get(time) if ids_attr else None
+        n = 0 if ids is None else len(ids)
+        if n and not (0 <= min(ids) and max(ids) < count):
+            bad = next(i for i in ids if not 0 <= i < count)
+            return [Finding("protoIndices", f"holds {bad}{_at(time)}; allowed: "
+                                            f"[0, {count}) (the prototypes' indices)")]
+        for name in INSTANCER_ARRAYS:
+            attr = prim.GetAttribute(name)
+            value = attr.Get(time) if attr else None
+            size = 0 if value is None else len(value)
+            if (size or name == "positions") and size != n:
+                return [Finding(name, f"has {size} entries{_at(time)} for {n} protoIndices; "
+                                      "allowed: one per instance" + ("" if name == "positions"
+                                                                      else " or none"))]
+            if size and not np.isfinite(np.asarray(value, np.float64)).all():
+                return [Finding(name, f"holds a non-finite value{_at(time)}; allowed: finite")]
+    return []
+
+
+# --- meshes --------------------------------------------------------------------
+
+MESH_ATTRS = ("points", "faceVertexCounts", "faceVertexIndices", "normals", "creaseIndices",
+              "creaseLengths", "creaseSharpnesses", "cornerIndices", "cornerSharpnesses",
+              "holeIndices", "subdivisionScheme", "interpolateBoundary",
+              "faceVaryingLinearInterpolation", "triangleSubdivisionRule")
+
+
+def _array(prim, name, time):
+    """The attribute's numbers, or None (unauthored, or of a foreign type,
+    which the mesh adapter reports with the type it found)."""
+    attr = prim.GetAttribute(name)
+    value = attr.Get(time) if attr else None
+    if value is None or isinstance(value, str):
+        return None
+    try:
+        return np.asarray(value, np.float64).reshape(-1) if name != "points" else \
+            np.asarray(value, np.float64)
+    except (TypeError, ValueError):
+        return None
+
+
+def _indices_in(name, values, count, what, time) -> list:
+    """A finding when an index array holds a value outside [0, count)."""
+    if values is None or not len(values) or (values.min() >= 0 and values.max() < count):
+        return []
+    bad = values[(values < 0) | (values >= count)][0]
+    return [Finding(name, f"holds {show(bad)}{_at(time)}; allowed: [0, {count}) ({what})")]
+
+
+def mesh_findings(prim: Usd.Prim, times) -> list:
+    """A UsdGeomMesh's topology and data as the renderer reads them: points
+    and normals finite; faceVertexCounts >= 0 (faces of fewer than 3 are
+    skipped) summing to faceVertexIndices' length, whose entries index the
+    points; creases, corners and holes consistent and in range with finite
+    sharpnesses >= 0; the subdivision tokens among the schema's; the primvars
+    the renderer reads (_READ_PRIMVARS) finite with indices in range."""
+    for time in times:
+        points = _array(prim, "points", time)
+        if points is None:
+            continue
+        findings = []
+        if not np.isfinite(points).all():
+            return [Finding("points", f"holds a non-finite coordinate{_at(time)}; allowed: "
+                                      "finite")]
+        counts = _array(prim, "faceVertexCounts", time)
+        fvi = _array(prim, "faceVertexIndices", time)
+        counts = np.zeros(0) if counts is None else counts
+        fvi = np.zeros(0) if fvi is None else fvi
+        if len(counts) and counts.min() < 0:  # faces of 0-2 vertices are skipped, as Storm does
+            return [Finding("faceVertexCounts", f"holds {show(counts.min())}{_at(time)}; "
+                                                "allowed: >= 0 vertices per face")]
+        if counts.sum() != len(fvi):
+            return [Finding("faceVertexCounts", f"sums to {show(counts.sum())}{_at(time)} for "
+                                                f"{len(fvi)} faceVertexIndices; allowed: equal")]
+        findings += _indices_in("faceVertexIndices", fvi, len(points), "the points", time)
+        normals = _array(prim, "normals", time)
+        if normals is not None and not np.isfinite(normals).all():
+            findings.append(Finding("normals", f"holds a non-finite value{_at(time)}; "
+                                               "allowed: finite"))
+        findings += _subdivision_findings(prim, time, len(points), len(counts))
+        findings += _primvar_findings(prim, time)
+        if findings:
+            return findings
+    return [f for name in MESH_ATTRS[10:] for f in _token(prim, name, times)]
+
+
+def _subdivision_findings(prim, time, n_points, n_faces) -> list:
+    crease_idx, lengths = _array(prim, "creaseIndices", time), _array(prim, "creaseLengths", time)
+    sharp = _array(prim, "creaseSharpnesses", time)
+    findings = _indices_in("creaseIndices", crease_idx, n_points, "the points", time)
+    n_idx = 0 if crease_idx is None else len(crease_idx)
+    if (0 if lengths is None else lengths.sum()) != n_idx or (lengths is not None and len(lengths)
+                                                              and lengths.min() < 2):
+        findings.append(Finding("creaseLengths", f"does not split the {n_idx} creaseIndices "
+                                                 f"into creases of >= 2 points{_at(time)}"))
+    n_creases = 0 if lengths is None else len(lengths)
+    n_sharp = 0 if sharp is None else len(sharp)
+    if n_sharp not in (n_creases, n_idx - n_creases):
+        findings.append(Finding("creaseSharpnesses", f"has {n_sharp} values{_at(time)} for "
+                                                     f"{n_creases} creases; allowed: one per "
+                                                     "crease or one per crease edge"))
+    corners, corner_w = _array(prim, "cornerIndices", time), _array(prim, "cornerSharpnesses", time)
+    findings += _indices_in("cornerIndices", corners, n_points, "the points", time)
+    if (0 if corners is None else len(corners)) != (0 if corner_w is None else len(corner_w)):
+        findings.append(Finding("cornerSharpnesses", f"needs one value per corner{_at(time)}"))
+    for name, w in (("creaseSharpnesses", sharp), ("cornerSharpnesses", corner_w)):
+        if w is not None and len(w) and not (np.isfinite(w).all() and w.min() >= 0):
+            findings.append(Finding(name, f"holds {show(w[~(np.isfinite(w) & (w >= 0))][0])}"
+                                          f"{_at(time)}; allowed: finite and >= 0"))
+    return findings + _indices_in("holeIndices", _array(prim, "holeIndices", time), n_faces,
+                                  "the faces", time)
+
+
+# Primvars the renderer reads: normals, displayColor/Opacity and texture
+# coordinates (any texCoord or float2 primvar can be a material's st).
+# Others are the pipeline's own data and are not judged.
+_READ_PRIMVARS = ("primvars:normals", "primvars:displayColor", "primvars:displayOpacity")
+
+
+def _primvar_findings(prim, time) -> list:
+    for pv in UsdGeom.PrimvarsAPI(prim).GetPrimvarsWithAuthoredValues():
+        name = pv.GetAttr().GetName()
+        scalar = pv.GetTypeName().scalarType
+        if name not in _READ_PRIMVARS and scalar.role != "TextureCoordinate" and \
+                scalar != Sdf.ValueTypeNames.Float2:
+            continue
+        value = pv.Get(time)
+        if value is None or isinstance(value, str):
+            continue
+        try:
+            values = np.asarray(value, np.float64)
+        except (TypeError, ValueError):  # tokens, strings, asset paths
+            continue
+        if values.size and not np.isfinite(values).all():
+            return [Finding(name, f"holds a non-finite value{_at(time)}; allowed: finite")]
+        if pv.IsIndexed():
+            idx = np.asarray(pv.GetIndices(time), np.float64)
+            count = len(values) if values.ndim else 1
+            found = _indices_in(name + ":indices", idx, count, "its values", time)
+            if found:
+                return found
+    return []
 
 
 # --- render settings, groove grid --------------------------------------------
