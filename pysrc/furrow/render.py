@@ -30,6 +30,7 @@ from .interrupts import run_interruptible
 from .outputs import IMAGE_EXTENSIONS, OutputSet, write_json
 from .render_products import (ProductSpec, assemble_channels, beauty_vars, camera_metadata,
                               data_window_pixels, motion_blur_allowed, read_products)
+from .stage_index import StageIndex
 from .stage_io import open_stage
 
 
@@ -99,11 +100,11 @@ def _check_request(req: RenderRequest) -> None:
         raise FurrowError("-o replaces the RenderProducts: give one or the other")
 
 
-def _refuse_invalid(stage, label):
+def _refuse_invalid(stage, label, index):
     """Groove data that `furrow validate` rejects is refused here too, with
     the same rule and fix, before any work is done."""
     from .validation import validate_stage
-    errors = [i for i in validate_stage(stage, label) if i.severity == "error"]
+    errors = [i for i in validate_stage(stage, label, index) if i.severity == "error"]
     if errors:
         first = errors[0]
         more = f" (and {len(errors) - 1} more; run furrow validate)" if len(errors) > 1 else ""
@@ -224,8 +225,10 @@ def render(req: RenderRequest) -> RenderOutcome:
         stage = open_stage(req.stage)
         tc = Usd.TimeCode(req.frame) if req.frame is not None else Usd.TimeCode.EarliestTime()
         try:
-            _refuse_invalid(stage, req.stage)
-            delegate = SceneDelegate(stage, tc, method=req.method, settings_path=req.settings)
+            index = StageIndex(stage)  # one traversal for validation and the delegate
+            _refuse_invalid(stage, req.stage, index)
+            delegate = SceneDelegate(stage, tc, method=req.method, settings_path=req.settings,
+                                     index=index)
             if req.chordal_tolerance is not None:  # the command line over the render settings
                 delegate.settings.grooves.chordal_tolerance = req.chordal_tolerance
             products = _products(req, stage, delegate.settings)
@@ -272,7 +275,7 @@ def _render_products(req, stage, delegate, scene, products, outputs, stats_path,
             for t in times:
                 if t not in shutter_scenes:
                     d = SceneDelegate(stage, Usd.TimeCode(t), method=req.method,
-                                      settings_path=req.settings)
+                                      settings_path=req.settings, index=delegate.index)
                     d.settings.grooves = delegate.settings.grooves
                     shutter_scenes[t] = d, d.translate(spec.camera, spec.resolution,
                                                        req.effects)

@@ -10,6 +10,7 @@ from typing import Optional
 from pxr import UsdRender
 
 from ..errors import FurrowError
+from ..stage_index import StageIndex
 
 EFFECTS = ("masking", "shadowing", "peaks", "intersections", "ends", "oversampling",
            "indirect", "transmission")
@@ -59,10 +60,11 @@ def _groove_settings(prim) -> GrooveSettingsData:
     return data
 
 
-def select_render_settings(stage, path=None):
+def select_render_settings(stage, path=None, index=None):
     """The RenderSettings prim of a render (husk -s, usdrecord
     --renderSettingsPrimPath): `path` when given, else the stage's
-    renderSettingsPrimPath metadata, else the only RenderSettings prim.
+    renderSettingsPrimPath metadata, else the only RenderSettings prim
+    (found through `index`, a StageIndex, made when not given).
     None when the stage has none; several without a choice is an error."""
     if path:
         prim = stage.GetPrimAtPath(path) if path.startswith("/") else None
@@ -72,7 +74,7 @@ def select_render_settings(stage, path=None):
     settings = UsdRender.Settings.GetStageRenderSettings(stage)
     if settings:
         return settings
-    found = [p for p in stage.Traverse() if p.IsA(UsdRender.Settings)]
+    found = (index or StageIndex(stage)).render_settings
     if len(found) > 1:
         raise FurrowError(f"{len(found)} RenderSettings prims and no renderSettingsPrimPath "
                           f"metadata: choose one with --settings "
@@ -80,9 +82,9 @@ def select_render_settings(stage, path=None):
     return UsdRender.Settings(found[0]) if found else None
 
 
-def find_render_settings(stage, path=None) -> RenderSettingsData:
+def find_render_settings(stage, path=None, index=None) -> RenderSettingsData:
     """The camera, resolution and groove settings of select_render_settings."""
-    settings = select_render_settings(stage, path)
+    settings = select_render_settings(stage, path, index)
     if not settings:
         return RenderSettingsData()
     targets = settings.GetCameraRel().GetForwardedTargets()

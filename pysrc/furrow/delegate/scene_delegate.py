@@ -17,6 +17,7 @@ from .. import _core
 from ..contract import MAX_PIXELS_PER_SIDE
 from ..errors import FurrowError
 from ..resources import BYTES_PER_FACE_VERTEX, BYTES_PER_PIXEL, MemoryBudget
+from ..stage_index import StageIndex
 from ..usd_arrays import array_length
 from .camera_adapter import CameraData, framing_camera, translate_camera, translate_gf_camera
 from .gprim_adapter import BUILDERS as GPRIM_BUILDERS, translate_gprim
@@ -65,14 +66,17 @@ class SceneDelegate:
     (furrow.geometry), the reference for the grooves method."""
 
     def __init__(self, stage: Usd.Stage, time=Usd.TimeCode.EarliestTime(), method="grooves",
-                 settings_path=None):
+                 settings_path=None, index: StageIndex = None):
         self.stage = stage
+        # The one traversal of the stage (stage_index.py), shared with the
+        # caller's validation when it passes its own.
+        self.index = index or StageIndex(stage)
         self.time = time
         self.method = method
         self.chordal_tolerance = 1e-3
         self.geometry_info = []  # method "geometry": furrow.geometry info per grooved mesh
         self.xform_cache = UsdGeom.XformCache(time)
-        self.settings = find_render_settings(stage, settings_path)
+        self.settings = find_render_settings(stage, settings_path, self.index)
         self.ignored = Ignored()
         self._warned_framing = False  # one warning per render, not per product
         # Estimated bytes of the big allocations, refused above the limit
@@ -92,7 +96,7 @@ class SceneDelegate:
                 kind = prim.GetTypeName() or "untyped prim"
                 raise FurrowError(f"is a {kind}, not a UsdGeomCamera ({source})", prim=path)
             return prim
-        return next((p for p in self.stage.Traverse() if p.IsA(UsdGeom.Camera)), None)
+        return next(iter(self.index.scene_prims_of(UsdGeom.Camera)), None)
 
     def _resolution(self, resolution):
         res = tuple(resolution or self.settings.resolution or DEFAULT_RESOLUTION)
@@ -138,7 +142,11 @@ class SceneDelegate:
             as_matrix(self.xform_cache.GetLocalToWorldTransform(root)))
         def rel(p):
             return as_matrix(self.xform_cache.GetLocalToWorldTransform(p)) @ root_inv
-        it = iter(Usd.PrimRange(root, Usd.TraverseInstanceProxies(Usd.PrimDefaultPredicate)))
+        # The world is the stage's default traversal, of which the index
+        # keeps the prims this walk acts on; an instance's subtree is walked
+        # through its instance proxies.
+        it = self.index.walk_scene() if world else iter(
+            Usd.PrimRange(root, Usd.TraverseInstanceProxies(Usd.PrimDefaultPredicate)))
         for prim in it:
             if self._pruned(prim):
                 it.PruneChildren()
@@ -254,7 +262,8 @@ class SceneDelegate:
                               jitter=self.method == "geometry", ignored=self.ignored)
         for error in self.stage.GetCompositionErrors():  # missing layers, references, payloads
             self.ignored.warn(" ".join(str(error).split()))
-        pose_skinned_meshes(self.stage, self.time)
+        if pose_skinned_meshes(self.stage, self.time, self.index):
+            self.index = StageIndex(self.stage)  # baking edited the stage (its session layer)
         self._materials = MaterialTable(core, self.ignored)
         self._mesh_paths, self._lights = out.mesh_paths, []
         self._protos, self._templates, self._groups, self._binds = {}, {}, {}, {}

@@ -5,10 +5,13 @@ stage's session layer (in memory: the files are never touched), so that the
 mesh adapters read posed points like any other."""
 from pxr import Gf, Usd, UsdSkel
 
+from ..stage_index import StageIndex
 
-def pose_skinned_meshes(stage: Usd.Stage, time: Usd.TimeCode) -> int:
-    """Bake the SkelRoots at `time`; returns how many were posed."""
-    roots = [UsdSkel.Root(p) for p in stage.Traverse() if p.IsA(UsdSkel.Root)]
+
+def pose_skinned_meshes(stage: Usd.Stage, time: Usd.TimeCode, index: StageIndex) -> int:
+    """Bake the SkelRoots at `time` (found through the stage's index);
+    returns how many were posed."""
+    roots = [UsdSkel.Root(p) for p in index.scene_prims_of(UsdSkel.Root)]
     if not roots:
         return 0
     # The earliest time is a query, not a time to bake at: the stage's start.

@@ -7,6 +7,7 @@ warnings: the exit status stays about groove data.
 """
 from pxr import Usd, UsdShade
 
+from ..stage_index import StageIndex
 from .report import Issue
 
 UNRESOLVED = "furrow:UnresolvedAsset"
@@ -15,16 +16,16 @@ MATERIAL = "furrow:UnsupportedMaterial"
 MATERIAL_FIX = "add a UsdPreviewSurface network on the material's universal surface output"
 
 
-def composition_warnings(stage: Usd.Stage, root: str) -> list[Issue]:
+def composition_warnings(stage: Usd.Stage, root: str, index: StageIndex) -> list[Issue]:
+    """The warnings, materials found through the stage's index (outside
+    instances: a material inside one is its prototype's, reported there)."""
     issues = []
     for error in stage.GetCompositionErrors():
         site = error.rootSite
         prim = str(site.path) if site and str(site.path) not in ("", "/") else None
         issues.append(Issue(root, prim, None, UNRESOLVED, "warning",
                             " ".join(str(error).split()), UNRESOLVED_FIX))
-    for prim in stage.Traverse(Usd.TraverseInstanceProxies(Usd.PrimDefaultPredicate)):
-        if not prim.IsA(UsdShade.Material) or prim.IsInstanceProxy():
-            continue
+    for prim in index.materials:
         material = UsdShade.Material(prim)
         shader = material.ComputeSurfaceSource()[0]
         sid = shader.GetIdAttr().Get() if shader else None

@@ -2,6 +2,7 @@
 from pxr import Usd, UsdValidation
 
 from ..errors import FurrowError
+from ..stage_index import StageIndex
 from ..stage_io import open_stage
 from .composition import composition_warnings
 from .registry import register_validators
@@ -26,16 +27,17 @@ def validate_file(path: str) -> list[Issue]:
     return validate_stage(stage, path)
 
 
-def validate_stage(stage: Usd.Stage, label: str = "") -> list[Issue]:
+def validate_stage(stage: Usd.Stage, label: str = "", index: StageIndex = None) -> list[Issue]:
     """Run every furrow validator on the stage through a ValidationContext.
 
     `label` names the root layer in issues (default: its identifier).
-    Composition and material warnings (composition.py) come with them.
+    Composition and material warnings (composition.py) come with them;
+    `index` is the stage's StageIndex when the caller has one.
     """
     context = UsdValidation.ValidationContext(register_validators())
     root = label or stage.GetRootLayer().identifier
     issues = [_issue(error, stage, root) for error in context.Validate(stage)]
-    issues += composition_warnings(stage, root)
+    issues += composition_warnings(stage, root, index or StageIndex(stage))
     return sorted(issues, key=Issue.sort_key)
 
 
