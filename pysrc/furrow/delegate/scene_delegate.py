@@ -141,7 +141,8 @@ class SceneDelegate:
         root_inv = np.eye(4) if world else np.linalg.inv(
             as_matrix(self.xform_cache.GetLocalToWorldTransform(root)))
         def rel(p):
-            return as_matrix(self.xform_cache.GetLocalToWorldTransform(p)) @ root_inv
+            m = as_matrix(self.xform_cache.GetLocalToWorldTransform(p))
+            return m if world else m @ root_inv
         # The world is the stage's default traversal, of which the index
         # keeps the prims this walk acts on; an instance's subtree is walked
         # through its instance proxies.
@@ -151,7 +152,7 @@ class SceneDelegate:
             if self._pruned(prim):
                 it.PruneChildren()
                 continue
-            if prim != root and prim.IsInstance():
+            if prim.IsInstance() and (world or prim != root):
                 group.placements.append((self._native_proto(prim), rel(prim)[None]))
                 it.PruneChildren()
                 continue
@@ -198,13 +199,18 @@ class SceneDelegate:
         """Whether the prim or an ancestor has material bindings (direct or
         collection-based): only then can instance proxies of one prototype
         resolve to different materials. Cached per ancestor."""
-        path = prim.GetPath()
+        return self._bound_at(prim.GetPath(), prim)
+
+    def _bound_at(self, path, prim=None) -> bool:
+        """_bound_above by path: ancestors are looked up by path, and only
+        fetched from the stage when not cached yet."""
         if path in self._binds:
             return self._binds[path]
+        prim = prim or self.stage.GetPrimAtPath(path)
         bound = prim.HasAPI(UsdShade.MaterialBindingAPI) or any(
             p.GetName().startswith("material:binding") for p in prim.GetRelationships())
-        parent = prim.GetParent()
-        result = bound or (bool(parent) and not parent.IsPseudoRoot() and self._bound_above(parent))
+        parent = path.GetParentPath()
+        result = bound or (parent != Sdf.Path.absoluteRootPath and self._bound_at(parent))
         self._binds[path] = result
         return result
 

@@ -12,6 +12,7 @@ explicitly (RegisterPrimValidator). The ValidationRegistry reads plugInfo
 metadata only when it is first created, which is why the parent package
 registers the schema plugin on import, before this module runs.
 """
+import contextlib
 from typing import Optional
 
 from pxr import Usd, UsdValidation
@@ -65,12 +66,41 @@ def prim_task(rule: Rule):
     def task(prim: Usd.Prim, time_range) -> list:
         if not rule.applies_to(prim):  # e.g. Validator.Validate on another prim
             return []
-        try:
-            findings = rule.check(prim)
-        except Exception as exc:  # e.g. an attribute authored with a foreign type
-            findings = [Finding(None, "cannot be checked: " + _one_line(exc))]
-        return [validation_error(rule, prim, finding) for finding in findings]
+        return [validation_error(rule, prim, finding) for finding in _findings(rule, prim)]
     return task
+
+
+# While validate_stage runs (per_prototype_findings): (rule id, prototype
+# prim path) -> findings. A stage traversal gives every instance proxy of a
+# prototype prim; their opinions are the prototype prim's, so a rule that
+# reads only the prim's own values (Rule.per_prototype) finds the same on
+# each: checked once, reported on every proxy.
+_prototype_findings = None
+
+
+@contextlib.contextmanager
+def per_prototype_findings():
+    global _prototype_findings
+    _prototype_findings = {}
+    try:
+        yield
+    finally:
+        _prototype_findings = None
+
+
+def _findings(rule: Rule, prim: Usd.Prim) -> list:
+    cache, key = _prototype_findings, None
+    if cache is not None and rule.per_prototype and prim.IsInstanceProxy():
+        key = (rule.id, prim.GetPrimInPrototype().GetPath())
+        if key in cache:
+            return cache[key]
+    try:
+        findings = rule.check(prim)
+    except Exception as exc:  # e.g. an attribute authored with a foreign type
+        findings = [Finding(None, "cannot be checked: " + _one_line(exc))]
+    if key is not None:
+        cache[key] = findings
+    return findings
 
 
 def validation_error(rule: Rule, prim: Usd.Prim,

@@ -6,6 +6,7 @@ leave NaN/inf to furrow:FiniteValues, so that each defect is reported by
 exactly one rule. registry.py turns every rule into a UsdValidation
 validator named rule.id ("furrow:" + rule.name).
 """
+import functools
 import math
 from dataclasses import dataclass
 from typing import Callable
@@ -23,9 +24,16 @@ from . import scene_checks
 PREFIX = "furrow:"
 
 
+@functools.cache
 def _type(schema: str) -> Tf.Type:
-    """The TfType of a schema identifier such as "GrooveProfile"."""
+    """The TfType of a schema identifier such as "GrooveProfile" (looked
+    up once: applies_to runs for every prim a rule checks)."""
     return Usd.SchemaRegistry.GetTypeFromName(schema)
+
+
+@functools.cache
+def _is_api(schema: str) -> bool:
+    return Usd.SchemaRegistry().IsAppliedAPISchema(_type(schema))
 
 
 @dataclass(frozen=True)
@@ -35,6 +43,7 @@ class Rule:
     schemas: identifiers of the schemas (typed or applied API) whose prims
         the rule checks. error: the UsdValidation error name of its findings.
     doc: what the rule requires. fix: one-line repair, shown per finding.
+    per_prototype: see registry._findings.
     """
 
     name: str
@@ -43,6 +52,9 @@ class Rule:
     doc: str
     fix: str
     check: Callable[[Usd.Prim], list[Finding]]
+    # The findings depend on the prim's own values only (not its path, its
+    # targets or its ancestors): equal on every instance proxy of a prim.
+    per_prototype: bool = False
 
     @property
     def id(self) -> str:
@@ -55,10 +67,8 @@ class Rule:
 
     def applies_to(self, prim: Usd.Prim) -> bool:
         """True when prim is of (or has applied) one of the rule's schemas."""
-        registry = Usd.SchemaRegistry()
-        return any(
-            prim.HasAPI(t) if registry.IsAppliedAPISchema(t) else prim.IsA(t)
-            for t in map(_type, self.schemas))
+        return any(prim.HasAPI(_type(s)) if _is_api(s) else prim.IsA(_type(s))
+                   for s in self.schemas)
 
 
 # --- GrooveProfile ---------------------------------------------------------
@@ -417,7 +427,7 @@ RULES = (
          "Every xformOp of a prim holds finite values at every authored time, and so does "
          "their product.",
          "replace NaN and infinite xformOp values with finite numbers",
-         at_stage_times(scene_checks.local_transform_findings)),
+         at_stage_times(scene_checks.local_transform_findings), per_prototype=True),
     Rule("RenderSettingsResolution", ("RenderSettings",), "OutOfRange",
          "A RenderSettings resolution has both sides in [1, 65536] pixels.",
          "set resolution to (width, height) with 1 <= each <= 65536",

@@ -5,7 +5,7 @@ from ..errors import FurrowError
 from ..stage_index import StageIndex
 from ..stage_io import open_stage
 from .composition import composition_warnings
-from .registry import register_validators
+from .registry import per_prototype_findings, register_validators
 from .report import Issue
 from .rules import RULES_BY_ID
 
@@ -36,7 +36,9 @@ def validate_stage(stage: Usd.Stage, label: str = "", index: StageIndex = None) 
     """
     context = UsdValidation.ValidationContext(register_validators())
     root = label or stage.GetRootLayer().identifier
-    issues = [_issue(error, stage, root) for error in context.Validate(stage)]
+    with per_prototype_findings():
+        errors = context.Validate(stage)
+    issues = [_issue(error, stage, root) for error in errors]
     issues += composition_warnings(stage, root, index or StageIndex(stage))
     return sorted(issues, key=Issue.sort_key)
 

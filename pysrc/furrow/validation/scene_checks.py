@@ -39,11 +39,12 @@ def stage_times(prim: Usd.Prim, attr_names) -> list:
     """Default time plus every time sample of the named attributes and of
     the prim's own xformOps: where the prim's values can change."""
     times = set()
-    attrs = [prim.GetAttribute(n) for n in attr_names]
-    attrs += UsdGeom.Xformable(prim).GetOrderedXformOps() if prim.IsA(UsdGeom.Xformable) else []
-    for attr in attrs:
+    for name in attr_names:
+        attr = prim.GetAttribute(name)
         if attr:
             times.update(attr.GetTimeSamples())
+    if prim.IsA(UsdGeom.Xformable):  # the union over its ordered xformOps, in one call
+        times.update(UsdGeom.Xformable(prim).GetTimeSamples())
     return [Usd.TimeCode.Default()] + [Usd.TimeCode(t) for t in sorted(times)]
 
 
