@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "bindings/bindings.h"
+#include "geometry/base_mesh.h"
 #include "geometry/build_geometry.h"
 #include "geometry/pieces.h"
 
@@ -136,9 +137,34 @@ py::tuple bezierPolylinePy(const DoubleArray& control, const DoubleArray& scales
   return py::make_tuple(toArray(std::move(flat), {n, 2}), toArray(std::move(sc), {n}));
 }
 
+// Every triangle's UV-to-world scale s = sqrt(|dP/du x dP/dv|) as the
+// geometry method lifts grooves (BaseMesh), 0 where the triangle has no UV
+// or world area: furrow author --units world converts lengths with it.
+py::array_t<double> uvToWorldScalesPy(const FloatArray& points, const UIntArray& indices,
+                                      const FloatArray& uvs) {
+  geometry::MeshInput mesh;
+  mesh.points = toVec3(points, "points");
+  mesh.indices = toVector<uint32_t>(indices, 3, "indices");
+  mesh.uvs = floatVec2(uvs, "uvs");
+  std::vector<double> scales;
+  try {
+    const geometry::BaseMesh base(mesh);
+    scales.resize(base.size());
+    for (size_t t = 0; t < base.size(); ++t) scales[t] = base.valid(t) ? base.scale(t) : 0.0;
+  } catch (const std::invalid_argument& e) {
+    throw py::value_error(e.what());
+  }
+  const py::ssize_t n = py::ssize_t(scales.size());
+  return toArray(std::move(scales), {n});
+}
+
 }  // namespace
 
 void bindGeometry(py::module_& m) {
+  m.def("uv_to_world_scales", &uvToWorldScalesPy, py::arg("points"), py::arg("indices"),
+        py::arg("uvs"),
+        "(T,) UV-to-world scale sqrt(|dP/du x dP/dv|) of each triangle of points (N, 3), "
+        "indices (T, 3), corner uvs (T, 3, 2); 0 where a triangle has no UV or world area.");
   m.def("build_groove_geometry", &buildGeometryPy, py::arg("points"), py::arg("indices"),
         py::arg("normals"), py::arg("uvs"), py::arg("profile_points"), py::arg("profile_counts"),
         py::arg("facet_materials"), py::arg("path_points"), py::arg("path_counts"),

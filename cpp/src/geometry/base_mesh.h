@@ -36,6 +36,8 @@ class BaseMesh {
   Vec2d uv(size_t t, int c) const { return mesh_.uvs[3 * t + size_t(c)]; }
   Vec3d world(size_t t, int c) const { return mesh_.points[index(t, c)]; }
   Vec3d normal(size_t t, int c) const { return mesh_.normals[3 * t + size_t(c)]; }
+  // The UV-to-world scale s_t of triangle t (meaningful where valid(t)).
+  double scale(size_t t) const { return frames_[t].scale; }
   // Triangles of one group share one affine UV -> world map (a planar mesh
   // with affine UVs): their cells may merge across the triangles' edges.
   int64_t group(size_t t) const { return group_[t]; }
