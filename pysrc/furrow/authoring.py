@@ -40,6 +40,7 @@ _LAYER_ONLY_METADATA = {
     "documentation", "customLayerData", "owner", "sessionOwner", "hasOwnedSubLayers",
 }
 _INT32_MAX = 2**31 - 1
+_TEXCOORD = Sdf.ValueTypeNames.TexCoord2fArray.type  # float2[] values (texCoord2f[], float2[])
 
 __all__ = [
     "CURVE_TYPES", "UV_WRAPS", "WRAPS", "apply_groove_surface", "author_over",
@@ -177,11 +178,9 @@ def apply_groove_surface(
     if not isinstance(mesh_prim, Usd.Prim) or not mesh_prim.IsValid():
         raise ValueError(f"{mesh_prim!r}: not a valid prim")
     owner = mesh_prim.GetPath()
-    if not mesh_prim.IsA(UsdGeom.Mesh):
-        kind = mesh_prim.GetTypeName() or "typeless prim"
-        raise _error(owner, f"is a {kind}, not a Mesh; GrooveSurfaceAPI applies to UsdGeomMesh only")
+    require_mesh(mesh_prim)
     targets = _targets(mesh_prim.GetStage(), groove_sets, "GrooveSet", "GrooveSet", owner, "groove:sets")
-    _check_uv_primvar(mesh_prim, uv_primvar)
+    check_uv_primvar(mesh_prim, uv_primvar)
     grid = _grid_resolution(grid_resolution, owner)
     _check_token(uv_wrap, UV_WRAPS, "groove:uvWrap", owner)
 
@@ -521,14 +520,34 @@ def _scales(scales, counts: np.ndarray, owner: Sdf.Path) -> np.ndarray:
     return values
 
 
-def _check_uv_primvar(mesh_prim: Usd.Prim, name: str) -> None:
+def texcoord_primvars(mesh_prim: Usd.Prim) -> list:
+    """Names of the mesh's primvars that can be its UV space (float2[]
+    values: texCoord2f[] or float2[]), in property order."""
+    return [pv.GetPrimvarName() for pv in UsdGeom.PrimvarsAPI(mesh_prim).GetPrimvars()
+            if pv.GetTypeName().type == _TEXCOORD]
+
+
+def require_mesh(prim: Usd.Prim) -> None:
+    """ValueError unless the prim is a UsdGeomMesh (what grooves apply to)."""
+    if not prim.IsA(UsdGeom.Mesh):
+        kind = prim.GetTypeName() or "typeless prim"
+        raise _error(prim.GetPath(), f"is a {kind}, not a Mesh; GrooveSurfaceAPI applies to "
+                                     "UsdGeomMesh only")
+
+
+def check_uv_primvar(mesh_prim: Usd.Prim, name: str) -> None:
     owner = mesh_prim.GetPath()
     if not isinstance(name, str) or not Sdf.Path.IsValidNamespacedIdentifier(name):
         raise _error(owner, f"groove:uvPrimvar {name!r} is not a valid primvar name")
     primvar = UsdGeom.PrimvarsAPI(mesh_prim).GetPrimvar(name)
     if not primvar.IsDefined():
-        raise _error(owner, f"has no primvar primvars:{name} for groove:uvPrimvar")
-    if primvar.GetTypeName().type != Sdf.ValueTypeNames.TexCoord2fArray.type:
+        names = texcoord_primvars(mesh_prim)
+        have = (f"its texture-coordinate primvars are {', '.join(names)}: choose one "
+                f"(furrow author --uv-primvar NAME)") if names else (
+            "it has no texture-coordinate primvar (texCoord2f[] or float2[]): author one, "
+            "e.g. primvars:st")
+        raise _error(owner, f"has no primvar primvars:{name} for groove:uvPrimvar; {have}")
+    if primvar.GetTypeName().type != _TEXCOORD:
         raise _error(owner, f"primvars:{name} is {primvar.GetTypeName()}, not texCoord2f[]")
 
 

@@ -18,10 +18,12 @@ import functools
 import sys
 from typing import Callable, NoReturn, Optional, Sequence
 
-from pxr import Usd, UsdGeom
+from pxr import Sdf, Usd, UsdGeom
 
 from . import patterns
-from .authoring import _prim_path, apply_groove_surface, author_over, save_layer
+from .author_target import UvScale, check_scope, resolve_target, uv_to_world_scale
+from .authoring import (_prim_path, apply_groove_surface, author_over, check_uv_primvar,
+                        require_mesh, save_layer)
 from .contract import MAX_GRID_PER_SIDE, MAX_SEED, integer, real
 from .delegate.limits import Limits
 from .errors import EXIT_INVALID, EXIT_UNREADABLE, FurrowError
@@ -37,7 +39,19 @@ COUNT = integer(1, MAX_COUNT)
 _DESCRIPTION = (
     "Engrave a groove pattern on a mesh. The grooves (a GrooveSet, its GrooveProfile and "
     "GrooveSurfaceAPI on the mesh) go into a new layer, -o, that sublayers STAGE; STAGE is "
-    "never modified. Lengths are in UV units of the mesh's texture coordinates. Exit status: "
+    "never modified. Lengths (--width, --depth, --spacing, --length, --r-min, --r-max) are in "
+    "UV units of the mesh's texture coordinates (--uv-primvar, default st; a mesh without it is "
+    "refused with the names of its texture-coordinate primvars), or with --units world in "
+    "scene units: each given length is divided by the mesh's UV-to-world scale s = sqrt(world "
+    "area / UV area), measured on the mesh in the world (the UV-area-weighted mean of the local "
+    "scale sqrt(|dP/du x dP/dv|) of docs/conventions.md); lengths not given keep their UV "
+    "defaults, and positions (--bounds, --center) are always UV. When the local scale varies "
+    "over the mesh by more than 1%, a warning gives its range: the grooves' world sizes vary "
+    "by the same factors. A mesh inside an instance (an instance proxy, read-only) is engraved "
+    "on its prototype's source, the prim of this stage that the instance references, inherits "
+    "or specializes, so every instance of it gets the grooves, which are then defined inside "
+    "that source (--root must lie under it); when there is no such single source, it is "
+    "refused naming the instance to make non-instanceable. Exit status: "
     "0 success, 1 bad arguments or data, 2 a file that cannot be read or written, 130/143 "
     "interrupted. Patterns larger than furrow render accepts (FURROW_MAX_PATHS_PER_SET, "
     "FURROW_MAX_PATH_VERTICES, FURROW_MAX_MEMORY) are refused before they are built.")
@@ -96,7 +110,7 @@ def _run(args: argparse.Namespace, build: Callable[[argparse.Namespace], pattern
     except ValueError as exc:
         return _fail(str(exc), EXIT_INVALID)
     try:
-        groove_set, count, mesh = _author(stage, args, build)
+        groove_set, count, target = _author(stage, args, build)
     except ValueError as exc:
         return _fail(f"{args.stage}: {exc}", EXIT_INVALID)
     except Exception as exc:  # noqa: BLE001 - the CLI never shows a traceback
@@ -106,8 +120,11 @@ def _run(args: argparse.Namespace, build: Callable[[argparse.Namespace], pattern
         save_layer(stage.GetRootLayer())
     except OSError as exc:  # exc.filename may be save_layer's hidden temporary
         return _fail(f"{args.output}: {exc.strerror}", EXIT_UNREADABLE)
-    print(f"{PROG}: wrote {args.output}: {count} grooves in {groove_set.GetPath()} on {mesh.GetPath()}",
-          file=sys.stderr)
+    source = "" if target.instance is None else (
+        f" (the source of instance {target.instance.GetPath()}'s prototype: every instance of it "
+        "is engraved)")
+    print(f"{PROG}: wrote {args.output}: {count} grooves in {groove_set.GetPath()} on "
+          f"{target.mesh.GetPath()}{source}", file=sys.stderr)
     return 0
 
 
@@ -128,17 +145,32 @@ def _check_size(args: argparse.Namespace, paths: int, vertices: int) -> None:
                                  "vertices)")
 
 
-def _default_root(stage: Usd.Stage) -> str:
-    """<defaultPrim>/Grooves, so that referencing the layer through its
-    defaultPrim keeps the grooves; /Grooves when there is no defaultPrim."""
+def _default_root(stage: Usd.Stage, scope) -> Sdf.Path:
+    """<scope>/Grooves for an instance's source (the grooves must be inside
+    it); else <defaultPrim>/Grooves, so that referencing the layer through
+    its defaultPrim keeps the grooves; /Grooves when there is no defaultPrim."""
     default = stage.GetDefaultPrim()
-    return str(default.GetPath().AppendChild("Grooves")) if default else "/Grooves"
+    parent = scope or (default.GetPath() if default else Sdf.Path.absoluteRootPath)
+    return parent.AppendChild("Grooves")
 
 
 def _author(stage: Usd.Stage, args: argparse.Namespace, build):
-    """Author the pattern into the stage's edit target; ValueError on bad data."""
-    mesh = _find_mesh(stage, args.mesh)
-    set_path = _prim_path(args.root or _default_root(stage)).AppendChild(args.name or args.pattern)
+    """Author the pattern into the stage's edit target; ValueError on bad
+    data. Returns the GrooveSet, its path count and the author_target.Target."""
+    named = _find_mesh(stage, args.mesh)
+    require_mesh(named)
+    target = resolve_target(named)
+    mesh = target.mesh
+    uv_primvar = _setting(mesh, "groove:uvPrimvar", args.uv_primvar, "st")
+    check_uv_primvar(named, uv_primvar)
+    scale = uv_to_world_scale(named, uv_primvar) if args.units == "world" else None
+    if scale is not None and not scale.uniform:
+        _warn_scale(named, scale)
+    _lengths_in_uv(args, scale)
+    root = _prim_path(args.root) if args.root else _default_root(stage, target.scope)
+    check_scope(target, "--root", root)
+    check_scope(target, "--material", _prim_path(args.material) if args.material else None)
+    set_path = root.AppendChild(args.name or args.pattern)
     try:
         pattern, profile = build(args), PROFILES[args.profile](args)
     except ValueError as exc:
@@ -149,11 +181,32 @@ def _author(stage: Usd.Stage, args: argparse.Namespace, build):
         stage, set_path, pattern, profile, materials=materials,
         facet_material_indices=[0] * facets if materials else None)
     apply_groove_surface(
-        mesh, [groove_set], append=True,
-        uv_primvar=_setting(mesh, "groove:uvPrimvar", args.uv_primvar, "st"),
+        mesh, [groove_set], append=True, uv_primvar=uv_primvar,
         grid_resolution=_setting(mesh, "groove:gridResolution", args.grid, (0, 0)),
         uv_wrap=_setting(mesh, "groove:uvWrap", args.uv_wrap, "none"))
-    return groove_set, len(pattern.paths), mesh
+    return groove_set, len(pattern.paths), target
+
+
+def _lengths_in_uv(args: argparse.Namespace, scale: Optional[UvScale]) -> None:
+    """Every length option of the pattern in UV units: a given one divided
+    by the UV-to-world scale when in scene units, one not given its UV
+    default (args.uv_defaults, from _add_length)."""
+    for name, default in args.uv_defaults.items():
+        value = getattr(args, name)
+        if value is None:
+            value = default
+        elif scale is not None:
+            value = tuple(v / scale.value for v in value) if isinstance(value, (list, tuple)) \
+                else value / scale.value
+        setattr(args, name, value)
+
+
+def _warn_scale(mesh: Usd.Prim, scale: UvScale) -> None:
+    print(f"{PROG}: warning: {mesh.GetPath()}: the UV-to-world scale varies over the mesh from "
+          f"{scale.lo:.4g} to {scale.hi:.4g} scene units per UV unit; lengths were converted with "
+          f"its UV-area-weighted value {scale.value:.4g}, so the grooves' world sizes range from "
+          f"{scale.lo / scale.value:.3g} to {scale.hi / scale.value:.3g} times the ones given",
+          file=sys.stderr)
 
 
 def _find_mesh(stage: Usd.Stage, path: Optional[str]) -> Usd.Prim:
@@ -210,11 +263,15 @@ def _common_parser() -> argparse.ArgumentParser:
                         help="cross-section shape: v (V groove), u (rounded, 8 facets), square "
                              "(vertical walls), ridge (protruding), asym (V with its deepest "
                              "point at 1/4 of the width) (default: v)")
-    common.add_argument("--width", type=float, default=0.01, metavar="UV",
-                        help="cross-section width, UV units (default: 0.01)")
-    common.add_argument("--depth", type=float, default=0.005, metavar="UV",
-                        help="cross-section depth into the surface, UV units; for ridge, its "
-                             "height above the surface (default: 0.005)")
+    common.add_argument("--units", choices=("uv", "world"), default="uv",
+                        help="unit of the length options: uv (the mesh's texture coordinates) "
+                             "or world (scene units, converted with the mesh's UV-to-world "
+                             "scale; see above) (default: uv)")
+    _add_length(common, "--width", 0.01, "cross-section width, UV units or scene units "
+                                          "(--units) (default: 0.01 UV units)")
+    _add_length(common, "--depth", 0.005, "cross-section depth into the surface, UV units or "
+                                           "scene units (--units); for ridge, its height above "
+                                           "the surface (default: 0.005 UV units)")
     common.add_argument("--material", metavar="PRIM_PATH",
                         help="UsdShade Material for every facet of the cross-section "
                              "(default: the mesh's own bound material)")
@@ -225,7 +282,8 @@ def _common_parser() -> argparse.ArgumentParser:
                         help="GrooveSet prim name; the profile is NAMEProfile "
                              "(default: the pattern name, e.g. parallel)")
     common.add_argument("--uv-primvar", metavar="NAME",
-                        help="texCoord2f primvar of the mesh that defines UV space "
+                        help="texCoord2f (or float2) primvar of the mesh that defines UV space; "
+                             "when it is missing, the error names the mesh's ones "
                              "(default: the mesh's current groove:uvPrimvar, else st)")
     common.add_argument("--uv-wrap", choices=("none", "repeat"),
                         help="none: grooves exist where their paths are; repeat: the pattern "
@@ -238,6 +296,16 @@ def _common_parser() -> argparse.ArgumentParser:
     return common
 
 
+def _add_length(parser: argparse.ArgumentParser, flag: str, default, help: str,
+                **kwargs) -> None:
+    """A length option, in --units: parsed as given (None when absent) and
+    converted to UV by _lengths_in_uv, which fills in its UV `default`."""
+    kwargs.setdefault("metavar", "LENGTH")
+    action = parser.add_argument(flag, type=float, help=help, **kwargs)
+    parser.set_defaults(uv_defaults={**(parser.get_default("uv_defaults") or {}),
+                                     action.dest: default})
+
+
 def _add_bounds(parser: argparse.ArgumentParser, what: str) -> None:
     parser.add_argument("--bounds", type=real(), nargs=4, default=(0.0, 0.0, 1.0, 1.0),
                         metavar=("U0", "V0", "U1", "V1"),
@@ -248,12 +316,12 @@ def _parallel_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--count", type=COUNT, default=16, help="number of grooves (default: 16)")
     parser.add_argument("--angle", type=real(), default=0.0, metavar="DEG",
                         help="direction of the grooves, degrees counter-clockwise from +u (default: 0)")
-    parser.add_argument("--spacing", type=float, metavar="UV",
-                        help="distance between neighbouring grooves, UV units "
-                             "(default: the rectangle's width across the grooves / count)")
-    parser.add_argument("--length", type=float, metavar="UV",
-                        help="length of every groove, UV units, centred on the rectangle "
-                             "(default: each groove is clipped to the rectangle)")
+    _add_length(parser, "--spacing", None, "distance between neighbouring grooves, UV units or "
+                                           "scene units (default: the rectangle's width across "
+                                           "the grooves / count)")
+    _add_length(parser, "--length", None, "length of every groove, UV units or scene units, "
+                                          "centred on the rectangle (default: each groove is "
+                                          "clipped to the rectangle)")
     _add_bounds(parser, "covered by the grooves")
 
 
@@ -270,10 +338,10 @@ def _tiles_arguments(parser: argparse.ArgumentParser) -> None:
 
 def _circles_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--count", type=COUNT, default=20, help="number of circles (default: 20)")
-    parser.add_argument("--r-min", type=float, default=0.1, metavar="UV",
-                        help="radius of the innermost circle, UV units (default: 0.1)")
-    parser.add_argument("--r-max", type=float, default=0.45, metavar="UV",
-                        help="radius of the outermost circle, UV units (default: 0.45)")
+    _add_length(parser, "--r-min", 0.1, "radius of the innermost circle, UV units or scene units "
+                                        "(default: 0.1 UV units)")
+    _add_length(parser, "--r-max", 0.45, "radius of the outermost circle, UV units or scene units "
+                                         "(default: 0.45 UV units)")
     parser.add_argument("--center", type=real(), nargs=2, default=(0.5, 0.5), metavar=("U", "V"),
                         help="centre of the circles, UV (default: 0.5 0.5)")
     parser.add_argument("--segments", type=integer(3, MAX_COUNT), metavar="N",
@@ -286,9 +354,9 @@ def _scratches_arguments(parser: argparse.ArgumentParser) -> None:
                         help="number of scratches (default: 50)")
     parser.add_argument("--seed", type=integer(0, MAX_SEED), default=0,
                         help="random seed, integer >= 0; equal seeds give equal scratches (default: 0)")
-    parser.add_argument("--length", type=float, nargs=2, default=(0.05, 0.3),
-                        metavar=("MIN", "MAX"),
-                        help="range of scratch lengths, UV units (default: 0.05 0.3)")
+    _add_length(parser, "--length", (0.05, 0.3), "range of scratch lengths, UV units or scene "
+                                                 "units (default: 0.05 0.3 UV units)",
+                nargs=2, metavar=("MIN", "MAX"))
     parser.add_argument("--bends", type=integer(0, MAX_COUNT), nargs=2, default=(0, 3),
                         metavar=("MIN", "MAX"),
                         help="range of bends per scratch (default: 0 3)")
