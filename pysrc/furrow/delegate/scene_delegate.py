@@ -207,8 +207,10 @@ class SceneDelegate:
         if path in self._binds:
             return self._binds[path]
         prim = prim or self.stage.GetPrimAtPath(path)
+        # Names first (one call), the relationship only for a binding's name.
         bound = prim.HasAPI(UsdShade.MaterialBindingAPI) or any(
-            p.GetName().startswith("material:binding") for p in prim.GetRelationships())
+            n.startswith("material:binding") and prim.GetRelationship(n)
+            for n in prim.GetPropertyNames())
         parent = path.GetParentPath()
         result = bound or (parent != Sdf.Path.absoluteRootPath and self._bound_at(parent))
         self._binds[path] = result

@@ -64,7 +64,9 @@ def plug_info_validators() -> dict:
 def prim_task(rule: Rule):
     """The UsdValidation prim task of a rule: (prim, timeRange) -> errors."""
     def task(prim: Usd.Prim, time_range) -> list:
-        if not rule.applies_to(prim):  # e.g. Validator.Validate on another prim
+        # validate_stage's context runs a rule on prims of its schemas only;
+        # a direct Validator.Validate may pass any prim.
+        if _prototype_findings is None and not rule.applies_to(prim):
             return []
         return [validation_error(rule, prim, finding) for finding in _findings(rule, prim)]
     return task

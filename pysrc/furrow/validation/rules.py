@@ -427,7 +427,7 @@ RULES = (
          "Every xformOp of a prim holds finite values at every authored time, and so does "
          "their product.",
          "replace NaN and infinite xformOp values with finite numbers",
-         at_stage_times(scene_checks.local_transform_findings), per_prototype=True),
+         scene_checks.transform_findings, per_prototype=True),
     Rule("RenderSettingsResolution", ("RenderSettings",), "OutOfRange",
          "A RenderSettings resolution has both sides in [1, 65536] pixels.",
          "set resolution to (width, height) with 1 <= each <= 65536",

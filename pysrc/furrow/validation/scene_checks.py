@@ -93,10 +93,24 @@ def _finite_matrix(m) -> bool:
     return bool(np.isfinite(np.array(m, np.float64)).all())
 
 
-def local_transform_findings(prim: Usd.Prim, times) -> list:
-    """Every xformOp of the prim holds finite values, and so does their product."""
+def transform_findings(prim: Usd.Prim) -> list:
+    """local_transform_findings at the default time and every time sample
+    of the prim's xformOps (stage_times, reading the ops once for both: this
+    runs on every Xformable prim)."""
     xf = UsdGeom.Xformable(prim)
-    for op in xf.GetOrderedXformOps():
+    ops = xf.GetOrderedXformOps()
+    samples = set()
+    for op in ops:
+        samples.update(op.GetTimeSamples())
+    times = [Usd.TimeCode.Default()] + [Usd.TimeCode(t) for t in sorted(samples)]
+    return local_transform_findings(prim, times, xf, ops)
+
+
+def local_transform_findings(prim: Usd.Prim, times, xf=None, ops=None) -> list:
+    """Every xformOp of the prim holds finite values, and so does their
+    product (xf, ops: the prim's Xformable and ordered ops, when read)."""
+    xf = xf or UsdGeom.Xformable(prim)
+    for op in xf.GetOrderedXformOps() if ops is None else ops:
         for time in times:
             value = op.Get(time)
             if value is not None and not np.isfinite(np.asarray(value, np.float64)).all():
