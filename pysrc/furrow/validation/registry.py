@@ -62,47 +62,64 @@ def plug_info_validators() -> dict:
 
 
 def prim_task(rule: Rule):
-    """The UsdValidation prim task of a rule: (prim, timeRange) -> errors."""
+    """The UsdValidation prim task of a rule: (prim, timeRange) -> errors;
+    inside validate_stage (a StageRun) it only records the prim."""
     def task(prim: Usd.Prim, time_range) -> list:
-        # validate_stage's context runs a rule on prims of its schemas only;
-        # a direct Validator.Validate may pass any prim.
-        if _prototype_findings is None and not rule.applies_to(prim):
+        run = _run
+        if run is not None:  # its context matched the rule's schemas already
+            run.pending.append((rule, prim))
             return []
-        return [validation_error(rule, prim, finding) for finding in _findings(rule, prim)]
+        if not rule.applies_to(prim):  # e.g. Validator.Validate on another prim
+            return []
+        return [validation_error(rule, prim, finding) for finding in _check(rule, prim)]
     return task
 
 
-# While validate_stage runs (per_prototype_findings): (rule id, prototype
-# prim path) -> findings. A stage traversal gives every instance proxy of a
-# prototype prim; their opinions are the prototype prim's, so a rule that
-# reads only the prim's own values (Rule.per_prototype) finds the same on
-# each: checked once, reported on every proxy.
-_prototype_findings = None
+class StageRun:
+    """One validate_stage. The ValidationContext calls the prim tasks from
+    its worker threads, where every call into Python contends for the GIL
+    (twice the calling thread's time, measured on 10,000 Xforms): the tasks
+    only record (rule, prim) and errors() checks them on the calling thread.
+    A stage traversal gives every instance proxy of a prototype prim, whose
+    opinions are the prototype prim's: a rule that reads only the prim's own
+    values (Rule.per_prototype) is checked once per prototype prim."""
+
+    def __init__(self):
+        self.pending = []
+        self._by_prototype = {}  # (rule id, prototype prim path) -> findings
+
+    def errors(self) -> list:
+        """[(rule, UsdValidation.ValidationError)] of the recorded prims."""
+        return [(rule, validation_error(rule, prim, finding))
+                for rule, prim in self.pending for finding in self._findings(rule, prim)]
+
+    def _findings(self, rule: Rule, prim: Usd.Prim) -> list:
+        if not (rule.per_prototype and prim.IsInstanceProxy()):
+            return _check(rule, prim)
+        key = (rule.id, prim.GetPrimInPrototype().GetPath())
+        if key not in self._by_prototype:
+            self._by_prototype[key] = _check(rule, prim)
+        return self._by_prototype[key]
+
+
+_run = None  # the StageRun of the validate_stage in progress
 
 
 @contextlib.contextmanager
-def per_prototype_findings():
-    global _prototype_findings
-    _prototype_findings = {}
+def stage_run():
+    global _run
+    _run = StageRun()
     try:
-        yield
+        yield _run
     finally:
-        _prototype_findings = None
+        _run = None
 
 
-def _findings(rule: Rule, prim: Usd.Prim) -> list:
-    cache, key = _prototype_findings, None
-    if cache is not None and rule.per_prototype and prim.IsInstanceProxy():
-        key = (rule.id, prim.GetPrimInPrototype().GetPath())
-        if key in cache:
-            return cache[key]
+def _check(rule: Rule, prim: Usd.Prim) -> list:
     try:
-        findings = rule.check(prim)
+        return rule.check(prim)
     except Exception as exc:  # e.g. an attribute authored with a foreign type
-        findings = [Finding(None, "cannot be checked: " + _one_line(exc))]
-    if key is not None:
-        cache[key] = findings
-    return findings
+        return [Finding(None, "cannot be checked: " + _one_line(exc))]
 
 
 def validation_error(rule: Rule, prim: Usd.Prim,

@@ -43,7 +43,7 @@ class Rule:
     schemas: identifiers of the schemas (typed or applied API) whose prims
         the rule checks. error: the UsdValidation error name of its findings.
     doc: what the rule requires. fix: one-line repair, shown per finding.
-    per_prototype: see registry._findings.
+    per_prototype: see registry.StageRun.
     """
 
     name: str

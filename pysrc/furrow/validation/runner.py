@@ -5,9 +5,9 @@ from ..errors import FurrowError
 from ..stage_index import StageIndex
 from ..stage_io import open_stage
 from .composition import composition_warnings
-from .registry import per_prototype_findings, register_validators
+from .registry import register_validators, stage_run
 from .report import Issue
-from .rules import RULES_BY_ID
+from .rules import Rule
 
 UNREADABLE = "furrow:FileUnreadable"
 UNREADABLE_FIX = "check the path, or repair the file so USD can open it"
@@ -36,21 +36,20 @@ def validate_stage(stage: Usd.Stage, label: str = "", index: StageIndex = None) 
     """
     context = UsdValidation.ValidationContext(register_validators())
     root = label or stage.GetRootLayer().identifier
-    with per_prototype_findings():
-        errors = context.Validate(stage)
-    issues = [_issue(error, stage, root) for error in errors]
+    with stage_run() as run:
+        context.Validate(stage)  # no errors: the tasks record their prims in the run
+    issues = [_issue(error, stage, root, rule) for rule, error in run.errors()]
     issues += composition_warnings(stage, root, index or StageIndex(stage))
     return sorted(issues, key=Issue.sort_key)
 
 
-def _issue(error: UsdValidation.ValidationError, stage: Usd.Stage,
-           root: str) -> Issue:
+def _issue(error: UsdValidation.ValidationError, stage: Usd.Stage, root: str,
+           rule: Rule) -> Issue:
     site = error.GetSites()[0]
     where = site.GetProperty() if site.IsProperty() else site.GetPrim()
     layer = site.GetLayer()
     authored_elsewhere = layer and layer != stage.GetRootLayer()
     file = (layer.realPath or layer.identifier) if authored_elsewhere else root
-    rule = RULES_BY_ID[error.GetValidator().GetMetadata().name]
     return Issue(
         file=file,
         prim=str(where.GetPrimPath()),
