@@ -13,6 +13,7 @@ metadata only when it is first created, which is why the parent package
 registers the schema plugin on import, before this module runs.
 """
 import contextlib
+import threading
 from typing import Optional
 
 from pxr import Usd, UsdValidation
@@ -103,16 +104,20 @@ class StageRun:
 
 
 _run = None  # the StageRun of the validate_stage in progress
+# The tasks run on the context's worker threads, so the run cannot be per
+# calling thread: validate_stage calls from several threads take turns.
+_run_lock = threading.Lock()
 
 
 @contextlib.contextmanager
 def stage_run():
     global _run
-    _run = StageRun()
-    try:
-        yield _run
-    finally:
-        _run = None
+    with _run_lock:
+        _run = StageRun()
+        try:
+            yield _run
+        finally:
+            _run = None
 
 
 def _check(rule: Rule, prim: Usd.Prim) -> list:
