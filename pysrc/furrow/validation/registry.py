@@ -12,6 +12,8 @@ explicitly (RegisterPrimValidator). The ValidationRegistry reads plugInfo
 metadata only when it is first created, which is why the parent package
 registers the schema plugin on import, before this module runs.
 """
+import contextlib
+import threading
 from typing import Optional
 
 from pxr import Usd, UsdValidation
@@ -61,16 +63,68 @@ def plug_info_validators() -> dict:
 
 
 def prim_task(rule: Rule):
-    """The UsdValidation prim task of a rule: (prim, timeRange) -> errors."""
+    """The UsdValidation prim task of a rule: (prim, timeRange) -> errors;
+    inside validate_stage (a StageRun) it only records the prim."""
     def task(prim: Usd.Prim, time_range) -> list:
+        run = _run
+        if run is not None:  # its context matched the rule's schemas already
+            run.pending.append((rule, prim))
+            return []
         if not rule.applies_to(prim):  # e.g. Validator.Validate on another prim
             return []
-        try:
-            findings = rule.check(prim)
-        except Exception as exc:  # e.g. an attribute authored with a foreign type
-            findings = [Finding(None, "cannot be checked: " + _one_line(exc))]
-        return [validation_error(rule, prim, finding) for finding in findings]
+        return [validation_error(rule, prim, finding) for finding in _check(rule, prim)]
     return task
+
+
+class StageRun:
+    """One validate_stage. The ValidationContext calls the prim tasks from
+    its worker threads, where every call into Python contends for the GIL
+    (twice the calling thread's time, measured on 10,000 Xforms): the tasks
+    only record (rule, prim) and errors() checks them on the calling thread.
+    A stage traversal gives every instance proxy of a prototype prim, whose
+    opinions are the prototype prim's: a rule that reads only the prim's own
+    values (Rule.per_prototype) is checked once per prototype prim."""
+
+    def __init__(self):
+        self.pending = []
+        self._by_prototype = {}  # (rule id, prototype prim path) -> findings
+
+    def errors(self) -> list:
+        """[(rule, UsdValidation.ValidationError)] of the recorded prims."""
+        return [(rule, validation_error(rule, prim, finding))
+                for rule, prim in self.pending for finding in self._findings(rule, prim)]
+
+    def _findings(self, rule: Rule, prim: Usd.Prim) -> list:
+        if not (rule.per_prototype and prim.IsInstanceProxy()):
+            return _check(rule, prim)
+        key = (rule.id, prim.GetPrimInPrototype().GetPath())
+        if key not in self._by_prototype:
+            self._by_prototype[key] = _check(rule, prim)
+        return self._by_prototype[key]
+
+
+_run = None  # the StageRun of the validate_stage in progress
+# The tasks run on the context's worker threads, so the run cannot be per
+# calling thread: validate_stage calls from several threads take turns.
+_run_lock = threading.Lock()
+
+
+@contextlib.contextmanager
+def stage_run():
+    global _run
+    with _run_lock:
+        _run = StageRun()
+        try:
+            yield _run
+        finally:
+            _run = None
+
+
+def _check(rule: Rule, prim: Usd.Prim) -> list:
+    try:
+        return rule.check(prim)
+    except Exception as exc:  # e.g. an attribute authored with a foreign type
+        return [Finding(None, "cannot be checked: " + _one_line(exc))]
 
 
 def validation_error(rule: Rule, prim: Usd.Prim,
