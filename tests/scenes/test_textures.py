@@ -194,13 +194,17 @@ def test_normal_map_tilts_the_shading_normal(tmp_path):
     assert 0.8 * flat < _at(img, 0.5, 0.5)[0] < 1.01 * flat
 
 
-def test_grazing_texture_is_filtered_like_a_supersampled_reference(tmp_path):
-    """A fine checker on a plane seen at grazing angles: one filtered sample
-    per pixel against 256 samples with footprints of 1/16 pixel (the box
-    filter). Measured: 2.8% mean absolute difference (issue 11 asks for 2%;
-    OpenImageIO's elliptical filter is not a box), and no moire: the
-    filtered image varies no more than the reference (too small a footprint
-    aliases, 11% and 1.7x the reference's variation)."""
+@pytest.mark.parametrize("eye_height", [1.2, 2.5])
+def test_grazing_texture_is_filtered_like_a_supersampled_reference(tmp_path, eye_height):
+    """A fine checker on a plane seen at grazing angles (the camera 1.2 or
+    2.5 units above it): one filtered sample per pixel against 256 samples
+    with footprints of 1/16 pixel (the box filter). Each lookup assembles
+    the footprint from near-square strata along its longer side
+    (textures.cpp). Measured: 1.78% mean absolute difference at both
+    heights (2.8% and 2.4% with one anisotropic OpenImageIO lookup of 0.875
+    of the pixel), and no moire: the filtered image varies no more than the
+    reference (0.96x and 0.80x its standard deviation; too small a
+    footprint aliases, 1.7x)."""
     checks = (np.indices((256, 256)).sum(0) // 4 % 2).astype(np.float32)[..., None]
     _write(tmp_path / "c.exr", np.repeat(checks * 0.8 + 0.1, 3, -1))
     stage = new_stage(tmp_path / "s.usda")
@@ -208,7 +212,8 @@ def test_grazing_texture_is_filtered_like_a_supersampled_reference(tmp_path):
     mat, _ = _network(stage, "./c.exr", sourceColorSpace="raw", wrapS="repeat", wrapT="repeat",
                       transform={"scale": (8.0, 8.0)})
     bind(m, mat)
-    perspective_camera(stage, "/World/Cam", eye=(0, -10, 1.2), target=(0, 10, 0), focal=24.0)
+    perspective_camera(stage, "/World/Cam", eye=(0, -10, eye_height), target=(0, 10, 0),
+                       focal=24.0)
     sun = UsdLux.DistantLight.Define(stage, "/World/Sun")
     sun.CreateIntensityAttr(math.pi)
     sun.CreateNormalizeAttr(True)
@@ -219,7 +224,7 @@ def test_grazing_texture_is_filtered_like_a_supersampled_reference(tmp_path):
     ref = render(RenderRequest(spp=256, **kw)).image
     covered = ref[..., 3] == 1
     err = np.abs(one[..., 0] - ref[..., 0])[covered].sum() / ref[..., 0][covered].sum()
-    assert err < 0.03
+    assert err < 0.02
     assert one[..., 0][covered].std() < 1.02 * ref[..., 0][covered].std()
 
 

@@ -6,14 +6,10 @@ namespace {
 TextureLookup lookupAt(const SurfaceInteraction& si) {
   TextureLookup at;
   at.st = si.uv;
-  // The footprint's half-axes (half a pixel) as OpenImageIO's derivatives.
-  // Its filter for derivatives d is wider than a box of width d: 0.875 of
-  // the pixel matches the pixel's box filter best (the grazing checker of
-  // tests/scenes/test_textures.py: 2.8% from a 256-spp reference, against
-  // 3.7% for the full pixel and 11% for half of it, which aliases).
-  constexpr double kFootprintToDerivative = 1.75;
-  at.dstdx = si.duvdx * kFootprintToDerivative;
-  at.dstdy = si.duvdy * kFootprintToDerivative;
+  // OpenImageIO's derivatives are pixel-to-pixel: the footprint's full
+  // axes, twice its half-axes (the cache assembles them from strata).
+  at.dstdx = si.duvdx * 2.0;
+  at.dstdy = si.duvdy * 2.0;
   at.displayColor = si.displayColor;
   at.hasDisplayColor = si.hasDisplayColor;
   return at;

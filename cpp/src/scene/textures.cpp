@@ -12,6 +12,26 @@ float srgbToLinear(float c) {
   return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
 }
 
+// Footprint assembly (Schilling, Knittel and Strasser, "Texram: a smart
+// memory for texturing", IEEE CG&A 1996): the box filter over the
+// footprint parallelogram (derivatives dx, dy) is the mean of its strata
+// along the longer side, each no longer than the shorter side and looked up
+// with its own pixel-to-pixel derivatives (OpenImageIO's convention).
+// OpenImageIO's anisotropic filter alone is wider than the box along the
+// major axis (Gaussian weights over +-1 derivative, texturesys.cpp
+// compute_ellipse_sampling) and narrower up to aspect 1.5 (one probe sized
+// by the minor axis): a grazing checker is 2.8% from its supersampled
+// reference with one lookup, 1.8% assembled (tests/scenes/test_textures.py).
+// Beyond kMaxStrata a stratum is itself anisotropic and OpenImageIO filters
+// it (its own anisotropy limit is 32).
+constexpr int kMaxStrata = 16;
+
+int strataOf(const Vec2d& longer, const Vec2d& shorter) {
+  const double l = length(longer), s = length(shorter);
+  if (!(l > s)) return 1;
+  return s > 0 ? int(std::min(double(kMaxStrata), std::ceil(l / s))) : kMaxStrata;
+}
+
 }  // namespace
 
 struct TextureCache::Impl {
@@ -61,12 +81,23 @@ void TextureCache::evaluate(const TextureInput& in, const TextureLookup& at, flo
   opt.twrap = OIIO::TextureOpt::Wrap(in.wrapT);
   opt.fill = in.fallback[in.firstChannel];
   opt.missingcolor = in.fallback;
+  const bool xLonger = length(dx) >= length(dy);
+  const Vec2d longer = xLonger ? dx : dy, shorter = xLonger ? dy : dx;
+  const int n = strataOf(longer, shorter);
+  const Vec2d step = longer * (1.0 / n);
   float texel[4] = {0, 0, 0, 0};
-  // USD's t runs up the image, OpenImageIO's down from the top row.
   OIIO::TextureSystem* ts = impl_->ts;
-  const bool ok = ts->texture(impl_->handles[size_t(in.texture)], ts->get_perthread_info(), opt,
-                              float(st.x), float(1.0 - st.y), float(dx.x), float(-dx.y),
-                              float(dy.x), float(-dy.y), in.channels, texel);
+  OIIO::TextureSystem::Perthread* thread = ts->get_perthread_info();
+  bool ok = true;
+  for (int i = 0; i < n && ok; ++i) {
+    const Vec2d p = st + step * (i + 0.5 - 0.5 * n);  // the stratum's centre
+    float sample[4] = {0, 0, 0, 0};
+    // USD's t runs up the image, OpenImageIO's down from the top row.
+    ok = ts->texture(impl_->handles[size_t(in.texture)], thread, opt, float(p.x),
+                     float(1.0 - p.y), float(step.x), float(-step.y), float(shorter.x),
+                     float(-shorter.y), in.channels, sample);
+    for (int c = 0; c < in.channels; ++c) texel[c] += sample[c] / float(n);
+  }
   if (!ok) ts->geterror();  // a missing file was warned about; the fallback stands
   for (int c = 0; c < in.channels; ++c) {
     float t = ok ? texel[c] : in.fallback[in.firstChannel + c];
