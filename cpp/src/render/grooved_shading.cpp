@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "render/direct_lighting.h"
+#include "render/material_eval.h"
 
 namespace furrow {
 namespace {
@@ -49,6 +50,11 @@ struct TextureFrame {
                            inv[1][0] * w.x + inv[1][1] * w.y + inv[1][2] * w.z,
                            inv[2][0] * w.x + inv[2][1] * w.y + inv[2][2] * w.z});
   }
+  // dP/du (axis 0) or dP/dv (axis 1) along a facet plane of texture-space
+  // normal n seen as a height field w(u, v) over UV: M (1, 0, -n.u / n.w).
+  Vec3d alongFacet(const Vec3d& n, int axis) const {
+    return col[axis] + col[2] * (-(axis == 0 ? n.x : n.y) / n.z);
+  }
   Vec3d normalToWorld(const Vec3d& n) const {
     return normalize(Vec3d{inv[0][0] * n.x + inv[1][0] * n.y + inv[2][0] * n.z,
                            inv[0][1] * n.x + inv[1][1] * n.y + inv[2][1] * n.z,
@@ -71,7 +77,8 @@ GrooveQuery viewQuery(const SurfaceInteraction& si, const TextureFrame& frame) {
 GroovedRadiance shadeGrooved(const Scene& scene, const GrooveSurface& surface,
                              const GrooveSettings& settings, const EffectPlan& plan,
                              const SurfaceInteraction& si, const LightSample* lights, int n,
-                             int bounces, GrooveScratch& scratch, GrooveCounters& counters) {
+                             int bounces, GrooveScratch& scratch, FootprintMaterials& materials,
+                             GrooveCounters& counters) {
   GroovedRadiance out;
   const TextureFrame frame(si);
   if (!frame.valid) return out;
@@ -99,15 +106,28 @@ GroovedRadiance shadeGrooved(const Scene& scene, const GrooveSurface& surface,
              lights[k].irradiance * float(lit[k]);
     }
   };
-  for (const FacetContribution& f : scratch.facets)
-    facet(out.radiance, scene.material(f.material),
-          f.ground ? si.ns : frame.normalToWorld(f.normal), si.wo, f.rView,
+  // A facet's shading normal (world). A normal map bends it in the facet's
+  // own frame, as on the geometry method's triangles: the hit's on ground
+  // facets, the facet plane's over UV on groove facets (vertical walls have
+  // no UV frame and keep their normal, as do their triangles).
+  const auto shadingNormal = [&](const MaterialSample& m, bool ground, const Vec3d& nTex) {
+    if (ground) return m.bends ? bentNormal(m.tangentNormal, si.ns, si.ng, si.dpdu, si.dpdv) : si.ns;
+    const Vec3d n = frame.normalToWorld(nTex);
+    if (!m.bends || !(std::abs(nTex.z) > 1e-9 * length(nTex))) return n;
+    return bentNormal(m.tangentNormal, n, n, frame.alongFacet(nTex, 0), frame.alongFacet(nTex, 1));
+  };
+  materials.begin(scene, si);
+  for (const FacetContribution& f : scratch.facets) {
+    const MaterialSample& m = materials.get(f.material);
+    facet(out.radiance, m.surface, shadingNormal(m, f.ground, f.normal), si.wo, f.rView,
           scratch.rLit.data() + f.litOffset);  // (no lights: an empty vector's data)
+  }
   // Section 6.1: the facets the beams meet, lit by the same light samples.
   for (const BeamHit& h : scratch.beams.hits) {
+    const MaterialSample& m = materials.get(h.material);
     Rgb seen;
-    facet(seen, scene.material(h.material), h.ground ? si.ns : frame.normalToWorld(h.normal),
-          frame.vectorToWorld(h.wo), h.ratio, scratch.beams.hitLit.data() + h.litOffset);
+    facet(seen, m.surface, shadingNormal(m, h.ground, h.normal), frame.vectorToWorld(h.wo),
+          h.ratio, scratch.beams.hitLit.data() + h.litOffset);
     out.radiance += seen * Rgb(h.throughput);
   }
   for (BeamEscape& e : scratch.beams.escapes) e.dir = frame.vectorToWorld(e.dir);

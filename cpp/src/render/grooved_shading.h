@@ -1,8 +1,10 @@
 // The bridge between the renderer (world space) and the groove kernel
 // (texture space): builds the footprint query at a hit, runs the kernel and
-// evaluates each facet's UsdPreviewSurface with its own normal (4.4).
+// evaluates each facet's UsdPreviewSurface with its own normal (4.4), its
+// material (textures included) evaluated once per footprint.
 #pragma once
 #include "grooves/footprint_kernel.h"
+#include "render/footprint_materials.h"
 #include "render/interaction.h"
 #include "scene/scene.h"
 
@@ -21,7 +23,8 @@ struct GroovedRadiance {
 GroovedRadiance shadeGrooved(const Scene& scene, const GrooveSurface& surface,
                              const GrooveSettings& settings, const EffectPlan& plan,
                              const SurfaceInteraction& si, const LightSample* lights, int n,
-                             int bounces, GrooveScratch& scratch, GrooveCounters& counters);
+                             int bounces, GrooveScratch& scratch, FootprintMaterials& materials,
+                             GrooveCounters& counters);
 
 // The groove AOVs of a footprint, seen from the viewer (no lights).
 struct GrooveAov {

@@ -44,6 +44,7 @@ Vec3d offsetTowards(const SurfaceInteraction& si, const Vec3d& dir) {
 IntegratorScratch::IntegratorScratch(size_t lightCount, int maxDepth)
     : lights(size_t(std::max(0, maxDepth)) + 1, std::vector<LightSample>(2 * lightCount + 1)),
       grooves(size_t(std::max(0, maxDepth)) + 1),
+      materials(size_t(std::max(0, maxDepth)) + 1),
       escapeOrder(size_t(std::max(0, maxDepth)) + 1) {}
 
 Integrator::Integrator(const Scene& scene, const Accel& accel, const EffectPlan& plan,
@@ -116,10 +117,12 @@ Rgb Integrator::shade(SurfaceInteraction& si, const RayDifferential& ray, int de
     const int n = sampleLights(scene_, rtc_, si, rng, lights, c.shadowRays);
     const GrooveSurface& surface = scene_.grooveSurfaces[size_t(mesh.grooveSurface)];
     GrooveScratch& gs = ts.grooves[size_t(depth)];
-    const GroovedRadiance g =
-        shadeGrooved(scene_, surface, grooves_, plan_, si, lights, n, depth, gs, ts.grooveCounters);
-    const PreviewSurface& base = scene_.material(surface.surfaceMaterial);
-    if (g.plain) return shadePlain(base, si, lights, n) + specular(si, ray, base, depth, rng, ts);
+    const GroovedRadiance g = shadeGrooved(scene_, surface, grooves_, plan_, si, lights, n, depth,
+                                           gs, ts.materials[size_t(depth)], ts.grooveCounters);
+    if (g.plain) {  // no groove here: the base material as on a plain surface
+      const PreviewSurface base = evaluateMaterial(scene_, surface.surfaceMaterial, si);
+      return shadePlain(base, si, lights, n) + specular(si, ray, base, depth, rng, ts);
+    }
     // 6.2: what the beams that leave the surface see, each after its own
     // bounces inside the grooves.
     Rgb L = g.radiance;

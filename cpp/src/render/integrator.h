@@ -13,6 +13,7 @@
 #include "core/rng.h"
 #include "grooves/effects.h"
 #include "grooves/footprint_kernel.h"
+#include "render/footprint_materials.h"
 #include "render/interaction.h"
 #include "render/renderer.h"
 #include "scene/scene.h"
@@ -31,6 +32,7 @@ struct RayDifferential {
 struct IntegratorScratch {
   std::vector<std::vector<LightSample>> lights;  // [depth]: a light and a BSDF sample per light
   std::vector<GrooveScratch> grooves;            // [depth]
+  std::vector<FootprintMaterials> materials;     // [depth]: a grooved footprint's materials
   std::vector<std::vector<int32_t>> escapeOrder; // [depth]: the escapes a footprint traces
   RenderCounters counters;
   GrooveCounters grooveCounters;

@@ -36,14 +36,16 @@ Rgb color(const Scene& scene, int input, const TextureLookup& at) {
 
 }  // namespace
 
-PreviewSurface evaluateMaterial(const Scene& scene, int material, SurfaceInteraction& si) {
-  PreviewSurface m = scene.material(material);
+MaterialSample sampleMaterial(const Scene& scene, int material, const SurfaceInteraction& si) {
+  MaterialSample out;
+  PreviewSurface& m = out.surface;
+  m = scene.material(material);
   // With an opacityThreshold what is not cut out is opaque (hdPrman's
   // opacityAdjusted): opacity < 1 means transmission only without one.
   const bool cutOut = scene.hasCutOut(material);
   if (cutOut) m.opacity = 1;
   const MaterialInputs* in = inputsOf(scene, material);
-  if (!in) return m;
+  if (!in) return out;
   const TextureLookup at = lookupAt(si);
   if (in->diffuseColor >= 0) m.diffuseColor = color(scene, in->diffuseColor, at);
   if (in->emissiveColor >= 0) m.emissiveColor = color(scene, in->emissiveColor, at);
@@ -53,12 +55,25 @@ PreviewSurface evaluateMaterial(const Scene& scene, int material, SurfaceInterac
   if (in->opacity >= 0 && !cutOut) m.opacity = scalar(scene, in->opacity, at);
   if (in->normal >= 0 && si.hasUV) {
     const Rgb t = color(scene, in->normal, at);
-    const Vec3d n = si.ns, tu = normalize(si.dpdu - n * dot(n, si.dpdu));
-    const Vec3d tv = normalize(cross(n, tu)) * (dot(cross(n, tu), si.dpdv) < 0 ? -1.0 : 1.0);
-    const Vec3d bent = normalize(tu * double(t.x) + tv * double(t.y) + n * double(t.z));
-    if (dot(bent, bent) > 0) si.ns = dot(bent, si.ng) < 0 ? n : bent;
+    out.tangentNormal = Vec3d{double(t.x), double(t.y), double(t.z)};
+    out.bends = true;
   }
-  return m;
+  return out;
+}
+
+Vec3d bentNormal(const Vec3d& tangentNormal, const Vec3d& n, const Vec3d& ng, const Vec3d& dpdu,
+                 const Vec3d& dpdv) {
+  const Vec3d tu = normalize(dpdu - n * dot(n, dpdu));
+  const Vec3d tv = normalize(cross(n, tu)) * (dot(cross(n, tu), dpdv) < 0 ? -1.0 : 1.0);
+  const Vec3d bent =
+      normalize(tu * tangentNormal.x + tv * tangentNormal.y + n * tangentNormal.z);
+  return dot(bent, bent) > 0 && dot(bent, ng) >= 0 ? bent : n;
+}
+
+PreviewSurface evaluateMaterial(const Scene& scene, int material, SurfaceInteraction& si) {
+  const MaterialSample m = sampleMaterial(scene, material, si);
+  if (m.bends) si.ns = bentNormal(m.tangentNormal, si.ns, si.ng, si.dpdu, si.dpdv);
+  return m.surface;
 }
 
 }  // namespace furrow

@@ -387,8 +387,10 @@ class SceneDelegate:
         elif self.method == "geometry":
             from ..geometry import build_groove_geometry
             try:
+                # Corner UVs: textures on the triangles are looked up where
+                # the grooves method looks them up (docs/grooves.md).
                 geo = build_groove_geometry(data, gdata, self.chordal_tolerance,
-                                            budget=self.budget)
+                                            keep_uvs=True, budget=self.budget)
             except FurrowError as e:
                 e.prim = e.prim or str(prim.GetPath())
                 raise

@@ -34,8 +34,9 @@ def groove_arrays(gdata):
 def build_groove_geometry(mesh, gdata, chordal_tolerance=1e-3, keep_uvs=False,
                           budget=None) -> GrooveGeometry:
     """Triangles of the grooved surface of `mesh` (MeshData) with grooves
-    `gdata` (GrooveSurfaceData). keep_uvs: also return corner UVs (the
-    renderer does not need them: materials are constant per triangle).
+    `gdata` (GrooveSurfaceData). keep_uvs: also return corner UVs (each
+    point's UV is that of the base point it is raised from; the renderer
+    looks textures up there).
     budget: a resources.MemoryBudget that the straight pieces are counted in
     before the triangles are built (a tiny tolerance multiplies them).
     info holds the counts, build_seconds and peak_bytes (the builder's own

@@ -1,0 +1,100 @@
+"""Issue 11, item 3: a grooved surface takes its base (ground facet) and
+groove facet materials through the textured material path. The grooves
+method at 1 spp (each material looked up once per footprint, at its UV
+and derivatives) against the geometry method at 256 spp (the same
+surface as triangles with the UVs of the base points they are raised
+from, each textured where it is hit)."""
+import numpy as np
+import pytest
+from pxr import Sdf, Usd, UsdShade
+
+from furrow import _core
+from furrow.bench import errors
+from furrow.render import RenderRequest, render
+from grooves.scenes import grooved_plane
+
+V = np.array([(-0.05, 0.0), (0.0, -0.04), (0.05, 0.0)])
+
+
+def _write(path, rgb):
+    alpha = np.ones(rgb.shape[:2] + (1,), np.float32)
+    _core.write_image(str(path), np.concatenate([rgb, alpha], -1).astype(np.float32))
+
+
+def _texture_diffuse(stage, material, file):
+    """Connects material's diffuseColor to UsdUVTexture(file) at st."""
+    surf = UsdShade.Shader(stage.GetPrimAtPath(f"{material}/Surface"))
+    reader = UsdShade.Shader.Define(stage, f"{material}/St")
+    reader.CreateIdAttr("UsdPrimvarReader_float2")
+    reader.CreateInput("varname", Sdf.ValueTypeNames.Token).Set("st")
+    tex = UsdShade.Shader.Define(stage, f"{material}/Tex")
+    tex.CreateIdAttr("UsdUVTexture")
+    tex.CreateInput("file", Sdf.ValueTypeNames.Asset).Set(Sdf.AssetPath(file))
+    tex.CreateInput("sourceColorSpace", Sdf.ValueTypeNames.Token).Set("raw")
+    tex.CreateInput("st", Sdf.ValueTypeNames.Float2).ConnectToSource(
+        reader.CreateOutput("result", Sdf.ValueTypeNames.Float2))
+    surf.CreateInput("diffuseColor", Sdf.ValueTypeNames.Color3f).ConnectToSource(
+        tex.CreateOutput("rgb", Sdf.ValueTypeNames.Float3))
+
+
+def _textured_stage(tmp_path, tilt, base, facet, name="s", profile=V):
+    """grooved_plane's 20 V grooves (the left facet of each with its own
+    material), the base material's diffuseColor from `base` and the facet
+    material's from `facet` (texture files, or None for the constants)."""
+    path = tmp_path / f"{name}.usda"
+    grooved_plane(str(path), profile, view_tilt_deg=tilt, light_elev=50.0, light_azim=120.0,
+                  materials=[dict(diffuseColor=(0.2, 0.5, 0.7), roughness=0.4)],
+                  facet_material_indices=[0, -1])
+    stage = Usd.Stage.Open(str(path))
+    if base:
+        _texture_diffuse(stage, "/World/Mat", base)
+    if facet:
+        _texture_diffuse(stage, "/World/Facet0", facet)
+    stage.Save()
+    return str(path)
+
+
+def _textures(tmp_path):
+    """A checker of 8 x 8 squares (20 pixels wide in these views) and a
+    colour ramp along u and v."""
+    checks = ((np.indices((64, 64)) // 8).sum(0) % 2).astype(np.float32)[..., None]
+    _write(tmp_path / "checker.exr", np.repeat(checks * 0.6 + 0.2, 3, -1))
+    u, v = np.meshgrid(np.linspace(0, 1, 64), np.linspace(1, 0, 64))
+    _write(tmp_path / "ramp.exr", np.stack([0.2 + 0.7 * u, 0.3 + 0.0 * u, 0.2 + 0.7 * v],
+                                           -1).astype(np.float32))
+    return "./checker.exr", "./ramp.exr"
+
+
+@pytest.mark.parametrize("tilt, base", [(0.0, "checker"), (35.0, "ramp")])
+def test_textured_base_and_facets_match_the_geometry_method(tmp_path, tilt, base):
+    """The facets take the ramp, the base the checker head-on and the ramp
+    at 35 degrees. Measured relative RMSE: 0.23% and 1.6%. Each facet is
+    looked up at the footprint's UV, where a view along W sees it; an
+    oblique view sees a facet at depth w (UV units) at UV offset
+    w tan(theta), so the error grows with texture contrast over that
+    offset (docs/grooves.md): the checker at 35 degrees is 28% off."""
+    checker, ramp = _textures(tmp_path)
+    stage = _textured_stage(tmp_path, tilt, checker if base == "checker" else ramp, ramp)
+    kw = dict(stage=stage, outputs=[], resolution=(64, 64))
+    grooves = render(RenderRequest(**kw))
+    geometry = render(RenderRequest(method="geometry", spp=256, **kw))
+    err = errors(grooves.image, geometry.image)[0]
+    assert err <= 0.02, err
+    # The textures show: the image differs from the untextured one.
+    plain = render(RenderRequest(**dict(kw, stage=_textured_stage(tmp_path, tilt, None, None,
+                                                                    "plain"))))
+    assert errors(grooves.image, plain.image)[0] > 0.1
+    assert grooves.stats["memory_bytes"]["texture_cache"] > 0
+
+
+def test_a_constant_texture_renders_as_the_constant(tmp_path):
+    """Base and facet materials read from textures of one texel value
+    render as those values authored as constants (the base 0.6 0.5 0.4 of
+    grooved_plane, the facet 0.2 0.5 0.7)."""
+    _write(tmp_path / "base.exr", np.full((64, 64, 3), (0.6, 0.5, 0.4), np.float32))
+    _write(tmp_path / "facet.exr", np.full((64, 64, 3), (0.2, 0.5, 0.7), np.float32))
+    textured = _textured_stage(tmp_path, 35.0, "./base.exr", "./facet.exr")
+    constant = _textured_stage(tmp_path, 35.0, None, None, "constant")
+    a = render(RenderRequest(stage=textured, outputs=[], resolution=(32, 32))).image
+    b = render(RenderRequest(stage=constant, outputs=[], resolution=(32, 32))).image
+    assert np.abs(a - b).max() < 1e-5
