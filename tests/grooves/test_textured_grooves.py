@@ -21,8 +21,9 @@ def _write(path, rgb):
     _core.write_image(str(path), np.concatenate([rgb, alpha], -1).astype(np.float32))
 
 
-def _texture_diffuse(stage, material, file):
-    """Connects material's diffuseColor to UsdUVTexture(file) at st."""
+def _texture_diffuse(stage, material, file, target="diffuseColor", **inputs):
+    """Connects material's `target` (diffuseColor) to UsdUVTexture(file) at
+    st, with the texture's other float4 `inputs` (scale, bias)."""
     surf = UsdShade.Shader(stage.GetPrimAtPath(f"{material}/Surface"))
     reader = UsdShade.Shader.Define(stage, f"{material}/St")
     reader.CreateIdAttr("UsdPrimvarReader_float2")
@@ -33,7 +34,10 @@ def _texture_diffuse(stage, material, file):
     tex.CreateInput("sourceColorSpace", Sdf.ValueTypeNames.Token).Set("raw")
     tex.CreateInput("st", Sdf.ValueTypeNames.Float2).ConnectToSource(
         reader.CreateOutput("result", Sdf.ValueTypeNames.Float2))
-    surf.CreateInput("diffuseColor", Sdf.ValueTypeNames.Color3f).ConnectToSource(
+    for name, value in inputs.items():
+        tex.CreateInput(name, Sdf.ValueTypeNames.Float4).Set(value)
+    kind = Sdf.ValueTypeNames.Normal3f if target == "normal" else Sdf.ValueTypeNames.Color3f
+    surf.CreateInput(target, kind).ConnectToSource(
         tex.CreateOutput("rgb", Sdf.ValueTypeNames.Float3))
 
 
@@ -98,3 +102,25 @@ def test_a_constant_texture_renders_as_the_constant(tmp_path):
     a = render(RenderRequest(stage=textured, outputs=[], resolution=(32, 32))).image
     b = render(RenderRequest(stage=constant, outputs=[], resolution=(32, 32))).image
     assert np.abs(a - b).max() < 1e-5
+
+
+def test_a_normal_map_bends_each_facet_in_its_own_frame(tmp_path):
+    """A constant tangent-space normal 25 degrees off (towards +u) on the
+    base material, which the right facet of every groove takes: the grooves
+    method bends each facet in its plane's UV frame as the geometry
+    method's triangles are bent in theirs. Measured at 35 degrees: relative
+    RMSE 0.28%, while the image moves by 22% from the unbent one."""
+    n = np.array([np.sin(np.radians(25)), 0.0, np.cos(np.radians(25))], np.float32)
+    _write(tmp_path / "n.exr", np.tile(n / 2 + 0.5, (64, 64, 1)).astype(np.float32))
+    path = _textured_stage(tmp_path, 35.0, None, None)
+    stage = Usd.Stage.Open(path)
+    _texture_diffuse(stage, "/World/Mat", "./n.exr", target="normal", scale=(2, 2, 2, 1),
+                     bias=(-1, -1, -1, 0))
+    stage.Save()
+    kw = dict(stage=path, outputs=[], resolution=(64, 64))
+    grooves = render(RenderRequest(**kw))
+    geometry = render(RenderRequest(method="geometry", spp=256, **kw))
+    assert errors(grooves.image, geometry.image)[0] <= 0.02
+    plain = render(RenderRequest(**dict(kw, stage=_textured_stage(tmp_path, 35.0, None, None,
+                                                                    "plain"))))
+    assert errors(grooves.image, plain.image)[0] > 0.1
