@@ -8,7 +8,8 @@
 //   - every normal, r_view and r_lit finite, r >= 0, normals unit;
 //   - for data the validation rules accept (b non-decreasing, end heights 0:
 //     "valid" mode, chosen by the first byte), also r_lit <= r_view + 1e-12,
-//     normals facing up (a heightfield), material ids from the data, and,
+//     normals facing the viewer's side (up; down from within the solid),
+//     material ids from the data, and,
 //     unless masking is switched off, sum r_view <= 1 + 1e-6 and
 //     sum r_lit <= 1 + 1e-6 per light.
 // Values are NaN-free doubles of every magnitude the renderer can meet:
@@ -302,7 +303,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       if (valid) check(rl <= f.rView + 1e-12, "r_lit > r_view", rl - f.rView);
     }
     if (valid) {
-      check(f.normal.z >= -1e-12, "normal below the surface", f.normal.z);
+      // Facets face the viewer's side: from within the solid (section 6's
+      // inverted order, E.z < 0) that is below the surface.
+      const double facing = q.E.z < 0 ? -f.normal.z : f.normal.z;
+      check(facing >= -1e-12, "normal facing away from the viewer's side", facing);
       check(f.material == in.surfaceMaterial || (f.material >= 0 && f.material <= 3),
             "material id", f.material);
     }

@@ -424,13 +424,15 @@ void scatterFlat(const GrooveSettings& settings, const EffectPlan& plan, const G
   if (sp.cosOut > 0) send(metric.refract(-q.E, N, sp.eta, sp.cosOut), sp.refract);
 }
 
-// The plain surface over a footprint (or part of one) with `weight`.
+// The plain surface over a footprint (or part of one) with `weight`. Its
+// normal faces the viewer, as the section's facets do: seen from within the
+// solid (E.z < 0, section 6) that is -W.
 void addPlainGround(const GrooveSurface& surf, const GrooveSettings& settings,
                     const EffectPlan& plan, GrooveScratch& s, const GrooveQuery& q,
                     double weight, GrooveCounters& counters) {
   scatterFlat(settings, plan, q, {0, 0, 1}, surf.surfaceMaterial, weight, true, s, counters);
   FacetContribution fc;
-  fc.normal = {0, 0, 1};
+  fc.normal = {0, 0, q.E.z < 0 ? -1.0 : 1.0};
   fc.material = surf.surfaceMaterial;
   fc.ground = true;
   fc.rView = weight;
