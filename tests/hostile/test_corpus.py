@@ -535,8 +535,6 @@ CASES = [
            "non-finite"),
           ("scales", "nan", [Gf.Vec3f(NAN, 1, 1), Gf.Vec3f(1, 1, 1)], "non-finite"),
           ("velocities", "nan", [Gf.Vec3f(NAN, 0, 0), Gf.Vec3f(0, 0, 0)], "non-finite")]],
-    Case("instancer-scale-0-hides", 0, (),
-         edit=instancer(scales=[Gf.Vec3f(0, 0, 0), Gf.Vec3f(1, 1, 1)])),
     # primvars the renderer reads, subdivision cages
     Case("mesh-displayColor-nan", 1, (f"{PLANE}.primvars:displayColor", "non-finite"),
          edit=lambda stage: UsdGeom.PrimvarsAPI(stage.GetPrimAtPath(PLANE)).CreatePrimvar(
@@ -752,6 +750,19 @@ def test_many_prims(tmp_path, count):
     out.mkdir()
     res = kit.run(["render", big, "-o", out / "o.exr"], cwd=out, timeout=600)
     kit.check(res, 0, out_dir=out, before={}, produced=["o.exr"])
+
+
+def test_zero_scale_instances_are_hidden_not_refused(tmp_path):
+    """A PointInstancer instance scaled to 0 is culled, as pipelines use it:
+    one of two instances is placed (--stats instances), exit 0."""
+    import json
+    stage = base_stage(tmp_path / "scene.usda",
+                       edit=instancer(scales=[Gf.Vec3f(0, 0, 0), Gf.Vec3f(1, 1, 1)]))
+    out = tmp_path / "out"
+    out.mkdir()
+    res = kit.run(["render", stage, "-o", out / "o.exr", "--stats", out / "s.json"], cwd=out)
+    kit.check(res, 0, out_dir=out, before={}, produced=["o.exr", "s.json"])
+    assert json.loads((out / "s.json").read_text())["instances"] == 1
 
 
 @pytest.mark.parametrize("command", [["render"], ["validate"], ["author", "parallel"]])

@@ -106,12 +106,17 @@ int addMesh(Scene& s, const FloatArray& points, const UIntArray& indices,
   return id;
 }
 
+double linearDeterminant(const Xform& x) {
+  const double(&m)[4][4] = x.m;
+  return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
+         m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+         m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+}
+
 // The inverse transpose of a row-vector matrix's linear part, for normals.
 void normalMatrix(const Xform& x, double out[3][3]) {
   const double(&m)[4][4] = x.m;
-  const double det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
-                     m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
-                     m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+  const double det = linearDeterminant(x);
   if (!(std::abs(det) > 1e-300)) throw py::value_error("instance transform is singular");
   // n' = n L^-T in the row-vector convention = cofactor(L) n / det.
   for (int i = 0; i < 3; ++i)
@@ -121,11 +126,15 @@ void normalMatrix(const Xform& x, double out[3][3]) {
     }
 }
 
-void addInstances(Scene& s, int prototype, const DoubleArray& matrices) {
+// Returns the instances placed: a zero scale hides an instance (pipelines
+// scale instances to 0 to cull them, and Storm draws nothing there), so a
+// singular matrix is skipped, not refused.
+int addInstances(Scene& s, int prototype, const DoubleArray& matrices) {
   if (prototype < 0 || prototype >= int(s.prototypes.size()))
     throw py::value_error("prototype: index out of range");
   if (matrices.size() % 16 != 0) throw py::value_error("matrices: expected (N, 4, 4)");
   const double* d = matrices.data();
+  int placed = 0;
   for (size_t k = 0; k < size_t(matrices.size()) / 16; ++k) {
     Instance inst;
     inst.prototype = prototype;
@@ -135,9 +144,12 @@ void addInstances(Scene& s, int prototype, const DoubleArray& matrices) {
         if (!std::isfinite(inst.toWorld.m[i][j]))
           throw py::value_error("matrices: non-finite value");
       }
+    if (!(std::abs(linearDeterminant(inst.toWorld)) > 1e-300)) continue;
     normalMatrix(inst.toWorld, inst.normalToWorld);
     s.instances.push_back(inst);
+    ++placed;
   }
+  return placed;
 }
 
 // Placement, radiance, lobes and ShapingAPI shared by the area lights.
@@ -248,7 +260,8 @@ void bindScene(py::module_& m) {
              return int(s.prototypes.size()) - 1;
            }, "A new, empty prototype; meshes join it with add_mesh(prototype=...)")
       .def("add_instances", &addInstances, py::arg("prototype"), py::arg("matrices"),
-           "Place a prototype N times: matrices (N,4,4), USD row-vector convention")
+           "Place a prototype N times: matrices (N,4,4), USD row-vector convention; "
+           "singular ones (a zero scale) are skipped. Returns the instances placed")
       .def_property_readonly("instance_count", [](const Scene& s) { return s.instances.size(); })
       .def("add_texture_input",
            [](Scene& s, const std::string& source, const std::string& file, int firstChannel,

@@ -238,13 +238,8 @@ class SceneDelegate:
         return Proto(core_id, group.placements)
 
     def _place(self, proto: Proto, mats: np.ndarray):
-        # A zero scale hides an instance (pipelines scale instances to 0 to
-        # cull them, and Storm draws nothing there): its singular matrix is
-        # dropped, not refused.
-        mats = mats[np.abs(np.linalg.det(mats[:, :3, :3])) > 1e-300]
-        if proto.core_id is not None and len(mats):
-            self._core.add_instances(proto.core_id, mats)
-            self._instances += len(mats)
+        if proto.core_id is not None:  # zero-scale (hidden) instances are skipped
+            self._instances += self._core.add_instances(proto.core_id, mats)
         for child, local in proto.placements:
             self._place(child, compose(local, mats))
 
