@@ -6,9 +6,12 @@ registry, so that stages opened afterwards see the types. It must happen
 before anything touches UsdValidation's ValidationRegistry, which does not
 see plugins registered later; furrow.validation relies on this import order.
 """
-from ._plugin import PLUGIN_DIR, register_plugin
+from .interrupts import held_during_import
 
-register_plugin()
+with held_during_import():  # a Ctrl-C meanwhile is not lost inside pxr's import
+    from ._plugin import PLUGIN_DIR, register_plugin
+
+    register_plugin()
 
 __all__ = ["PLUGIN_DIR", "register_plugin"]
 __version__ = "0.1.0"

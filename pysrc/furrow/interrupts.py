@@ -12,7 +12,9 @@ USD's stage open cannot be cancelled: it runs in a worker that an
 interrupt abandons (run_abandoning).
 """
 import contextlib
+import os
 import signal
+import sys
 import threading
 
 SIGNALS = (signal.SIGINT, signal.SIGTERM)
@@ -28,8 +30,39 @@ class Interrupted(BaseException):
         self.exit_code = 128 + signum
 
 
+def _inside_import(frame) -> bool:
+    """Whether the interrupted code runs inside the import of a pxr module:
+    raised there (in Tf's module post-processing), an exception is printed
+    and swallowed by USD and the program goes on. Elsewhere, an import
+    included, it propagates like any other."""
+    while frame is not None:
+        if frame.f_globals.get("__name__", "").startswith("pxr"):
+            return True
+        frame = frame.f_back
+    return False
+
+
+def _again_soon(signum):
+    """Deliver the signal to the main thread again in 20 ms (one pxr module
+    imports in tens of milliseconds)."""
+    threading.Timer(0.02, signal.pthread_kill, (threading.main_thread().ident, signum)).start()
+
+
 def _raise(signum, frame):
+    if _inside_import(frame):
+        _again_soon(signum)
+        return
     raise Interrupted(signum)
+
+
+def _exit_at_start(signum, frame):
+    """The furrow command before its handlers are in place (cli.main's
+    raise_on_signals): nothing has been written, so it ends at once."""
+    if _inside_import(frame):
+        _again_soon(signum)
+        return
+    print(f"furrow: interrupted ({signal.Signals(signum).name})", file=sys.stderr, flush=True)
+    os._exit(128 + signum)
 
 
 @contextlib.contextmanager
@@ -104,6 +137,42 @@ def run_interruptible(core_call, *args, **kwargs):
         token.cancel()
         worker.join()
     return _in_worker(lambda: core_call(*args, cancel=token, **kwargs), stop)
+
+
+def _is_furrow_command() -> bool:
+    """Whether this process is the furrow command line (`furrow ...` or
+    `python -m furrow.cli ...`), from the interpreter's own argv."""
+    argv = list(getattr(sys, "orig_argv", sys.argv))
+    if "-m" in argv:
+        return argv[argv.index("-m") + 1:argv.index("-m") + 2] == ["furrow.cli"]
+    return len(argv) > 1 and os.path.basename(argv[1]) == "furrow"
+
+
+@contextlib.contextmanager
+def held_during_import():
+    """SIGINT and SIGTERM while `import furrow` imports pxr and registers the
+    schema plugin (~0.5 s, before any command can install its handlers). The
+    furrow command installs _exit_at_start for good (cli.main's handlers
+    replace it): a signal ends it at once, exit 130 / 143 with one line.
+    Any other program gets a held signal delivered to its own handler once
+    the import is done, instead of a KeyboardInterrupt lost inside pxr."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    if _is_furrow_command():
+        for s in SIGNALS:
+            signal.signal(s, _exit_at_start)
+        yield
+        return
+    pending = []
+    old = {s: signal.signal(s, lambda signum, frame: pending.append(signum)) for s in SIGNALS}
+    try:
+        yield
+    finally:
+        for s, handler in old.items():
+            signal.signal(s, handler)
+    for signum in dict.fromkeys(pending):
+        signal.raise_signal(signum)
 
 
 def run_abandoning(call, *args):

@@ -69,3 +69,23 @@ def test_signal_stops_the_stage_open(tmp_path):
     latency = time.monotonic() - sent
     kit.check(res, 130, ["interrupted", "SIGINT"], out_dir=out, before={})
     assert latency < 0.5, f"exit {latency:.3f} s after the signal"
+
+
+@pytest.mark.parametrize("delay", [0.1, 0.25, 0.4, 0.6, 0.8])
+def test_signal_during_start_up(tmp_path, delay):
+    """SIGINT while the command starts (the interpreter importing furrow,
+    pxr and the core, before and after the command's handlers are in
+    place): a signal raised inside pxr's module set-up was printed and
+    swallowed there and the render went on (exit 0), or ended in a
+    KeyboardInterrupt traceback. Now: exit 130, one line, nothing written.
+    (Before furrow is imported at all, in the interpreter's own start-up,
+    Python's default handler still applies.)"""
+    proc = kit.start(["render", VINYL, "-o", tmp_path / "v.exr", "--res", "1280", "800",
+                      "--spp", "8"], cwd=tmp_path)  # seconds of work: it cannot end first
+    time.sleep(delay)
+    sent = time.monotonic()
+    proc.send_signal(signal.SIGINT)
+    res = kit.finish(proc, timeout=60)
+    latency = time.monotonic() - sent
+    kit.check(res, 130, ["interrupted", "SIGINT"], out_dir=tmp_path, before={})
+    assert latency < 1.5, f"exit {latency:.3f} s after the signal"
