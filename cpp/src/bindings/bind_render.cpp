@@ -55,6 +55,8 @@ py::dict countersDict(const RenderResult& r) {
   c["wall_faces"] = g.wallFaces;
   c["polygon_maskings"] = g.polygonMaskings;
   c["polygon_shadowings"] = g.polygonShadowings;
+  c["face_cache_hits"] = g.faceCacheHits;
+  c["face_cache_misses"] = g.faceCacheMisses;
   c["beams"] = g.beams;
   c["beam_escapes"] = g.beamEscapes;
   c["beams_beyond_section"] = g.beamsBeyondSection;

@@ -42,6 +42,8 @@ void GrooveCounters::add(const GrooveCounters& o) {
   wallFaces += o.wallFaces;
   polygonMaskings += o.polygonMaskings;
   polygonShadowings += o.polygonShadowings;
+  faceCacheHits += o.faceCacheHits;
+  faceCacheMisses += o.faceCacheMisses;
   beams += o.beams;
   beamEscapes += o.beamEscapes;
   beamsBeyondSection += o.beamsBeyondSection;

@@ -81,6 +81,8 @@ struct GrooveCounters {
   uint64_t wallFaces = 0;             // vertical faces built
   uint64_t polygonMaskings = 0;       // 5.4: faces subtracted for the view
   uint64_t polygonShadowings = 0;     // 5.4: shadows subtracted for a light
+  uint64_t faceCacheHits = 0;         // 5.6: footprints whose faces were reused
+  uint64_t faceCacheMisses = 0;       // 5.6: faces built for the cache
   // Section 6 (indirect), per footprint with specular facets.
   uint64_t beams = 0;                 // 6.1: beams followed on a cross-section
   uint64_t beamEscapes = 0;           // 6.2: parts leaving the surface (scene rays)

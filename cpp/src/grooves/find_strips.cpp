@@ -55,6 +55,33 @@ double distanceToPath(const Strip& st, const Vec2d& p) {
 
 }  // namespace
 
+bool segmentStrip(const GrooveSurface& surf, uint32_t piece, const Vec2d& shift,
+                  const Vec2d& origin, Strip& st) {
+  const uint32_t path = surf.pathOfPiece(piece);
+  const PathPiece pc = surf.piece(piece, false);
+  // A polyline is the union of its segments, each with perpendicular ends
+  // (docs/grooves.md): a joint is two strips that meet.
+  const Vec2d d = pc.p[1] - pc.p[0];
+  const double len = length(d);
+  if (!(len > 0)) return false;
+  const bool periodic = surf.periodic(path);
+  st = Strip{};
+  st.path = int32_t(path);
+  st.profile = surf.pathProfile[path];
+  st.scale = pc.s[0];
+  st.T = d * (1.0 / len);
+  st.B = {-st.T.y, st.T.x};
+  st.O = pc.p[0] - (origin - shift);
+  st.l0 = 0;
+  st.l1 = len;
+  st.end0 = !periodic && surf.startsPath(path, piece);
+  st.end1 = !periodic && surf.endsPath(path, piece);
+  st.piece = piece;
+  st.shift = shift;
+  st.reusable = pc.s[0] == pc.s[1];
+  return true;
+}
+
 bool Section5Region::needs(const GrooveQuery& q, const Vec3d& n, const Vec2d& flo,
                            const Vec2d& fhi) const {
   for (int k = 0; k < q.lightCount; ++k)
@@ -149,24 +176,18 @@ Section5Kinds findStrips(const GrooveSurface& surf, const GrooveQuery& q, const 
     const Vec2d F = q.F - shift;  // footprint centre in the piece's tile
     const PathPoint at = nearestPoint(pc, F + centre);
     Strip st;
-    st.path = int32_t(path);
-    st.profile = surf.pathProfile[path];
-    st.scale = at.scale;
-    if (!(st.scale > 0)) continue;
-    const bool periodic = surf.periodic(path);
-    const bool first = !periodic && surf.startsPath(path, piece);
-    const bool last = !periodic && surf.endsPath(path, piece);
     if (!cubic) {
-      // A polyline is the union of its segments, each with perpendicular
-      // ends (docs/grooves.md): a joint is two strips that meet.
-      const Vec2d d = pc.p[1] - pc.p[0];
-      const double len = length(d);
-      if (!(len > 0)) continue;
-      st.T = d * (1.0 / len);
-      st.O = pc.p[0] - F;
-      st.l0 = 0;
-      st.l1 = len;
+      if (!segmentStrip(surf, piece, shift, q.F, st)) continue;
+      st.scale = at.scale;  // pc.s[0] exactly where the scale is constant
+      if (!(st.scale > 0)) continue;
     } else {
+      st.path = int32_t(path);
+      st.profile = surf.pathProfile[path];
+      st.scale = at.scale;
+      if (!(st.scale > 0)) continue;
+      const bool periodic = surf.periodic(path);
+      const bool first = !periodic && surf.startsPath(path, piece);
+      const bool last = !periodic && surf.endsPath(path, piece);
       // A curved piece is straight within the footprint (4.2): its tangent
       // line at the nearest point, ending only at a path end. Where that
       // point is the piece's joint with the next and the footprint lies
@@ -178,15 +199,15 @@ Section5Kinds findStrips(const GrooveSurface& surf, const GrooveQuery& q, const 
       st.O = at.P - F;
       st.l0 = first ? std::min(0.0, dot(pc.p[0] - at.P, at.T)) : -INFINITY;
       st.l1 = last ? std::max(0.0, dot(pc.p[3] - at.P, at.T)) : INFINITY;
+      st.B = {-st.T.y, st.T.x};
+      st.end0 = first;
+      st.end1 = last;
     }
-    st.B = {-st.T.y, st.T.x};
-    st.end0 = first;
-    st.end1 = last;
     // A polyline segment joins the next at a joint: where the one's end
     // wall reaches the region, the other (holding the joint point, within
     // w of the region) is part of the surface there too, even if its band
     // misses the region itself.
-    const bool joint = !cubic && (!first || !last);
+    const bool joint = !cubic && (!st.end0 || !st.end1);
     if (!meetsBox(surf, st, centre, half) &&
         !(joint && meetsBox(surf, st, centre, half + Vec2d{surf.w, surf.w})))
       continue;

@@ -474,7 +474,7 @@ bool evaluateSection5(const GrooveSurface& surf, const GrooveSettings& settings,
   counters.intersectedEnds += uint64_t(kinds.intersectedEnds);
   counters.isolatedEnds += uint64_t(kinds.isolatedEnds);
   counters.corners += uint64_t(kinds.corners);
-  buildFaces(surf, q, region, foot.area(), x, counters);
+  footprintFaces(surf, q, region, foot.area(), x, counters);
   counters.facets += x.faces.size();
   const size_t firstFacet = s.facets.size();
   polygonRatios(surf, plan, q, foot, weight, x, s, counters);

@@ -151,7 +151,7 @@ int32_t sourceMaterial(const GrooveSurface& surf, const std::vector<Strip>& stri
 // differ, a vertical face from the lower to the higher one, facing the lower
 // side. `material` >= 0 names a profile wall's own material; otherwise the
 // wall takes the material of the higher side's facet (the cut material).
-void wallsOnLine(const GrooveSurface& surf, const GrooveQuery& q, const Section5Region& r,
+void wallsOnLine(const GrooveSurface& surf, const GrooveQuery* cull, const Section5Region& r,
                  const Vec2d& a, const Vec2d& m, double u0, double u1, int32_t material,
                  int64_t key, double tolZ, IntersectionScratch& s, GrooveCounters& counters) {
   const int n = int(s.strips.size());
@@ -205,8 +205,8 @@ void wallsOnLine(const GrooveSurface& surf, const GrooveQuery& q, const Section5
       if (f.n < 3) continue;
       const Vec2d out = leftHigher ? left * -1.0 : left;
       f.normal = {out.x, out.y, 0.0};
-      if (!r.needs(q, f.normal, {std::min(Pa.x, Pb.x), std::min(Pa.y, Pb.y)},
-                   {std::max(Pa.x, Pb.x), std::max(Pa.y, Pb.y)}))
+      if (cull && !r.needs(*cull, f.normal, {std::min(Pa.x, Pb.x), std::min(Pa.y, Pb.y)},
+                           {std::max(Pa.x, Pb.x), std::max(Pa.y, Pb.y)}))
         continue;
       f.c = dot(f.normal, f.v[0]);
       const FacetSource top = leftHigher ? sa : sb;
@@ -246,27 +246,52 @@ int freshIntervals(const IntersectionScratch& s, const Vec2d& a, const Vec2d& m,
   return n;
 }
 
+ConvexPolygon boxPolygon(const Vec2d& lo, const Vec2d& hi) {
+  ConvexPolygon region;
+  region.push(lo);
+  region.push({hi.x, lo.y});
+  region.push(hi);
+  region.push({lo.x, hi.y});
+  return region;
+}
+
 }  // namespace
 
-void buildFaces(const GrooveSurface& surf, const GrooveQuery& q, const Section5Region& r,
-                double minArea, IntersectionScratch& s, GrooveCounters& counters) {
+void groundFaces(const GrooveSurface& surf, const Section5Region& r, double minArea,
+                 IntersectionScratch& s, GrooveCounters& counters) {
+  // The ground loses to every groove facet, so it is the region minus each
+  // strip's whole extent (one subtraction per strip, not per facet).
+  const ConvexPolygon region = boxPolygon(r.lo, r.hi);
+  s.fragments.items.clear();
+  s.fragments.items.push_back(region);
+  for (const Strip& st : s.strips) {
+    const GrooveProfileData& pr = surf.profiles[size_t(st.profile)];
+    const ConvexPolygon whole = stripFacetRegion(region, st, st.scale * pr.bMin, st.scale * pr.bMax);
+    if (whole.empty()) continue;
+    counters.sectionsSubtracted += 1;
+    counters.polygonClips += uint64_t(s.fragments.subtract(whole));
+  }
+  Candidate ground;
+  ground.material = surf.surfaceMaterial;
+  for (const ConvexPolygon& frag : s.fragments.items)
+    if (frag.area() > 1e-12 * minArea) addFace(frag, ground, s.faces);
+}
+
+void buildFaces(const GrooveSurface& surf, const GrooveQuery* cull, const Section5Region& r,
+                double minArea, bool ground, IntersectionScratch& s, GrooveCounters& counters) {
   s.candidates.clear();
   s.faces.clear();
   s.wallLines.clear();
-  ConvexPolygon region;
-  region.push(r.lo);
-  region.push({r.hi.x, r.lo.y});
-  region.push(r.hi);
-  region.push({r.lo.x, r.hi.y});
+  const ConvexPolygon region = boxPolygon(r.lo, r.hi);
   const Vec2d rlo = r.lo, rhi = r.hi;
   const double extent = std::max(rhi.x - rlo.x, rhi.y - rlo.y);
   const double tolZ = 1e-12 * std::max({surf.h + surf.d, extent, 1e-300});
   const double tolXY = 1e-12 * std::max(extent, 1e-300);
 
-  Candidate ground;
-  ground.region = region;
-  ground.material = surf.surfaceMaterial;
-  s.candidates.push_back(ground);
+  Candidate groundCandidate;  // candidate 0 (buildChains starts after it)
+  groundCandidate.region = region;
+  groundCandidate.material = surf.surfaceMaterial;
+  s.candidates.push_back(groundCandidate);
   bool protrusions = false;
   for (size_t i = 0; i < s.strips.size(); ++i) {
     const Strip& st = s.strips[i];
@@ -311,33 +336,23 @@ void buildFaces(const GrooveSurface& surf, const GrooveQuery& q, const Section5R
   buildChains(region, s);
 
   // Top facets: each candidate minus where another wins, one subtraction
-  // per run of another strip (buildChains). The ground loses to every
-  // groove facet, so it is the region minus each strip's whole extent (one
-  // subtraction per strip, not per facet); facets of one strip meet only
-  // along their breaklines, so they never subtract each other.
+  // per run of another strip (buildChains); the ground (candidate 0) first.
+  // Facets of one strip meet only along their breaklines, so they never
+  // subtract each other.
   const int nc = int(s.candidates.size());
   for (int fi = 0; fi < nc; ++fi) {
     const Candidate& f = s.candidates[size_t(fi)];
-    s.fragments.items.clear();
-    s.fragments.items.push_back(f.region);
     if (f.strip < 0) {
-      for (const Strip& st : s.strips) {
-        const GrooveProfileData& pr = surf.profiles[size_t(st.profile)];
-        const ConvexPolygon whole =
-            stripFacetRegion(region, st, st.scale * pr.bMin, st.scale * pr.bMax);
-        if (whole.empty()) continue;
-        counters.sectionsSubtracted += 1;
-        counters.polygonClips += uint64_t(s.fragments.subtract(whole));
-      }
-      for (const ConvexPolygon& frag : s.fragments.items)
-        if (frag.area() > 1e-12 * minArea) addFace(frag, f, s.faces);
+      if (ground) groundFaces(surf, r, minArea, s, counters);
       continue;
     }
     Vec2d flo, fhi;
     f.region.bounds(flo, fhi);
     // A facet neither seen nor turned towards a light is of no use (it
     // still cuts the others, as a candidate of its chain).
-    if (!r.needs(q, Vec3d{-f.ax, -f.ay, 1.0}, flo, fhi)) continue;
+    if (cull && !r.needs(*cull, Vec3d{-f.ax, -f.ay, 1.0}, flo, fhi)) continue;
+    s.fragments.items.clear();
+    s.fragments.items.push_back(f.region);
     for (const IntersectionScratch::Chain& ch : s.chains) {
       if (s.fragments.items.empty()) break;
       if (s.candidates[size_t(ch.first)].strip == f.strip) continue;
@@ -373,7 +388,7 @@ void buildFaces(const GrooveSurface& surf, const GrooveQuery& q, const Section5R
       s.wallLines.push_back({a, m, u0, u1});
       for (int k = 0; k < nf; ++k)
         if (fresh[k][1] > fresh[k][0])
-          wallsOnLine(surf, q, r, a, m, fresh[k][0], fresh[k][1], material, key, tolZ, s,
+          wallsOnLine(surf, cull, r, a, m, fresh[k][0], fresh[k][1], material, key, tolZ, s,
                       counters);
     };
     const double L0 = std::isfinite(st.l0) ? st.l0 : -1e300, L1 = std::isfinite(st.l1) ? st.l1 : 1e300;

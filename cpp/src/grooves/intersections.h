@@ -8,6 +8,7 @@
 //   line_section.cpp         the heightfield along a line (for walls)
 //   intersecting_facets.cpp  5.2-5.3 faces of the surface: facets clipped by
 //                            the other grooves' sections, walls, ends
+//   face_cache.cpp           5.6 faces reused by the footprints that share strips
 //   polygon_occlusion.cpp    5.4-5.5 masking, shadowing, ratio by area
 #pragma once
 #include <algorithm>
@@ -36,6 +37,11 @@ struct Strip {
   double scale = 1;
   int32_t profile = -1;
   int32_t path = -1;
+  // A polyline segment's (piece, UV tile), and whether its strip is the
+  // same for every footprint (a constant scale): the face cache's key.
+  uint32_t piece = 0;
+  Vec2d shift{0, 0};
+  bool reusable = false;
 };
 
 // A planar convex face of the surface in 3-D texture space relative to the
@@ -131,6 +137,19 @@ struct IntersectionScratch {
   std::vector<Box> viewBox, lightBox;
   std::vector<int32_t> targets, shadowers;
   FragmentSet lit;
+  // 5.6: the faces of recently met sets of strips (face_cache.cpp), per
+  // thread; what an entry holds depends on its key alone.
+  struct CachedFaces {
+    const GrooveSurface* surface = nullptr;
+    std::vector<Strip> strips;  // the key (piece, tile), relative to origin
+    Vec2d origin{0, 0};         // UV of the first strip's first vertex, in its tile
+    std::vector<Face> faces;
+    std::vector<Box> boxes;     // each face's UV bounds
+    uint64_t used = 0;          // last use, for replacement
+  };
+  static constexpr int kCachedSets = 8;
+  CachedFaces cache[kCachedSets];
+  uint64_t cacheClock = 0;
 };
 
 // The polygon path's limits: within ~0.06 degrees of grazing (tan > 1e3)
@@ -156,6 +175,12 @@ struct Section5Region {
 bool section5Region(const GrooveSurface& surf, const GrooveQuery& q, const ConvexPolygon& foot,
                     Section5Region& r);
 
+// The strip of polyline segment `piece` in UV tile `shift`, relative to
+// `origin` (both in UV): false for a segment of zero length. Its scale is
+// the segment's first vertex's (findStrips sets it where it varies).
+bool segmentStrip(const GrooveSurface& surf, uint32_t piece, const Vec2d& shift,
+                  const Vec2d& origin, Strip& st);
+
 // 5.1: strips of every piece reaching the box [lo, hi] (relative to the
 // footprint centre; all pieces, also joints of polylines and several
 // passes of one path); returns the footprint's classification.
@@ -170,14 +195,27 @@ void lineSection(const GrooveSurface& surf, const Strip* strips, int count, cons
                  const Vec2d& m, int side, double s0, double s1, IntersectionScratch& s,
                  UnifiedSection& out);
 
-// 5.2-5.3: the faces of the surface over the region [r.lo, r.hi] (UV,
-// relative to the footprint centre) that can matter (r.needs): top facets
-// as the heightfield rule leaves them (each facet minus the parts other
-// grooves cut away or cover), the ground, and the vertical walls (profile
-// walls, straight ends, cuts of protrusions). minArea: the footprint's
-// area, the scale below which slivers are dropped.
-void buildFaces(const GrooveSurface& surf, const GrooveQuery& q, const Section5Region& r,
-                double minArea, IntersectionScratch& s, GrooveCounters& counters);
+// 5.2-5.3: the faces of the surface of s.strips over the region [r.lo,
+// r.hi] (UV, relative to the strips' origin) that can matter to the view
+// and lights of `cull` (r.needs; every face when null): top facets as the
+// heightfield rule leaves them (each facet minus the parts other grooves cut
+// away or cover), the ground when `ground`, and the vertical walls (profile
+// walls, straight ends, cuts of protrusions). minArea: the scale below
+// which slivers are dropped (1e-12 of it).
+void buildFaces(const GrooveSurface& surf, const GrooveQuery* cull, const Section5Region& r,
+                double minArea, bool ground, IntersectionScratch& s, GrooveCounters& counters);
+// The ground's faces: the region [r.lo, r.hi] minus every strip, appended.
+void groundFaces(const GrooveSurface& surf, const Section5Region& r, double minArea,
+                 IntersectionScratch& s, GrooveCounters& counters);
+
+// 5.2-5.3 with 5.6: s.faces for the footprint of q with region r and strips
+// s.strips (relative to its centre). Straight strips of constant scale are
+// the same surface for every footprint that meets the same set of them, so
+// their faces are built once over the strips' whole extent, cached, and
+// moved to each footprint (the ground, which depends on the region, is
+// built per footprint); other strips are built over the region.
+void footprintFaces(const GrooveSurface& surf, const GrooveQuery& q, const Section5Region& r,
+                    double minArea, IntersectionScratch& s, GrooveCounters& counters);
 
 // 5.4-5.5: each face's share of the footprint polygon `foot` (UV, relative
 // to the centre), visible from E (masking) and lit by each light

@@ -107,6 +107,7 @@ void polygonRatios(const GrooveSurface& surf, const EffectPlan& plan, const Groo
     if (masking) {
       const Box Cbox = boxOf(C);
       for (int32_t gi : s.targets) {
+        if (s.fragments.items.empty()) break;  // wholly masked: nothing left to hide
         if (gi == ti || !boxesMeet(s.viewBox[size_t(gi)], Cbox)) continue;
         // A face wholly in front of f's plane hides its whole projection
         // (clipped by the fragments, all inside C); one wholly behind hides
@@ -157,7 +158,7 @@ void polygonRatios(const GrooveSurface& surf, const EffectPlan& plan, const Groo
         }
         const ConvexPolygon& Pf = s.lightProj[base + size_t(ti)];
         const Box& fBox = s.lightBox[base + size_t(ti)];
-        for (size_t gi = 0; gi < nf && !Pf.empty(); ++gi) {
+        for (size_t gi = 0; gi < nf && !Pf.empty() && !s.lit.items.empty(); ++gi) {
           const Face& g = s.faces[gi];
           const ConvexPolygon& Pg = s.lightProj[base + gi];
           if (gi == size_t(ti) || Pg.empty() || !boxesMeet(s.lightBox[base + gi], fBox)) continue;
