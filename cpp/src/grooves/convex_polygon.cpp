@@ -113,8 +113,11 @@ ConvexPolygon withoutNearDuplicates(const ConvexPolygon& p) {
   return q;
 }
 
-ConvexPolygon intersect(const ConvexPolygon& in, const ConvexPolygon& otherIn) {
-  const ConvexPolygon other = withoutNearDuplicates(otherIn);
+ConvexPolygon intersect(const ConvexPolygon& in, const ConvexPolygon& other) {
+  return intersectClean(in, withoutNearDuplicates(other));
+}
+
+ConvexPolygon intersectClean(const ConvexPolygon& in, const ConvexPolygon& other) {
   if (other.empty()) return ConvexPolygon{};
   ConvexPolygon r = in;
   for (int i = 0; i < other.n && !r.empty(); ++i) r = clip(r, edgeHalfPlane(other, i));

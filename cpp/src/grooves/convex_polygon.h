@@ -58,8 +58,11 @@ ConvexPolygon clip(const ConvexPolygon& in, const HalfPlane& h);
 // would give a half-plane of rounding noise).
 ConvexPolygon withoutNearDuplicates(const ConvexPolygon& p);
 
-// in ∩ other (both convex, counter-clockwise).
+// in ∩ other (both convex, counter-clockwise); intersectClean when `other`
+// is already as withoutNearDuplicates leaves it (a polygon clipped against
+// many others is cleaned once, not once per clip).
 ConvexPolygon intersect(const ConvexPolygon& in, const ConvexPolygon& other);
+ConvexPolygon intersectClean(const ConvexPolygon& in, const ConvexPolygon& other);
 
 // The inside of edge i of a counter-clockwise convex polygon as a half-plane
 // (h.eval <= 0 inside).

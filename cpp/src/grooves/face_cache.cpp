@@ -10,8 +10,9 @@
 // region and can matter to it, moved to its centre. What an entry holds is
 // a function of its key alone, so a footprint's result does not depend on
 // which footprint filled the cache, on the thread count or the tile order.
-// The ground depends on the region (it is what the strips leave of it) and
-// is built per footprint, first, as buildFaces orders it.
+// The ground is the entry's (its extent minus the strips) and, where the
+// region reaches beyond that extent, plain ground rectangles: no strip is
+// there.
 #include <algorithm>
 #include <cmath>
 
@@ -57,14 +58,14 @@ void fill(const GrooveSurface& surf, Entry& e, IntersectionScratch& s, GrooveCou
       }
   }
   Section5Region whole;
-  whole.lo = whole.seenLo = lo;
-  whole.hi = whole.seenHi = hi;
+  whole.lo = whole.seenLo = e.lo = lo;
+  whole.hi = whole.seenHi = e.hi = hi;
   std::swap(s.strips, e.strips);
   // Slivers below 1e-12 of the narrowest groove's squared width are
   // rounding where faces meet (the footprint's own threshold is scaled by
   // its area, which the entry cannot know; polygonRatios drops what is
   // left of them against the footprint).
-  buildFaces(surf, nullptr, whole, width * width, false, s, counters);
+  buildFaces(surf, nullptr, whole, width * width, s, counters);
   std::swap(s.strips, e.strips);
   std::swap(s.faces, e.faces);
   e.boxes.resize(e.faces.size());
@@ -81,6 +82,43 @@ void fill(const GrooveSurface& surf, Entry& e, IntersectionScratch& s, GrooveCou
   ++counters.faceCacheMisses;
 }
 
+// The part of polygon in[0, n) with sign * (coordinate `axis` - bound) <=
+// 0, a vertical half-space (Sutherland-Hodgman; z follows the edges, so
+// walls are cut too), into out; returns its vertex count.
+int cut(const Vec3d* in, int n, Vec3d* out, int axis, double bound, double sign) {
+  int m = 0;
+  const Vec3d* prev = &in[n - 1];
+  double dPrev = sign * ((axis == 0 ? prev->x : prev->y) - bound);
+  for (int i = 0; i < n; ++i) {
+    const Vec3d& cur = in[i];
+    const double d = sign * ((axis == 0 ? cur.x : cur.y) - bound);
+    if ((dPrev <= 0) != (d <= 0) && m < ConvexPolygon::kMaxVertices)
+      out[m++] = *prev + (cur - *prev) * (dPrev / (dPrev - d));
+    if (d <= 0 && m < ConvexPolygon::kMaxVertices) out[m++] = cur;
+    prev = &cur;
+    dPrev = d;
+  }
+  return m;
+}
+
+// A ground face over the rectangle [lo, hi] (relative to the footprint).
+void plainGround(const GrooveSurface& surf, const Vec2d& lo, const Vec2d& hi,
+                 std::vector<Face>& faces) {
+  if (!(hi.x > lo.x && hi.y > lo.y)) return;
+  Face f;
+  f.v[0] = {lo.x, lo.y, 0};
+  f.v[1] = {hi.x, lo.y, 0};
+  f.v[2] = {hi.x, hi.y, 0};
+  f.v[3] = {lo.x, hi.y, 0};
+  f.n = 4;
+  f.normal = {0, 0, 1};
+  f.c = 0;
+  f.material = surf.surfaceMaterial;
+  f.key = -1;
+  f.ground = true;
+  faces.push_back(f);
+}
+
 }  // namespace
 
 void footprintFaces(const GrooveSurface& surf, const GrooveQuery& q, const Section5Region& r,
@@ -88,7 +126,7 @@ void footprintFaces(const GrooveSurface& surf, const GrooveQuery& q, const Secti
   const bool reusable = std::all_of(s.strips.begin(), s.strips.end(),
                                     [](const Strip& st) { return st.reusable; });
   if (!reusable || s.strips.empty()) {
-    buildFaces(surf, &q, r, minArea, true, s, counters);
+    buildFaces(surf, &q, r, minArea, s, counters);
     return;
   }
   Entry* e = nullptr;
@@ -104,20 +142,51 @@ void footprintFaces(const GrooveSurface& surf, const GrooveQuery& q, const Secti
   }
   e->used = ++s.cacheClock;
   s.faces.clear();
-  groundFaces(surf, r, minArea, s, counters);
-  // The entry's faces that reach the region and can be seen or shadow,
-  // relative to the footprint centre.
   const Vec2d D = e->origin - q.F;
+  // The region beyond the strips' extent [elo, ehi]: up to four rectangles.
+  const Vec2d elo{std::max(e->lo.x + D.x, r.lo.x), std::max(e->lo.y + D.y, r.lo.y)};
+  const Vec2d ehi{std::min(e->hi.x + D.x, r.hi.x), std::min(e->hi.y + D.y, r.hi.y)};
+  if (!(ehi.x > elo.x && ehi.y > elo.y)) {
+    plainGround(surf, r.lo, r.hi, s.faces);
+  } else {
+    plainGround(surf, r.lo, {elo.x, r.hi.y}, s.faces);
+    plainGround(surf, {ehi.x, r.lo.y}, r.hi, s.faces);
+    plainGround(surf, {elo.x, r.lo.y}, {ehi.x, elo.y}, s.faces);
+    plainGround(surf, {elo.x, ehi.y}, {ehi.x, r.hi.y}, s.faces);
+  }
+  // The entry's faces that reach the region and can be seen or shadow,
+  // relative to the footprint centre and cut to the region, as buildFaces
+  // would have built them (a long face across the region would make the
+  // occlusion tests of 5.4 take every other face as lying across its plane).
   const Vec2d lo = r.lo - D, hi = r.hi - D;  // the region in the entry's coordinates
   for (size_t i = 0; i < e->faces.size(); ++i) {
     const IntersectionScratch::Box& b = e->boxes[i];
     if (b.hi.x < lo.x || b.lo.x > hi.x || b.hi.y < lo.y || b.lo.y > hi.y) continue;
     const Face& f = e->faces[i];
     if (!r.needs(q, f.normal, b.lo + D, b.hi + D)) continue;
-    s.faces.push_back(f);
+    Vec3d bufA[ConvexPolygon::kMaxVertices], bufB[ConvexPolygon::kMaxVertices];
+    Vec3d *v = bufA, *w = bufB;
+    int n = f.n;
+    for (int k = 0; k < n; ++k) v[k] = {f.v[k].x + D.x, f.v[k].y + D.y, f.v[k].z};
+    auto side = [&](int axis, double bound, double sign) {
+      if (n < 3) return;
+      n = cut(v, n, w, axis, bound, sign);
+      std::swap(v, w);
+    };
+    if (b.lo.x < lo.x) side(0, r.lo.x, -1);
+    if (b.hi.x > hi.x) side(0, r.hi.x, +1);
+    if (b.lo.y < lo.y) side(1, r.lo.y, -1);
+    if (b.hi.y > hi.y) side(1, r.hi.y, +1);
+    if (n < 3) continue;
+    s.faces.emplace_back();
     Face& g = s.faces.back();
-    for (int k = 0; k < g.n; ++k) g.v[k] = {g.v[k].x + D.x, g.v[k].y + D.y, g.v[k].z};
+    std::copy(v, v + n, g.v);
+    g.n = n;
+    g.normal = f.normal;
     g.c = dot(g.normal, g.v[0]);
+    g.material = f.material;
+    g.key = f.key;
+    g.ground = f.ground;
   }
 }
 

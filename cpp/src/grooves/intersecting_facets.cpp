@@ -255,8 +255,7 @@ ConvexPolygon boxPolygon(const Vec2d& lo, const Vec2d& hi) {
   return region;
 }
 
-}  // namespace
-
+// The ground's faces: the region [r.lo, r.hi] minus every strip, appended.
 void groundFaces(const GrooveSurface& surf, const Section5Region& r, double minArea,
                  IntersectionScratch& s, GrooveCounters& counters) {
   // The ground loses to every groove facet, so it is the region minus each
@@ -277,8 +276,10 @@ void groundFaces(const GrooveSurface& surf, const Section5Region& r, double minA
     if (frag.area() > 1e-12 * minArea) addFace(frag, ground, s.faces);
 }
 
+}  // namespace
+
 void buildFaces(const GrooveSurface& surf, const GrooveQuery* cull, const Section5Region& r,
-                double minArea, bool ground, IntersectionScratch& s, GrooveCounters& counters) {
+                double minArea, IntersectionScratch& s, GrooveCounters& counters) {
   s.candidates.clear();
   s.faces.clear();
   s.wallLines.clear();
@@ -343,7 +344,7 @@ void buildFaces(const GrooveSurface& surf, const GrooveQuery* cull, const Sectio
   for (int fi = 0; fi < nc; ++fi) {
     const Candidate& f = s.candidates[size_t(fi)];
     if (f.strip < 0) {
-      if (ground) groundFaces(surf, r, minArea, s, counters);
+      groundFaces(surf, r, minArea, s, counters);
       continue;
     }
     Vec2d flo, fhi;

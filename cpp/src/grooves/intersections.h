@@ -143,6 +143,7 @@ struct IntersectionScratch {
     const GrooveSurface* surface = nullptr;
     std::vector<Strip> strips;  // the key (piece, tile), relative to origin
     Vec2d origin{0, 0};         // UV of the first strip's first vertex, in its tile
+    Vec2d lo{0, 0}, hi{0, 0};   // the strips' extent (relative to origin)
     std::vector<Face> faces;
     std::vector<Box> boxes;     // each face's UV bounds
     uint64_t used = 0;          // last use, for replacement
@@ -199,21 +200,19 @@ void lineSection(const GrooveSurface& surf, const Strip* strips, int count, cons
 // r.hi] (UV, relative to the strips' origin) that can matter to the view
 // and lights of `cull` (r.needs; every face when null): top facets as the
 // heightfield rule leaves them (each facet minus the parts other grooves cut
-// away or cover), the ground when `ground`, and the vertical walls (profile
-// walls, straight ends, cuts of protrusions). minArea: the scale below
-// which slivers are dropped (1e-12 of it).
+// away or cover), the ground, and the vertical walls (profile walls,
+// straight ends, cuts of protrusions). minArea: the scale below which
+// slivers are dropped (1e-12 of it).
 void buildFaces(const GrooveSurface& surf, const GrooveQuery* cull, const Section5Region& r,
-                double minArea, bool ground, IntersectionScratch& s, GrooveCounters& counters);
-// The ground's faces: the region [r.lo, r.hi] minus every strip, appended.
-void groundFaces(const GrooveSurface& surf, const Section5Region& r, double minArea,
-                 IntersectionScratch& s, GrooveCounters& counters);
+                double minArea, IntersectionScratch& s, GrooveCounters& counters);
 
 // 5.2-5.3 with 5.6: s.faces for the footprint of q with region r and strips
 // s.strips (relative to its centre). Straight strips of constant scale are
 // the same surface for every footprint that meets the same set of them, so
 // their faces are built once over the strips' whole extent, cached, and
-// moved to each footprint (the ground, which depends on the region, is
-// built per footprint); other strips are built over the region.
+// moved and cut to each footprint's region (with plain ground where the
+// region reaches beyond that extent); other strips are built over the
+// region.
 void footprintFaces(const GrooveSurface& surf, const GrooveQuery& q, const Section5Region& r,
                     double minArea, IntersectionScratch& s, GrooveCounters& counters);
 

@@ -85,6 +85,7 @@ void polygonRatios(const GrooveSurface& surf, const EffectPlan& plan, const Groo
   s.viewBox.resize(nf);
   s.targets.clear();
   const Box footBox = boxOf(foot);
+  const ConvexPolygon footClean = withoutNearDuplicates(foot);  // clipped against every target
   for (size_t i = 0; i < nf; ++i) {
     const Face& f = s.faces[i];
     s.viewProj[i].n = 0;
@@ -99,13 +100,14 @@ void polygonRatios(const GrooveSurface& surf, const EffectPlan& plan, const Groo
   bool lightProjected[kMaxKernelLights] = {};
   for (int32_t ti : s.targets) {
     const Face& f = s.faces[size_t(ti)];
-    const ConvexPolygon C = intersect(s.viewProj[size_t(ti)], foot);
+    const ConvexPolygon C = intersectClean(s.viewProj[size_t(ti)], footClean);
     ++counters.polygonClips;
     if (C.empty() || !(C.area() > tolA)) continue;
     s.fragments.items.clear();
     s.fragments.items.push_back(C);
     if (masking) {
       const Box Cbox = boxOf(C);
+      const ConvexPolygon Cclean = withoutNearDuplicates(C);  // clipped against every occluder
       for (int32_t gi : s.targets) {
         if (s.fragments.items.empty()) break;  // wholly masked: nothing left to hide
         if (gi == ti || !boxesMeet(s.viewBox[size_t(gi)], Cbox)) continue;
@@ -120,7 +122,7 @@ void polygonRatios(const GrooveSurface& surf, const EffectPlan& plan, const Groo
           ++counters.polygonMaskings;
           continue;
         }
-        const ConvexPolygon Q = intersect(s.viewProj[size_t(gi)], C);
+        const ConvexPolygon Q = intersectClean(s.viewProj[size_t(gi)], Cclean);
         ++counters.polygonClips;
         if (Q.empty() || !(Q.area() > tolA)) continue;
         const Vec2d c = Q.centroid();
