@@ -85,6 +85,7 @@ void polygonRatios(const GrooveSurface& surf, const EffectPlan& plan, const Groo
   s.viewBox.resize(nf);
   s.targets.clear();
   const Box footBox = boxOf(foot);
+  const ConvexPolygon footClean = withoutNearDuplicates(foot);  // clipped against every target
   for (size_t i = 0; i < nf; ++i) {
     const Face& f = s.faces[i];
     s.viewProj[i].n = 0;
@@ -99,14 +100,16 @@ void polygonRatios(const GrooveSurface& surf, const EffectPlan& plan, const Groo
   bool lightProjected[kMaxKernelLights] = {};
   for (int32_t ti : s.targets) {
     const Face& f = s.faces[size_t(ti)];
-    const ConvexPolygon C = intersect(s.viewProj[size_t(ti)], foot);
+    const ConvexPolygon C = intersectClean(s.viewProj[size_t(ti)], footClean);
     ++counters.polygonClips;
     if (C.empty() || !(C.area() > tolA)) continue;
     s.fragments.items.clear();
     s.fragments.items.push_back(C);
     if (masking) {
       const Box Cbox = boxOf(C);
+      const ConvexPolygon Cclean = withoutNearDuplicates(C);  // clipped against every occluder
       for (int32_t gi : s.targets) {
+        if (s.fragments.items.empty()) break;  // wholly masked: nothing left to hide
         if (gi == ti || !boxesMeet(s.viewBox[size_t(gi)], Cbox)) continue;
         // A face wholly in front of f's plane hides its whole projection
         // (clipped by the fragments, all inside C); one wholly behind hides
@@ -119,7 +122,7 @@ void polygonRatios(const GrooveSurface& surf, const EffectPlan& plan, const Groo
           ++counters.polygonMaskings;
           continue;
         }
-        const ConvexPolygon Q = intersect(s.viewProj[size_t(gi)], C);
+        const ConvexPolygon Q = intersectClean(s.viewProj[size_t(gi)], Cclean);
         ++counters.polygonClips;
         if (Q.empty() || !(Q.area() > tolA)) continue;
         const Vec2d c = Q.centroid();
@@ -157,7 +160,7 @@ void polygonRatios(const GrooveSurface& surf, const EffectPlan& plan, const Groo
         }
         const ConvexPolygon& Pf = s.lightProj[base + size_t(ti)];
         const Box& fBox = s.lightBox[base + size_t(ti)];
-        for (size_t gi = 0; gi < nf && !Pf.empty(); ++gi) {
+        for (size_t gi = 0; gi < nf && !Pf.empty() && !s.lit.items.empty(); ++gi) {
           const Face& g = s.faces[gi];
           const ConvexPolygon& Pg = s.lightProj[base + gi];
           if (gi == size_t(ti) || Pg.empty() || !boxesMeet(s.lightBox[base + gi], fBox)) continue;
