@@ -156,23 +156,13 @@ def held_during_import():
     replace it): a signal ends it at once, exit 130 / 143 with one line.
     Any other program gets a held signal delivered to its own handler once
     the import is done, instead of a KeyboardInterrupt lost inside pxr."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    if _is_furrow_command():
+    if threading.current_thread() is threading.main_thread() and _is_furrow_command():
         for s in SIGNALS:
             signal.signal(s, _exit_at_start)
         yield
         return
-    pending = []
-    old = {s: signal.signal(s, lambda signum, frame: pending.append(signum)) for s in SIGNALS}
-    try:
+    with deferred():
         yield
-    finally:
-        for s, handler in old.items():
-            signal.signal(s, handler)
-    for signum in dict.fromkeys(pending):
-        signal.raise_signal(signum)
 
 
 def run_abandoning(call, *args):

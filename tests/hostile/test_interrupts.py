@@ -12,6 +12,14 @@ from hostile import kit
 VINYL = pathlib.Path(__file__).resolve().parents[2] / "stages" / "vinyl.usda"
 
 
+def _signal(proc, signum):
+    """(kit.Result, seconds from the signal to the child's exit)."""
+    sent = time.monotonic()
+    proc.send_signal(signum)
+    res = kit.finish(proc, timeout=60)
+    return res, time.monotonic() - sent
+
+
 @pytest.mark.parametrize("signum,rc", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
 def test_signal_stops_the_vinyl_render(tmp_path, signum, rc):
     (tmp_path / "v.png").write_bytes(b"previous")  # an earlier result of the same name
@@ -21,10 +29,7 @@ def test_signal_stops_the_vinyl_render(tmp_path, signum, rc):
                      cwd=tmp_path)
     time.sleep(3.0)
     assert proc.poll() is None, "the render ended before the signal"
-    sent = time.monotonic()
-    proc.send_signal(signum)
-    res = kit.finish(proc, timeout=60)
-    latency = time.monotonic() - sent
+    res, latency = _signal(proc, signum)
     kit.check(res, rc, ["interrupted", signal.Signals(signum).name], out_dir=tmp_path,
               before=before)
     assert latency < 0.5, f"exit {latency:.3f} s after the signal"
@@ -63,10 +68,7 @@ def test_signal_stops_the_stage_open(tmp_path):
             and time.monotonic() < deadline:
         time.sleep(0.01)
     assert proc.poll() is None and _blocked_opening_a_pipe(proc.pid), "never blocked in the open"
-    sent = time.monotonic()
-    proc.send_signal(signal.SIGINT)
-    res = kit.finish(proc, timeout=30)
-    latency = time.monotonic() - sent
+    res, latency = _signal(proc, signal.SIGINT)
     kit.check(res, 130, ["interrupted", "SIGINT"], out_dir=out, before={})
     assert latency < 0.5, f"exit {latency:.3f} s after the signal"
 
@@ -83,9 +85,6 @@ def test_signal_during_start_up(tmp_path, delay):
     proc = kit.start(["render", VINYL, "-o", tmp_path / "v.exr", "--res", "1280", "800",
                       "--spp", "8"], cwd=tmp_path)  # seconds of work: it cannot end first
     time.sleep(delay)
-    sent = time.monotonic()
-    proc.send_signal(signal.SIGINT)
-    res = kit.finish(proc, timeout=60)
-    latency = time.monotonic() - sent
+    res, latency = _signal(proc, signal.SIGINT)
     kit.check(res, 130, ["interrupted", "SIGINT"], out_dir=tmp_path, before={})
     assert latency < 1.5, f"exit {latency:.3f} s after the signal"
