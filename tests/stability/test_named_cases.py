@@ -573,10 +573,12 @@ def test_degenerate_but_legal_data_through_the_cli(tmp_path):
         assert rc in expect, (name, rc, err)
         out = tmp_path / f"{name}.exr"
         if rc == 0:
-            # One summary line; a camera below the plane sees its unlit
-            # underside, and says so in a warning (docs/input-contract.md).
+            # One summary line; a camera below the plane (its unlit
+            # underside) and a light on the horizon light nothing the camera
+            # sees, which a warning says (docs/input-contract.md).
             lines = [line for line in err.splitlines()
-                     if not (name == "camera-below" and "rendered black" in line)]
+                     if not (name in ("camera-below", "light-on-horizon")
+                             and "rendered black" in line)]
             assert out.stat().st_size > 0 and len(lines) == 1, (name, err)
             # The same stage in this process (it just rendered without crashing
             # in the child): finite pixels within the bound.
