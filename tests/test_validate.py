@@ -190,6 +190,21 @@ def xform_op(value, time=None):
     return plant
 
 
+def array_set(**values):
+    """Make /Sets/S a clean procedural array (one template path, 4 copies
+    0.1 apart along u), then author `values` (attribute name -> value)."""
+    def plant(stage):
+        for name, value in (("curveVertexCounts", Vt.IntArray([2])),
+                            ("points", Vt.Vec2fArray([(0, 0), (0, 1)])),
+                            ("profileIndices", Vt.IntArray([0])),
+                            ("scales", Vt.FloatArray([1, 1])),
+                            ("groove:array:count", 4), ("groove:array:pitch", 0.1),
+                            ("groove:array:direction", Gf.Vec2f(1, 0)),
+                            *values.items()):
+            set_attr(stage, "/Sets/S", name, value)
+    return plant
+
+
 P, S, M, R = "/Profiles/V", "/Sets/S", "/Plane", "/Render/Settings"
 BEZIER, PERIODIC_BEZIER = ("bezier", "nonperiodic"), ("bezier", "periodic")
 
@@ -235,6 +250,33 @@ DEFECTS = [
     Defect("furrow:Scales", S, "scales", attr(S, "scales", Vt.FloatArray([1, 1, 1, 1]))),
     Defect("furrow:Scales", S, "scales",
            attr(S, "scales", Vt.FloatArray([1, 1, 1, 1, -0.5]))),
+    Defect("furrow:ArrayCount", S, "groove:array:count", array_set(**{"groove:array:count": 0})),
+    Defect("furrow:ArrayCount", S, "groove:array:count",
+           array_set(**{"groove:array:count": 2_000_000})),
+    Defect("furrow:ArrayTemplate", S, "curveVertexCounts",
+           array_set(curveVertexCounts=Vt.IntArray([2, 2]),
+                     points=Vt.Vec2fArray([(0, 0), (0, 1), (1, 0), (1, 1)]),
+                     scales=Vt.FloatArray([1] * 4), profileIndices=Vt.IntArray([0, 0]))),
+    Defect("furrow:ArrayPlacement", S, "groove:array:pitch",
+           array_set(**{"groove:array:pitch": 0.0})),
+    Defect("furrow:ArrayPlacement", S, "groove:array:pitch",
+           array_set(**{"groove:array:pitch": INF})),
+    Defect("furrow:ArrayPlacement", S, "groove:array:direction",
+           array_set(**{"groove:array:direction": Gf.Vec2f(0, 0)})),
+    Defect("furrow:ArrayPlacement", S, "groove:array:direction",
+           array_set(**{"groove:array:direction": Gf.Vec2f(NAN, 1)})),
+    Defect("furrow:ArrayPlacement", S, "groove:array:phase",
+           array_set(**{"groove:array:phase": NAN})),
+    Defect("furrow:ArrayPerCopy", S, "groove:array:scales",
+           array_set(**{"groove:array:scales": Vt.FloatArray([1, 1, 1])})),
+    Defect("furrow:ArrayPerCopy", S, "groove:array:scales",
+           array_set(**{"groove:array:scales": Vt.FloatArray([1, 1, -1, 1])})),
+    Defect("furrow:ArrayPerCopy", S, "groove:array:profileIndices",
+           array_set(**{"groove:array:profileIndices": Vt.IntArray([0, 0])})),
+    Defect("furrow:ArrayPerCopy", S, "groove:array:profileIndices",
+           array_set(**{"groove:array:profileIndices": Vt.IntArray([0, 1, 0, 0])})),
+    Defect("furrow:FiniteValues", S, "groove:array:scales",
+           array_set(**{"groove:array:scales": Vt.FloatArray([1, NAN, 1, 1])})),
     Defect("furrow:AllowedTokens", S, "type", attr(S, "type", "cubic")),
     Defect("furrow:AllowedTokens", S, "wrap", attr(S, "wrap", "closed")),
     Defect("furrow:AllowedTokens", M, "groove:uvWrap", attr(M, "groove:uvWrap", "mirror")),
@@ -401,6 +443,25 @@ def test_attribute_of_a_foreign_type_is_reported_not_raised(tmp_path, capfd):
 def test_clean_stage_exits_0(kind, tmp_path, capfd):
     status, out = run_cli(capfd, write(build_clean(*kind), tmp_path))
     assert (status, out) == (0, "no errors in 1 file\n")
+
+
+def test_clean_array_set_exits_0(tmp_path, capfd):
+    stage = build_clean()
+    array_set(**{"groove:array:phase": 0.05,
+                 "groove:array:scales": Vt.FloatArray([1, 0.5, 2, 0]),
+                 "groove:array:profileIndices": Vt.IntArray([0] * 4)})(stage)
+    assert run_cli(capfd, write(stage, tmp_path))[0] == 0
+
+
+def test_array_count_is_bounded_by_the_memory_limit(tmp_path, capfd, monkeypatch):
+    """A count within the path limits but whose per-copy storage exceeds
+    FURROW_MAX_MEMORY is reported by furrow:ArrayCount with the estimate."""
+    monkeypatch.setenv("FURROW_MAX_MEMORY", "1M")
+    stage = build_clean()
+    array_set(**{"groove:array:count": 100_000})(stage)
+    status, issues = run_json(capfd, write(stage, tmp_path))
+    assert status == 1 and [i["rule"] for i in issues] == ["furrow:ArrayCount"]
+    assert "memory limit" in issues[0]["message"]
 
 
 def test_clean_defaults_exit_0(tmp_path, capfd):

@@ -38,6 +38,12 @@ BYTES_PER_PATH_VERTEX = 128
 # 2 200 triangles a piece (figure 14: 14, a 448 x 448 tiled floor: 2 200), so
 # 128 KB a piece stays a bound for all but the densest crossings.
 BYTES_PER_GEOMETRY_PIECE = 128 * 1024
+# A copy of a procedural groove array (groove:array:count) in the grooves
+# method: its per-copy scale and profile (the adapter's float64 / int64 and
+# the core's float32 / int32: 24) and every render thread's found-path stamp
+# and slot (8 each; 40 for up to 5 threads). The geometry method expands the
+# copies into paths and counts their vertices as BYTES_PER_PATH_VERTEX.
+BYTES_PER_ARRAY_COPY = 64
 # An authored groove path vertex: numpy pattern arrays, the Vt arrays and the
 # layer's text while it is exported (measured ~150 on `author parallel`).
 BYTES_PER_AUTHORED_VERTEX = 256

@@ -18,7 +18,7 @@ from ..delegate.render_settings_adapter import EFFECTS
 from .checks import (array_length, bad_targets, index_range, name_entries,
                      non_finite, plural, read_array, show, target_count)
 from .finding import Finding
-from . import scene_checks
+from . import array_rules, scene_checks
 
 PREFIX = "furrow:"
 
@@ -100,11 +100,11 @@ def check_non_decreasing_b(prim: Usd.Prim) -> list[Finding]:
                               + name_entries(points, decreasing, "points"))]
 
 
-_FLOAT_ARRAYS = (("points", 2), ("scales", 1))
+_FLOAT_ARRAYS = (("points", 2), ("scales", 1), (array_rules.SCALES, 1))
 
 
 def check_finite(prim: Usd.Prim) -> list[Finding]:
-    """Float arrays (points, scales) hold no NaN or infinity."""
+    """Float arrays (points, scales, groove:array:scales) hold no NaN or infinity."""
     return [finding for name, width in _FLOAT_ARRAYS if prim.HasAttribute(name)
             for finding in non_finite(prim, name, width)]
 
@@ -350,6 +350,25 @@ RULES = (
     Rule("Scales", SET, "BadScale",
          "scales is empty or has one value >= 0 per path vertex.",
          "author one scale >= 0 per point, or no scales", check_scales),
+    Rule("ArrayCount", SET, "OutOfRange",
+         "An authored groove:array:count is >= 1, and its copies are within "
+         "FURROW_MAX_PATHS_PER_SET, FURROW_MAX_PATH_VERTICES and the memory limit.",
+         "set groove:array:count >= 1 within the limits (see the message), or unauthor it "
+         "for explicit paths", array_rules.check_count),
+    Rule("ArrayTemplate", SET, "BadArrayTemplate",
+         "A GrooveSet with groove:array:count holds exactly one (template) path.",
+         "author exactly one path in curveVertexCounts and points",
+         array_rules.check_template),
+    Rule("ArrayPlacement", SET, "OutOfRange",
+         "An array's groove:array:pitch is finite and > 0, groove:array:direction finite and "
+         "non-zero, groove:array:phase finite.",
+         "author a finite pitch > 0, a finite non-zero direction and a finite phase",
+         array_rules.check_placement),
+    Rule("ArrayPerCopy", SET, "BadPerCopyValue",
+         "groove:array:scales and groove:array:profileIndices are empty or hold one entry "
+         "per copy; scales >= 0, indices into profiles.",
+         "author groove:array:count entries (scales >= 0, indices < the number of "
+         "profiles), or none", array_rules.check_per_copy),
     Rule("AllowedTokens", SET + SURFACE + RENDER, "DisallowedToken",
          "type, wrap, groove:uvWrap and groove:footprintFilter hold one of their allowed tokens.",
          "set the attribute to one of the allowed tokens",
