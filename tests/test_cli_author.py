@@ -60,8 +60,9 @@ def assert_one_error_line(err, *fragments):
 
 
 @pytest.mark.parametrize("argv, count, curve_type", [
-    (["parallel", "--count", 5, "--angle", 30], 5, "linear"),
-    (["tiles", "--nu", 3, "--nv", 2, "--brick-offset", 0.5, "--profile", "square"], 1 + 2 + 3, "linear"),
+    (["parallel", "--count", 5, "--angle", 30, "--explicit"], 5, "linear"),
+    (["tiles", "--nu", 3, "--nv", 2, "--brick-offset", 0.5, "--profile", "square", "--explicit"],
+     1 + 2 + 3, "linear"),
     (["circles", "--count", 4, "--r-min", 0.1, "--r-max", 0.4, "--profile", "u"], 4, "bezier"),
     (["scratches", "--count", 7, "--seed", 3, "--profile", "asym"], 7, "linear"),
 ])
@@ -104,7 +105,8 @@ def test_options_reach_the_stage(scene, tmp_path, capsys):
 
 def test_stacked_layers_keep_earlier_grooves_and_settings(scene, tmp_path, capsys):
     tiles, scratches = tmp_path / "tiles.usda", tmp_path / "scratches.usda"
-    assert run(["author", "tiles", scene, "-o", tiles, "--uv-wrap", "repeat"], capsys)[0] == 0
+    assert run(["author", "tiles", scene, "-o", tiles, "--uv-wrap", "repeat", "--explicit"],
+               capsys)[0] == 0
     assert run(["author", "scratches", tiles, "-o", scratches], capsys)[0] == 0
     stage = Usd.Stage.Open(str(scratches))
     mesh = stage.GetPrimAtPath("/World/plane")

@@ -219,7 +219,7 @@ def test_profile_shapes():
 @pytest.mark.parametrize("pattern", [patterns.circles(3, 0.1, 0.3), patterns.tiles(3, 3, 0.5),
                                      patterns.scratches(4, seed=0), patterns.parallel(5, 45)])
 def test_author_pattern(stage, pattern):
-    prim = patterns.author_pattern(stage, "/Grooves/g", pattern, patterns.v_profile(0.02, 0.01))
+    [prim] = patterns.author_pattern(stage, "/Grooves/g", pattern, patterns.v_profile(0.02, 0.01))
     assert prim.GetAttribute("type").Get() == pattern.type
     assert prim.GetAttribute("wrap").Get() == pattern.wrap
     assert list(prim.GetAttribute("curveVertexCounts").Get()) == [len(p) for p in pattern.paths]

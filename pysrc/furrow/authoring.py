@@ -20,7 +20,9 @@ Typical use, keeping a published asset untouched::
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import errno
+import math
 import os
 import uuid
 from typing import Iterator, Optional, Sequence, Union
@@ -42,7 +44,7 @@ _LAYER_ONLY_METADATA = {
 _INT32_MAX = 2**31 - 1
 
 __all__ = [
-    "CURVE_TYPES", "UV_WRAPS", "WRAPS", "apply_groove_surface", "author_over",
+    "CURVE_TYPES", "GrooveArray", "UV_WRAPS", "WRAPS", "apply_groove_surface", "author_over",
     "define_groove_set", "define_profile", "edit_target", "save_layer",
 ]
 
@@ -50,6 +52,38 @@ __all__ = [
 # --------------------------------------------------------------------------
 # Public API
 # --------------------------------------------------------------------------
+
+@dataclasses.dataclass(frozen=True)
+class GrooveArray:
+    """A procedural groove array (GrooveSet groove:array:*): copy k of the
+    set's one template path is the template translated by
+    (phase + k * pitch) along the unit `direction`.
+
+    count: copies, >= 1. pitch: UV distance between copies, > 0.
+    direction: UV (u, v), non-zero (normalised). phase: UV offset of copy 0.
+    scales: None, or one factor >= 0 per copy on the template's scales.
+    profile_indices: None (the template's profile), or one index per copy.
+    """
+
+    count: int
+    pitch: float
+    direction: tuple = (0.0, 1.0)
+    phase: float = 0.0
+    scales: Optional[Sequence[float]] = None
+    profile_indices: Optional[Sequence[int]] = None
+
+    def offsets(self) -> np.ndarray:
+        """(count, 2) UV translation of each copy, in float64 (the renderer's
+        own: the template is stored once in float32, the offsets in double)."""
+        d = np.asarray(self.direction, np.float64)
+        u = self.phase + np.arange(self.count) * float(self.pitch)
+        return u[:, None] * (d / math.hypot(*d))[None, :]
+
+    def copies(self, template: npt.ArrayLike) -> list:
+        """The copies as explicit (N, 2) paths of the template's float32 vertices."""
+        base = np.asarray(template, np.float32).astype(np.float64)
+        return [base + o for o in self.offsets()]
+
 
 def define_profile(
     stage: Usd.Stage,
@@ -99,6 +133,7 @@ def define_groove_set(
     wrap: str = "nonperiodic",
     profile_indices: Optional[Union[int, npt.ArrayLike]] = None,
     scales: Optional[Sequence[Union[float, npt.ArrayLike]]] = None,
+    array: Optional[GrooveArray] = None,
 ) -> Usd.Prim:
     """Define a GrooveSet: groove paths in UV space (paper section 3, fig. 2a).
 
@@ -119,6 +154,8 @@ def define_groove_set(
             unitless, >= 0), one entry per path: a number (constant along
             that path) or an (N_i,) array with one value per vertex.
             None = 1 everywhere.
+        array: a GrooveArray: `paths` is then its one template path, drawn
+            array.count times (groove:array:*).
 
     Returns:
         The GrooveSet prim, with every attribute authored.
@@ -145,6 +182,8 @@ def define_groove_set(
     prim.GetRelationship("profiles").SetTargets(targets)
     prim.GetAttribute("profileIndices").Set(Vt.IntArray.FromNumpy(indices))
     prim.GetAttribute("scales").Set(Vt.FloatArray.FromNumpy(scale_values))
+    if array is not None:
+        _author_array(prim, array, len(arrays), len(targets))
     return prim
 
 
@@ -519,6 +558,38 @@ def _scales(scales, counts: np.ndarray, owner: Sdf.Path) -> np.ndarray:
         i = negative[0]
         raise _error(owner, f"scales (per vertex)[{i}] = {values[i]:g}; scales must be >= 0")
     return values
+
+
+def _author_array(prim: Usd.Prim, array: GrooveArray, paths: int, profiles: int) -> None:
+    """Check and author groove:array:* (validation's furrow:Array* rules)."""
+    owner = prim.GetPath()
+    if paths != 1:
+        raise _error(owner, f"an array set has exactly 1 template path; got {paths}")
+    count = _check_range(_int_array(array.count, owner, "array count"), 1, _INT32_MAX, owner,
+                         "array count")[0]
+    pitch = float(array.pitch)
+    if not (math.isfinite(pitch) and pitch > 0):
+        raise _error(owner, f"array pitch must be finite and > 0; got {pitch:g}")
+    direction = _float2_array([array.direction], owner, "array direction")[0]
+    if not math.hypot(*direction) > 0:
+        raise _error(owner, "array direction must be non-zero")
+    phase = _finite_float32(np.array([array.phase], np.float64), owner, "array phase")[0]
+    prim.GetAttribute("groove:array:count").Set(int(count))
+    prim.GetAttribute("groove:array:pitch").Set(pitch)
+    prim.GetAttribute("groove:array:direction").Set(Gf.Vec2f(*map(float, direction)))
+    prim.GetAttribute("groove:array:phase").Set(float(phase))
+    if array.scales is not None:
+        values = _finite_float32(np.asarray(array.scales, np.float64).reshape(-1), owner,
+                                 "array scales")
+        if len(values) != count or (values < 0).any():
+            raise _error(owner, f"array scales needs {count} values >= 0 (one per copy)")
+        prim.GetAttribute("groove:array:scales").Set(Vt.FloatArray.FromNumpy(values))
+    if array.profile_indices is not None:
+        indices = _int_array(array.profile_indices, owner, "array profile indices")
+        if len(indices) != count:
+            raise _error(owner, f"array profile indices needs {count} entries (one per copy)")
+        prim.GetAttribute("groove:array:profileIndices").Set(Vt.IntArray.FromNumpy(
+            _check_range(indices, 0, profiles - 1, owner, "array profile indices")))
 
 
 def _check_uv_primvar(mesh_prim: Usd.Prim, name: str) -> None:

@@ -2,9 +2,10 @@
 
     furrow author parallel scene.usda -o grooves.usda --count 20 --angle 45
 
-writes grooves.usda, which sublayers scene.usda (never modified) and adds a
-GrooveSet and its GrooveProfile under --root, with GrooveSurfaceAPI applied
-to the mesh. Exit codes: 0 success, 1 bad arguments or data, 2 a file cannot
+writes grooves.usda, which sublayers scene.usda (never modified) and adds
+GrooveSets and their GrooveProfile under --root, with GrooveSurfaceAPI
+applied to the mesh. parallel and tiles write evenly spaced families as
+procedural arrays (groove:array:*, one set each) unless --explicit. Exit codes: 0 success, 1 bad arguments or data, 2 a file cannot
 be read or written, 130/143 interrupted. Errors are one line on stderr:
 ``furrow author: error: <file>: <prim>: <message>``. A pattern is sized
 before it is built: more paths than `furrow render` accepts in one set
@@ -96,7 +97,7 @@ def _run(args: argparse.Namespace, build: Callable[[argparse.Namespace], pattern
     except ValueError as exc:
         return _fail(str(exc), EXIT_INVALID)
     try:
-        groove_set, count, mesh = _author(stage, args, build)
+        groove_sets, count, mesh = _author(stage, args, build)
     except ValueError as exc:
         return _fail(f"{args.stage}: {exc}", EXIT_INVALID)
     except Exception as exc:  # noqa: BLE001 - the CLI never shows a traceback
@@ -106,7 +107,8 @@ def _run(args: argparse.Namespace, build: Callable[[argparse.Namespace], pattern
         save_layer(stage.GetRootLayer())
     except OSError as exc:  # exc.filename may be save_layer's hidden temporary
         return _fail(f"{args.output}: {exc.strerror}", EXIT_UNREADABLE)
-    print(f"{PROG}: wrote {args.output}: {count} grooves in {groove_set.GetPath()} on {mesh.GetPath()}",
+    sets = ", ".join(str(s.GetPath()) for s in groove_sets)
+    print(f"{PROG}: wrote {args.output}: {count} grooves in {sets} on {mesh.GetPath()}",
           file=sys.stderr)
     return 0
 
@@ -145,15 +147,15 @@ def _author(stage: Usd.Stage, args: argparse.Namespace, build):
         raise ValueError(f"{set_path}: {exc}") from exc
     facets = len(profile) - 1
     materials = [args.material] if args.material else []
-    groove_set = patterns.author_pattern(
+    groove_sets = patterns.author_pattern(
         stage, set_path, pattern, profile, materials=materials,
         facet_material_indices=[0] * facets if materials else None)
     apply_groove_surface(
-        mesh, [groove_set], append=True,
+        mesh, groove_sets, append=True,
         uv_primvar=_setting(mesh, "groove:uvPrimvar", args.uv_primvar, "st"),
         grid_resolution=_setting(mesh, "groove:gridResolution", args.grid, (0, 0)),
         uv_wrap=_setting(mesh, "groove:uvWrap", args.uv_wrap, "none"))
-    return groove_set, len(pattern.paths), mesh
+    return groove_sets, pattern.groove_count, mesh
 
 
 def _find_mesh(stage: Usd.Stage, path: Optional[str]) -> Usd.Prim:
@@ -238,6 +240,13 @@ def _common_parser() -> argparse.ArgumentParser:
     return common
 
 
+def _add_explicit(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--explicit", action="store_true",
+                        help="write every groove as an explicit path (default: evenly spaced "
+                             "families of translated copies as procedural arrays, "
+                             "groove:array:*, one GrooveSet each)")
+
+
 def _add_bounds(parser: argparse.ArgumentParser, what: str) -> None:
     parser.add_argument("--bounds", type=real(), nargs=4, default=(0.0, 0.0, 1.0, 1.0),
                         metavar=("U0", "V0", "U1", "V1"),
@@ -254,6 +263,7 @@ def _parallel_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--length", type=float, metavar="UV",
                         help="length of every groove, UV units, centred on the rectangle "
                              "(default: each groove is clipped to the rectangle)")
+    _add_explicit(parser)
     _add_bounds(parser, "covered by the grooves")
 
 
@@ -265,6 +275,7 @@ def _tiles_arguments(parser: argparse.ArgumentParser) -> None:
                              "0 <= FRACTION < 1; 0.5 = running bond (default: 0, a grid)")
     parser.add_argument("--border", action="store_true",
                         help="also groove the rectangle's outline (default: inner joints only)")
+    _add_explicit(parser)
     _add_bounds(parser, "divided into tiles")
 
 
@@ -316,13 +327,14 @@ _PATTERNS = {
         "evenly spaced straight grooves at an angle",
         _parallel_arguments,
         lambda a: patterns.parallel(a.count, a.angle, spacing=a.spacing, length=a.length,
-                                    bounds=_bounds(a)),
+                                    bounds=_bounds(a), array=not a.explicit),
         lambda a: (a.count, 2 * a.count),
     ),
     "tiles": (
         "joints of a grid of tiles, optionally a brick bond",
         _tiles_arguments,
-        lambda a: patterns.tiles(a.nu, a.nv, a.brick_offset, bounds=_bounds(a), border=a.border),
+        lambda a: patterns.tiles(a.nu, a.nv, a.brick_offset, bounds=_bounds(a), border=a.border,
+                                 array=not a.explicit),
         _tiles_size,
     ),
     "circles": (

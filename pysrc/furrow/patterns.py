@@ -18,7 +18,7 @@ import numpy as np
 import numpy.typing as npt
 from pxr import Usd
 
-from .authoring import PrimRef, _prim_path, define_groove_set, define_profile
+from .authoring import GrooveArray, PrimRef, _prim_path, define_groove_set, define_profile
 
 Bounds = Tuple[Tuple[float, float], Tuple[float, float]]
 UNIT_SQUARE: Bounds = ((0.0, 0.0), (1.0, 1.0))
@@ -41,11 +41,24 @@ class Pattern:
     paths: one (N_i, 2) float64 array of (u, v) vertices per groove, UV units.
     type: GrooveSet type, "linear" or "bezier".
     wrap: GrooveSet wrap, "nonperiodic" or "periodic".
+    arrays: procedural families, (template path, GrooveArray) pairs, each
+        written as its own GrooveSet before the set of `paths` (when any).
     """
 
     paths: list
     type: str = "linear"
     wrap: str = "nonperiodic"
+    arrays: tuple = ()
+
+    @property
+    def groove_count(self) -> int:
+        return len(self.paths) + sum(a.count for _, a in self.arrays)
+
+    def explicit(self) -> "Pattern":
+        """The same grooves as explicit paths, in the order of the sets
+        author_pattern writes (the arrays' copies first)."""
+        copies = [p for template, a in self.arrays for p in a.copies(template)]
+        return Pattern(copies + list(self.paths), self.type, self.wrap)
 
 
 # --------------------------------------------------------------------------
@@ -59,6 +72,7 @@ def parallel(
     *,
     length: Optional[float] = None,
     bounds: Bounds = UNIT_SQUARE,
+    array: bool = False,
 ) -> Pattern:
     """Evenly spaced straight grooves at an angle over a UV rectangle.
 
@@ -72,6 +86,10 @@ def parallel(
             every groove has this UV length, centred on the line through the
             rectangle's centre perpendicular to the grooves (not clipped).
         bounds: ((u0, v0), (u1, v1)) rectangle, default the unit square.
+        array: a procedural array (one template, count copies `spacing`
+            apart along B) whenever the grooves are translated copies of
+            one another (a given length, or an angle at which the rectangle
+            clips them all to one length); explicit paths otherwise.
 
     Grooves are ordered along B, i.e. from right to left of the direction of
     travel, symmetrically about the rectangle's centre.
@@ -98,7 +116,13 @@ def parallel(
         s0, s1 = np.full(count, -half), np.full(count, half)
     starts = feet + s0[:, None] * tangent
     ends = feet + s1[:, None] * tangent
-    return Pattern(list(np.stack([starts, ends], axis=1)))
+    paths = list(np.stack([starts, ends], axis=1))
+    # Translated copies when every groove has the same ends along the
+    # tangent (to rounding: at 90 degrees cos is 6e-17, not 0).
+    same = 1e-12 * float(np.max(hi - lo))
+    if array and np.ptp(s0) <= same and np.ptp(s1) <= same:
+        return Pattern([], arrays=((paths[0], GrooveArray(count, spacing, tuple(binormal))),))
+    return Pattern(paths)
 
 
 def tiles(
@@ -108,6 +132,7 @@ def tiles(
     *,
     bounds: Bounds = UNIT_SQUARE,
     border: bool = False,
+    array: bool = False,
 ) -> Pattern:
     """Joints of a grid of nu x nv tiles: perpendicular straight grooves.
 
@@ -124,6 +149,9 @@ def tiles(
         border: also groove the rectangle's outline. With groove:uvWrap
             repeat, leave it False and note that the seam at u, v = 0 (= 1)
             then has no joint.
+        array: the horizontal joints as one procedural array (bottom to
+            top), and the vertical ones too unless brick_offset is set
+            (brick joints stay explicit paths).
 
     Returns horizontal joints (bottom to top), then vertical ones (left to
     right; brick bonds: the outline's two, then row by row).
@@ -139,7 +167,13 @@ def tiles(
     else:
         outline = _lines_along_v(np.array([lo[0], hi[0]]), lo[1], hi[1]) if border else []
         vertical = outline + _brick_joints(nu, nv, brick_offset, lo, hi)
-    return Pattern(horizontal + vertical)
+    if not array:
+        return Pattern(horizontal + vertical)
+    families = [_as_array(horizontal, (0.0, 1.0))]
+    if brick_offset == 0.0:
+        families.append(_as_array(vertical, (1.0, 0.0)))
+        vertical = []
+    return Pattern(vertical, arrays=tuple(f for f in families if f is not None))
 
 
 def circles(
@@ -284,19 +318,27 @@ def author_pattern(
     profile_path: Optional[PrimRef] = None,
     materials: Sequence[PrimRef] = (),
     facet_material_indices: Optional[npt.ArrayLike] = None,
-) -> Usd.Prim:
-    """Define a GrooveSet for `pattern` sweeping one new GrooveProfile.
+) -> list:
+    """Define the GrooveSets of `pattern` sweeping one new GrooveProfile:
+    one per procedural array, then one for the explicit paths (if any); the
+    first is set_path, the others set_path's name with _1, _2, ...
 
     The profile (points (b, w) in UV units, see define_profile) is defined at
     profile_path, default the sibling "<set name>Profile". Returns the
-    GrooveSet prim; apply it to a mesh with apply_groove_surface.
+    GrooveSet prims; apply them to a mesh with apply_groove_surface.
     """
     set_path = _prim_path(set_path)
     if profile_path is None:
         profile_path = set_path.GetParentPath().AppendChild(set_path.name + "Profile")
     profile_prim = define_profile(stage, profile_path, profile, materials, facet_material_indices)
-    return define_groove_set(stage, set_path, pattern.paths, [profile_prim],
-                             type=pattern.type, wrap=pattern.wrap)
+    sets = [([template], array) for template, array in pattern.arrays]
+    if pattern.paths or not sets:
+        sets.append((pattern.paths, None))
+    names = [set_path] + [set_path.GetParentPath().AppendChild(f"{set_path.name}_{i}")
+                          for i in range(1, len(sets))]
+    return [define_groove_set(stage, name, paths, [profile_prim], type=pattern.type,
+                              wrap=pattern.wrap, array=array)
+            for name, (paths, array) in zip(names, sets)]
 
 
 # --------------------------------------------------------------------------
@@ -312,6 +354,17 @@ def _clip_lines(feet: np.ndarray, tangent: np.ndarray, lo: np.ndarray, hi: np.nd
     s0 = np.where(moving, np.minimum(a, b), -np.inf).max(axis=1)
     s1 = np.where(moving, np.maximum(a, b), np.inf).min(axis=1)
     return s0, s1
+
+
+def _as_array(lines: list, direction) -> Optional[tuple]:
+    """(template, GrooveArray) of evenly spaced lines stepping along the
+    axis `direction`, or None when there are none."""
+    if not lines:
+        return None
+    axis = int(direction[0] == 0.0)  # the coordinate the copies step along
+    first = lines[0][0][axis]
+    pitch = (lines[-1][0][axis] - first) / (len(lines) - 1) if len(lines) > 1 else 1.0
+    return lines[0], GrooveArray(len(lines), pitch, direction)
 
 
 def _brick_joints(nu: int, nv: int, offset: float, lo: np.ndarray, hi: np.ndarray) -> list:

@@ -52,10 +52,20 @@ int addGrooveSurface(Scene& s, const DoubleArray& profilePoints, const IntArray&
                      const IntArray& pathCounts, const IntArray& pathProfiles,
                      const DoubleArray& pathScales, const IntArray& pathCubic,
                      const IntArray& pathPeriodic, std::pair<int, int> grid, bool repeat,
-                     int surfaceMaterial) {
+                     int surfaceMaterial, const IntArray& arrayTemplates,
+                     const IntArray& arrayCounts, const DoubleArray& arrayDirections,
+                     const DoubleArray& arrayPitches, const DoubleArray& arrayPhases,
+                     const DoubleArray& copyScales, const IntArray& copyProfiles) {
   GrooveSurfaceInput in = grooveSurfaceInput(profilePoints, profileCounts, facetMaterials,
                                              pathPoints, pathCounts, pathProfiles, pathScales,
                                              pathCubic, pathPeriodic, repeat, surfaceMaterial);
+  in.arrayTemplates = toVector<int32_t>(arrayTemplates, 1, "array_templates");
+  in.arrayCounts = toVector<int32_t>(arrayCounts, 1, "array_counts");
+  in.arrayDirections = toPointList(arrayDirections, "array_directions");
+  in.arrayPitches = toVector<double>(arrayPitches, 1, "array_pitches");
+  in.arrayPhases = toVector<double>(arrayPhases, 1, "array_phases");
+  in.copyScales = toVector<double>(copyScales, 1, "copy_scales");
+  in.copyProfiles = toVector<int32_t>(copyProfiles, 1, "copy_profiles");
   in.gridU = grid.first;
   in.gridV = grid.second;
   try {
@@ -216,8 +226,14 @@ void bindGrooves(py::module_& m) {
         py::arg("path_counts"), py::arg("path_profiles"), py::arg("path_scales"),
         py::arg("path_cubic"), py::arg("path_periodic"), py::arg("grid") = std::pair<int, int>{0, 0},
         py::arg("repeat") = false, py::arg("surface_material") = -1,
+        py::arg("array_templates") = IntArray(0), py::arg("array_counts") = IntArray(0),
+        py::arg("array_directions") = DoubleArray(0), py::arg("array_pitches") = DoubleArray(0),
+        py::arg("array_phases") = DoubleArray(0), py::arg("copy_scales") = DoubleArray(0),
+        py::arg("copy_profiles") = IntArray(0),
         "Add a grooved surface's data (section 3); returns its index for add_mesh. Path "
-        "vertices and scales are stored in float32, the schema's precision");
+        "vertices and scales are stored in float32, the schema's precision. Procedural "
+        "arrays: per array its template path index, count, direction (n, 2), pitch and "
+        "phase; per copy its scale factor and profile");
   m.def(
       "groove_surface_bytes",
       [](const Scene& s, int surface) {

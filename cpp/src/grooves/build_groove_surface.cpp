@@ -85,24 +85,118 @@ void addPath(const GrooveSurfaceInput& in, size_t pathIndex, size_t first, Groov
 
 Vec2d pieceDirection(const PathPiece& pc) { return normalize(pc.p[pc.cubic ? 3 : 1] - pc.p[0]); }
 
+// The arrays' templates, copies and per-copy values; the templates' live
+// pieces move from `live` (the grid's) to s.arrayPieces.
+void addArrays(const GrooveSurfaceInput& in, GrooveSurface& s, std::vector<PieceBounds>& live) {
+  const size_t na = in.arrayTemplates.size();
+  require(in.arrayCounts.size() == na && in.arrayDirections.size() == na &&
+              in.arrayPitches.size() == na && in.arrayPhases.size() == na,
+          "arrays: per-array arrays differ in length");
+  std::vector<char> isTemplate(s.pathCount(), 0);
+  size_t copies = 0;
+  for (size_t a = 0; a < na; ++a) {
+    const int32_t t = in.arrayTemplates[a], n = in.arrayCounts[a];
+    require(t >= 0 && size_t(t) < s.pathCount() && !isTemplate[size_t(t)],
+            "arrays: template path index out of range or shared");
+    require(n >= 1 && copies + size_t(n) < size_t(INT32_MAX) - s.pathCount(),
+            "arrays: count must be >= 1 (and the copies fit in 2^31 path ids)");
+    const Vec2d d = in.arrayDirections[a];
+    const double len = std::hypot(d.x, d.y), pitch = in.arrayPitches[a], phase = in.arrayPhases[a];
+    require(std::isfinite(len) && len > 0, "arrays: direction must be finite and non-zero");
+    require(std::isfinite(pitch) && pitch > 0 && std::isfinite(phase),
+            "arrays: pitch must be finite and > 0, phase finite");
+    isTemplate[size_t(t)] = 1;
+    GrooveArray g;
+    g.templatePath = uint32_t(t);
+    g.firstCopy = uint32_t(copies);
+    g.count = n;
+    g.dir = d * (1.0 / len);
+    g.pitch = pitch;
+    g.phase = phase;
+    s.arrays.push_back(g);
+    copies += size_t(n);
+  }
+  require(in.copyScales.size() == copies && in.copyProfiles.size() == copies,
+          "arrays: one copy scale and one copy profile per copy needed");
+  for (size_t c = 0; c < copies; ++c) {
+    const double sc = in.copyScales[c];
+    const int32_t pr = in.copyProfiles[c];
+    require(std::isfinite(float(sc)) && sc >= 0, "arrays: non-finite or negative copy scale");
+    require(pr >= 0 && size_t(pr) < s.profiles.size(), "arrays: copy profile out of range");
+    s.copyScale.push_back(float(sc));
+    s.copyProfile.push_back(pr);
+  }
+  s.copyCount = uint32_t(copies);
+  s.copyScale.collapse();
+  s.copyProfile.collapse();
+  // Pieces of a template, in path order, per array.
+  std::vector<PieceBounds> kept;
+  for (GrooveArray& g : s.arrays) {
+    g.firstPiece = uint32_t(s.arrayPieces.size());
+    for (const PieceBounds& b : live)
+      if (s.pathOfPiece(b.id) == g.templatePath) s.arrayPieces.push_back(b);
+    g.pieceCount = uint32_t(s.arrayPieces.size()) - g.firstPiece;
+  }
+  for (const PieceBounds& b : live)
+    if (!isTemplate[s.pathOfPiece(b.id)]) kept.push_back(b);
+  live.swap(kept);
+}
+
+// Bounds of every array's copies (the first and last copy of each template
+// piece: the offset is linear in k), for the grid's extent.
+std::vector<PieceBounds> arrayExtent(const GrooveSurface& s) {
+  std::vector<PieceBounds> out;
+  for (const GrooveArray& g : s.arrays)
+    for (uint32_t p = g.firstPiece; p < g.firstPiece + g.pieceCount; ++p)
+      for (long k : {0L, long(g.count) - 1}) {
+        PieceBounds b = s.arrayPieces[p];
+        b.lo = b.lo + g.offset(k);
+        b.hi = b.hi + g.offset(k);
+        out.push_back(b);
+      }
+  return out;
+}
+
+// Largest and smallest scale along CSR path i.
+void scaleRange(const GrooveSurface& s, size_t i, double& lo, double& hi) {
+  lo = INFINITY;
+  hi = 0;
+  for (uint32_t v = s.pathStart[i]; v < s.pathStart[i + 1]; ++v) {
+    lo = std::min(lo, double(s.pathScales[v]));
+    hi = std::max(hi, double(s.pathScales[v]));
+  }
+}
+
 void summarise(GrooveSurface& s, const std::vector<PieceBounds>& live) {
-  for (size_t i = 0; i < s.pathCount(); ++i) {
-    const GrooveProfileData& pr = s.profiles[size_t(s.pathProfile[i])];
-    double lo = INFINITY, m = 0;
-    for (uint32_t v = s.pathStart[i]; v < s.pathStart[i + 1]; ++v) {
-      lo = std::min(lo, double(s.pathScales[v]));
-      m = std::max(m, double(s.pathScales[v]));
-    }
+  // w, h, d over every drawn path: the CSR paths but templates, and each
+  // copy with its profile and scale factor.
+  auto bound = [&](int32_t profile, double m) {
+    const GrooveProfileData& pr = s.profiles[size_t(profile)];
     s.w = std::max(s.w, std::max(std::abs(pr.bMin), std::abs(pr.bMax)) * m);
     s.h = std::max(s.h, pr.wMax * m);
     s.d = std::max(s.d, -pr.wMin * m);
+  };
+  std::vector<char> isTemplate(s.pathCount(), 0);
+  for (const GrooveArray& g : s.arrays) isTemplate[g.templatePath] = 1;
+  for (size_t i = 0; i < s.pathCount(); ++i) {
+    double lo, m;
+    scaleRange(s, i, lo, m);
+    if (!isTemplate[i]) bound(s.pathProfile[i], m);
     s.anyEnds = s.anyEnds || !s.periodic(i);
     s.varyingScale = s.varyingScale || lo != m;
+  }
+  for (const GrooveArray& g : s.arrays) {
+    double lo, m;
+    scaleRange(s, g.templatePath, lo, m);
+    for (uint32_t c = g.firstCopy; c < g.firstCopy + uint32_t(g.count); ++c)
+      bound(s.copyProfile[c], m * double(s.copyScale[c]));
   }
   bool haveDir = false;
   Vec2d dir0;
   uint32_t previousPath = UINT32_MAX;
-  for (const PieceBounds& b : live) {
+  std::vector<PieceBounds> all = live;
+  all.insert(all.end(), s.arrayPieces.begin(), s.arrayPieces.end());
+  for (const PieceBounds& b : all) {
     const uint32_t path = s.pathOfPiece(b.id);
     const PathPiece pc = s.piece(b.id, s.cubic(path));
     s.curved = s.curved || pc.cubic;
@@ -141,8 +235,9 @@ GrooveSurface buildGrooveSurface(const GrooveSurfaceInput& in) {
   s.pathScales.collapse();
   s.pathProfile.collapse();
   s.pathFlags.collapse();
+  addArrays(in, s, live);
   summarise(s, live);
-  s.grid.build(live, in.gridU, in.gridV, in.repeat);
+  s.grid.build(live, in.gridU, in.gridV, in.repeat, arrayExtent(s));
   return s;
 }
 

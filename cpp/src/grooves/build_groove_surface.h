@@ -18,6 +18,15 @@ struct GrooveSurfaceInput {
   std::vector<double> pathScales;         // one per path vertex
   std::vector<uint8_t> pathCubic;         // per path: cubic Bezier (else polyline)
   std::vector<uint8_t> pathPeriodic;      // per path: closed loop
+  // Procedural arrays (GrooveArray): the path index of each template (a
+  // path of the arrays above, drawn only as its copies), the copies'
+  // count, unit-less direction (normalised here), pitch and phase (UV), and
+  // per copy (sum of counts) the scale factor and the profile.
+  std::vector<int32_t> arrayTemplates, arrayCounts;
+  std::vector<Vec2d> arrayDirections;
+  std::vector<double> arrayPitches, arrayPhases;
+  std::vector<double> copyScales;
+  std::vector<int32_t> copyProfiles;
   int gridU = 0, gridV = 0;
   bool repeat = false;
   int surfaceMaterial = -1;

@@ -1,12 +1,14 @@
 // Paper section 4.1: the footprint's UV bounding box, enlarged by the
 // common width w and, for protruding profiles, by h tan(theta) towards the
 // viewer and each light above the surface; then the path grid's boundary
-// cells of that box. Section 5's detection finds its own strips
+// cells of that box, and the copies of the procedural arrays that meet it
+// (array_copies.h). Section 5's detection finds its own strips
 // (find_strips.cpp); this visit only notes a path end the footprint centre
 // lies beyond, which section 4 drops and section 5 may render.
 #include <algorithm>
 #include <cmath>
 
+#include "grooves/array_copies.h"
 #include "grooves/footprint_kernel.h"
 
 namespace furrow {
@@ -29,7 +31,7 @@ void findGrooves(const GrooveSurface& surface, const EffectPlan& plan, const Gro
                  GrooveScratch& s, GrooveCounters& counters) {
   s.found.clear();
   s.pastEnd = false;
-  const size_t paths = surface.pathCount();
+  const size_t paths = surface.pathIdCount();
   if (paths == 0) return;
   if (s.pathStamp.size() < paths) {
     s.pathStamp.assign(paths, 0);
@@ -70,11 +72,14 @@ void findGrooves(const GrooveSurface& surface, const EffectPlan& plan, const Gro
     enlargeTowards(Vec3d{-q.E.x, -q.E.y, q.E.z}, surface.d, limit, lo, hi);
   }
   const uint32_t stamp = s.stamp;
-  surface.grid.visitBoxBoundary(lo, hi, [&](uint32_t piece, Vec2d shift) {
-    const uint32_t path = surface.pathOfPiece(piece);
+  visitCandidates(surface, lo, hi, false, [&](const PieceCandidate& c) {
+    const uint32_t path = c.csrPath, piece = c.piece;
+    const Vec2d shift = c.shift;
     const PathPiece pc = surface.piece(piece, surface.cubic(path));
     const Vec2d F = q.F - shift;
-    const PathPoint at = nearestPoint(pc, F);
+    PathPoint at = nearestPoint(pc, F);
+    at.scale *= c.scale;
+    at.scaleRate *= c.scale;
     // Section 4 ends a groove at footprint resolution: a footprint centre
     // beyond an end of its piece, along the end tangent, is not in that
     // piece, at a path end and at a polyline's joint (the next segment
@@ -92,11 +97,12 @@ void findGrooves(const GrooveSurface& surface, const EffectPlan& plan, const Gro
         return;
       }
     }
-    int32_t& slot = s.pathSlot[path];
-    if (s.pathStamp[path] != stamp) {  // first piece of this path
-      s.pathStamp[path] = stamp;
+    const size_t id = size_t(c.path);
+    int32_t& slot = s.pathSlot[id];
+    if (s.pathStamp[id] != stamp) {  // first piece of this path
+      s.pathStamp[id] = stamp;
       slot = int32_t(s.found.size());
-      s.found.push_back({int32_t(path), shift, at});
+      s.found.push_back({c.path, c.profile, shift, at});
       return;
     }
     FoundGroove& g = s.found[size_t(slot)];  // keep the piece nearest to F

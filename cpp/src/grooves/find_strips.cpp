@@ -3,11 +3,13 @@
 // and what the footprint holds (crossings, intersected and isolated ends,
 // corners: the paper's distance test). This is the detection itself: a
 // footprint takes the polygon path only when these strips hold a crossing
-// or an end, so one grid visit both decides and feeds the path.
+// or an end, so one grid visit (and the arrays' analytic copies) both
+// decides and feeds the path.
 #include <algorithm>
 #include <cmath>
 #include <utility>
 
+#include "grooves/array_copies.h"
 #include "grooves/footprint_kernel.h"
 #include "grooves/intersections.h"
 
@@ -126,32 +128,34 @@ Section5Kinds findStrips(const GrooveSurface& surf, const GrooveQuery& q, const 
   s.strips.clear();
   s.pieceKeys.clear();
   const Vec2d lo2{lo.x - surf.w, lo.y - surf.w}, hi2{hi.x + surf.w, hi.y + surf.w};
-  // Pieces are listed in several cells: collect (piece, tile) once each.
-  surf.grid.visitBoxBoundary(lo2 + q.F, hi2 + q.F, [&](uint32_t piece, Vec2d shift) {
-    s.pieceKeys.push_back({piece, shift});
-  }, true);
-  auto less = [](const IntersectionScratch::PieceKey& a, const IntersectionScratch::PieceKey& b) {
-    return a.piece != b.piece ? a.piece < b.piece
-                              : (a.shift.x != b.shift.x ? a.shift.x < b.shift.x : a.shift.y < b.shift.y);
+  // Pieces are listed in several cells: collect (path, piece, shift) once
+  // each, ordered by path id (CSR paths by piece, as the grid names them).
+  visitCandidates(surf, lo2 + q.F, hi2 + q.F, true,
+                  [&](const PieceCandidate& c) { s.pieceKeys.push_back(c); });
+  auto less = [](const PieceCandidate& a, const PieceCandidate& b) {
+    if (a.path != b.path) return a.path < b.path;
+    if (a.piece != b.piece) return a.piece < b.piece;
+    return a.shift.x != b.shift.x ? a.shift.x < b.shift.x : a.shift.y < b.shift.y;
   };
-  auto same = [](const IntersectionScratch::PieceKey& a, const IntersectionScratch::PieceKey& b) {
-    return a.piece == b.piece && a.shift.x == b.shift.x && a.shift.y == b.shift.y;
+  auto same = [](const PieceCandidate& a, const PieceCandidate& b) {
+    return a.path == b.path && a.piece == b.piece && a.shift.x == b.shift.x &&
+           a.shift.y == b.shift.y;
   };
   std::sort(s.pieceKeys.begin(), s.pieceKeys.end(), less);
   s.pieceKeys.erase(std::unique(s.pieceKeys.begin(), s.pieceKeys.end(), same), s.pieceKeys.end());
   const Vec2d centre = (lo + hi) * 0.5, half = (hi - lo) * 0.5;
-  for (const IntersectionScratch::PieceKey& pk : s.pieceKeys) {
+  for (const PieceCandidate& pk : s.pieceKeys) {
     const uint32_t piece = pk.piece;
     const Vec2d shift = pk.shift;
-    const uint32_t path = surf.pathOfPiece(piece);
+    const uint32_t path = pk.csrPath;
     const bool cubic = surf.cubic(path);
     const PathPiece pc = surf.piece(piece, cubic);
-    const Vec2d F = q.F - shift;  // footprint centre in the piece's tile
+    const Vec2d F = q.F - shift;  // footprint centre in the piece's frame (tile, array copy)
     const PathPoint at = nearestPoint(pc, F + centre);
     Strip st;
-    st.path = int32_t(path);
-    st.profile = surf.pathProfile[path];
-    st.scale = at.scale;
+    st.path = pk.path;
+    st.profile = pk.profile;
+    st.scale = at.scale * pk.scale;
     if (!(st.scale > 0)) continue;
     const bool periodic = surf.periodic(path);
     const bool first = !periodic && surf.startsPath(path, piece);

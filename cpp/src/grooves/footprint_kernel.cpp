@@ -19,7 +19,7 @@ void placeGroup(const GrooveSurface& surf, const GrooveQuery& q, const Vec2d& T0
   size_t total = 0;
   for (int32_t gi : s.group) {
     const FoundGroove& g = s.found[size_t(gi)];
-    total += size_t(surf.profiles[size_t(surf.pathProfile[size_t(g.path)])].pointCount);
+    total += size_t(surf.profiles[size_t(g.profile)].pointCount);
   }
   s.placedPoints.resize(total);
   s.placed.resize(s.group.size());
@@ -27,7 +27,7 @@ void placeGroup(const GrooveSurface& surf, const GrooveQuery& q, const Vec2d& T0
   size_t nPoints = 0, nPlaced = 0;
   for (int32_t gi : s.group) {
     const FoundGroove& g = s.found[size_t(gi)];
-    const GrooveProfileData& pr = surf.profiles[size_t(surf.pathProfile[size_t(g.path)])];
+    const GrooveProfileData& pr = surf.profiles[size_t(g.profile)];
     const double scale = g.at.scale;
     const bool mirrored = dot(g.at.T, T0) < 0;
     const double c = dot(B0, g.at.P - (q.F - g.shift));  // path position along B0
@@ -89,7 +89,7 @@ bool sectionMaterials(const GrooveSurface& surf, const GrooveSettings& settings,
     int32_t material = surf.surfaceMaterial;
     if (src.groove >= 0) {
       const FoundGroove& g = s.found[size_t(s.placedGroove[size_t(src.groove)])];
-      const GrooveProfileData& pr = surf.profiles[size_t(surf.pathProfile[size_t(g.path)])];
+      const GrooveProfileData& pr = surf.profiles[size_t(g.profile)];
       material = surf.facetMaterials[size_t(pr.firstFacet + src.facet)];
     }
     s.sectionMaterial[i] = material;
@@ -298,7 +298,7 @@ double evaluateGroup(const GrooveSurface& surf, const GrooveSettings& settings,
     int32_t material = surf.surfaceMaterial;
     if (src.groove >= 0) {
       const FoundGroove& g = s.found[size_t(s.placedGroove[size_t(src.groove)])];
-      const int32_t profile = surf.pathProfile[size_t(g.path)];
+      const int32_t profile = g.profile;
       const GrooveProfileData& pr = surf.profiles[size_t(profile)];
       material = surf.facetMaterials[size_t(pr.firstFacet + src.facet)];
       const bool mirrored = dot(g.at.T, T0) < 0;  // as placed by placeGroup

@@ -48,9 +48,10 @@ struct FacetContribution {
 };
 
 struct FoundGroove {
-  int32_t path = -1;
-  Vec2d shift;     // UV tile offset of the path (repeat)
-  PathPoint at;    // nearest point, tangent, scale
+  int32_t path = -1;    // path id (an array copy's: GrooveSurface::pathCount() + copy)
+  int32_t profile = 0;  // its profile
+  Vec2d shift;     // UV translation of the path's piece: repeat tile plus array offset
+  PathPoint at;    // nearest point, tangent, scale (an array copy's scale included)
 };
 
 struct GrooveScratch {

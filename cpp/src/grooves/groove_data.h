@@ -33,6 +33,21 @@ struct PathPiece {
 
 enum PathFlags : uint8_t { kPathCubic = 1, kPathPeriodic = 2 };
 
+// A procedural array (GrooveSet groove:array:*): copy k is the template
+// path translated by (phase + k pitch) along the unit direction. The
+// template is stored once, as a CSR path that is never in the grid; 4.1
+// and 5.1 find the copies meeting a box analytically (array_copies.h), so
+// an array costs its template plus a per-copy scale and profile.
+struct GrooveArray {
+  uint32_t templatePath = 0;  // CSR path
+  uint32_t firstCopy = 0;     // copy 0's index among every array's copies
+  int32_t count = 0;
+  Vec2d dir;                  // unit
+  double pitch = 0, phase = 0;
+  uint32_t firstPiece = 0, pieceCount = 0;  // its live pieces in GrooveSurface::arrayPieces
+  Vec2d offset(long k) const { return dir * (phase + double(k) * pitch); }
+};
+
 struct GrooveSurface {
   std::vector<Vec2d> profilePoints;     // (b, w) per profile, concatenated
   std::vector<int32_t> facetMaterials;  // core material per facet (surface material resolved)
@@ -47,6 +62,13 @@ struct GrooveSurface {
   CollapsedArray<int32_t> pathProfile;  // profile per path
   CollapsedArray<uint8_t> pathFlags;    // PathFlags per path
   PathGrid grid;
+  // Arrays. A copy's path id (FoundGroove::path, the groove id AOV) is
+  // pathCount() + its copy index; CSR paths are their own ids.
+  std::vector<GrooveArray> arrays;
+  std::vector<PieceBounds> arrayPieces;  // the templates' live pieces
+  CollapsedArray<float> copyScale;       // per copy, times the template's scales
+  CollapsedArray<int32_t> copyProfile;   // per copy
+  uint32_t copyCount = 0;
   bool repeat = false;       // groove:uvWrap = repeat: the pattern tiles with period 1
   int surfaceMaterial = -1;  // the mesh's bound material (ground facets)
   // Common bounding values (section 3), scales included: the largest
@@ -58,6 +80,7 @@ struct GrooveSurface {
   bool anyNonParallel = false;
 
   size_t pathCount() const { return pathStart.empty() ? 0 : pathStart.size() - 1; }
+  size_t pathIdCount() const { return pathCount() + copyCount; }
   bool cubic(size_t path) const { return pathFlags[path] & kPathCubic; }
   bool periodic(size_t path) const { return pathFlags[path] & kPathPeriodic; }
   int step(size_t path) const { return cubic(path) ? 3 : 1; }
@@ -105,7 +128,9 @@ struct GrooveSurface {
     return profilePoints.size() * sizeof(Vec2d) + facetMaterials.size() * sizeof(int32_t) +
            profiles.size() * sizeof(GrooveProfileData) + pathVertices.size() * sizeof(Vec2f) +
            pathScales.memoryBytes() + pathStart.size() * sizeof(uint32_t) +
-           pathProfile.memoryBytes() + pathFlags.memoryBytes() + grid.memoryBytes();
+           pathProfile.memoryBytes() + pathFlags.memoryBytes() + grid.memoryBytes() +
+           arrays.size() * sizeof(GrooveArray) + arrayPieces.size() * sizeof(PieceBounds) +
+           copyScale.memoryBytes() + copyProfile.memoryBytes();
   }
 
  private:

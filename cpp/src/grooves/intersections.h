@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "grooves/array_copies.h"
 #include "grooves/convex_polygon.h"
 #include "grooves/cross_section.h"
 #include "grooves/effects.h"
@@ -79,11 +80,7 @@ struct Section5Kinds {
 
 struct IntersectionScratch {
   std::vector<Strip> strips;
-  struct PieceKey {
-    uint32_t piece;
-    Vec2d shift;  // UV tile offset (repeat)
-  };
-  std::vector<PieceKey> pieceKeys;  // (piece, tile) pairs found, deduplicated
+  std::vector<PieceCandidate> pieceKeys;  // (path, piece, shift) found, deduplicated
   // Candidate top facets (5.3): a strip facet or the ground over its region.
   struct Candidate {
     ConvexPolygon region;  // UV, relative to the footprint centre

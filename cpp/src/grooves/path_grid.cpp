@@ -43,16 +43,18 @@ void autoResolution(const std::vector<PieceBounds>& pieces, const Vec2d& lo, con
 
 }  // namespace
 
-void PathGrid::build(const std::vector<PieceBounds>& pieces, int resU, int resV, bool repeat) {
+void PathGrid::build(const std::vector<PieceBounds>& pieces, int resU, int resV, bool repeat,
+                     const std::vector<PieceBounds>& extra) {
   repeat_ = repeat;
   Vec2d lo{0, 0}, hi{1, 1};
-  if (!repeat && !pieces.empty()) {
-    lo = pieces[0].lo;
-    hi = pieces[0].hi;
-    for (const PieceBounds& pc : pieces) {
-      lo = {std::min(lo.x, pc.lo.x), std::min(lo.y, pc.lo.y)};
-      hi = {std::max(hi.x, pc.hi.x), std::max(hi.y, pc.hi.y)};
-    }
+  if (!repeat && !(pieces.empty() && extra.empty())) {
+    lo = pieces.empty() ? extra[0].lo : pieces[0].lo;
+    hi = pieces.empty() ? extra[0].hi : pieces[0].hi;
+    for (const std::vector<PieceBounds>* list : {&pieces, &extra})
+      for (const PieceBounds& pc : *list) {
+        lo = {std::min(lo.x, pc.lo.x), std::min(lo.y, pc.lo.y)};
+        hi = {std::max(hi.x, pc.hi.x), std::max(hi.y, pc.hi.y)};
+      }
   }
   // Degenerate extents (all paths on one line) still get a cell size.
   const double span = std::max(hi.x - lo.x, hi.y - lo.y);

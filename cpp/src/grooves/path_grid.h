@@ -27,8 +27,12 @@ inline long clampedCell(double x) {
 class PathGrid {
  public:
   // resolution (0, 0) = automatic from piece count and extent. With
-  // repeat the grid spans exactly one UV tile [0, 1]^2.
-  void build(const std::vector<PieceBounds>& pieces, int resU, int resV, bool repeat);
+  // repeat the grid spans exactly one UV tile [0, 1]^2; otherwise the
+  // pieces' bounds and `extra` (the procedural arrays' copies, which the
+  // grid does not list but whose extent bounds 4.1's enlargements and 5.1's
+  // region).
+  void build(const std::vector<PieceBounds>& pieces, int resU, int resV, bool repeat,
+             const std::vector<PieceBounds>& extra = {});
 
   int resU() const { return nu_; }
   int resV() const { return nv_; }

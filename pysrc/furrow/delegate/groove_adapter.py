@@ -6,7 +6,7 @@ is concatenated into one array per quantity, profiles are numbered across
 sets, and facet materials are resolved to core material indices (-1 in the
 schema, "the surface's own material", becomes the mesh's material).
 """
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Optional
 
 import numpy as np
@@ -15,7 +15,8 @@ from pxr import Usd, UsdShade
 from .. import _core
 from ..errors import FurrowError
 from ..usd_arrays import array_length, read_array
-from ..resources import BYTES_PER_GRID_CELL, BYTES_PER_PATH_VERTEX, MemoryBudget
+from ..resources import (BYTES_PER_ARRAY_COPY, BYTES_PER_GRID_CELL, BYTES_PER_PATH_VERTEX,
+                         MemoryBudget)
 from .limits import Limits
 from .material_adapter import MaterialTable
 
@@ -62,7 +63,10 @@ class GrooveSurfaceData:
     facet_materials (sum(counts - 1),) core material ids (never -1 for "the
     surface": resolved to surface_material). Paths: path_points (V, 2) UV,
     path_counts, path_profiles, path_cubic, path_periodic (npath,),
-    path_scales (V,).
+    path_scales (V,). Procedural arrays (groove:array:*): per array the
+    index of its template path (drawn only as copies), count, unit
+    direction (A, 2), pitch and phase (UV); per copy its scale factor and
+    profile (copy_scales, copy_profiles, sum(array_counts)).
     """
     profile_points: np.ndarray
     profile_counts: np.ndarray
@@ -76,6 +80,52 @@ class GrooveSurfaceData:
     grid: tuple
     repeat: bool
     surface_material: int
+    array_templates: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int32))
+    array_counts: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int32))
+    array_directions: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
+    array_pitches: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    array_phases: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    copy_scales: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    copy_profiles: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int32))
+
+
+class _Arrays:
+    """The procedural arrays of one surface's sets, in set order."""
+
+    def __init__(self):
+        self.templates, self.counts, self.directions, self.pitches, self.phases = [], [], [], [], []
+        self.scales, self.profiles = [], []
+
+    def add(self, gset, template: int, profile_ids: np.ndarray, template_profile: int,
+            budget: MemoryBudget, time) -> None:
+        """The array of set `gset` (validated: one template path, at index
+        `template` among the surface's paths), if it has one."""
+        attr = gset.GetAttribute("groove:array:count")
+        if not (attr and attr.HasAuthoredValue()):
+            return
+        count = int(attr.Get(time))
+        budget.add(count * BYTES_PER_ARRAY_COPY, f"{count} copies of a groove array",
+                   prim=str(gset.GetPath()), prop="groove:array:count")
+        d = np.array(gset.GetAttribute("groove:array:direction").Get(time), np.float64)
+        scales = read_array(gset, "groove:array:scales", np.float64, time=time)
+        idx = read_array(gset, "groove:array:profileIndices", np.int64, time=time)
+        self.templates.append(template)
+        self.counts.append(count)
+        self.directions.append(d / np.hypot(*d))
+        self.pitches.append(float(gset.GetAttribute("groove:array:pitch").Get(time)))
+        self.phases.append(float(gset.GetAttribute("groove:array:phase").Get(time)))
+        self.scales.append(scales if len(scales) else np.ones(count))
+        self.profiles.append(profile_ids[idx] if len(idx) else np.full(count, template_profile))
+
+    def fields(self) -> dict:
+        if not self.counts:
+            return {}
+        return dict(array_templates=np.array(self.templates, np.int32),
+                    array_counts=np.array(self.counts, np.int32),
+                    array_directions=np.array(self.directions, np.float64),
+                    array_pitches=np.array(self.pitches), array_phases=np.array(self.phases),
+                    copy_scales=np.concatenate(self.scales),
+                    copy_profiles=np.concatenate(self.profiles).astype(np.int32))
 
 
 def read_groove_surface(stage: Usd.Stage, mesh_prim, materials: MaterialTable,
@@ -87,7 +137,8 @@ def read_groove_surface(stage: Usd.Stage, mesh_prim, materials: MaterialTable,
     limits = Limits.from_env()
     profiles = _Profiles(stage, materials, surface_material, limits, time)
     path_points, path_counts, path_profiles, path_scales, cubic, periodic = [], [], [], [], [], []
-    vertices = 0
+    arrays = _Arrays()
+    vertices = paths = 0
     for set_path in _targets(mesh_prim, "groove:sets"):
         gset = stage.GetPrimAtPath(set_path)
         limits.check("paths_per_set", array_length(gset, "curveVertexCounts", time), gset,
@@ -112,6 +163,8 @@ def read_groove_surface(stage: Usd.Stage, mesh_prim, materials: MaterialTable,
             scales = np.ones(len(points))
         is_cubic = gset.GetAttribute("type").Get(time) == "bezier"
         is_periodic = gset.GetAttribute("wrap").Get(time) == "periodic"
+        arrays.add(gset, paths, prof_ids, int(prof_ids[idx[0]]), budget, time)
+        paths += len(counts)
         path_points.append(points)
         path_counts.append(counts)
         path_profiles.append(prof_ids[idx])
@@ -138,7 +191,7 @@ def read_groove_surface(stage: Usd.Stage, mesh_prim, materials: MaterialTable,
         path_periodic=np.concatenate(periodic),
         grid=(int(grid[0]), int(grid[1])),
         repeat=bool(wrap_attr and wrap_attr.Get() == "repeat"),
-        surface_material=surface_material)
+        surface_material=surface_material, **arrays.fields())
 
 
 def add_groove_surface(core, data: GrooveSurfaceData, prim_path: str) -> int:
@@ -148,6 +201,9 @@ def add_groove_surface(core, data: GrooveSurfaceData, prim_path: str) -> int:
             core, data.profile_points, data.profile_counts, data.facet_materials,
             data.path_points, data.path_counts, data.path_profiles, data.path_scales,
             data.path_cubic, data.path_periodic, grid=data.grid, repeat=data.repeat,
-            surface_material=data.surface_material)
+            surface_material=data.surface_material, array_templates=data.array_templates,
+            array_counts=data.array_counts, array_directions=data.array_directions,
+            array_pitches=data.array_pitches, array_phases=data.array_phases,
+            copy_scales=data.copy_scales, copy_profiles=data.copy_profiles)
     except ValueError as e:
         raise FurrowError(str(e), prim=prim_path, prop="groove:sets") from None

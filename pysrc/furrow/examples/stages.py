@@ -54,7 +54,7 @@ def fig14(path):
     grooves = patterns.author_pattern(stage, "/World/Grooves/Parallel",
                                       patterns.parallel(250, angle_deg=90.0),
                                       patterns.u_profile(0.003, 0.0012, n=6))
-    authoring.apply_groove_surface(floor.GetPrim(), [grooves])
+    authoring.apply_groove_surface(floor.GetPrim(), grooves)
     cam = perspective_camera(stage, "/World/Camera", eye=(0.0, -1.05, 0.12),
                              target=(0.0, 1.0, -0.15), focal=24.0)
     sphere_light(stage, "/World/FarRightLight", position=(40.0, 0.5, 6.0), intensity=2.5e4)
@@ -146,7 +146,7 @@ def default(path):
     pset = patterns.author_pattern(stage, "/World/Grooves/Brushed",
                                    patterns.parallel(60, angle_deg=0.0),
                                    patterns.v_profile(0.01, 0.004))
-    authoring.apply_groove_surface(plate.GetPrim(), [pset])
+    authoring.apply_groove_surface(plate.GetPrim(), pset)
     _shot(stage, (0.2, -1.9, 1.1), (640, 400), sun=(35.0, 60.0, 2.5, 1.0), target=(0.1, 0.2, 0.2),
           focal=30.0)
     sphere_light(stage, "/World/Lamp", position=(-1.2, -0.8, 1.5), intensity=6.0)
@@ -235,7 +235,7 @@ def chrome(path):
     brushed = patterns.author_pattern(stage, "/World/Grooves/Brushed",
                                       patterns.parallel(400, angle_deg=0.0, length=1.2),
                                       patterns.v_profile(0.0015, 0.0006))
-    authoring.apply_groove_surface(plate.GetPrim(), [brushed])
+    authoring.apply_groove_surface(plate.GetPrim(), brushed)
     ball = UsdGeom.Sphere.Define(stage, "/World/Ball")
     ball.CreateRadiusAttr(0.25)
     UsdGeom.XformCommonAPI(ball).SetTranslate((-0.3, 0.3, 0.25))

@@ -12,6 +12,7 @@ import numpy as np
 
 from .. import _core
 from ..resources import BYTES_PER_GEOMETRY_PIECE
+from .arrays import expand_arrays
 
 
 @dataclass
@@ -34,7 +35,8 @@ def groove_arrays(gdata):
 def build_groove_geometry(mesh, gdata, chordal_tolerance=1e-3, keep_uvs=False,
                           budget=None) -> GrooveGeometry:
     """Triangles of the grooved surface of `mesh` (MeshData) with grooves
-    `gdata` (GrooveSurfaceData). keep_uvs: also return corner UVs (the
+    `gdata` (GrooveSurfaceData; procedural arrays are built as their
+    copies, geometry/arrays.py). keep_uvs: also return corner UVs (the
     renderer does not need them: materials are constant per triangle).
     budget: a resources.MemoryBudget that the straight pieces are counted in
     before the triangles are built (a tiny tolerance multiplies them).
@@ -48,6 +50,7 @@ def build_groove_geometry(mesh, gdata, chordal_tolerance=1e-3, keep_uvs=False,
             budget.add(n * BYTES_PER_GEOMETRY_PIECE,
                        f"{n} straight groove pieces (chordal tolerance {chordal_tolerance:g})")
 
+    gdata = expand_arrays(gdata, budget)
     out = _core.build_groove_geometry(
         mesh.points, mesh.indices, mesh.normals, mesh.uvs, *groove_arrays(gdata),
         repeat=bool(gdata.repeat), surface_material=int(gdata.surface_material),

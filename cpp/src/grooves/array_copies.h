@@ -1,0 +1,72 @@
+// Paper 4.1 and 5.1 for both forms of a groove set: the path pieces a box
+// meets, from the grid (authored paths) and, analytically, from the
+// procedural arrays (no grid): a copy k meets the box when its offset
+// u = phase + k pitch along the array direction lies in the interval that
+// the box, projected onto the direction (per UV axis, and across a straight
+// piece), allows; dividing by the pitch gives the copies. Downstream every
+// candidate is the same: a piece, its path, profile, scale and shift.
+#pragma once
+#include <cmath>
+
+#include "grooves/groove_data.h"
+
+namespace furrow {
+
+struct PieceCandidate {
+  uint32_t piece = 0;    // first vertex, in the CSR storage
+  uint32_t csrPath = 0;  // the CSR path holding it (an array's template)
+  int32_t path = -1;     // path id (an array copy's: pathCount() + copy index)
+  int32_t profile = 0;
+  double scale = 1;      // factor on the piece's own scales (a copy's)
+  Vec2d shift;           // UV translation of the piece: repeat tile plus array offset
+};
+
+// The copies [k0, k1] of array `a` whose piece `pb` has bounds meeting
+// the box [lo, hi] and, for a straight piece, whose line crosses the box's
+// extent across it; false when there is none.
+bool copyRange(const GrooveSurface& surf, const GrooveArray& a, const PieceBounds& pb,
+               const Vec2d& lo, const Vec2d& hi, long& k0, long& k1);
+
+// Calls visit(PieceCandidate) for every piece the grid lists in the box
+// (its boundary cells unless wholeBox, PathGrid::visitBoxBoundary) and every
+// array copy meeting it. With repeat the copies are tried in the tiles
+// next to the box, or only in tile 0 for a box wider than a tile (as the
+// grid does). A candidate may be visited more than once.
+template <class Visit>
+void visitCandidates(const GrooveSurface& surf, const Vec2d& lo, const Vec2d& hi, bool wholeBox,
+                     Visit&& visit) {
+  surf.grid.visitBoxBoundary(lo, hi, [&](uint32_t piece, Vec2d shift) {
+    const uint32_t path = surf.pathOfPiece(piece);
+    visit(PieceCandidate{piece, path, int32_t(path), surf.pathProfile[path], 1.0, shift});
+  }, wholeBox);
+  if (surf.arrays.empty()) return;
+  auto tiles = [&](double a, double b, long& t0, long& t1) {
+    t0 = t1 = 0;
+    if (surf.repeat && b - a < 1) {
+      t0 = long(std::floor(a)) - 1;
+      t1 = long(std::floor(b)) + 1;
+    }
+  };
+  long i0, i1, j0, j1;
+  tiles(lo.x, hi.x, i0, i1);
+  tiles(lo.y, hi.y, j0, j1);
+  const int32_t firstId = int32_t(surf.pathCount());
+  for (long j = j0; j <= j1; ++j)
+    for (long i = i0; i <= i1; ++i) {
+      const Vec2d tile{double(i), double(j)};
+      for (const GrooveArray& a : surf.arrays)
+        for (uint32_t p = a.firstPiece; p < a.firstPiece + a.pieceCount; ++p) {
+          const PieceBounds& pb = surf.arrayPieces[p];
+          long k0, k1;
+          if (!copyRange(surf, a, pb, lo - tile, hi - tile, k0, k1)) continue;
+          for (long k = k0; k <= k1; ++k) {
+            const uint32_t copy = a.firstCopy + uint32_t(k);
+            visit(PieceCandidate{pb.id, a.templatePath, firstId + int32_t(copy),
+                                 surf.copyProfile[copy], double(surf.copyScale[copy]),
+                                 tile + a.offset(k)});
+          }
+        }
+    }
+}
+
+}  // namespace furrow
