@@ -86,6 +86,41 @@ def test_sub_commands_write_a_layer_over_the_stage(scene, tmp_path, capsys, argv
     assert profile == [Sdf.Path(f"/World/Grooves/{argv[0]}Profile")]
 
 
+@pytest.mark.parametrize("argv, sets", [
+    (["parallel", "--count", 12, "--angle", 90], ["parallel"]),
+    (["parallel", "--count", 7, "--angle", 30, "--length", 0.5], ["parallel"]),
+    (["tiles", "--nu", 4, "--nv", 3, "--border"], ["tiles", "tiles_1"]),
+])
+def test_parallel_and_tiles_write_arrays_that_expand_to_the_explicit_paths(
+        scene, tmp_path, capsys, argv, sets):
+    """Author round trip: the default layer holds procedural arrays (one
+    template path per set) whose copies are the --explicit layer's paths, in
+    order, and furrow validate accepts it."""
+    from furrow.validation import validate_file
+    array_out, explicit_out = tmp_path / "array.usda", tmp_path / "explicit.usda"
+    assert run(["author", argv[0], scene, "-o", array_out, *argv[1:]], capsys)[0] == 0
+    assert run(["author", argv[0], scene, "-o", explicit_out, *argv[1:], "--explicit"],
+               capsys)[0] == 0
+    assert [i for i in validate_file(str(array_out)) if i.severity == "error"] == []
+    stage = Usd.Stage.Open(str(array_out))
+    targets = stage.GetPrimAtPath("/World/plane").GetRelationship("groove:sets").GetTargets()
+    assert targets == [Sdf.Path(f"/World/Grooves/{name}") for name in sets]
+    copies = []
+    for target in targets:
+        prim = stage.GetPrimAtPath(target)
+        assert len(prim.GetAttribute("curveVertexCounts").Get()) == 1
+        template = np.array(prim.GetAttribute("points").Get(), np.float64)
+        d = np.array(prim.GetAttribute("groove:array:direction").Get(), np.float64)
+        pitch = prim.GetAttribute("groove:array:pitch").Get()
+        phase = prim.GetAttribute("groove:array:phase").Get()
+        for k in range(prim.GetAttribute("groove:array:count").Get()):
+            copies.append(template + (phase + k * pitch) * d / np.hypot(*d))
+    explicit = Usd.Stage.Open(str(explicit_out))
+    [only] = explicit.GetPrimAtPath("/World/plane").GetRelationship("groove:sets").GetTargets()
+    points = np.array(explicit.GetPrimAtPath(only).GetAttribute("points").Get(), np.float64)
+    np.testing.assert_allclose(np.concatenate(copies), points, atol=1e-6)
+
+
 def test_options_reach_the_stage(scene, tmp_path, capsys):
     out = tmp_path / "grooves.usda"
     code, _, err = run(["author", "parallel", scene, "-o", out, "--count", 2, "--width", 0.04,

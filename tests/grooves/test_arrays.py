@@ -113,3 +113,34 @@ def test_fig14_array_stores_1000x_less_than_its_geometry(renders):
     added = geometry["meshes"] + geometry["bvh"] - plain
     assert added / grooves["grooves"] >= 1000, (grooves, geometry)
     assert sum(geometry.values()) / sum(explicit.values()) >= 47, (explicit, geometry)
+
+
+def test_per_copy_scales_and_profiles_render_as_per_path_ones(tmp_path):
+    """groove:array:scales multiply the template's scales and
+    groove:array:profileIndices choose each copy's profile, as per-path
+    scales and profileIndices do for the explicit copies."""
+    count = 64
+    template = np.array([(0.5 / count, 0.0), (0.5 / count, 1.0)])  # exact in float32
+    copy_scales = 0.5 + (np.arange(count) % 5) / 4.0
+    copy_profiles = np.arange(count) % 2
+    array = authoring.GrooveArray(count, 1.0 / count, (1.0, 0.0), scales=copy_scales,
+                                  profile_indices=copy_profiles)
+    images = []
+    for explicit in (False, True):
+        path = str(tmp_path / f"scaled-{explicit}.usda")
+        stage = stages.fig14(path)
+        stage.RemovePrim("/World/Grooves/Parallel")
+        v = authoring.define_profile(stage, "/World/Grooves/V", patterns.v_profile(0.004, 0.002))
+        profiles = ["/World/Grooves/ParallelProfile", v.GetPath()]
+        if explicit:
+            prim = authoring.define_groove_set(
+                stage, "/World/Grooves/Set", array.copies(template), profiles,
+                profile_indices=copy_profiles, scales=list(copy_scales))
+        else:
+            prim = authoring.define_groove_set(stage, "/World/Grooves/Set", [template], profiles,
+                                               array=array)
+        authoring.apply_groove_surface(stage.GetPrimAtPath("/World/Plane"), [prim])
+        stage.Save()
+        images.append(_render(path, "grooves")[0])
+    assert images[1].max() > 0.05
+    np.testing.assert_array_equal(images[0], images[1])
