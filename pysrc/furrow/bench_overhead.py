@@ -46,7 +46,7 @@ def _kernel_rate(scene, res, threads):
     fp[:, 2], fp[:, 5] = 0.5 / w, 0.5 / h / math.cos(math.radians(60.0))
     E = [math.sin(math.radians(60.0)), 0.0, math.cos(math.radians(60.0))]
     L = [[-0.5, 0.3, 0.8]]
-    seconds, with_grooves = _core.kernel_rate(scene.core, 0, fp, E, L, threads=threads)
+    seconds, with_grooves, _ = _core.kernel_rate(scene.core, 0, fp, E, L, threads=threads)
     return len(fp) / seconds, with_grooves
 
 

@@ -173,10 +173,11 @@ py::object evaluateFootprintPy(const Scene& s, int surface, const std::vector<do
 }
 
 // Benchmark: the kernel on N footprints (rows F.u F.v A1.u A1.v A2.u A2.v)
-// seen from E and lit by `lights`; returns (seconds, footprints with grooves).
+// seen from E and lit by `lights`; returns (seconds, footprints with
+// grooves, grooves found), timed after an untimed pass when warm_up.
 py::tuple kernelRate(const Scene& s, int surface, const DoubleArray& footprints,
                      const std::vector<double>& E, const std::vector<std::vector<double>>& lights,
-                     int threads) {
+                     int threads, bool warmUp) {
   if (surface < 0 || size_t(surface) >= s.grooveSurfaces.size())
     throw py::index_error("no such groove surface");
   if (lights.size() > size_t(kMaxKernelLights)) throw py::value_error("too many lights");
@@ -193,13 +194,13 @@ py::tuple kernelRate(const Scene& s, int surface, const DoubleArray& footprints,
     q.L = L.data();
     q.lightCount = int(L.size());
   }
-  uint64_t with = 0;
+  uint64_t with = 0, grooves = 0;
   double seconds;
   {
     py::gil_scoped_release release;
-    seconds = evaluateFootprints(s, surface, queries, threads, with);
+    seconds = evaluateFootprints(s, surface, queries, threads, with, grooves, warmUp);
   }
-  return py::make_tuple(seconds, with);
+  return py::make_tuple(seconds, with, grooves);
 }
 
 }  // namespace
@@ -207,7 +208,8 @@ py::tuple kernelRate(const Scene& s, int surface, const DoubleArray& footprints,
 void bindGrooves(py::module_& m) {
   m.def("kernel_rate", &kernelRate, py::arg("scene"), py::arg("surface"), py::arg("footprints"),
         py::arg("E"), py::arg("lights") = std::vector<std::vector<double>>{},
-        py::arg("threads") = 0, "Benchmark the per-footprint kernel: (seconds, with_grooves)");
+        py::arg("threads") = 0, py::arg("warm_up") = false,
+        "Benchmark the per-footprint kernel: (seconds, with_grooves, grooves_found)");
   m.def(
       "primary_ray_rate",
       [](const Scene& s, int width, int height, int threads) {

@@ -213,7 +213,14 @@ Section5Kinds findStrips(const GrooveSurface& surf, const GrooveQuery& q, const 
   // footprint near them to the polygon path. (A curved path that crosses
   // itself is not split, docs/grooves.md.)
   auto curved = [](const Strip& a) { return std::isinf(a.l0) || std::isinf(a.l1); };
-  for (size_t i = 0; i < n; ++i)
+  // One family of parallel strips (a periodic run) has no pair turning by
+  // more than 1e-12, so neither crossings nor bends: |sin(a - b)| <=
+  // |sin a| + |sin b| against the first strip settles it in O(n) instead
+  // of the O(n^2) pairs (1000 grooves in a footprint).
+  bool oneFamily = true;
+  for (size_t i = 1; i < n && oneFamily; ++i)
+    oneFamily = std::abs(cross(s.strips[0].T, s.strips[i].T)) <= 4e-13;
+  for (size_t i = 0; i < n && !oneFamily; ++i)
     for (size_t j = i + 1; j < n; ++j) {
       const Strip &a = s.strips[i], &b = s.strips[j];
       if (a.path == b.path && curved(a) && curved(b)) continue;

@@ -36,25 +36,37 @@ double tracePrimaryRays(const Scene& scene, int width, int height, int threads, 
 }
 
 double evaluateFootprints(const Scene& scene, int surface, const std::vector<GrooveQuery>& queries,
-                          int threads, uint64_t& withGrooves) {
+                          int threads, uint64_t& withGrooves, uint64_t& groovesFound,
+                          bool warmUp) {
   const int n = threads > 0 ? threads : tbb::this_task_arena::max_concurrency();
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(n));
   const GrooveSurface& g = scene.grooveSurfaces.at(size_t(surface));
   const EffectPlan plan = planEffects(scene.grooveSurfaces, size_t(queries.empty() ? 0 : queries[0].lightCount),
                                       scene.grooveSettings);
   tbb::enumerable_thread_specific<GrooveScratch> scratch;
+  struct Counts {
+    uint64_t with = 0, grooves = 0;
+  };
+  auto pass = [&] {
+    return tbb::parallel_reduce(
+        tbb::blocked_range<size_t>(0, queries.size(), 256), Counts{},
+        [&](const tbb::blocked_range<size_t>& r, Counts c) {
+          GrooveScratch& s = scratch.local();
+          GrooveCounters counters;
+          for (size_t i = r.begin(); i < r.end(); ++i)
+            c.with += evaluateFootprint(g, scene.grooveSettings, plan, queries[i], s, counters);
+          c.grooves += counters.grooves;
+          return c;
+        },
+        [](Counts a, Counts b) { return Counts{a.with + b.with, a.grooves + b.grooves}; });
+  };
+  if (warmUp) pass();
   const auto t0 = std::chrono::steady_clock::now();
-  withGrooves = tbb::parallel_reduce(
-      tbb::blocked_range<size_t>(0, queries.size(), 256), uint64_t(0),
-      [&](const tbb::blocked_range<size_t>& r, uint64_t count) {
-        GrooveScratch& s = scratch.local();
-        GrooveCounters counters;
-        for (size_t i = r.begin(); i < r.end(); ++i)
-          count += evaluateFootprint(g, scene.grooveSettings, plan, queries[i], s, counters);
-        return count;
-      },
-      [](uint64_t a, uint64_t b) { return a + b; });
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const Counts c = pass();
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  withGrooves = c.with;
+  groovesFound = c.grooves;
+  return seconds;
 }
 
 }  // namespace furrow

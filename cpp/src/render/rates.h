@@ -13,8 +13,12 @@ namespace furrow {
 double tracePrimaryRays(const Scene& scene, int width, int height, int threads, uint64_t& hits);
 
 // Evaluates the per-footprint kernel on every query (in parallel, scratch
-// per thread); returns the seconds spent and the footprints that found grooves.
+// per thread); returns the seconds spent, the footprints that found
+// grooves and the grooves 4.1 found over them. With warmUp the queries are
+// evaluated once untimed first, so that every thread's scratch has grown
+// and the timed pass allocates nothing (the kernel's scratch contract).
 double evaluateFootprints(const Scene& scene, int surface, const std::vector<GrooveQuery>& queries,
-                          int threads, uint64_t& withGrooves);
+                          int threads, uint64_t& withGrooves, uint64_t& groovesFound,
+                          bool warmUp = false);
 
 }  // namespace furrow
