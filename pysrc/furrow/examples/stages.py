@@ -52,7 +52,7 @@ def fig14(path):
     bind(floor, preview_material(stage, "/World/Looks/Metal", diffuseColor=(0.55, 0.5, 0.45),
                                  roughness=0.35, metallic=0.6))
     grooves = patterns.author_pattern(stage, "/World/Grooves/Parallel",
-                                      patterns.parallel(250, angle_deg=90.0),
+                                      patterns.parallel(250, angle_deg=90.0, array=True),
                                       patterns.u_profile(0.003, 0.0012, n=6))
     authoring.apply_groove_surface(floor.GetPrim(), grooves)
     cam = perspective_camera(stage, "/World/Camera", eye=(0.0, -1.05, 0.12),
