@@ -144,3 +144,28 @@ def test_per_copy_scales_and_profiles_render_as_per_path_ones(tmp_path):
         images.append(_render(path, "grooves")[0])
     assert images[1].max() > 0.05
     np.testing.assert_array_equal(images[0], images[1])
+
+
+@pytest.mark.parametrize("bad, message", [
+    ({"array_counts": np.array([0], np.int32)}, "count must be >= 1"),
+    ({"array_templates": np.array([1], np.int32)}, "template path index"),
+    ({"array_pitches": np.array([0.0])}, "pitch must be finite and > 0"),
+    ({"array_directions": np.array([(0.0, 0.0)])}, "direction must be finite and non-zero"),
+    ({"copy_scales": np.ones(3)}, "one copy scale and one copy profile per copy"),
+    ({"copy_profiles": np.array([0, 0, 0, 1], np.int32)}, "copy profile out of range"),
+])
+def test_the_core_refuses_bad_arrays(bad, message):
+    """The core checks what the validators check (a stage that skipped
+    validation, the Python API): ValueError naming the array input."""
+    from furrow import _core
+    arrays = dict(array_templates=np.zeros(1, np.int32), array_counts=np.array([4], np.int32),
+                  array_directions=np.array([(1.0, 0.0)]), array_pitches=np.array([0.1]),
+                  array_phases=np.zeros(1), copy_scales=np.ones(4),
+                  copy_profiles=np.zeros(4, np.int32))
+    arrays.update(bad)
+    with pytest.raises(ValueError, match=message):
+        _core.add_groove_surface(
+            _core.Scene(), np.array([(-0.01, 0.0), (0.0, -0.01), (0.01, 0.0)]),
+            np.array([3], np.int32), np.full(2, -1, np.int32), np.array([(0.0, 0.0), (0.0, 1.0)]),
+            np.array([2], np.int32), np.zeros(1, np.int32), np.ones(2), np.zeros(1, np.int32),
+            np.zeros(1, np.int32), **arrays)
