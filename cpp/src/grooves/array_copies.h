@@ -27,6 +27,13 @@ struct PieceCandidate {
 bool copyRange(const GrooveSurface& surf, const GrooveArray& a, const PieceBounds& pb,
                const Vec2d& lo, const Vec2d& hi, long& k0, long& k1);
 
+// For a surface of straight one-segment arrays only
+// (GrooveSurface::straightArraysOnly): does some copy's end point lie
+// within w of the box [lo, hi]? Where none does, section 5's detection
+// can find no end there (an end counts within its half-width <= w of the
+// region), and such a surface has neither crossings nor joints.
+bool arrayEndsNear(const GrooveSurface& surf, const Vec2d& lo, const Vec2d& hi);
+
 // Calls visit(PieceCandidate) for every piece the grid lists in the box
 // (its boundary cells unless wholeBox, PathGrid::visitBoxBoundary) and every
 // array copy meeting it. With repeat the copies are tried in the tiles

@@ -237,6 +237,12 @@ GrooveSurface buildGrooveSurface(const GrooveSurfaceInput& in) {
   s.pathFlags.collapse();
   addArrays(in, s, live);
   summarise(s, live);
+  s.straightArraysOnly = !s.arrays.empty() && live.empty() && !s.anyNonParallel && !s.repeat &&
+                         s.arrayPieces.size() == s.arrays.size() &&
+                         std::all_of(s.arrays.begin(), s.arrays.end(), [&](const GrooveArray& g) {
+                           return !s.cubic(g.templatePath) && g.pieceCount == 1 &&
+                                  s.pathStart[g.templatePath + 1] - s.pathStart[g.templatePath] == 2;
+                         });
   s.grid.build(live, in.gridU, in.gridV, in.repeat, arrayExtent(s));
   return s;
 }

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "grooves/array_copies.h"
 #include "grooves/footprint_kernel.h"
 
 namespace furrow {
@@ -458,6 +459,10 @@ bool evaluateSection5(const GrooveSurface& surf, const GrooveSettings& settings,
   if (!(foot.area() > 0)) return false;
   Section5Region region;
   const bool polygons = section5Region(surf, q, foot, region);
+  // Parallel straight arrays: no end in reach means nothing for section 5,
+  // found analytically instead of by collecting the strips.
+  if (surf.straightArraysOnly && !arrayEndsNear(surf, region.lo + q.F, region.hi + q.F))
+    return false;
   const Section5Kinds kinds = findStrips(surf, q, region.lo, region.hi, x);
   const bool crossing = kinds.crossings + kinds.bends > 0;
   const bool end = kinds.intersectedEnds + kinds.isolatedEnds + kinds.corners > 0;

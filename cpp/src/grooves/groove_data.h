@@ -78,6 +78,9 @@ struct GrooveSurface {
   bool varyingScale = false;  // scales differ along some path
   bool anyEnds = false;       // some path is nonperiodic
   bool anyNonParallel = false;
+  // Every groove is a copy of a one-segment straight template and all are
+  // parallel: section 5 can only meet the copies' ends (arrayEndsNear).
+  bool straightArraysOnly = false;
 
   size_t pathCount() const { return pathStart.empty() ? 0 : pathStart.size() - 1; }
   size_t pathIdCount() const { return pathCount() + copyCount; }
