@@ -30,7 +30,7 @@ def _stage(tmp_path, split=False, grooved=False):
     for m in meshes:
         bind(m, mat)
     if grooved:
-        g = patterns.author_pattern(stage, "/World/G/Set", patterns.parallel(12, angle_deg=90.0),
+        [g] = patterns.author_pattern(stage, "/World/G/Set", patterns.parallel(12, angle_deg=90.0),
                                     patterns.v_profile(0.02, 0.01))
         apply_groove_surface(meshes[0], [g])
     ortho_camera(stage, aperture=30.0)

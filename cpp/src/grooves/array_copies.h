@@ -49,9 +49,9 @@ void visitCandidates(const GrooveSurface& surf, const Vec2d& lo, const Vec2d& hi
   if (surf.arrays.empty()) return;
   auto tiles = [&](double a, double b, long& t0, long& t1) {
     t0 = t1 = 0;
-    if (surf.repeat && b - a < 1) {
-      t0 = long(std::floor(a)) - 1;
-      t1 = long(std::floor(b)) + 1;
+    if (surf.repeat && b - a < 1) {  // clampedCell: a box far off the tile must not overflow
+      t0 = clampedCell(a) - 1;
+      t1 = clampedCell(b) + 1;
     }
   };
   long i0, i1, j0, j1;
