@@ -30,6 +30,7 @@ from .interrupts import run_interruptible
 from .outputs import IMAGE_EXTENSIONS, OutputSet, write_json
 from .render_products import (ProductSpec, assemble_channels, beauty_vars, camera_metadata,
                               data_window_pixels, motion_blur_allowed, read_products)
+from .stage_index import StageIndex
 from .stage_io import open_stage
 
 
@@ -99,11 +100,11 @@ def _check_request(req: RenderRequest) -> None:
         raise FurrowError("-o replaces the RenderProducts: give one or the other")
 
 
-def _refuse_invalid(stage, label):
+def _refuse_invalid(stage, label, index):
     """Groove data that `furrow validate` rejects is refused here too, with
     the same rule and fix, before any work is done."""
     from .validation import validate_stage
-    errors = [i for i in validate_stage(stage, label) if i.severity == "error"]
+    errors = [i for i in validate_stage(stage, label, index) if i.severity == "error"]
     if errors:
         first = errors[0]
         more = f" (and {len(errors) - 1} more; run furrow validate)" if len(errors) > 1 else ""
@@ -224,8 +225,10 @@ def render(req: RenderRequest) -> RenderOutcome:
         stage = open_stage(req.stage)
         tc = Usd.TimeCode(req.frame) if req.frame is not None else Usd.TimeCode.EarliestTime()
         try:
-            _refuse_invalid(stage, req.stage)
-            delegate = SceneDelegate(stage, tc, method=req.method, settings_path=req.settings)
+            index = StageIndex(stage)  # one traversal for validation and the delegate
+            _refuse_invalid(stage, req.stage, index)
+            delegate = SceneDelegate(stage, tc, method=req.method, settings_path=req.settings,
+                                     index=index)
             if req.chordal_tolerance is not None:  # the command line over the render settings
                 delegate.settings.grooves.chordal_tolerance = req.chordal_tolerance
             products = _products(req, stage, delegate.settings)
@@ -263,6 +266,10 @@ def _render_products(req, stage, delegate, scene, products, outputs, stats_path,
                 raise FurrowError(f"{req.bucket[1]} buckets are more than the image's "
                                   f"{res[1]} rows")
         times = shutter_times(req, stage, cam_path, spec)
+        if stats is None and cam.exposure_scale == 0:  # before the work, as the lights
+            scene.warnings.append(f"the camera's linear exposure scale is 0 "
+                                  f"({cam_path or 'framing camera'}): the image can only be "
+                                  "black")
         rgba, core_stats, render_seconds = None, None, 0.0
         if spec.needs_aovs or not times:  # AOVs are of the frame's instant, unblurred
             rgba, core_stats = _render_view(req, delegate, scene, spec, rect, spec.needs_aovs)
@@ -272,7 +279,7 @@ def _render_products(req, stage, delegate, scene, products, outputs, stats_path,
             for t in times:
                 if t not in shutter_scenes:
                     d = SceneDelegate(stage, Usd.TimeCode(t), method=req.method,
-                                      settings_path=req.settings)
+                                      settings_path=req.settings, index=delegate.index)
                     d.settings.grooves = delegate.settings.grooves
                     shutter_scenes[t] = d, d.translate(spec.camera, spec.resolution,
                                                        req.effects)
@@ -298,6 +305,9 @@ def _render_products(req, stage, delegate, scene, products, outputs, stats_path,
                 write_output(path, spec.channels, pixels, rect, res, meta, outputs)
         written.append(product)
         if stats is None:
+            if not scene.warnings and not req.bucket and _black_where_covered(rgba):
+                scene.warnings.append("every surface the camera sees rendered black (no light "
+                                      "reaches it, or its materials reflect none of it)")
             image, stats = rgba, _stats(req, delegate, scene, core_stats, load_seconds, w, h,
                                         cam_path)
             stats["render_seconds"] = render_seconds
@@ -318,6 +328,14 @@ def _render_products(req, stage, delegate, scene, products, outputs, stats_path,
     if scene.ignored.summary():
         warnings.append(scene.ignored.summary())
     return RenderOutcome(image, stats, warnings)
+
+
+def _black_where_covered(rgba) -> bool:
+    """Whether the image has covered pixels and all of them are black: the
+    lights that exist reach nothing the camera sees (below every horizon,
+    shadowed), which the checks before the render cannot tell."""
+    covered = rgba[..., 3] > 0
+    return bool(covered.any()) and not rgba[..., :3][covered].any()
 
 
 def bucket_rows(rect, index, count) -> tuple:

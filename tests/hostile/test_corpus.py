@@ -1,5 +1,5 @@
 """The hostile-input corpus (issue 13): every case runs `furrow` in a child
-process (kit.run: 2 GiB address space) and must end with the documented exit
+process (kit.run: 2 GiB of memory) and must end with the documented exit
 code, one error line naming what is wrong, no traceback, no signal death, no
 output or temporary file left behind on failure, and peak memory under the
 limit (kit.check). Stage cases break one thing of kit.base_stage; the
@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 from typing import Callable, Optional
 
 import pytest
-from pxr import Gf, Sdf, UsdGeom, UsdLux, Vt
+from pxr import Gf, Sdf, UsdGeom, UsdLux, UsdShade, Vt
 
 from furrow.validation import validate_file
 from hostile import kit
@@ -50,6 +50,86 @@ def light(kind, path="/World/Lamp", **attrs):
         for name, value in attrs.items():
             prim.GetAttribute(name.replace("__", ":")).Set(value)
     return edit
+
+
+def shaped_lamp(name, value):
+    """An edit: a SphereLight with ShapingAPI's inputs:shaping:NAME = value."""
+    def edit(stage):
+        prim = UsdLux.SphereLight.Define(stage, "/World/Lamp").GetPrim()
+        UsdGeom.XformCommonAPI(prim).SetTranslate(Gf.Vec3d(0, 0, 2))
+        UsdLux.ShapingAPI.Apply(prim)
+        prim.GetAttribute(f"inputs:shaping:{name}").Set(value)
+    return edit
+
+
+def surface_input(name, value, type_name):
+    """An edit: the base material's UsdPreviewSurface input NAME = value."""
+    return lambda stage: stage.GetPrimAtPath("/World/Mat/Surface").CreateAttribute(
+        f"inputs:{name}", type_name).Set(value)
+
+
+def gprim(kind, **attrs):
+    """An edit: a UsdGeom gprim of `kind` above the plane with attributes set."""
+    def edit(stage):
+        prim = getattr(UsdGeom, kind).Define(stage, "/World/Shape").GetPrim()
+        UsdGeom.XformCommonAPI(prim).SetTranslate(Gf.Vec3d(0, 0, 0.3))
+        for name, value in attrs.items():
+            prim.GetAttribute(name).Set(value)
+    return edit
+
+
+def instancer(**attrs):
+    """An edit: a PointInstancer of two small spheres above the plane."""
+    def edit(stage):
+        pi = UsdGeom.PointInstancer.Define(stage, "/World/Instancer")
+        ball = UsdGeom.Sphere.Define(stage, "/World/Instancer/Protos/Ball")
+        ball.CreateRadiusAttr(0.05)
+        pi.CreatePrototypesRel().SetTargets([ball.GetPath()])
+        pi.CreateProtoIndicesAttr([0, 0])
+        pi.CreatePositionsAttr([Gf.Vec3f(0, 0, 0.2), Gf.Vec3f(0.2, 0, 0.2)])
+        for name, value in attrs.items():
+            pi.GetPrim().GetAttribute(name).Set(value)
+    return edit
+
+
+def cage(**attrs):
+    """An edit: a Catmull-Clark cube cage beside the grooved plane, with
+    face-varying indexed st, and attributes set ('st_indices': st's indices)."""
+    def edit(stage):
+        mesh = UsdGeom.Mesh.Define(stage, "/World/Cage")
+        mesh.CreatePointsAttr([Gf.Vec3f(x, y, z) for z in (0, 0.4)
+                               for x, y in ((-.2, -.2), (.2, -.2), (.2, .2), (-.2, .2))])
+        mesh.CreateFaceVertexCountsAttr([4] * 6)
+        mesh.CreateFaceVertexIndicesAttr([0, 3, 2, 1, 4, 5, 6, 7, 0, 1, 5, 4, 1, 2, 6, 5,
+                                          2, 3, 7, 6, 3, 0, 4, 7])
+        mesh.CreateSubdivisionSchemeAttr("catmullClark")
+        st = UsdGeom.PrimvarsAPI(mesh).CreatePrimvar("st", Sdf.ValueTypeNames.TexCoord2fArray,
+                                                     UsdGeom.Tokens.faceVarying)
+        st.Set([Gf.Vec2f(0, 0), Gf.Vec2f(1, 0), Gf.Vec2f(1, 1), Gf.Vec2f(0, 1)])
+        st.SetIndices(Vt.IntArray(attrs.pop("st_indices", [0, 1, 2, 3] * 6)))
+        for name, value in attrs.items():
+            mesh.GetPrim().GetAttribute(name).Set(value)
+    return edit
+
+
+def texture_file(name, content):
+    """An edit: the base material's diffuseColor from a UsdUVTexture reading
+    `name`, a file of `content` written beside the stage."""
+    def edit(stage):
+        folder = os.path.dirname(stage.GetRootLayer().realPath)
+        with open(os.path.join(folder, name), "wb") as f:
+            f.write(content)
+        tex = UsdShade.Shader.Define(stage, "/World/Mat/Tex")
+        tex.CreateIdAttr("UsdUVTexture")
+        tex.CreateInput("file", Sdf.ValueTypeNames.Asset).Set("./" + name)
+        out = tex.CreateOutput("rgb", Sdf.ValueTypeNames.Float3)
+        UsdShade.Shader(stage.GetPrimAtPath("/World/Mat/Surface")).CreateInput(
+            "diffuseColor", Sdf.ValueTypeNames.Color3f).ConnectToSource(out)
+    return edit
+
+
+def settings_attr(name, value, type_name):
+    return lambda stage: stage.GetPrimAtPath(SETTINGS).CreateAttribute(name, type_name).Set(value)
 
 
 def foreign_type(path, name, type_name, value):
@@ -292,7 +372,63 @@ CASES = [
     Case("light-intensity-string", 1, (SUN, "inputs:intensity"),
          edit=foreign_type(SUN, "inputs:intensity", Sdf.ValueTypeNames.String, "bright"),
          rule="furrow:LightValues"),
+    # UsdGeomCamera's exposure scales every pixel: NaN or inf must not reach them
+    camera("exposure", NAN, "is nan; allowed range [-128, 128]"),
+    camera("exposure", 200.0, "allowed range [-128, 128]"),
+    camera("exposure:iso", -5.0, "is -5"),
+    camera("exposure:time", INF, "is inf"),
+    camera("exposure:fStop", 0.0, "allowed range (0, inf)"),
+    camera("exposure:responsivity", NAN, "is nan"),
+    Case("camera-exposure-overflow", 1, (f"{CAM}.exposure", "linear exposure scale of inf"),
+         edit=both(set_attr(CAM, "exposure:iso", 3e38), set_attr(CAM, "exposure:time", 3e38)),
+         rule="furrow:CameraValues"),
+    # every UsdLux light family, ShapingAPI and colorTemperature (a NaN one
+    # crashed UsdLux's blackbody table lookup: signal 11)
+    *[Case(f"light-{kind}-{name.split('__')[-1]}-{value}", 1,
+           (f"/World/Lamp.{name.replace('__', ':')}", fragment),
+           edit=light(kind, **{name: value}), rule="furrow:LightValues")
+      for kind, name, value, fragment in [
+          ("RectLight", "inputs__width", NAN, "is nan"),
+          ("RectLight", "inputs__height", -1.0, "allowed range (0, inf)"),
+          ("DiskLight", "inputs__radius", INF, "is inf"),
+          ("CylinderLight", "inputs__length", NAN, "is nan"),
+          ("CylinderLight", "inputs__radius", 0.0, "allowed range (0, inf)"),
+          ("DomeLight", "inputs__intensity", NAN, "is nan"),
+          ("SphereLight", "inputs__colorTemperature", NAN, "is nan"),
+          ("SphereLight", "inputs__colorTemperature", -100.0, "allowed range [0, inf)")]],
+    *[Case(f"light-shaping-{name}-{value}", 1, (f"/World/Lamp.inputs:shaping:{name}", fragment),
+           edit=shaped_lamp(name, value), rule="furrow:LightValues")
+      for name, value, fragment in [("cone:angle", NAN, "is nan"),
+                                    ("cone:angle", -30.0, "allowed range [0, 180]"),
+                                    ("cone:softness", INF, "is inf"),
+                                    ("focus", NAN, "is nan")]],
+    # materials: every UsdPreviewSurface input the core reads
+    *[Case(f"material-{name}-{value}", 1, (f"/World/Mat/Surface.inputs:{name}", fragment),
+           edit=surface_input(name, value, type_name), rule="furrow:PreviewSurfaceValues")
+      for name, value, type_name, fragment in [
+          ("opacityThreshold", NAN, Sdf.ValueTypeNames.Float, "nan"),
+          ("useSpecularWorkflow", 7, Sdf.ValueTypeNames.Int, "[0, 1]"),
+          ("normal", Gf.Vec3f(NAN, 0, 1), Sdf.ValueTypeNames.Normal3f, "nan")]],
+    # render settings (and products, which share UsdRenderSettingsBase)
+    *[Case(f"settings-{name}-{value}", 1, (f"{SETTINGS}.{name}", fragment),
+           edit=settings_attr(name, value, type_name), rule="furrow:RenderSettingsValues")
+      for name, value, type_name, fragment in [
+          ("pixelAspectRatio", NAN, Sdf.ValueTypeNames.Float, "is nan"),
+          ("pixelAspectRatio", 0.0, Sdf.ValueTypeNames.Float, "allowed range (0, inf)"),
+          ("dataWindowNDC", Gf.Vec4f(NAN, 0, 1, 1), Sdf.ValueTypeNames.Float4, "nan"),
+          ("dataWindowNDC", Gf.Vec4f(1, 1, 0, 0), Sdf.ValueTypeNames.Float4, "xmin < xmax"),
+          ("aspectRatioConformPolicy", "nope", Sdf.ValueTypeNames.Token, "expandAperture")]],
+    # depth of field and shutter
+    camera("fStop", NAN, "is nan"),
+    camera("fStop", -2.0, "allowed range [0, inf)"),
+    camera("focusDistance", NAN, "is nan"),
+    camera("shutter:open", NAN, "is nan"),
     # scenes that can only render black: exit 0, one warning line
+    Case("camera-iso-0", 0, ("warning", "linear exposure scale is 0", "can only be black"),
+         edit=set_attr(CAM, "exposure:iso", 0.0)),
+    # The only light comes from below the plane: black only once rendered.
+    Case("light-from-below", 0, ("warning", "every surface the camera sees rendered black"),
+         edit=xform(SUN, "rotateX", 180.0)),
     Case("light-intensity-0", 0, ("warning", "zero emission", "can only be black"),
          edit=set_attr(SUN, "inputs:intensity", 0.0)),
     # No light at all: usdrecord's camera headlight (issue 11), with a warning.
@@ -379,6 +515,60 @@ CASES = [
          rule="furrow:CurveVertexCountsSum"),
     Case("set-profile-index-out-of-range", 1, (SET, "profileIndices"),
          edit=set_attr(SET, "profileIndices", Vt.IntArray([7])), rule="furrow:ProfileIndices"),
+    # implicit gprims: sizes and axis
+    *[Case(f"gprim-{kind}-{name}-{value}", 1, (f"/World/Shape.{name}", fragment),
+           edit=gprim(kind, **{name: value}), rule="furrow:GprimValues")
+      for kind, name, value, fragment in [
+          ("Sphere", "radius", NAN, "is nan"), ("Sphere", "radius", -1.0, "[0, inf)"),
+          ("Cube", "size", INF, "is inf"), ("Cylinder", "height", NAN, "is nan"),
+          ("Cone", "radius", -0.2, "[0, inf)"), ("Cylinder", "axis", "W", "X, Y, Z")]],
+    Case("gprim-cube-size-0", 0, (), edit=gprim("Cube", size=0.0)),
+    # point instancers: indices, per-instance arrays, zero scales (hidden)
+    *[Case(f"instancer-{name}-{label}", 1, (f"/World/Instancer.{name}", fragment),
+           edit=instancer(**{name: value}), rule="furrow:PointInstancerValues")
+      for name, label, value, fragment in [
+          ("protoIndices", "out-of-range", [0, 5], "allowed: [0, 1)"),
+          ("protoIndices", "negative", [-1, 0], "holds -1"),
+          ("positions", "nan", [Gf.Vec3f(NAN, 0, 0), Gf.Vec3f(0, 0, 0)], "non-finite"),
+          ("positions", "too-few", [Gf.Vec3f(0, 0, 0)], "1 entries for 2 protoIndices"),
+          ("orientations", "nan", [Gf.Quath(NAN, 0, 0, 0), Gf.Quath(1, 0, 0, 0)],
+           "non-finite"),
+          ("scales", "nan", [Gf.Vec3f(NAN, 1, 1), Gf.Vec3f(1, 1, 1)], "non-finite"),
+          ("velocities", "nan", [Gf.Vec3f(NAN, 0, 0), Gf.Vec3f(0, 0, 0)], "non-finite")]],
+    Case("instancer-scale-0-hides", 0, (),
+         edit=instancer(scales=[Gf.Vec3f(0, 0, 0), Gf.Vec3f(1, 1, 1)])),
+    # primvars the renderer reads, subdivision cages
+    Case("mesh-displayColor-nan", 1, (f"{PLANE}.primvars:displayColor", "non-finite"),
+         edit=lambda stage: UsdGeom.PrimvarsAPI(stage.GetPrimAtPath(PLANE)).CreatePrimvar(
+             "displayColor", Sdf.ValueTypeNames.Color3fArray, UsdGeom.Tokens.vertex).Set(
+             [Gf.Vec3f(NAN, 0, 0)] * 4), rule="furrow:MeshValues"),
+    Case("mesh-st-index-out-of-range", 1, (f"{PLANE}.primvars:st:indices", "holds 99"),
+         edit=lambda stage: UsdGeom.PrimvarsAPI(stage.GetPrimAtPath(PLANE)).GetPrimvar(
+             "st").SetIndices(Vt.IntArray([0, 1, 2, 99])), rule="furrow:MeshValues"),
+    *[Case(f"cage-{name}-{label}", 1, (f"/World/Cage.{name}", fragment),
+           edit=cage(**attrs), rule="furrow:MeshValues")
+      for name, label, attrs, fragment in [
+          ("primvars:st:indices", "negative", {"st_indices": [0, 1, 2, -1] + [0, 1, 2, 3] * 5},
+           "holds -1"),
+          ("creaseSharpnesses", "nan", {"creaseIndices": [0, 1], "creaseLengths": [2],
+                                        "creaseSharpnesses": [NAN]}, "holds nan"),
+          ("creaseLengths", "too-long", {"creaseIndices": [0, 1], "creaseLengths": [5],
+                                         "creaseSharpnesses": [1.0]}, "2 creaseIndices"),
+          ("creaseIndices", "out-of-range", {"creaseIndices": [0, 99], "creaseLengths": [2],
+                                             "creaseSharpnesses": [1.0]}, "[0, 8)"),
+          ("cornerIndices", "out-of-range", {"cornerIndices": [99], "cornerSharpnesses": [2.0]},
+           "holds 99"),
+          ("cornerSharpnesses", "nan", {"cornerIndices": [1], "cornerSharpnesses": [NAN]},
+           "holds nan"),
+          ("holeIndices", "out-of-range", {"holeIndices": [50]}, "[0, 6)"),
+          ("interpolateBoundary", "unknown", {"interpolateBoundary": "sideways"},
+           "edgeAndCorner"),
+          ("subdivisionScheme", "unknown", {"subdivisionScheme": "quadratic"}, "catmullClark")]],
+    # textures OpenImageIO cannot read: a warning and the fallback
+    Case("texture-garbage", 0, ("warning", "texture file './bad.png' cannot be read",
+                                "fallback"), edit=texture_file("bad.png", b"\x89PNG garbage")),
+    Case("texture-empty", 0, ("warning", "'./empty.exr' cannot be read"),
+         edit=texture_file("empty.exr", b"")),
     # --- paths, environment, output folders, concurrency ------------------------
     Case("unicode-and-spaces", 0, (), argv=unicode_paths,
          produced=("ünï cödé ✓/ïmage 1.exr", "ünï cödé ✓/stäts.json")),
@@ -548,16 +738,12 @@ def test_author_count_10_8_refuses_in_under_a_second(tmp_path):
 
 @pytest.mark.parametrize("count", [
     10 ** 5,
-    pytest.param(10 ** 6, marks=[pytest.mark.slow, pytest.mark.skipif(
-        not os.environ.get("FURROW_SLOW_TESTS"),
-        reason="10^6 prims take ~40 s and 1.4 GB inside USD; FURROW_SLOW_TESTS=1 runs it"),
-        # Open problem: without a limit the render takes ~40 s and 1.4 GB, under
-        # the 2 GiB RLIMIT_AS it had not finished after 600 s (not diagnosed).
-        pytest.mark.xfail(reason="does not finish under the 2 GiB limit", strict=False)]),
+    pytest.param(10 ** 6, marks=pytest.mark.slow),
 ])
 def test_many_prims(tmp_path, count):
     """`count` prims (authored as text, the fastest for USD to read) over the
-    base stage: rendered within the memory limit."""
+    base stage: rendered within the memory limit. 10^6 prims peak at ~1.3-1.45
+    GB resident, nearly all inside USD (its open alone: 1.27 GB, 8 s)."""
     stage = base_stage(tmp_path / "scene.usda")
     big = tmp_path / "many.usda"
     big.write_text('#usda 1.0\n(\n    subLayers = [@scene.usda@]\n)\ndef "Many" {\n'

@@ -17,6 +17,7 @@ from .. import _core
 from ..contract import MAX_PIXELS_PER_SIDE
 from ..errors import FurrowError
 from ..resources import BYTES_PER_FACE_VERTEX, BYTES_PER_PIXEL, MemoryBudget
+from ..stage_index import StageIndex
 from ..usd_arrays import array_length
 from .camera_adapter import CameraData, framing_camera, translate_camera, translate_gf_camera
 from .gprim_adapter import BUILDERS as GPRIM_BUILDERS, translate_gprim
@@ -26,7 +27,7 @@ from .instance_adapter import (Group, Proto, as_matrix, binding_key, compose,
                                instancer_placements)
 from .light_adapter import ADAPTERS as LIGHT_ADAPTERS, light_emits
 from .material_adapter import MaterialTable
-from .mesh_adapter import translate_mesh
+from .mesh_adapter import flattened, translate_mesh
 from .render_settings_adapter import find_render_settings
 from .skel_adapter import pose_skinned_meshes
 from .subdiv_adapter import add_subdiv, translate_subdiv
@@ -65,14 +66,17 @@ class SceneDelegate:
     (furrow.geometry), the reference for the grooves method."""
 
     def __init__(self, stage: Usd.Stage, time=Usd.TimeCode.EarliestTime(), method="grooves",
-                 settings_path=None):
+                 settings_path=None, index: StageIndex = None):
         self.stage = stage
+        # The one traversal of the stage (stage_index.py), shared with the
+        # caller's validation when it passes its own.
+        self.index = index or StageIndex(stage)
         self.time = time
         self.method = method
         self.chordal_tolerance = 1e-3
         self.geometry_info = []  # method "geometry": furrow.geometry info per grooved mesh
         self.xform_cache = UsdGeom.XformCache(time)
-        self.settings = find_render_settings(stage, settings_path)
+        self.settings = find_render_settings(stage, settings_path, self.index)
         self.ignored = Ignored()
         self._warned_framing = False  # one warning per render, not per product
         # Estimated bytes of the big allocations, refused above the limit
@@ -92,7 +96,7 @@ class SceneDelegate:
                 kind = prim.GetTypeName() or "untyped prim"
                 raise FurrowError(f"is a {kind}, not a UsdGeomCamera ({source})", prim=path)
             return prim
-        return next((p for p in self.stage.Traverse() if p.IsA(UsdGeom.Camera)), None)
+        return next(iter(self.index.scene_prims_of(UsdGeom.Camera)), None)
 
     def _resolution(self, resolution):
         res = tuple(resolution or self.settings.resolution or DEFAULT_RESOLUTION)
@@ -137,13 +141,18 @@ class SceneDelegate:
         root_inv = np.eye(4) if world else np.linalg.inv(
             as_matrix(self.xform_cache.GetLocalToWorldTransform(root)))
         def rel(p):
-            return as_matrix(self.xform_cache.GetLocalToWorldTransform(p)) @ root_inv
-        it = iter(Usd.PrimRange(root, Usd.TraverseInstanceProxies(Usd.PrimDefaultPredicate)))
+            m = as_matrix(self.xform_cache.GetLocalToWorldTransform(p))
+            return m if world else m @ root_inv
+        # The world is the stage's default traversal, of which the index
+        # keeps the prims this walk acts on; an instance's subtree is walked
+        # through its instance proxies.
+        it = self.index.walk_scene() if world else iter(
+            Usd.PrimRange(root, Usd.TraverseInstanceProxies(Usd.PrimDefaultPredicate)))
         for prim in it:
             if self._pruned(prim):
                 it.PruneChildren()
                 continue
-            if prim != root and prim.IsInstance():
+            if prim.IsInstance() and (world or prim != root):
                 group.placements.append((self._native_proto(prim), rel(prim)[None]))
                 it.PruneChildren()
                 continue
@@ -190,13 +199,20 @@ class SceneDelegate:
         """Whether the prim or an ancestor has material bindings (direct or
         collection-based): only then can instance proxies of one prototype
         resolve to different materials. Cached per ancestor."""
-        path = prim.GetPath()
+        return self._bound_at(prim.GetPath(), prim)
+
+    def _bound_at(self, path, prim=None) -> bool:
+        """_bound_above by path: ancestors are looked up by path, and only
+        fetched from the stage when not cached yet."""
         if path in self._binds:
             return self._binds[path]
+        prim = prim or self.stage.GetPrimAtPath(path)
+        # Names first (one call), the relationship only for a binding's name.
         bound = prim.HasAPI(UsdShade.MaterialBindingAPI) or any(
-            p.GetName().startswith("material:binding") for p in prim.GetRelationships())
-        parent = prim.GetParent()
-        result = bound or (bool(parent) and not parent.IsPseudoRoot() and self._bound_above(parent))
+            n.startswith("material:binding") and prim.GetRelationship(n)
+            for n in prim.GetPropertyNames())
+        parent = path.GetParentPath()
+        result = bound or (parent != Sdf.Path.absoluteRootPath and self._bound_at(parent))
         self._binds[path] = result
         return result
 
@@ -222,7 +238,11 @@ class SceneDelegate:
         return Proto(core_id, group.placements)
 
     def _place(self, proto: Proto, mats: np.ndarray):
-        if proto.core_id is not None:
+        # A zero scale hides an instance (pipelines scale instances to 0 to
+        # cull them, and Storm draws nothing there): its singular matrix is
+        # dropped, not refused.
+        mats = mats[np.abs(np.linalg.det(mats[:, :3, :3])) > 1e-300]
+        if proto.core_id is not None and len(mats):
             self._core.add_instances(proto.core_id, mats)
             self._instances += len(mats)
         for child, local in proto.placements:
@@ -254,7 +274,8 @@ class SceneDelegate:
                               jitter=self.method == "geometry", ignored=self.ignored)
         for error in self.stage.GetCompositionErrors():  # missing layers, references, payloads
             self.ignored.warn(" ".join(str(error).split()))
-        pose_skinned_meshes(self.stage, self.time)
+        if pose_skinned_meshes(self.stage, self.time, self.index):
+            self.index = StageIndex(self.stage)  # baking edited the stage (its session layer)
         self._materials = MaterialTable(core, self.ignored)
         self._mesh_paths, self._lights = out.mesh_paths, []
         self._protos, self._templates, self._groups, self._binds = {}, {}, {}, {}
@@ -367,7 +388,7 @@ class SceneDelegate:
                 self.ignored.add("triangleSubdivisionRule smooth (catmullClark's rule)", prim)
         opacity = UsdGeom.PrimvarsAPI(prim).GetPrimvar("displayOpacity")
         if opacity and opacity.HasAuthoredValue():
-            values = opacity.ComputeFlattened(self.time)
+            values = flattened(opacity, self.time)
             if values is not None and len(values) and min(values) < 1:
                 self.ignored.add("displayOpacity < 1 (rendered opaque)", prim)
 
@@ -387,8 +408,10 @@ class SceneDelegate:
         elif self.method == "geometry":
             from ..geometry import build_groove_geometry
             try:
+                # Corner UVs: textures on the triangles are looked up where
+                # the grooves method looks them up (docs/grooves.md).
                 geo = build_groove_geometry(data, gdata, self.chordal_tolerance,
-                                            budget=self.budget)
+                                            keep_uvs=True, budget=self.budget)
             except FurrowError as e:
                 e.prim = e.prim or str(prim.GetPath())
                 raise

@@ -6,6 +6,7 @@ leave NaN/inf to furrow:FiniteValues, so that each defect is reported by
 exactly one rule. registry.py turns every rule into a UsdValidation
 validator named rule.id ("furrow:" + rule.name).
 """
+import functools
 import math
 from dataclasses import dataclass
 from typing import Callable
@@ -23,9 +24,16 @@ from . import array_rules, scene_checks
 PREFIX = "furrow:"
 
 
+@functools.cache
 def _type(schema: str) -> Tf.Type:
-    """The TfType of a schema identifier such as "GrooveProfile"."""
+    """The TfType of a schema identifier such as "GrooveProfile" (looked
+    up once: applies_to runs for every prim a rule checks)."""
     return Usd.SchemaRegistry.GetTypeFromName(schema)
+
+
+@functools.cache
+def _is_api(schema: str) -> bool:
+    return Usd.SchemaRegistry().IsAppliedAPISchema(_type(schema))
 
 
 @dataclass(frozen=True)
@@ -35,6 +43,7 @@ class Rule:
     schemas: identifiers of the schemas (typed or applied API) whose prims
         the rule checks. error: the UsdValidation error name of its findings.
     doc: what the rule requires. fix: one-line repair, shown per finding.
+    per_prototype: see registry.StageRun.
     """
 
     name: str
@@ -43,6 +52,9 @@ class Rule:
     doc: str
     fix: str
     check: Callable[[Usd.Prim], list[Finding]]
+    # The findings depend on the prim's own values only (not its path, its
+    # targets or its ancestors): equal on every instance proxy of a prim.
+    per_prototype: bool = False
 
     @property
     def id(self) -> str:
@@ -55,10 +67,8 @@ class Rule:
 
     def applies_to(self, prim: Usd.Prim) -> bool:
         """True when prim is of (or has applied) one of the rule's schemas."""
-        registry = Usd.SchemaRegistry()
-        return any(
-            prim.HasAPI(t) if registry.IsAppliedAPISchema(t) else prim.IsA(t)
-            for t in map(_type, self.schemas))
+        return any(prim.HasAPI(_type(s)) if _is_api(s) else prim.IsA(_type(s))
+                   for s in self.schemas)
 
 
 # --- GrooveProfile ---------------------------------------------------------
@@ -415,32 +425,70 @@ RULES = (
     # What the renderer reads besides groove data (docs/input-contract.md).
     Rule("CameraValues", ("Camera",), "OutOfRange",
          "A camera's focalLength and apertures are finite and > 0, its aperture offsets "
-         "finite, its clippingRange finite with 0 <= near < far and its world transform "
-         "invertible, at every authored time.",
+         "finite, its clippingRange finite with 0 <= near < far, its exposure in [-128, 128] "
+         "with exposure:iso, exposure:time and exposure:responsivity finite and >= 0, "
+         "exposure:fStop finite and > 0 and their linear exposure scale finite, and its "
+         "world transform invertible, at every authored time.",
          "author finite values in the allowed range (see the message)",
          at_stage_times(scene_checks.camera_findings, scene_checks.CAMERA_ATTRS)),
-    Rule("LightValues", ("DistantLight", "SphereLight"), "OutOfRange",
+    Rule("LightValues", ("LightAPI",), "OutOfRange",
          "A light's intensity, diffuse and specular are finite and >= 0, exposure in "
          "[-128, 128], color components finite and >= 0 with intensity * 2^exposure * color "
-         "within float range, a DistantLight's angle in [0, 180] degrees, a SphereLight's "
-         "radius >= 0, and its world transform invertible, at every authored time.",
+         "within float range, colorTemperature finite and >= 0, a DistantLight's angle in "
+         "[0, 180] degrees, a SphereLight's radius >= 0, the width, height, radius and "
+         "length of rect, disk and cylinder lights finite and > 0, ShapingAPI's cone angle "
+         "in [0, 180] degrees with softness >= 0 and finite focus and focusTint, and its "
+         "world transform invertible, at every authored time.",
          "author finite values in the allowed range (see the message)",
          at_stage_times(scene_checks.light_findings, scene_checks.LIGHT_ATTRS)),
     Rule("PreviewSurfaceValues", ("Shader",), "OutOfRange",
          "A UsdPreviewSurface's diffuseColor, emissiveColor and specularColor are finite and "
-         ">= 0, its roughness, metallic and opacity in [0, 1], its ior finite and >= 0.",
+         ">= 0, its roughness, metallic, opacity and opacityThreshold in [0, 1], its ior "
+         "finite and >= 0, its normal finite, its useSpecularWorkflow 0 or 1.",
          "author finite values in the allowed range (see the message)",
          at_stage_times(scene_checks.preview_surface_findings,
                         tuple(scene_checks.PREVIEW_SURFACE_RANGES))),
+    Rule("MeshValues", ("Mesh",), "BadMeshData",
+         "A Mesh's points and normals are finite, faceVertexCounts >= 3 sum to the length "
+         "of faceVertexIndices, which index the points; creases, corners and holes are "
+         "consistent and in range with finite sharpnesses >= 0; subdivisionScheme, "
+         "interpolateBoundary, faceVaryingLinearInterpolation and triangleSubdivisionRule "
+         "are the schema's tokens; every primvar is finite with indices in range; at every "
+         "authored time.",
+         "repair the mesh data as the message says",
+         at_stage_times(scene_checks.mesh_findings, scene_checks.MESH_ATTRS),
+         per_prototype=True),
+    Rule("GprimValues", scene_checks.GPRIM_TYPES, "OutOfRange",
+         "A Cube, Sphere, Cylinder, Cone, Capsule or Plane has finite sizes >= 0 (size, "
+         "radius, radiusTop, radiusBottom, height, width, length) and an axis of X, Y or Z, "
+         "at every authored time.",
+         "author finite values in the allowed range (see the message)",
+         at_stage_times(scene_checks.gprim_findings,
+                        scene_checks.GPRIM_SIZES + ("axis",)), per_prototype=True),
+    Rule("PointInstancerValues", ("PointInstancer",), "BadInstanceData",
+         "A PointInstancer's protoIndices index its prototypes, and positions, "
+         "orientations, scales, velocities, accelerations and angularVelocities are finite "
+         "with one entry per protoIndices entry (positions always, the others or none), at "
+         "every authored time.",
+         "author one finite entry per instance and indices into the prototypes relationship",
+         at_stage_times(scene_checks.point_instancer_findings,
+                        ("protoIndices",) + scene_checks.INSTANCER_ARRAYS)),
     Rule("FiniteTransform", ("Xformable",), "NonFiniteTransform",
          "Every xformOp of a prim holds finite values at every authored time, and so does "
          "their product.",
          "replace NaN and infinite xformOp values with finite numbers",
-         at_stage_times(scene_checks.local_transform_findings)),
-    Rule("RenderSettingsResolution", ("RenderSettings",), "OutOfRange",
-         "A RenderSettings resolution has both sides in [1, 65536] pixels.",
+         scene_checks.transform_findings, per_prototype=True),
+    Rule("RenderSettingsResolution", ("RenderSettingsBase",), "OutOfRange",
+         "A RenderSettings or RenderProduct resolution has both sides in [1, 65536] pixels.",
          "set resolution to (width, height) with 1 <= each <= 65536",
          at_stage_times(scene_checks.resolution_findings, ("resolution",))),
+    Rule("RenderSettingsValues", ("RenderSettingsBase",), "OutOfRange",
+         "A RenderSettings or RenderProduct pixelAspectRatio is finite and > 0, its "
+         "dataWindowNDC finite with xmin < xmax and ymin < ymax, its "
+         "aspectRatioConformPolicy one of UsdRender's tokens, at every authored time.",
+         "author finite values in the allowed range (see the message)",
+         at_stage_times(scene_checks.render_settings_findings,
+                        scene_checks.RENDER_SETTINGS_ATTRS)),
 )
 
 RULES_BY_ID = {rule.id: rule for rule in RULES}
