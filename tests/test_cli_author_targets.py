@@ -134,8 +134,8 @@ def test_world_units_are_divided_by_the_uv_to_world_scale(tmp_path, capsys):
                      '    uniform token[] xformOpOrder = ["xformOp:scale"]\n'
                      '    def Mesh "M"\n    {%s}\n}\n' % PLANE)
     out = tmp_path / "g.usda"
-    code, _, err = run(["author", "parallel", scene, "-o", out, "--units", "world",
-                        "--width", 0.5, "--depth", 0.2, "--spacing", 2.0, "--count", 4], capsys)
+    code, _, err = run(["author", "parallel", scene, "-o", out, "--units", "world", "--width",
+                        0.5, "--depth", 0.2, "--spacing", 2.0, "--count", 4, "--explicit"], capsys)
     assert code == 0 and "warning" not in err, err
     s = math.sqrt(20 * 30)
     width, depth, stage = _profile_width_depth(out)
