@@ -52,10 +52,20 @@ int addGrooveSurface(Scene& s, const DoubleArray& profilePoints, const IntArray&
                      const IntArray& pathCounts, const IntArray& pathProfiles,
                      const DoubleArray& pathScales, const IntArray& pathCubic,
                      const IntArray& pathPeriodic, std::pair<int, int> grid, bool repeat,
-                     int surfaceMaterial) {
+                     int surfaceMaterial, const IntArray& arrayTemplates,
+                     const IntArray& arrayCounts, const DoubleArray& arrayDirections,
+                     const DoubleArray& arrayPitches, const DoubleArray& arrayPhases,
+                     const DoubleArray& copyScales, const IntArray& copyProfiles) {
   GrooveSurfaceInput in = grooveSurfaceInput(profilePoints, profileCounts, facetMaterials,
                                              pathPoints, pathCounts, pathProfiles, pathScales,
                                              pathCubic, pathPeriodic, repeat, surfaceMaterial);
+  in.arrayTemplates = toVector<int32_t>(arrayTemplates, 1, "array_templates");
+  in.arrayCounts = toVector<int32_t>(arrayCounts, 1, "array_counts");
+  in.arrayDirections = toPointList(arrayDirections, "array_directions");
+  in.arrayPitches = toVector<double>(arrayPitches, 1, "array_pitches");
+  in.arrayPhases = toVector<double>(arrayPhases, 1, "array_phases");
+  in.copyScales = toVector<double>(copyScales, 1, "copy_scales");
+  in.copyProfiles = toVector<int32_t>(copyProfiles, 1, "copy_profiles");
   in.gridU = grid.first;
   in.gridV = grid.second;
   try {
@@ -163,10 +173,11 @@ py::object evaluateFootprintPy(const Scene& s, int surface, const std::vector<do
 }
 
 // Benchmark: the kernel on N footprints (rows F.u F.v A1.u A1.v A2.u A2.v)
-// seen from E and lit by `lights`; returns (seconds, footprints with grooves).
+// seen from E and lit by `lights`; returns (seconds, footprints with
+// grooves, grooves found), timed after an untimed pass when warm_up.
 py::tuple kernelRate(const Scene& s, int surface, const DoubleArray& footprints,
                      const std::vector<double>& E, const std::vector<std::vector<double>>& lights,
-                     int threads) {
+                     int threads, bool warmUp) {
   if (surface < 0 || size_t(surface) >= s.grooveSurfaces.size())
     throw py::index_error("no such groove surface");
   if (lights.size() > size_t(kMaxKernelLights)) throw py::value_error("too many lights");
@@ -183,13 +194,13 @@ py::tuple kernelRate(const Scene& s, int surface, const DoubleArray& footprints,
     q.L = L.data();
     q.lightCount = int(L.size());
   }
-  uint64_t with = 0;
+  uint64_t with = 0, grooves = 0;
   double seconds;
   {
     py::gil_scoped_release release;
-    seconds = evaluateFootprints(s, surface, queries, threads, with);
+    seconds = evaluateFootprints(s, surface, queries, threads, with, grooves, warmUp);
   }
-  return py::make_tuple(seconds, with);
+  return py::make_tuple(seconds, with, grooves);
 }
 
 }  // namespace
@@ -197,7 +208,8 @@ py::tuple kernelRate(const Scene& s, int surface, const DoubleArray& footprints,
 void bindGrooves(py::module_& m) {
   m.def("kernel_rate", &kernelRate, py::arg("scene"), py::arg("surface"), py::arg("footprints"),
         py::arg("E"), py::arg("lights") = std::vector<std::vector<double>>{},
-        py::arg("threads") = 0, "Benchmark the per-footprint kernel: (seconds, with_grooves)");
+        py::arg("threads") = 0, py::arg("warm_up") = false,
+        "Benchmark the per-footprint kernel: (seconds, with_grooves, grooves_found)");
   m.def(
       "primary_ray_rate",
       [](const Scene& s, int width, int height, int threads) {
@@ -216,8 +228,14 @@ void bindGrooves(py::module_& m) {
         py::arg("path_counts"), py::arg("path_profiles"), py::arg("path_scales"),
         py::arg("path_cubic"), py::arg("path_periodic"), py::arg("grid") = std::pair<int, int>{0, 0},
         py::arg("repeat") = false, py::arg("surface_material") = -1,
+        py::arg("array_templates") = IntArray(0), py::arg("array_counts") = IntArray(0),
+        py::arg("array_directions") = DoubleArray(0), py::arg("array_pitches") = DoubleArray(0),
+        py::arg("array_phases") = DoubleArray(0), py::arg("copy_scales") = DoubleArray(0),
+        py::arg("copy_profiles") = IntArray(0),
         "Add a grooved surface's data (section 3); returns its index for add_mesh. Path "
-        "vertices and scales are stored in float32, the schema's precision");
+        "vertices and scales are stored in float32, the schema's precision. Procedural "
+        "arrays: per array its template path index, count, direction (n, 2), pitch and "
+        "phase; per copy its scale factor and profile");
   m.def(
       "groove_surface_bytes",
       [](const Scene& s, int surface) {
