@@ -64,14 +64,18 @@ stages: install
 # stability tests against it. Python itself is not instrumented: libasan is
 # preloaded (with libstdc++, else ASan's __cxa_throw interceptor finds no real
 # __cxa_throw and the first C++ exception in usd-core aborts), and leak
-# detection is off (the interpreter leaks by ASan's standards). Any report
-# aborts the run (UBSan does not recover).
+# detection is off (the interpreter leaks by ASan's standards). So is the
+# new-delete-type-mismatch check: OpenImageIO 2.4's TextureSystem::destroy,
+# inside the uninstrumented libOpenImageIO, deletes its TextureSystemImpl with
+# the base class's size (ASan's report names only OIIO's frame; glibc's free
+# ignores the size), and textured grooved surfaces (tests/grooves) create
+# one. Any other report aborts the run (UBSan does not recover).
 ASAN_VENV := .venv-asan
 ASAN_PY := $(ASAN_VENV)/bin/python
 ASAN_PIP := $(ASAN_PY) -m pip --disable-pip-version-check -q
 ASAN_TESTS ?= tests/kernel tests/grooves tests/render tests/stability
 ASAN_ENV = LD_PRELOAD="$$(gcc -print-file-name=libasan.so) $$(gcc -print-file-name=libstdc++.so)" \
-  ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+  ASAN_OPTIONS=detect_leaks=0:new_delete_type_mismatch=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 
 $(ASAN_VENV)/.install-stamp: $(ASAN_VENV)/.deps-stamp $(SOURCES)
 	$(ASAN_PIP) install --no-build-isolation --no-deps -C cmake.define.FURROW_SANITIZE=ON \
