@@ -13,6 +13,7 @@ import numpy as np
 from pxr import Gf, UsdGeom
 
 from ..errors import FurrowError
+from ..validation.scene_checks import primvar_findings, refuse
 
 
 @dataclass
@@ -100,23 +101,10 @@ def read_topology(mesh: UsdGeom.Mesh, time):
 
 
 def flattened(pv: UsdGeom.Primvar, time):
-    """pv.ComputeFlattened(time), refused with the primvar named when an
-    index is out of range of its values (USD prints a multi-line warning and
-    returns None) or a value is not finite."""
-    values = pv.Get(time)
-    if values is None:
-        return None
-    prim, name = str(pv.GetAttr().GetPrim().GetPath()), pv.GetAttr().GetName()
-    indices = pv.GetIndices(time) if pv.IsIndexed() else None
-    if indices is not None and len(indices):
-        idx = np.asarray(indices, np.int64)
-        if idx.min() < 0 or idx.max() >= len(values):
-            bad = int(idx[(idx < 0) | (idx >= len(values))][0])
-            raise FurrowError(f"index {bad} is out of range of its {len(values)} values",
-                              prim=prim, prop=name + ":indices")
-    if not isinstance(values, str) and len(values) and \
-            not np.isfinite(np.asarray(values, np.float64)).all():
-        raise FurrowError("holds non-finite values", prim=prim, prop=name)
+    """pv.ComputeFlattened(time), refused with the primvar named when a value
+    is not finite or an index is out of range of its values (furrow:MeshValues'
+    check of one primvar)."""
+    refuse(pv.GetAttr().GetPrim(), primvar_findings(pv, time))
     return pv.ComputeFlattened(time)
 
 

@@ -460,26 +460,34 @@ _READ_PRIMVARS = ("primvars:normals", "primvars:displayColor", "primvars:display
 
 def _primvar_findings(prim, time) -> list:
     for pv in UsdGeom.PrimvarsAPI(prim).GetPrimvarsWithAuthoredValues():
-        name = pv.GetAttr().GetName()
         scalar = pv.GetTypeName().scalarType
-        if name not in _READ_PRIMVARS and scalar.role != "TextureCoordinate" and \
-                scalar != Sdf.ValueTypeNames.Float2:
+        if pv.GetAttr().GetName() not in _READ_PRIMVARS and \
+                scalar.role != "TextureCoordinate" and scalar != Sdf.ValueTypeNames.Float2:
             continue
-        value = pv.Get(time)
-        if value is None or isinstance(value, str):
-            continue
-        try:
-            values = np.asarray(value, np.float64)
-        except (TypeError, ValueError):  # tokens, strings, asset paths
-            continue
-        if values.size and not np.isfinite(values).all():
-            return [Finding(name, f"holds a non-finite value{_at(time)}; allowed: finite")]
-        if pv.IsIndexed():
-            idx = np.asarray(pv.GetIndices(time), np.float64)
-            count = len(values) if values.ndim else 1
-            found = _indices_in(name + ":indices", idx, count, "its values", time)
-            if found:
-                return found
+        found = primvar_findings(pv, time)
+        if found:
+            return found
+    return []
+
+
+def primvar_findings(pv: UsdGeom.Primvar, time) -> list:
+    """One primvar at `time`: its values finite, its indices (if indexed)
+    within them. Also the mesh adapter's check before ComputeFlattened,
+    which prints a multi-line warning and returns None on a bad index."""
+    name = pv.GetAttr().GetName()
+    value = pv.Get(time)
+    if value is None or isinstance(value, str):
+        return []
+    try:
+        values = np.asarray(value, np.float64)
+    except (TypeError, ValueError):  # tokens, strings, asset paths
+        return []
+    if values.size and not np.isfinite(values).all():
+        return [Finding(name, f"holds a non-finite value{_at(time)}; allowed: finite")]
+    if pv.IsIndexed():
+        idx = np.asarray(pv.GetIndices(time), np.float64)
+        count = len(values) if values.ndim else 1
+        return _indices_in(name + ":indices", idx, count, "its values", time)
     return []
 
 
