@@ -20,6 +20,7 @@ import sys
 import tempfile
 import time
 
+from .contract import EXR_COMPRESSIONS
 from .errors import FurrowError
 
 
@@ -34,6 +35,9 @@ def add_farm_bench_parser(kinds):
                    help="LocalCluster workers (default: one per core)")
     p.add_argument("--repeats", type=int, default=1, metavar="N",
                    help="alternate local and farm runs N times (default 1)")
+    p.add_argument("--exr-compression", choices=EXR_COMPRESSIONS, default="zip", metavar="NAME",
+                   help="both halves' EXR compression (default zip; rle writes ~4x faster, "
+                   "files ~20%% larger)")
     p.add_argument("--out", metavar="FILE.json", help="write the figures as JSON")
     p.set_defaults(func=_run_farm_bench)
 
@@ -42,13 +46,14 @@ def _measure(args, frames, tmp) -> dict:
     """One local sequence, then one farm run of the same frames."""
     from .render import RenderRequest, render
     base = RenderRequest(stage=args.stage, outputs=[os.path.join(tmp, "local.$F4.exr")],
-                         resolution=tuple(args.res))
+                         resolution=tuple(args.res), exr_compression=args.exr_compression)
     local = [render(dataclasses.replace(base, frame=f)).stats for f in frames]
     summary = os.path.join(tmp, "summary.json")
     t0 = time.perf_counter()
     r = subprocess.run([sys.executable, "-m", "furrow.cli", "farm", args.stage, "-q",
                         "--frames", args.frames, "--res", *map(str, args.res),
                         "--workers", str(args.workers), "--summary", summary,
+                        "--exr-compression", args.exr_compression,
                         "-o", os.path.join(tmp, "farm.$F4.exr")],
                        capture_output=True, text=True)
     command_seconds = time.perf_counter() - t0
@@ -97,5 +102,6 @@ def _run_farm_bench(args) -> int:
     if args.out:
         from .outputs import publish_json
         publish_json(args.out, {"stage": args.stage, "frames": len(frames),
+                                "exr_compression": args.exr_compression,
                                      "resolution": list(args.res), "runs": runs})
     return 0

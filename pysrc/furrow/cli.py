@@ -10,8 +10,8 @@ import os
 import sys
 
 from . import __version__
-from .contract import (EXIT_CODES_HELP, MAX_PIXELS_PER_SIDE, MAX_SEED, MAX_SPP, MAX_THREADS,
-                       MIN_CHORDAL_TOLERANCE, integer, real)
+from .contract import (EXIT_CODES_HELP, EXR_COMPRESSIONS, MAX_PIXELS_PER_SIDE, MAX_SEED,
+                       MAX_SPP, MAX_THREADS, MIN_CHORDAL_TOLERANCE, integer, real)
 from .errors import EXIT_INVALID, FurrowError
 from .resources import format_bytes
 from .frames import has_frame_token
@@ -107,6 +107,11 @@ def add_frame_options(p):
                    help="--method geometry: Bezier and periodic paths are tessellated to this "
                    "chordal tolerance in UV units, >= 1e-7 (default: the render settings' "
                    "groove:chordalTolerance, else 1e-3); reported in --stats")
+    p.add_argument("--exr-compression", choices=EXR_COMPRESSIONS, metavar="NAME",
+                   help="every EXR's compression, OpenImageIO's names: "
+                   f"{', '.join(EXR_COMPRESSIONS)} (default: each RenderProduct's "
+                   "driver:parameters:OpenEXR:compression, else zip). pxr24, dwaa and dwab "
+                   "are lossy; rle is the fastest lossless one")
     p.add_argument("--stats", metavar="FILE.json", help="write render statistics as JSON: "
                    "timings, the effects simulated and why, work counters, memory (measured "
                    "and estimated), warnings")
@@ -133,7 +138,8 @@ def request_from_args(args):
         progress=not quiet and sys.stderr.isatty(),
         alf_progress=not quiet and not sys.stderr.isatty(), effects=effects,
         adaptive=args.adaptive, chordal_tolerance=args.chordal_tolerance,
-        edge_spp=args.edge_spp, settings=args.settings, motion_samples=args.motion_samples)
+        edge_spp=args.edge_spp, settings=args.settings, motion_samples=args.motion_samples,
+        exr_compression=args.exr_compression)
 
 
 def frames_of(args) -> list:

@@ -99,7 +99,7 @@ def write_stitched(buckets: list) -> dict:
         for key in ("furrow:renderSeconds", "furrow:loadSeconds"):
             meta[key] = float(sum(band["metadata"][key] for band in bands))
         for path in first["outputs"]:
-            write_output(path, first["channels"], pixels, rect, first["display"], meta)
+            write_output(path, first, pixels, rect, first["display"], meta)
     return {"frame": buckets[0]["frame"], "outputs": buckets[0]["outputs"],
             "render_seconds": sum(b["render_seconds"] for b in buckets),
             "load_seconds": sum(b["load_seconds"] for b in buckets),
@@ -109,8 +109,14 @@ def write_stitched(buckets: list) -> dict:
 
 def warm_up() -> str:
     """Run on every worker before the first frame: importing pxr and the
-    core takes seconds, a start-up cost rather than a frame's."""
+    core takes seconds, a start-up cost rather than a frame's. So do the
+    validators' registration with UsdValidation and numpy.ma, which
+    np.unique imports on its first call (~0.1 s in the first frame's load,
+    measured)."""
+    import numpy.ma  # noqa: F401
     from . import render  # noqa: F401
+    from .validation.registry import register_validators
+    register_validators()
     return socket.gethostname()
 
 

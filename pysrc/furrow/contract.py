@@ -19,6 +19,11 @@ MAX_GRID_PER_SIDE = 65536     # groove grid cells; the memory budget bounds the 
 # Paths are stored as float32 (~6e-8 apart near 1): a finer chordal
 # tolerance means nothing, and tessellating to it exhausts memory first.
 MIN_CHORDAL_TOLERANCE = 1e-7
+# OpenEXR compressions by OpenImageIO's names (the core's writer takes the
+# same: _core.EXR_COMPRESSIONS, checked equal in tests). Lossless: none rle
+# zips zip piz (and b44/b44a on float channels); pxr24 rounds float to 24
+# bits; dwaa/dwab are lossy.
+EXR_COMPRESSIONS = ("none", "rle", "zips", "zip", "piz", "pxr24", "b44", "b44a", "dwaa", "dwab")
 
 EXIT_CODES_HELP = ("Exit status: 0 success, 1 invalid arguments or scene data (one line "
                    "naming the file, prim, attribute or flag, the value and the allowed "

@@ -63,6 +63,9 @@ class RenderRequest:
     # Shutter samples: the beauty is the mean of renders at this many times
     # spread over the camera's [shutter:open, shutter:close] (1 = the instant).
     motion_samples: int = 1
+    # Every EXR's compression (one of contract.EXR_COMPRESSIONS); None: each
+    # product's driver:parameters:OpenEXR:compression, else zip.
+    exr_compression: Optional[str] = None
 
 
 @dataclass
@@ -96,6 +99,9 @@ def _check_request(req: RenderRequest) -> None:
     if req.motion_samples > 1 and req.frame is None:
         raise FurrowError("--motion-samples needs --frame or --frames (the shutter opens "
                           "relative to a frame)")
+    if req.exr_compression is not None and req.exr_compression not in contract.EXR_COMPRESSIONS:
+        raise FurrowError(f"--exr-compression '{req.exr_compression}' is unknown "
+                          f"({', '.join(contract.EXR_COMPRESSIONS)})")
     if req.products and req.outputs:
         raise FurrowError("-o replaces the RenderProducts: give one or the other")
 
@@ -121,7 +127,8 @@ def _products(req: RenderRequest, stage, settings) -> list:
     if not req.products:
         spec = ProductSpec(name="", camera=req.camera, resolution=req.resolution,
                            vars=beauty_vars(), motion_blur=not settings.prim or
-                           motion_blur_allowed((UsdRender.Settings(settings.prim),)))
+                           motion_blur_allowed((UsdRender.Settings(settings.prim),)),
+                           compression=req.exr_compression or "zip")
         return [(spec, [expand(o) for o in req.outputs])]
     products = read_products(stage, UsdRender.Settings(settings.prim)) if settings.prim else []
     if not products:
@@ -129,6 +136,7 @@ def _products(req: RenderRequest, stage, settings) -> list:
                           "RenderProducts")
     for spec in products:
         spec.camera = req.camera or spec.camera
+        spec.compression = req.exr_compression or spec.compression
         spec.resolution = tuple(req.resolution) if req.resolution else spec.resolution
     return [(spec, [os.path.join(req.base_dir or "", expand(spec.name))]) for spec in products]
 
@@ -158,10 +166,11 @@ def _metadata(req, stage_path, spec, cam, cam_path, mesh_paths, seconds) -> dict
     return meta
 
 
-def write_output(path, channels, pixels, rect, res, meta, outputs=None):
+def write_output(path, layout, pixels, rect, res, meta, outputs=None):
     """One output file of a product: pixels (H, W, C) of `rect` inside the
     res-sized image, into `outputs`' temporary for it (published with the
-    others), or on its own, atomically, when outputs is None (the farm)."""
+    others), or on its own, atomically, when outputs is None (the farm).
+    layout: {channels, half_channels, compression} of the EXR."""
     with contextlib.ExitStack() as stack:
         if outputs is None:
             outputs = stack.enter_context(OutputSet({path: IMAGE_EXTENSIONS}))
@@ -171,8 +180,10 @@ def write_output(path, channels, pixels, rect, res, meta, outputs=None):
         tmp = outputs.temporary(path)
         try:
             if path.lower().endswith(".exr"):
-                _core.write_exr(tmp, pixels, channels, origin=(rect[0], rect[1]),
-                                display=tuple(res), attributes=meta)
+                _core.write_exr(tmp, pixels, layout["channels"], origin=(rect[0], rect[1]),
+                                display=tuple(res), attributes=meta,
+                                compression=layout["compression"],
+                                half_channels=layout["half_channels"])
             else:  # an 8-bit preview of the beauty (-o OUT.png: channels R G B A)
                 _core.write_image(tmp, pixels)
         except RuntimeError as e:  # OpenImageIO's message names the temporary
@@ -296,13 +307,14 @@ def _render_products(req, stage, delegate, scene, products, outputs, stats_path,
         if times:
             meta["furrow:shutterTimes"] = json.dumps(times)
         product = {"outputs": paths, "resolution": [w, h], "camera": cam_path,
-                   "channels": spec.channels, "render_seconds": render_seconds,
+                   "channels": spec.channels, "half_channels": spec.half_channels,
+                   "compression": spec.compression, "render_seconds": render_seconds,
                    "shutter_times": times}
         if req.bucket:  # the caller stitches the buckets and writes the files
             product.update(pixels=pixels, rect=rect, display=res, metadata=meta)
         else:
             for path in paths:
-                write_output(path, spec.channels, pixels, rect, res, meta, outputs)
+                write_output(path, product, pixels, rect, res, meta, outputs)
         written.append(product)
         if stats is None:
             if not scene.warnings and not req.bucket and _black_where_covered(rgba):

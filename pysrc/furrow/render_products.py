@@ -22,6 +22,7 @@ from pxr import Gf, UsdRender
 
 from .delegate.camera_adapter import CONFORM_POLICIES
 from .errors import FurrowError
+from .validation.scene_checks import COMPRESSION_ATTR
 
 
 @dataclass(frozen=True)
@@ -44,11 +45,15 @@ SOURCES = {
 BEAUTY = ("color", "alpha")  # from the beauty image, not the AOV pass
 
 
+HALF_TYPES = ("half", "color3h")  # RenderVar dataTypes stored as 16-bit half channels
+
+
 @dataclass
 class VarSpec:
     name: str
     source: str
     prim: str
+    half: bool = False  # dataType half or color3h: written as half, rendered as float
 
     @property
     def channels(self) -> list:
@@ -69,6 +74,7 @@ class ProductSpec:
     data_window: tuple = (0.0, 0.0, 1.0, 1.0)  # NDC xmin, ymin, xmax, ymax (y up)
     vars: list = field(default_factory=list)
     motion_blur: bool = True  # False: disableMotionBlur / instantaneousShutter authored
+    compression: str = "zip"  # the EXR's, one of contract.EXR_COMPRESSIONS
 
     @property
     def needs_aovs(self) -> bool:
@@ -77,6 +83,10 @@ class ProductSpec:
     @property
     def channels(self) -> list:
         return [c for v in self.vars for c in v.channels]
+
+    @property
+    def half_channels(self) -> list:
+        return [c for v in self.vars if v.half for c in v.channels]
 
 
 def _value(prim_schemas, getter):
@@ -114,7 +124,15 @@ def _read_var(stage, path) -> VarSpec:
     if not name and not SOURCES[source].suffixes:
         raise FurrowError(f"a '{source}' RenderVar needs a non-empty aov:name (one channel)",
                           prim=str(path), prop="driver:parameters:aov:name")
-    return VarSpec(name, source, str(path))
+    return VarSpec(name, source, str(path), data_type in HALF_TYPES)
+
+
+def _compression(product: UsdRender.Product) -> str:
+    """The product's EXR compression: driver:parameters:OpenEXR:compression
+    (a string or token, as husk reads it; furrow:RenderSettingsValues has
+    checked it), else OpenEXR's default zip."""
+    attr = product.GetPrim().GetAttribute(COMPRESSION_ATTR)
+    return str(attr.Get()) if attr and attr.HasAuthoredValue() else "zip"
 
 
 def read_products(stage, settings: UsdRender.Settings) -> list:
@@ -152,7 +170,8 @@ def read_products(stage, settings: UsdRender.Settings) -> list:
         vars_ = [_read_var(stage, v) for v in product.GetOrderedVarsRel().GetForwardedTargets()]
         spec = ProductSpec(name, str(path), str(cams[0]) if cams else None,
                            (int(res[0]), int(res[1])), par, policy, window,
-                           vars_ or beauty_vars(), motion_blur_allowed(chain))
+                           vars_ or beauty_vars(), motion_blur_allowed(chain),
+                           _compression(product))
         _check_unique_channels(spec)
         products.append(spec)
     return products

@@ -237,9 +237,12 @@ void bindRender(py::module_& m) {
   m.def(
       "write_exr",
       [](const std::string& path, const FloatArray& pixels, const std::vector<std::string>& channels,
-         std::pair<int, int> origin, std::pair<int, int> display, const py::dict& attributes) {
+         std::pair<int, int> origin, std::pair<int, int> display, const py::dict& attributes,
+         const std::string& compression, const std::vector<std::string>& halfChannels) {
         if (pixels.ndim() != 3 || size_t(pixels.shape(2)) != channels.size())
           throw py::value_error("write_exr: expected an (H, W, channels) array");
+        if (!isExrCompression(compression))
+          throw py::value_error("write_exr: unknown OpenEXR compression '" + compression + "'");
         ExrImage img;
         img.height = int(pixels.shape(0));
         img.width = int(pixels.shape(1));
@@ -250,14 +253,20 @@ void bindRender(py::module_& m) {
         img.channels = channels;
         img.pixels.assign(pixels.data(), pixels.data() + pixels.size());
         img.attributes = exrAttributes(attributes);
+        img.compression = compression;
+        img.halfChannels = halfChannels;
         py::gil_scoped_release release;
         writeExr(path, img);
       },
       py::arg("path"), py::arg("pixels"), py::arg("channels"), py::arg("origin"),
-      py::arg("display"), py::arg("attributes"),
-      "Write a multi-channel float EXR to exactly this path (furrow.outputs publishes it): pixels (H, W, C) over the data window at "
+      py::arg("display"), py::arg("attributes"), py::arg("compression") = "zip",
+      py::arg("half_channels") = std::vector<std::string>{},
+      "Write a multi-channel EXR to exactly this path (furrow.outputs publishes it): pixels (H, W, C) over the data window at "
       "origin (x, y) inside a display window (width, height); attributes: str, int, float or "
-      "16-number matrices");
+      "16-number matrices; compression: an OpenEXR compression (OpenImageIO's name, default "
+      "zip); half_channels: the channels stored as 16-bit half (the others float)");
+  // OpenEXR's compressions by OpenImageIO's names, the values writeExr takes.
+  m.attr("EXR_COMPRESSIONS") = py::tuple(py::cast(exrCompressions()));
   m.def("image_header_error", &imageHeaderError, py::arg("path"),
         py::call_guard<py::gil_scoped_release>(),
         "Why OpenImageIO cannot read the image header of path ('' when it can)");

@@ -39,6 +39,17 @@ void writeWith(const std::string& path, const OIIO::ImageSpec& spec, const void*
 
 }  // namespace
 
+const std::vector<std::string>& exrCompressions() {
+  static const std::vector<std::string> kNames = {"none",  "rle", "zips", "zip",  "piz",
+                                                  "pxr24", "b44", "b44a", "dwaa", "dwab"};
+  return kNames;
+}
+
+bool isExrCompression(const std::string& name) {
+  const auto& names = exrCompressions();
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
 void writeImage(const std::string& path, const float* rgba, int width, int height) {
   const std::string ext = extensionOf(path);
   if (ext != ".exr" && ext != ".png")
@@ -68,7 +79,17 @@ void writeExr(const std::string& path, const ExrImage& image) {
   const int nc = int(image.channels.size());
   if (nc == 0 || image.pixels.size() != size_t(image.width) * size_t(image.height) * size_t(nc))
     throw std::runtime_error(path + ": pixel data does not match the channels");
+  if (!isExrCompression(image.compression))
+    throw std::invalid_argument(path + ": unknown OpenEXR compression '" + image.compression +
+                                "'");
   OIIO::ImageSpec spec(image.width, image.height, nc, OIIO::TypeDesc::FLOAT);
+  if (!image.halfChannels.empty()) {  // per-channel storage; the data stays float
+    for (const std::string& name : image.channels) {
+      const bool half = std::find(image.halfChannels.begin(), image.halfChannels.end(),
+                                  name) != image.halfChannels.end();
+      spec.channelformats.push_back(half ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT);
+    }
+  }
   spec.x = image.x;
   spec.y = image.y;
   spec.full_x = spec.full_y = 0;
@@ -78,7 +99,7 @@ void writeExr(const std::string& path, const ExrImage& image) {
   spec.alpha_channel = -1;
   for (int c = 0; c < nc; ++c)
     if (image.channels[size_t(c)] == "A") spec.alpha_channel = c;
-  spec.attribute("compression", "zip");
+  spec.attribute("compression", image.compression);
   for (const ExrAttribute& a : image.attributes) switch (a.kind) {
       case ExrAttribute::Kind::String: spec.attribute(a.name, a.text); break;
       case ExrAttribute::Kind::Float: spec.attribute(a.name, float(a.number)); break;

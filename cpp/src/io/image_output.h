@@ -21,18 +21,29 @@ struct ExrAttribute {
   float matrix[16] = {};  // row-major, USD's row-vector convention
 };
 
+// OpenEXR's compressions by OpenImageIO's names (the values of a
+// RenderProduct's driver:parameters:OpenEXR:compression, as husk reads it).
+// The lossless ones: none rle zips zip piz b44 (b44/b44a are lossy on half
+// channels only); pxr24 rounds float to 24 bits; dwaa/dwab are lossy.
+const std::vector<std::string>& exrCompressions();
+bool isExrCompression(const std::string& name);
+
 // A multi-channel EXR (a render product): `pixels` interleaves `channels`
 // per pixel over the data window (width x height at (x, y)) inside the
-// display window (fullWidth x fullHeight at 0, 0).
+// display window (fullWidth x fullHeight at 0, 0). Channels listed in
+// `halfChannels` are stored as 16-bit half (a RenderVar of dataType half or
+// color3h), the others as 32-bit float.
 struct ExrImage {
   int width = 0, height = 0, x = 0, y = 0, fullWidth = 0, fullHeight = 0;
   std::vector<std::string> channels;
+  std::vector<std::string> halfChannels;
   std::vector<float> pixels;
   std::vector<ExrAttribute> attributes;
+  std::string compression = "zip";  // OpenEXR's own default
 };
 
-// Written to exactly this path as writeImage (furrow.outputs publishes it);
-// float32 channels, zip compression.
+// Written to exactly this path as writeImage (furrow.outputs publishes it).
+// Throws std::invalid_argument for an unknown compression.
 void writeExr(const std::string& path, const ExrImage& image);
 
 // Reads every channel of an EXR as float (also: the check that a file is

@@ -485,7 +485,9 @@ RULES = (
     Rule("RenderSettingsValues", ("RenderSettingsBase",), "OutOfRange",
          "A RenderSettings or RenderProduct pixelAspectRatio is finite and > 0, its "
          "dataWindowNDC finite with xmin < xmax and ymin < ymax, its "
-         "aspectRatioConformPolicy one of UsdRender's tokens, at every authored time.",
+         "aspectRatioConformPolicy one of UsdRender's tokens and its "
+         "driver:parameters:OpenEXR:compression (where authored) one of the OpenEXR "
+         "compressions furrow writes, at every authored time.",
          "author finite values in the allowed range (see the message)",
          at_stage_times(scene_checks.render_settings_findings,
                         scene_checks.RENDER_SETTINGS_ATTRS)),

@@ -12,7 +12,7 @@ import math
 import numpy as np
 from pxr import Sdf, Usd, UsdGeom, UsdLux
 
-from ..contract import MAX_GRID_PER_SIDE, MAX_PIXELS_PER_SIDE, range_text
+from ..contract import EXR_COMPRESSIONS, MAX_GRID_PER_SIDE, MAX_PIXELS_PER_SIDE, range_text
 from ..errors import FurrowError
 from .checks import show
 from .finding import Finding
@@ -498,7 +498,9 @@ def resolution_findings(prim: Usd.Prim, times) -> list:
     return _components(prim, "resolution", times, 1, MAX_PIXELS_PER_SIDE)
 
 
-RENDER_SETTINGS_ATTRS = ("pixelAspectRatio", "dataWindowNDC", "aspectRatioConformPolicy")
+COMPRESSION_ATTR = "driver:parameters:OpenEXR:compression"  # husk's, on RenderProducts
+RENDER_SETTINGS_ATTRS = ("pixelAspectRatio", "dataWindowNDC", "aspectRatioConformPolicy",
+                         COMPRESSION_ATTR)
 
 
 def render_settings_findings(prim: Usd.Prim, times) -> list:
@@ -516,7 +518,21 @@ def render_settings_findings(prim: Usd.Prim, times) -> list:
                                                      f"{_at(time)}; allowed: xmin < xmax and "
                                                      "ymin < ymax (xmin, ymin, xmax, ymax)"))
             break
-    return findings + _token(prim, "aspectRatioConformPolicy", times)
+    return findings + _token(prim, "aspectRatioConformPolicy", times) + \
+        _compression_findings(prim, times)
+
+
+def _compression_findings(prim, times) -> list:
+    """driver:parameters:OpenEXR:compression, where authored: one of the
+    OpenEXR compressions furrow writes (a string or token)."""
+    attr = prim.GetAttribute(COMPRESSION_ATTR)
+    for time in times if attr and attr.HasAuthoredValue() else ():
+        value = attr.Get(time)
+        if not (isinstance(value, str) and value in EXR_COMPRESSIONS):
+            what = repr(value) if isinstance(value, str) else f"a {type(value).__name__}"
+            return [Finding(COMPRESSION_ATTR, f"is {what}{_at(time)}; allowed (a string): "
+                                              f"{', '.join(EXR_COMPRESSIONS)}")]
+    return []
 
 
 def _token(prim, name, times) -> list:
