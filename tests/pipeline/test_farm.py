@@ -172,3 +172,55 @@ def test_buckets_stitch_exactly(tmp_path, sequence):
     assert sorted(x["frame"] for x in rendered) == [7, 8]
     r = furrow("farm", stage_path, "--frame", 7, "--buckets", 33, "--workers", 1, cwd=tmp_path)
     assert r.returncode == 1 and "33 buckets" in r.stderr and "Traceback" not in r.stderr
+
+
+@pytest.fixture
+def farm_network(tmp_path):
+    """Three hosts: a scheduler and two render nodes, each its own network
+    namespace, address and hostname (network_hosts.py); the client is this
+    machine. The file system is shared, as a farm's is."""
+    import network_hosts
+    if not network_hosts.available():
+        pytest.skip("network namespaces need root and iproute2")
+    net = network_hosts.Network(["sched", "render-a", "render-b"])
+    log = open(tmp_path / "dask.log", "w")
+    procs = []
+    try:
+        address = f"tcp://{net.address('sched')}:8786"
+        procs.append(net.start("sched", [DASK, "scheduler", "--host", net.address("sched"),
+                                         "--port", "8786", "--no-dashboard"],
+                               stdout=log, stderr=log))
+        for host in ("render-a", "render-b"):
+            procs.append(net.start(host, [DASK, "worker", address, "--nthreads", "1",
+                                          "--name", host, "--host", net.address(host)],
+                                   cwd=tmp_path, stdout=log, stderr=log))
+        from distributed import Client
+        with Client(address, timeout="60s") as client:
+            client.wait_for_workers(2, timeout=120)
+        yield address
+    finally:
+        for p in procs:
+            if p.poll() is None:
+                p.kill()
+            p.wait(timeout=30)
+        log.close()
+        net.close()
+
+
+@pytest.mark.slow
+def test_farm_across_network_hosts(tmp_path, sequence, farm_network):
+    """Every frame rendered on the two render hosts (their hostnames in the
+    summary), byte-identical to the local sequence, the scheduler reached at
+    its own address rather than loopback."""
+    stage_path, reference = sequence
+    out = tmp_path / "out"
+    out.mkdir()
+    summary = tmp_path / "summary.json"
+    r = furrow("farm", stage_path, "--frames", f"1-{FRAMES}", "--scheduler", farm_network,
+               "--threads", 1, "--summary", summary, cwd=out)
+    assert r.returncode == 0, r.stderr
+    assert "on 2 machine(s)" in r.stderr
+    result = check_every_frame(out, reference, summary)
+    assert result["hosts"] == 2
+    assert sorted(x["frame"] for x in result["rendered"]) == list(range(1, FRAMES + 1))
+    assert {x["worker"].split(":")[0] for x in result["rendered"]} <= {"render-a", "render-b"}
