@@ -33,6 +33,13 @@ class Network:
         self.bridge = f"fwbr{tag}"
         self.hosts = {}  # hostname -> (namespace, address)
         self._links = [self.bridge]
+        try:
+            self._add(hosts, tag)
+        except subprocess.CalledProcessError:
+            self.close()  # nothing of a half-built network is left behind
+            raise
+
+    def _add(self, hosts, tag):
         _ip("link", "add", self.bridge, "type", "bridge")
         _ip("addr", "add", f"{self.subnet}.254/24", "dev", self.bridge)
         _ip("link", "set", self.bridge, "up")

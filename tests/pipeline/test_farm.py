@@ -182,7 +182,10 @@ def farm_network(tmp_path):
     import network_hosts
     if not network_hosts.available():
         pytest.skip("network namespaces need root and iproute2")
-    net = network_hosts.Network(["sched", "render-a", "render-b"])
+    try:
+        net = network_hosts.Network(["sched", "render-a", "render-b"])
+    except subprocess.CalledProcessError as e:  # e.g. no bridge support in this kernel
+        pytest.skip(f"cannot build the network: {' '.join(e.cmd)}: {e.stderr.strip()}")
     log = open(tmp_path / "dask.log", "w")
     procs = []
     try:
