@@ -141,6 +141,11 @@ def attr(path, name, value):
     return lambda stage: set_attr(stage, path, name, value)
 
 
+def custom_attr(path, name, value, type_name):
+    """Author a namespaced attribute no schema defines (furrow:pixelFilter)."""
+    return lambda stage: stage.GetPrimAtPath(path).CreateAttribute(name, type_name).Set(value)
+
+
 def targets(path, name, paths):
     return lambda stage: set_targets(stage, path, name, paths)
 
@@ -333,6 +338,10 @@ DEFECTS = [
            attr(R, "dataWindowNDC", Gf.Vec4f(0.5, 0, 0.5, 1))),
     Defect("furrow:RenderSettingsValues", R, "aspectRatioConformPolicy",
            attr(R, "aspectRatioConformPolicy", "stretch")),
+    Defect("furrow:RenderSettingsPixelFilter", R, "furrow:pixelFilter",
+           custom_attr(R, "furrow:pixelFilter", "sinc", Sdf.ValueTypeNames.Token)),
+    Defect("furrow:RenderSettingsPixelFilter", R, "furrow:pixelFilterWidth",
+           custom_attr(R, "furrow:pixelFilterWidth", NAN, Sdf.ValueTypeNames.Float)),
     Defect("furrow:CameraValues", "/Cam", "exposure:fStop", camera("exposure:fStop", 0.0)),
     Defect("furrow:CameraValues", "/Cam", "exposure", camera("exposure", NAN)),
     Defect("furrow:CameraValues", "/Cam", "focusDistance", camera("focusDistance", -1.0)),

@@ -33,8 +33,8 @@ settings' RenderProducts: one multi-channel OpenEXR per product, its
 RenderVars as channels (docs/pipeline.md). --frames renders a sequence;
 output names take $F4 / #### frame tokens. --spp 1 traces one ray through
 the pixel centre whose footprint is the whole pixel (pixels on silhouettes
-get --edge-spp strata); larger counts are stratified over the pixel (box
-filter). Outputs: .exr is linear 32-bit
+get --edge-spp strata); larger counts are stratified over the pixel filter's
+support (--filter; the box by default). Outputs: .exr is linear 32-bit
 float RGBA, .png an sRGB 8-bit preview. Outputs are checked before any
 work (extension, folder, permission); all of them (images and --stats) are
 written to hidden temporaries in their folders and renamed into place
@@ -110,6 +110,13 @@ def add_frame_options(p):
     p.add_argument("--stats", metavar="FILE.json", help="write render statistics as JSON: "
                    "timings, the effects simulated and why, work counters, memory (measured "
                    "and estimated), warnings")
+    p.add_argument("--filter", metavar="NAME[:WIDTH]", default=None,
+                   help="pixel filter, over the render settings' furrow:pixelFilter and "
+                   "furrow:pixelFilterWidth: box (default, width 1), tent (2), gaussian (2, "
+                   "sigma = width / 4, truncated at the width), blackman-harris (3); WIDTH in "
+                   "pixels, in (0, 16]. Samples are drawn from the filter; at --spp 1 the "
+                   "groove kernel weighs the footprint, the filter's support, by it "
+                   "(docs/conventions.md)")
     p.add_argument("--effects", metavar="LIST", default="",
                    help="override the render settings' groove effects, e.g. "
                    "'masking=off,shadowing=off'; effects: masking, shadowing, peaks, "
@@ -120,11 +127,16 @@ def add_frame_options(p):
 def request_from_args(args):
     """The RenderRequest of the shared frame options (frame left unset)."""
     from .delegate.render_settings_adapter import parse_effects
+    from .pixel_filter import parse_filter
     from .render import RenderRequest
     try:
         effects = parse_effects(args.effects)
     except ValueError as e:
         raise FurrowError(f"--effects: {e}") from None
+    try:
+        pixel_filter = parse_filter(args.filter) if args.filter is not None else None
+    except ValueError as e:
+        raise FurrowError(f"--filter: {e}") from None
     quiet = getattr(args, "quiet", False)
     return RenderRequest(
         stage=args.stage, outputs=args.output or [], products=not args.output, camera=args.camera,
@@ -133,7 +145,8 @@ def request_from_args(args):
         progress=not quiet and sys.stderr.isatty(),
         alf_progress=not quiet and not sys.stderr.isatty(), effects=effects,
         adaptive=args.adaptive, chordal_tolerance=args.chordal_tolerance,
-        edge_spp=args.edge_spp, settings=args.settings, motion_samples=args.motion_samples)
+        edge_spp=args.edge_spp, settings=args.settings, motion_samples=args.motion_samples,
+        pixel_filter=pixel_filter)
 
 
 def frames_of(args) -> list:

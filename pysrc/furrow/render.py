@@ -51,6 +51,8 @@ class RenderRequest:
     adaptive: bool = False  # refine pixels whose first samples differ, up to spp
     chordal_tolerance: Optional[float] = None  # geometry method; None = render settings'
     edge_spp: int = 16  # at spp 1: strata for pixels on coverage edges (1 = off)
+    # (name, width in pixels) of the pixel filter; None = the render settings'
+    pixel_filter: Optional[tuple] = None
     settings: Optional[str] = None  # RenderSettings prim (default: the stage's)
     alf_progress: bool = False  # "ALF_PROGRESS n%" lines (farm log parsers) instead of a bar
     # Write the render settings' RenderProducts (the CLI without -o); else
@@ -351,16 +353,23 @@ def _render_view(req, delegate, scene, spec, rect, aovs):
     scene: (rgba, stats)."""
     cam, _, res = delegate.frame_camera(spec.camera, spec.resolution, spec.pixel_aspect,
                                         spec.policy)
+    pixel_filter = pixel_filter_of(req, delegate)
     scene.core.set_camera(cam.cam_to_world, cam.orthographic, list(cam.window), cam.near,
                           cam.far, lens_radius=cam.lens_radius,
                           focus_distance=cam.focus_distance)
     rgba, core_stats = run_interruptible(
         _core.render, scene.core, *res, region=rect, spp=req.spp, seed=req.seed,
         threads=req.threads, progress=req.progress, alf_progress=req.alf_progress,
-        adaptive=req.adaptive, jitter=scene.jitter, edge_spp=req.edge_spp, aovs=aovs)
+        adaptive=req.adaptive, jitter=scene.jitter, edge_spp=req.edge_spp, aovs=aovs,
+        filter=pixel_filter[0], filter_width=pixel_filter[1])
     if cam.exposure_scale != 1.0:  # UsdGeomCamera's exposure, on the beauty only
         rgba[..., :3] *= cam.exposure_scale
     return rgba, core_stats
+
+
+def pixel_filter_of(req, delegate) -> tuple:
+    """(name, width): --filter over the render settings' furrow:pixelFilter."""
+    return req.pixel_filter or delegate.settings.pixel_filter
 
 
 def shutter_times(req, stage, cam_path, spec) -> list:
@@ -392,6 +401,7 @@ def _stats(req, delegate, scene, core_stats, load_seconds, w, h, cam_path) -> di
         "memory_bytes": core_stats["memory_bytes"],
         "adaptive": req.adaptive,
         "edge_spp": req.edge_spp if req.spp == 1 and not req.adaptive else None,
+        "pixel_filter": dict(zip(("name", "width"), pixel_filter_of(req, delegate))),
         "memory_estimate_bytes": delegate.budget.total,
         # Why the image can only be black, if it can (docs/input-contract.md).
         "warnings": scene.warnings,

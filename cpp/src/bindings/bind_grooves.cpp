@@ -112,7 +112,8 @@ Vec3d v3(const std::vector<double>& v, const char* n) {
 py::object evaluateFootprintPy(const Scene& s, int surface, const std::vector<double>& F,
                                const std::vector<double>& A1, const std::vector<double>& A2,
                                const std::vector<double>& E,
-                               const std::vector<std::vector<double>>& lights) {
+                               const std::vector<std::vector<double>>& lights,
+                               const std::string& filter, double filterWidth) {
   if (surface < 0 || size_t(surface) >= s.grooveSurfaces.size())
     throw py::index_error("no such groove surface");
   if (lights.size() > size_t(kMaxKernelLights)) throw py::value_error("too many lights");
@@ -125,6 +126,8 @@ py::object evaluateFootprintPy(const Scene& s, int surface, const std::vector<do
   q.E = v3(E, "E");
   q.L = L.data();
   q.lightCount = int(L.size());
+  const PixelFilter pixelFilter = pixelFilterArg(filter, filterWidth);
+  q.filter = pixelFilter.kind == PixelFilterKind::Box ? nullptr : &pixelFilter;
   const GrooveSurface& g = s.grooveSurfaces[size_t(surface)];
   // The scene's materials' optics, as a render has them (section 6).
   GrooveSettings settings = s.grooveSettings;
@@ -250,8 +253,10 @@ void bindGrooves(py::module_& m) {
         py::arg("footprint_filter") = "parallelogram", py::arg("max_depth") = 8);
   m.def("evaluate_footprint", &evaluateFootprintPy, py::arg("scene"), py::arg("surface"),
         py::arg("F"), py::arg("A1"), py::arg("A2"), py::arg("E"),
-        py::arg("lights") = std::vector<std::vector<double>>{},
-        "Run the per-footprint groove kernel (section 4) in texture space");
+        py::arg("lights") = std::vector<std::vector<double>>{}, py::arg("filter") = "box",
+        py::arg("filter_width") = 0.0,
+        "Run the per-footprint groove kernel (section 4) in texture space; filter: the "
+        "pixel filter weighing the footprint (A1, A2 span its support; box: uniform)");
 }
 
 }  // namespace furrow

@@ -139,7 +139,8 @@ void bindRender(py::module_& m) {
       "render",
       [](const Scene& scene, int width, int height, int spp, uint64_t seed, int threads,
          bool progress, bool adaptive, double adaptiveContrast, bool jitter, int edgeSpp,
-         bool aovs, bool alfProgress, std::array<int, 4> region, CancelToken* cancel) {
+         bool aovs, bool alfProgress, std::array<int, 4> region, CancelToken* cancel,
+         const std::string& filter, double filterWidth) {
         if (width <= 0 || height <= 0 || width > 65536 || height > 65536)
           throw py::value_error("resolution must be between 1 and 65536 pixels per side");
         if (spp <= 0 || spp > 65536) throw py::value_error("spp must be between 1 and 65536");
@@ -170,6 +171,7 @@ void bindRender(py::module_& m) {
         s.cancel = cancel ? &cancel->flag : nullptr;
         s.aovs = aovs;
         s.alfProgress = alfProgress;
+        s.filter = pixelFilterArg(filter, filterWidth);
         RenderResult r;
         {
           py::gil_scoped_release release;
@@ -211,7 +213,7 @@ void bindRender(py::module_& m) {
       py::arg("adaptive") = false, py::arg("adaptive_contrast") = 0.05,
       py::arg("jitter") = false, py::arg("edge_spp") = 16, py::arg("aovs") = false,
       py::arg("alf_progress") = false, py::arg("region") = std::array<int, 4>{0, 0, 0, 0},
-      py::arg("cancel") = nullptr,
+      py::arg("cancel") = nullptr, py::arg("filter") = "box", py::arg("filter_width") = 0.0,
       "Render; returns (rgba float32 array of shape (H, W, 4), stats dict). jitter: jitter "
       "samples within their strata (for point-sampled geometry; the groove kernel integrates "
       "each stratum and samples its centre). edge_spp: at spp 1, pixels on a coverage edge "
@@ -221,7 +223,10 @@ void bindRender(py::module_& m) {
       "(x0, y0, x1, y1), render only those pixels of the width x height image, each "
       "bit-identical to the whole render's; (0, 0, 0, 0) = all. "
       "cancel: a CancelToken; once cancelled, tiles not yet started are skipped and render "
-      "raises KeyboardInterrupt");
+      "raises KeyboardInterrupt. filter: the pixel filter (box, tent, gaussian, "
+      "blackman-harris), filter_width its width in pixels (0: its default; "
+      "docs/conventions.md): samples are drawn from it, and at spp 1 the groove kernel "
+      "weighs the footprint, the filter's support, by it");
   m.def(
       "write_image",
       [](const std::string& path, const FloatArray& rgba) {

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "core/pixel_filter.h"
 #include "grooves/build_groove_surface.h"
 
 namespace furrow {
@@ -13,6 +14,12 @@ void bindScene(pybind11::module_& m);
 void bindRender(pybind11::module_& m);
 void bindGrooves(pybind11::module_& m);
 void bindGeometry(pybind11::module_& m);  // bind_geometry.cpp: the geometry method's builder
+void bindFilter(pybind11::module_& m);    // bind_filter.cpp: after bindKernel (its submodule)
+
+// The pixel filter `name` of `width` pixels (0: the filter's default);
+// ValueError for an unknown name or a width outside (0, kMaxFilterWidth].
+constexpr double kMaxFilterWidth = 16.0;
+PixelFilter pixelFilterArg(const std::string& name, double width);
 
 using FloatArray = pybind11::array_t<float, pybind11::array::c_style | pybind11::array::forcecast>;
 using UIntArray = pybind11::array_t<uint32_t, pybind11::array::c_style | pybind11::array::forcecast>;

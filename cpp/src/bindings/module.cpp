@@ -15,4 +15,5 @@ PYBIND11_MODULE(_core, m) {
   furrow::bindGrooves(m);
   furrow::bindGeometry(m);
   furrow::bindKernel(m);
+  furrow::bindFilter(m);
 }

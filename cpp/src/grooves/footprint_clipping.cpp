@@ -22,6 +22,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "grooves/filtered_measure.h"
 #include "grooves/section_kernel.h"
 
 namespace furrow {
@@ -66,6 +67,7 @@ inline double facetRatio(double xi, double xj, const FacetInterval& vis, const F
 }  // namespace
 
 double FootprintWeight::cdf(double x) const {
+  if (filter) return projectedFilterCdf(*filter, a, b, x);
   double hi = std::abs(a), lo = std::abs(b);
   if (lo > hi) std::swap(hi, lo);
   const double y = std::abs(x);

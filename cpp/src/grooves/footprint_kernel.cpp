@@ -235,10 +235,11 @@ double evaluateGroup(const GrooveSurface& surf, const GrooveSettings& settings,
   const Vec2d T0 = ref.at.T, B0{-T0.y, T0.x};  // B = W x T
   // Footprint segment S (4.2): the paper's, from the larger projected axis,
   // or the whole support of the projected box filter, weighed as a trapezoid.
-  FootprintWeight fw{std::abs(dot(q.A1, B0)), std::abs(dot(q.A2, B0))};
-  const bool trapezoid = settings.filter == FootprintFilter::Parallelogram;
+  // A pixel filter other than the box always weighs the whole support.
+  FootprintWeight fw{std::abs(dot(q.A1, B0)), std::abs(dot(q.A2, B0)), q.filter};
+  const bool trapezoid = settings.filter == FootprintFilter::Parallelogram || q.filter;
   const double pm = std::max(trapezoid ? fw.halfWidth() : std::max(fw.a, fw.b), 1e-200);
-  if (trapezoid && !(fw.halfWidth() > 1e-200)) fw = {pm, 0.0};
+  if (trapezoid && !(fw.halfWidth() > 1e-200)) fw = {pm, 0.0, q.filter};
   const FootprintWeight* filterWeight = trapezoid ? &fw : nullptr;
   const double s0 = -pm, s1 = pm;
   // Section 6: a view from within the solid (a ray through glass meeting
@@ -442,6 +443,49 @@ void addPlainGround(const GrooveSurface& surf, const GrooveSettings& settings,
   s.facets.push_back(fc);
 }
 
+// Cells per axis of a section-5 footprint under a pixel filter other than
+// the box: the polygon path measures areas (the box), so each cell is
+// uniform and weighs the filter's mass over it (a midpoint rule in the
+// filter; docs/grooves.md gives its measured error).
+constexpr int kFilterCells = 4;
+
+// The weight of cell (i, j) of k x k over the footprint's [-1, 1]^2: the
+// separable filter's exact mass over it, 1 / k^2 for the box (null).
+double cellWeight(const PixelFilter* f, int i, int j, int k) {
+  if (!f) return 1.0 / double(k * k);
+  const auto mass = [&](int c) { return f->cdf(2.0 * (c + 1) / k - 1.0) - f->cdf(2.0 * c / k - 1.0); };
+  return mass(i) * mass(j);
+}
+
+// The footprint as k x k cells (4.2's oversampling, and section 5 under a
+// pixel filter), each evaluated uniformly with weight x its mass.
+bool evaluateCells(const GrooveSurface& surf, const GrooveSettings& settings,
+                   const EffectPlan& plan, const GrooveQuery& q, int k, double weight,
+                   GrooveScratch& s, GrooveCounters& counters) {
+  bool any = false;
+  for (int j = 0; j < k; ++j)
+    for (int i = 0; i < k; ++i) {
+      GrooveQuery sub = q;
+      const double fi = (2.0 * i + 1.0) / k - 1.0, fj = (2.0 * j + 1.0) / k - 1.0;
+      sub.F = q.F + q.A1 * fi + q.A2 * fj;
+      sub.A1 = q.A1 * (1.0 / k);
+      sub.A2 = q.A2 * (1.0 / k);
+      sub.filter = nullptr;  // uniform within a cell, the filter's mass over it as its weight
+      const double w = weight * cellWeight(q.filter, i, j, k);
+      ++counters.subFootprints;
+      GrooveCounters scratchCounters;  // sub-footprints are not footprints
+      findGrooves(surf, plan, sub, s, scratchCounters);
+      counters.peakEnlargements += scratchCounters.peakEnlargements;
+      if ((!s.found.empty() || s.pastEnd) &&
+          evaluateSingle(surf, settings, plan, sub, w, s, counters)) {
+        any = true;
+        continue;
+      }
+      addPlainGround(surf, settings, plan, s, sub, w, counters);  // this part sees the plain surface
+    }
+  return any || !s.facets.empty();
+}
+
 // 5: detection (5.1) and, where the footprint holds crossings or ends, the
 // polygon path. Returns false when it holds neither, when that effect is
 // switched off, or when polygons cannot take it (grazing, too many strips):
@@ -476,6 +520,10 @@ bool evaluateSection5(const GrooveSurface& surf, const GrooveSettings& settings,
     ++counters.section5Fallbacks;
     return false;
   }
+  // The polygons' ratios are areas (the box): under another pixel filter
+  // the footprint is split into cells, each uniform with the filter's mass
+  // over it as its weight (docs/grooves.md: a midpoint rule, measured).
+  if (q.filter) return evaluateCells(surf, settings, plan, q, kFilterCells, weight, s, counters);
   ++counters.section5Footprints;
   counters.crossings += uint64_t(kinds.crossings);
   counters.intersectedEnds += uint64_t(kinds.intersectedEnds);
@@ -600,27 +648,7 @@ bool evaluate(const GrooveSurface& surf, const GrooveSettings& settings, const E
   if (k <= 1) return evaluateSingle(surf, settings, plan, q, 1.0, s, counters);
 
   ++counters.oversampledFootprints;
-  const double w = 1.0 / double(k * k);
-  bool any = false;
-  for (int j = 0; j < k; ++j)
-    for (int i = 0; i < k; ++i) {
-      GrooveQuery sub = q;
-      const double fi = (2.0 * i + 1.0) / k - 1.0, fj = (2.0 * j + 1.0) / k - 1.0;
-      sub.F = q.F + q.A1 * fi + q.A2 * fj;
-      sub.A1 = q.A1 * (1.0 / k);
-      sub.A2 = q.A2 * (1.0 / k);
-      ++counters.subFootprints;
-      GrooveCounters scratchCounters;  // sub-footprints are not footprints
-      findGrooves(surf, plan, sub, s, scratchCounters);
-      counters.peakEnlargements += scratchCounters.peakEnlargements;
-      if ((!s.found.empty() || s.pastEnd) &&
-          evaluateSingle(surf, settings, plan, sub, w, s, counters)) {
-        any = true;
-        continue;
-      }
-      addPlainGround(surf, settings, plan, s, sub, w, counters);  // this part sees the plain surface
-    }
-  return any || !s.facets.empty();
+  return evaluateCells(surf, settings, plan, q, k, 1.0, s, counters);
 }
 
 }  // namespace

@@ -34,6 +34,9 @@ struct GrooveQuery {
   // orthonormal.
   const TextureMetric* metric = nullptr;
   int bounces = 0;  // specular bounces before this footprint (section 6's budget)
+  // The pixel filter weighing the footprint, its support spanned by A1, A2
+  // (grooves/filtered_measure.h); null: the box (a uniform footprint).
+  const PixelFilter* filter = nullptr;
 };
 
 // One facet's share of the footprint: r_view with masking only (for

@@ -4,6 +4,7 @@
 // return each facet's ratio r_i (section 4.4). Pure functions: no globals, no
 // allocation beyond the caller's reusable scratch, thread-safe.
 #pragma once
+#include "core/pixel_filter.h"
 #include "grooves/cross_section.h"
 
 namespace furrow {
@@ -57,9 +58,13 @@ void visibleIntervals(const UnifiedSection& s, double t, FacetInterval* out);
 // The pixel footprint's box filter projected on B. A parallelogram whose
 // half-axes project to a and b spreads along B as U(-a, a) + U(-b, b), a
 // trapezoid on [-(a + b), a + b]: its CDF weighs each facet's clipped interval
-// exactly (an alternative to the paper's uniform segment, 4.2).
+// exactly (an alternative to the paper's uniform segment, 4.2). With a
+// pixel filter other than the box (`filter`, its support spanned by the
+// half-axes) the same support is weighed by the filter projected on B
+// (grooves/filtered_measure.h).
 struct FootprintWeight {
   double a = 0, b = 0;  // |A1 . B|, |A2 . B|
+  const PixelFilter* filter = nullptr;  // null: the box
   double halfWidth() const { return a + b; }
   double cdf(double x) const;  // in [0, 1], x measured from the footprint centre
 };

@@ -76,8 +76,9 @@ GrooveQuery viewQuery(const SurfaceInteraction& si, const TextureFrame& frame) {
 
 GroovedRadiance shadeGrooved(const Scene& scene, const GrooveSurface& surface,
                              const GrooveSettings& settings, const EffectPlan& plan,
-                             const SurfaceInteraction& si, const LightSample* lights, int n,
-                             int bounces, GrooveScratch& scratch, FootprintMaterials& materials,
+                             const SurfaceInteraction& si, const PixelFilter* filter,
+                             const LightSample* lights, int n, int bounces,
+                             GrooveScratch& scratch, FootprintMaterials& materials,
                              GrooveCounters& counters) {
   GroovedRadiance out;
   const TextureFrame frame(si);
@@ -91,6 +92,7 @@ GroovedRadiance shadeGrooved(const Scene& scene, const GrooveSurface& surface,
   q.lightCount = nl;
   q.metric = &metric;
   q.bounces = bounces;
+  q.filter = filter;
   if (!evaluateFootprint(surface, settings, plan, q, scratch, counters)) return out;
   out.plain = false;
 

@@ -16,14 +16,16 @@ namespace furrow {
 // Section 6.2 is the caller's: scratch.beams.escapes lists the parts whose
 // chains leave the surface, their directions already in world space.
 // `bounces`: specular bounces before this footprint (of the budget).
+// `filter`: the pixel filter weighing the footprint (GrooveQuery::filter).
 struct GroovedRadiance {
   Rgb radiance;
   bool plain = true;
 };
 GroovedRadiance shadeGrooved(const Scene& scene, const GrooveSurface& surface,
                              const GrooveSettings& settings, const EffectPlan& plan,
-                             const SurfaceInteraction& si, const LightSample* lights, int n,
-                             int bounces, GrooveScratch& scratch, FootprintMaterials& materials,
+                             const SurfaceInteraction& si, const PixelFilter* filter,
+                             const LightSample* lights, int n, int bounces,
+                             GrooveScratch& scratch, FootprintMaterials& materials,
                              GrooveCounters& counters);
 
 // The groove AOVs of a footprint, seen from the viewer (no lights).

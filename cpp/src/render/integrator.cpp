@@ -68,7 +68,7 @@ RayDifferential Integrator::reflected(const SurfaceInteraction& si, const RayDif
   const auto aux = [&](const Vec3d& dp, const Ray& r) {
     return Ray{org + dp, normalize(dir + (turn(r.dir) - base)), 0.0, INFINITY};
   };
-  return {Ray{org, dir, 0.0, INFINITY}, aux(si.dpdx, in.rx), aux(si.dpdy, in.ry)};
+  return {Ray{org, dir, 0.0, INFINITY}, aux(si.dpdx, in.rx), aux(si.dpdy, in.ry), in.filter};
 }
 
 Rgb Integrator::specular(const SurfaceInteraction& si, const RayDifferential& ray,
@@ -117,8 +117,9 @@ Rgb Integrator::shade(SurfaceInteraction& si, const RayDifferential& ray, int de
     const int n = sampleLights(scene_, rtc_, si, rng, lights, c.shadowRays);
     const GrooveSurface& surface = scene_.grooveSurfaces[size_t(mesh.grooveSurface)];
     GrooveScratch& gs = ts.grooves[size_t(depth)];
-    const GroovedRadiance g = shadeGrooved(scene_, surface, grooves_, plan_, si, lights, n, depth,
-                                           gs, ts.materials[size_t(depth)], ts.grooveCounters);
+    const GroovedRadiance g = shadeGrooved(scene_, surface, grooves_, plan_, si, ray.filter,
+                                           lights, n, depth, gs, ts.materials[size_t(depth)],
+                                           ts.grooveCounters);
     if (g.plain) {  // no groove here: the base material as on a plain surface
       const PreviewSurface base = evaluateMaterial(scene_, surface.surfaceMaterial, si);
       return shadePlain(base, si, lights, n) + specular(si, ray, base, depth, rng, ts);

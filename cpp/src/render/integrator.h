@@ -25,6 +25,9 @@ namespace furrow {
 // the footprint at the next hit.
 struct RayDifferential {
   Ray ray, rx, ry;
+  // The pixel filter weighing the footprint the differentials span (its
+  // whole support, sampler.h); null: uniform. Reflected with the ray.
+  const PixelFilter* filter = nullptr;
 };
 
 // Per-thread working memory, one level per bounce (a level's scratch is

@@ -55,7 +55,8 @@ struct TileContext {
   PixelSampler edgeSampler;   // coverage edges at spp 1
   EffectPlan plan;
   PixelRect region;           // the pixels rendered (the output buffers)
-  PixelRect apron;            // region + 1 pixel (in the image): centres for edges
+  PixelRect apron;            // region + edgeReach pixels (in the image): centres for edges
+  int edgeReach;              // neighbours compared for coverage edges, in pixels
 };
 
 constexpr int kMiss = -1;
@@ -100,7 +101,7 @@ bool primaryHit(const TileContext& tc, double sx, double sy, const Vec2d& h, con
 
 // Radiance of one pixel sample at screen position (sx, sy) in pixels; geom:
 // the geometry it meets, kMiss for the background.
-Rgb traceSample(const TileContext& tc, const PixelSampler& sampler, double sx, double sy,
+Rgb traceSample(const TileContext& tc, const PixelSampler& sampler, int i, double sx, double sy,
                 Rng& lightRng, TileScratch& ts, int& geom) {
   RenderCounters& c = ts.counters;
   const Scene& scene = tc.scene;
@@ -109,8 +110,9 @@ Rgb traceSample(const TileContext& tc, const PixelSampler& sampler, double sx, d
                                                  : Vec2d{0.5, 0.5};
   SurfaceInteraction si;
   RayDifferential ray;
-  if (!primaryHit(tc, sx, sy, sampler.footprintHalfAxes(), lens, c, si, geom, ray))
+  if (!primaryHit(tc, sx, sy, sampler.footprintHalfAxes(i), lens, c, si, geom, ray))
     return background(scene, ray.ray.dir);
+  ray.filter = sampler.footprintFilter();
   return tc.integrator.shade(si, ray, 0, lightRng, ts);
 }
 
@@ -126,7 +128,8 @@ struct PixelValue {
   int firstGeom = kMiss;  // what the first sample met (the centre at spp 1)
 };
 
-// All samples of one sampler in one pixel (box filter).
+// All samples of one sampler in one pixel, each weighing 1 / count (the
+// sampler draws them from the pixel filter).
 PixelValue samplePixel(const TileContext& tc, const PixelSampler& sampler, int x, int y,
                        TileScratch& ts) {
   const uint64_t pixel = uint64_t(y) * uint64_t(tc.settings.width) + uint64_t(x);
@@ -138,7 +141,7 @@ PixelValue samplePixel(const TileContext& tc, const PixelSampler& sampler, int x
   for (int i = 0; i < sampler.count(); ++i) {
     const Vec2d o = sampler.offset(i, rng);
     int geom = kMiss;
-    const Rgb L = traceSample(tc, sampler, x + o.x, y + o.y, lightRng, ts, geom);
+    const Rgb L = traceSample(tc, sampler, i, x + o.x, y + o.y, lightRng, ts, geom);
     const bool hit = geom != kMiss;
     if (i == 0) v.firstGeom = geom;
     const float lum = 0.2126f * L.x + 0.7152f * L.y + 0.0722f * L.z;
@@ -162,7 +165,9 @@ void writePixel(const PixelRect& region, int x, int y, const PixelValue& v, int 
 
 // Coverage-edge antialiasing of one tile rendered at spp 1, once every
 // pixel's centre-ray geometry id is known (`centres`, over tc.apron): a
-// pixel that meets other geometry than one of its 8 neighbours is
+// pixel that meets other geometry than one of its neighbours within
+// tc.edgeReach (the 8 neighbours for a filter of radius <= 1 pixel: an edge
+// inside the support lies between two centres at most that far apart) is
 // re-sampled with the edge sampler. The decision depends on the pixel grid
 // only, never on the tiling or the threads.
 void refineCoverageEdges(const TileContext& tc, const std::vector<int>& centres, int x0, int x1,
@@ -172,8 +177,9 @@ void refineCoverageEdges(const TileContext& tc, const std::vector<int>& centres,
   for (int y = y0; y < y1 && !cancelled(s); ++y)
     for (int x = x0; x < x1; ++x) {
       bool edge = false;
-      for (int ny = std::max(0, y - 1); ny <= std::min(s.height - 1, y + 1) && !edge; ++ny)
-        for (int nx = std::max(0, x - 1); nx <= std::min(s.width - 1, x + 1) && !edge; ++nx)
+      const int r = tc.edgeReach;
+      for (int ny = std::max(0, y - r); ny <= std::min(s.height - 1, y + r) && !edge; ++ny)
+        for (int nx = std::max(0, x - r); nx <= std::min(s.width - 1, x + r) && !edge; ++nx)
           edge = at(nx, ny) != at(x, y);
       if (!edge) continue;
       writePixel(tc.region, x, y, samplePixel(tc, tc.edgeSampler, x, y, ts),
@@ -279,9 +285,10 @@ void apronCentres(const TileContext& tc, std::vector<int>& centres, TileScratch&
 
 RenderResult render(const Scene& scene, const RenderSettings& settings) {
   const PixelRect region = regionOf(settings);
-  const PixelRect apron{std::max(0, region.x0 - 1), std::max(0, region.y0 - 1),
-                        std::min(settings.width, region.x1 + 1),
-                        std::min(settings.height, region.y1 + 1)};
+  const int reach = std::max(1, int(std::ceil(settings.filter.radius)));
+  const PixelRect apron{std::max(0, region.x0 - reach), std::max(0, region.y0 - reach),
+                        std::min(settings.width, region.x1 + reach),
+                        std::min(settings.height, region.y1 + reach)};
   RenderResult out;
   out.width = region.width();
   out.height = region.height();
@@ -303,12 +310,13 @@ RenderResult render(const Scene& scene, const RenderSettings& settings) {
     for (FacetOptics& o : grooveSettings.optics) o.transmit = 0;
   const Integrator integrator(scene, accel, plan, grooveSettings);
   TileContext tc{scene, accel, accel.handle(), settings, integrator,
-                 PixelSampler(settings.spp, settings.jitter),
-                 PixelSampler(std::min(settings.spp, 4), settings.jitter),
-                 PixelSampler(std::max(1, settings.edgeSpp), settings.jitter),
+                 PixelSampler(settings.spp, settings.jitter, settings.filter),
+                 PixelSampler(std::min(settings.spp, 4), settings.jitter, settings.filter),
+                 PixelSampler(std::max(1, settings.edgeSpp), settings.jitter, settings.filter),
                  plan,
                  region,
-                 apron};
+                 apron,
+                 reach};
   const bool edges = settings.spp == 1 && !settings.adaptive && tc.edgeSampler.count() > 1;
   const long tiles = tileCount(region);
   Progress progress(settings.progress, settings.alfProgress, edges ? 2 * tiles : tiles);

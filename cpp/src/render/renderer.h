@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "core/pixel_filter.h"
 #include "grooves/effects.h"
 #include "scene/scene.h"
 
@@ -29,6 +30,8 @@ struct RenderSettings {
   // integrate a pixel only over the surface its centre hits; at silhouettes
   // the pixel's coverage is fractional and needs samples.
   int edgeSpp = 16;
+  // The pixel reconstruction filter (sampler.h); the unit box by default.
+  PixelFilter filter;
   // Set (from a signal handler's thread) to stop early: tiles not yet
   // started are skipped and the result is marked cancelled. Polled once per
   // tile, i.e. every few milliseconds of work per thread.

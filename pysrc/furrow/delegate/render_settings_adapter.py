@@ -10,6 +10,7 @@ from typing import Optional
 from pxr import UsdRender
 
 from ..errors import FurrowError
+from ..pixel_filter import settings_filter
 from ..stage_index import StageIndex
 
 EFFECTS = ("masking", "shadowing", "peaks", "intersections", "ends", "oversampling",
@@ -39,6 +40,7 @@ class RenderSettingsData:
     camera_path: Optional[str] = None
     resolution: Optional[tuple] = None
     grooves: GrooveSettingsData = field(default_factory=GrooveSettingsData)
+    pixel_filter: tuple = ("box", 1.0)  # furrow:pixelFilter, furrow:pixelFilterWidth
 
 
 def _groove_settings(prim) -> GrooveSettingsData:
@@ -94,6 +96,7 @@ def find_render_settings(stage, path=None, index=None) -> RenderSettingsData:
         camera_path=str(targets[0]) if targets else None,
         resolution=(int(res[0]), int(res[1])) if res is not None else None,
         grooves=_groove_settings(settings.GetPrim()),
+        pixel_filter=settings_filter(settings.GetPrim()),
     )
 
 

@@ -16,6 +16,7 @@ from pxr import Tf, Usd, UsdGeom
 
 from ..contract import MIN_CHORDAL_TOLERANCE
 from ..delegate.render_settings_adapter import EFFECTS
+from ..pixel_filter import FILTER_ATTR, WIDTH_ATTR
 from .checks import (array_length, bad_targets, index_range, name_entries,
                      non_finite, plural, read_array, show, target_count)
 from .finding import Finding
@@ -489,6 +490,13 @@ RULES = (
          "author finite values in the allowed range (see the message)",
          at_stage_times(scene_checks.render_settings_findings,
                         scene_checks.RENDER_SETTINGS_ATTRS)),
+    Rule("RenderSettingsPixelFilter", ("RenderSettings",), "OutOfRange",
+         "A RenderSettings prim's furrow:pixelFilter is box, tent, gaussian or "
+         "blackman-harris and its furrow:pixelFilterWidth a number of pixels in (0, 16], "
+         "at every authored time.",
+         "author one of the filter names and a width in (0, 16] pixels (docs/conventions.md)",
+         at_stage_times(scene_checks.pixel_filter_findings,
+                        (FILTER_ATTR, WIDTH_ATTR))),
 )
 
 RULES_BY_ID = {rule.id: rule for rule in RULES}

@@ -14,6 +14,7 @@ from pxr import Sdf, Usd, UsdGeom, UsdLux
 
 from ..contract import MAX_GRID_PER_SIDE, MAX_PIXELS_PER_SIDE, range_text
 from ..errors import FurrowError
+from ..pixel_filter import FILTER_ATTR, FILTERS, MAX_WIDTH, WIDTH_ATTR
 from .checks import show
 from .finding import Finding
 
@@ -517,6 +518,21 @@ def render_settings_findings(prim: Usd.Prim, times) -> list:
                                                      "ymin < ymax (xmin, ymin, xmax, ymax)"))
             break
     return findings + _token(prim, "aspectRatioConformPolicy", times)
+
+
+def pixel_filter_findings(prim: Usd.Prim, times) -> list:
+    """furrow:pixelFilter one of the pixel filters, furrow:pixelFilterWidth
+    a number in (0, 16] pixels (pixel_filter.py)."""
+    name_attr, width_attr = prim.GetAttribute(FILTER_ATTR), prim.GetAttribute(WIDTH_ATTR)
+    for time in times:
+        name = name_attr.Get(time) if name_attr else None
+        if name is not None and not isinstance(name, str):
+            return [Finding(FILTER_ATTR, f"holds {name_attr.GetTypeName()} {name!r}{_at(time)}; "
+                                         "expected a token")]
+        if name is not None and name not in FILTERS:
+            return [Finding(FILTER_ATTR, f"is '{name}'{_at(time)}; allowed: "
+                                         f"{', '.join(FILTERS)}")]
+    return _scalar(prim, WIDTH_ATTR, times, 0, MAX_WIDTH, lo_open=True)
 
 
 def _token(prim, name, times) -> list:
