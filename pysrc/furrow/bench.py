@@ -68,7 +68,8 @@ class Run:
 
 def add_bench_parser(sub):
     bench = sub.add_parser("bench", help="benchmarks: accuracy against render time, overhead, "
-                           "farm throughput, instancing, section-5 cost, kernel rate")
+                           "farm throughput, instancing, section-5 cost, kernel rate, "
+                           "pixel filters")
     kinds = bench.add_subparsers(dest="bench", required=True, metavar="BENCH",
                                  parser_class=type(bench))
     p = kinds.add_parser("accuracy", help="error vs render time, grooves vs geometry",
@@ -99,6 +100,8 @@ def add_bench_parser(sub):
     add_section5_parser(kinds)
     from .bench_kernel import add_kernel_parser
     add_kernel_parser(kinds)
+    from .bench_filters import add_filters_parser
+    add_filters_parser(kinds)
 
 
 # -- metrics --------------------------------------------------------------------
