@@ -147,3 +147,13 @@ def test_crossing_footprint_under_a_filter(name):
     assert err < 0.03, (err, got, ref)
     box = _by_facet(_core.evaluate_footprint(scene, 0, F, A1, A2, DOWN, []))
     assert max(abs(box[key] - ref[key]) for key in ref) > err  # the filter mattered
+
+
+def test_a_region_is_bit_identical_to_the_whole_image(tmp_path):
+    """Farm buckets and data windows: the wider filter's coverage edges
+    (neighbours within 2 pixels for Blackman-Harris) read the same centres."""
+    sc = _scene(tmp_path, 57.0)
+    whole = _core.render(sc.core, 48, 48, threads=2, filter="blackman-harris")[0]
+    part = _core.render(sc.core, 48, 48, threads=2, filter="blackman-harris",
+                        region=(5, 10, 40, 30))[0]
+    assert np.array_equal(part, whole[10:30, 5:40])
