@@ -113,7 +113,7 @@ def add_frame_options(p):
     p.add_argument("--filter", metavar="NAME[:WIDTH]", default=None,
                    help="pixel filter, over the render settings' furrow:pixelFilter and "
                    "furrow:pixelFilterWidth: box (default, width 1), tent (2), gaussian (2, "
-                   "sigma = width / 4, truncated at the width), blackman-harris (3); WIDTH in "
+                   "sigma = width / 4, truncated at +-width / 2), blackman-harris (3); WIDTH in "
                    "pixels, in (0, 16]. Samples are drawn from the filter; at --spp 1 the "
                    "groove kernel weighs the footprint, the filter's support, by it "
                    "(docs/conventions.md)")
