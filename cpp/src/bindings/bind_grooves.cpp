@@ -77,7 +77,8 @@ int addGrooveSurface(Scene& s, const DoubleArray& profilePoints, const IntArray&
 }
 
 void setGrooveSettings(Scene& s, const std::vector<std::string>& disabled, double tolerance,
-                       int maxOversampling, const std::string& filter, int maxDepth) {
+                       int maxOversampling, const std::string& filter, int maxDepth,
+                       bool periodicRuns) {
   GrooveSettings g;
   for (const std::string& name : disabled) {
     Effect e;
@@ -95,6 +96,7 @@ void setGrooveSettings(Scene& s, const std::vector<std::string>& disabled, doubl
   g.oversamplingTolerance = tolerance;
   g.maxOversampling = maxOversampling;
   g.maxDepth = maxDepth;
+  g.periodicRuns = periodicRuns;
   s.grooveSettings = g;
 }
 
@@ -169,6 +171,8 @@ py::object evaluateFootprintPy(const Scene& s, int surface, const std::vector<do
   d["beam_hits"] = scratch.beams.hits.size();
   d["beams"] = counters.beams;
   d["sections_widened"] = counters.sectionsWidened;
+  d["periodic_runs"] = counters.periodicRuns;
+  d["periodic_copies"] = counters.periodicCopies;
   return d;
 }
 
@@ -247,7 +251,10 @@ void bindGrooves(py::module_& m) {
       "Bytes of one surface's groove representation (what --stats sums as memory_bytes.grooves)");
   m.def("set_groove_settings", &setGrooveSettings, py::arg("scene"), py::arg("disabled") = std::vector<std::string>{},
         py::arg("oversampling_tolerance") = 0.25, py::arg("max_oversampling") = 4,
-        py::arg("footprint_filter") = "parallelogram", py::arg("max_depth") = 8);
+        py::arg("footprint_filter") = "parallelogram", py::arg("max_depth") = 8,
+        py::arg("periodic_runs") = true,
+        "periodic_runs=False: a uniform array's copies copy by copy (the exact reference of "
+        "the once-per-period integration)");
   m.def("evaluate_footprint", &evaluateFootprintPy, py::arg("scene"), py::arg("surface"),
         py::arg("F"), py::arg("A1"), py::arg("A2"), py::arg("E"),
         py::arg("lights") = std::vector<std::vector<double>>{},

@@ -155,6 +155,18 @@ void bindKernel(py::module_& m) {
       "light k; directions unit, in texture space, pointing away from the surface");
 
   k.def(
+      "periodic_measure",
+      [](double x0, double x1, double period, long count, double s0, double s1, double a,
+         double b, bool trapezoid) {
+        const FootprintWeight w{a, b};
+        return periodicMeasure({x0, x1}, period, count, s0, s1, trapezoid ? &w : nullptr);
+      },
+      py::arg("x0"), py::arg("x1"), py::arg("period"), py::arg("count"), py::arg("s0"),
+      py::arg("s1"), py::arg("a") = 0.0, py::arg("b") = 0.0, py::arg("trapezoid") = false,
+      "Sum over i < count of the footprint weight of [x0, x1] + i period: uniform on "
+      "S = [s0, s1], or (trapezoid) the projected box filter of half-axes a, b");
+
+  k.def(
       "facet_ratios_slopes",
       [](const DoubleArray& points, double tView, const std::vector<double>& tLights, double s0,
          double s1) { return ratiosForSlopes(sectionFrom(points), tView, tLights, s0, s1); },

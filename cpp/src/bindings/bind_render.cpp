@@ -64,6 +64,8 @@ py::dict countersDict(const RenderResult& r) {
   c["beams_truncated"] = g.beamsTruncated;
   c["beams_approximated"] = g.beamsApproximated;
   c["sections_widened"] = g.sectionsWidened;
+  c["periodic_runs"] = g.periodicRuns;
+  c["periodic_copies"] = g.periodicCopies;
   c["inside_views"] = g.insideViews;
   c["depth_exhausted"] = g.depthExhausted;
   c["depth_reached"] = g.depthReached;

@@ -212,6 +212,19 @@ void summarise(GrooveSurface& s, const std::vector<PieceBounds>& live) {
   }
 }
 
+// GrooveArray::uniform: a one-segment straight template of one scale, and
+// every copy's scale and profile those of copy 0.
+bool isUniform(const GrooveSurface& s, const GrooveArray& g) {
+  const uint32_t v = s.pathStart[g.templatePath];
+  if (s.cubic(g.templatePath) || s.periodic(g.templatePath) || g.pieceCount != 1 || s.pathStart[g.templatePath + 1] - v != 2 ||
+      s.pathScales[v] != s.pathScales[v + 1])
+    return false;
+  for (uint32_t c = g.firstCopy + 1; c < g.firstCopy + uint32_t(g.count); ++c)
+    if (s.copyScale[c] != s.copyScale[g.firstCopy] || s.copyProfile[c] != s.copyProfile[g.firstCopy])
+      return false;
+  return true;
+}
+
 }  // namespace
 
 GrooveSurface buildGrooveSurface(const GrooveSurfaceInput& in) {
@@ -243,6 +256,7 @@ GrooveSurface buildGrooveSurface(const GrooveSurfaceInput& in) {
                            return !s.cubic(g.templatePath) && g.pieceCount == 1 &&
                                   s.pathStart[g.templatePath + 1] - s.pathStart[g.templatePath] == 2;
                          });
+  for (GrooveArray& g : s.arrays) g.uniform = isUniform(s, g);
   s.grid.build(live, in.gridU, in.gridV, in.repeat, arrayExtent(s));
   return s;
 }

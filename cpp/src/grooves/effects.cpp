@@ -51,6 +51,8 @@ void GrooveCounters::add(const GrooveCounters& o) {
   beamsTruncated += o.beamsTruncated;
   beamsApproximated += o.beamsApproximated;
   insideViews += o.insideViews;
+  periodicRuns += o.periodicRuns;
+  periodicCopies += o.periodicCopies;
   sectionsWidened += o.sectionsWidened;
   depthExhausted += o.depthExhausted;
   depthReached = depthReached > o.depthReached ? depthReached : o.depthReached;

@@ -49,6 +49,10 @@ struct GrooveSettings {
   // (filled by the renderer from the scene's materials).
   int maxDepth = 8;
   std::vector<FacetOptics> optics;
+  // A uniform array's copies in a footprint integrated once per period
+  // (periodic_run.h); off: copy by copy, the exact reference it is tested
+  // against.
+  bool periodicRuns = true;
   GrooveSettings() { allowed.fill(true); }
   const FacetOptics* opticsOf(int32_t material) const {
     return material >= 0 && size_t(material) < optics.size() ? &optics[size_t(material)] : nullptr;
@@ -91,6 +95,8 @@ struct GrooveCounters {
   uint64_t beamsTruncated = 0;        // beyond 16384 beams in one footprint, dropped
   uint64_t beamsApproximated = 0;     // polygon-path facets reflected without inter-reflection
   uint64_t insideViews = 0;           // footprints seen from within the solid (through glass)
+  uint64_t periodicRuns = 0;          // runs of identical copies integrated once per period
+  uint64_t periodicCopies = 0;        // their interior copies, weighed in closed form
   uint64_t sectionsWidened = 0;       // sections re-placed wider for beams leaving them below a peak
   uint64_t depthExhausted = 0;        // chains cut by the bounce budget (they end black)
   uint64_t depthReached = 0;          // the deepest bounce (a maximum, not a sum)

@@ -25,10 +25,36 @@ void enlargeTowards(const Vec3d& d, double height, double limit, Vec2d& lo, Vec2
   hi = {hi.x + std::max(0.0, ex), hi.y + std::max(0.0, ey)};
 }
 
+// The nearest point of candidate c's piece to the footprint centre F, its
+// scale times the copy's.
+PathPoint nearestOn(const GrooveSurface& surface, const PieceCandidate& c, const Vec2d& F) {
+  const PathPiece pc = surface.piece(c.piece, surface.cubic(c.csrPath));
+  PathPoint at = nearestPoint(pc, F - c.shift);
+  at.scale *= c.scale;
+  at.scaleRate *= c.scale;
+  return at;
+}
+
+// With repeat, can one copy meet the box [lo, hi] in two tiles with F
+// inside both instances' segments? Not if, on each axis the tiles are
+// tried along (a box narrower than a tile), either the piece's and the
+// box's extents sum below a tile, or the piece runs along that axis and is
+// at most a tile long (F's parameters on two instances a tile apart along
+// it then differ by >= 1).
+bool twinFree(const GrooveSurface& surface, const PieceBounds& pb, const Vec2d& lo,
+              const Vec2d& hi) {
+  if (!surface.repeat) return true;
+  const Vec2d e = pb.hi - pb.lo, box = hi - lo;
+  const auto safe = [](double piece, double other, double boxExtent) {
+    return !(boxExtent < 1) || piece + boxExtent < 1 || (other == 0 && piece <= 1);
+  };
+  return safe(e.x, e.y, box.x) && safe(e.y, e.x, box.y);
+}
+
 }  // namespace
 
 void findGrooves(const GrooveSurface& surface, const EffectPlan& plan, const GrooveQuery& q,
-                 GrooveScratch& s, GrooveCounters& counters) {
+                 GrooveScratch& s, GrooveCounters& counters, bool runs) {
   s.found.clear();
   s.pastEnd = false;
   const size_t paths = surface.pathIdCount();
@@ -72,21 +98,18 @@ void findGrooves(const GrooveSurface& surface, const EffectPlan& plan, const Gro
     enlargeTowards(Vec3d{-q.E.x, -q.E.y, q.E.z}, surface.d, limit, lo, hi);
   }
   const uint32_t stamp = s.stamp;
-  visitCandidates(surface, lo, hi, false, [&](const PieceCandidate& c) {
+  const auto single = [&](const PieceCandidate& c) {
     const uint32_t path = c.csrPath, piece = c.piece;
     const Vec2d shift = c.shift;
-    const PathPiece pc = surface.piece(piece, surface.cubic(path));
     const Vec2d F = q.F - shift;
-    PathPoint at = nearestPoint(pc, F);
-    at.scale *= c.scale;
-    at.scaleRate *= c.scale;
+    const PathPoint at = nearestOn(surface, c, q.F);
     // Section 4 ends a groove at footprint resolution: a footprint centre
     // beyond an end of its piece, along the end tangent, is not in that
     // piece, at a path end and at a polyline's joint (the next segment
     // holds it, or it lies in the corner beyond both): the piece's tangent
     // line must not carry the groove on past where it turns. Section 5
     // renders ends and joints exactly where they are in reach.
-    const bool open = !surface.periodic(path), jointed = !pc.cubic;
+    const bool open = !surface.periodic(path), jointed = !surface.cubic(path);
     const bool startEnds = at.t == 0.0 && (jointed || (open && surface.startsPath(path, piece)));
     const bool endEnds = at.t == 1.0 && (jointed || (open && surface.endsPath(path, piece)));
     if (startEnds || endEnds) {
@@ -110,7 +133,55 @@ void findGrooves(const GrooveSurface& surface, const EffectPlan& plan, const Gro
       g.at = at;
       g.shift = shift;
     }
-  });
+  };
+  visitCandidates(surface, lo, hi, false, [&](const PieceCandidate& c) {
+    if (c.copies == 1) return single(c);
+    // A uniform array's copies c.copy0 .. k1: a run when F lies strictly
+    // inside the first and the last copy's segment (then inside every one:
+    // the parameter is linear in k), so that no copy has an end to drop,
+    // and no copy can be met again in another tile; else copy by copy.
+    const size_t ai = size_t(c.array);
+    const long k0 = c.copy0, k1 = c.copy0 + c.copies - 1;
+    const PieceCandidate last = copyCandidate(surface, ai, c.piece, k1, c.tile);
+    const PathPoint a0 = nearestOn(surface, c, q.F), a1 = nearestOn(surface, last, q.F);
+    const PieceBounds& pb = surface.arrayPieces[surface.arrays[ai].firstPiece];
+    if (!(a0.t > 0 && a0.t < 1 && a1.t > 0 && a1.t < 1) || !twinFree(surface, pb, lo, hi)) {
+      for (long k = k0; k <= k1; ++k) single(copyCandidate(surface, ai, c.piece, k, c.tile));
+      return;
+    }
+    // The copy nearest to F: the distance across is linear in k (the first
+    // of equals wins, as in k order copy by copy).
+    const Vec2d n{-a0.T.y, a0.T.x};
+    const double across0 = dot(q.F - c.shift - a0.P, n);
+    const double stepAcross = dot(c.shift - last.shift, n) / double(k1 - k0);
+    const double guess = stepAcross != 0 ? -across0 / stepAcross : 0.0;
+    const long kc = long(std::clamp(std::round(guess), 0.0, double(k1 - k0))) + k0;
+    long best = -1;
+    PathPoint bestAt;
+    for (long k = std::max(k0, kc - 1); k <= std::min(k1, kc + 1); ++k) {
+      const PathPoint at = nearestOn(surface, copyCandidate(surface, ai, c.piece, k, c.tile), q.F);
+      if (best < 0 || at.distance2 < bestAt.distance2) best = k, bestAt = at;
+    }
+    const PieceCandidate r = copyCandidate(surface, ai, c.piece, best, c.tile);
+    FoundGroove g{r.path, r.profile, r.shift, bestAt};
+    g.array = int32_t(ai);
+    g.before = int32_t(best - k0);
+    g.after = int32_t(k1 - best);
+    g.tile = c.tile;
+    s.found.push_back(g);
+  }, runs);
+}
+
+void expandRun(const GrooveSurface& surface, const GrooveQuery& q, size_t index,
+               GrooveScratch& s) {
+  const FoundGroove run = s.found[index];  // a copy: push_back may move it
+  const GrooveArray& a = surface.arrays[size_t(run.array)];
+  const uint32_t piece = surface.arrayPieces[a.firstPiece].id;
+  const long k = long(run.path) - long(surface.pathCount()) - long(a.firstCopy);
+  for (long j = k - run.before; j <= k + run.after; ++j) {
+    const PieceCandidate c = copyCandidate(surface, size_t(run.array), piece, j, run.tile);
+    s.found.push_back({c.path, c.profile, c.shift, nearestOn(surface, c, q.F)});
+  }
 }
 
 }  // namespace furrow

@@ -33,14 +33,13 @@ inline double atU(double u, double xi, double xj) {
   return u <= 0.0 ? xi : (u >= 1.0 ? xj : xi + u * (xj - xi));
 }
 
-// r of one facet with projected ends xi < xj. ext is the view sweep's running
+// The part [a, b] of the facet with projected ends xi < xj that is visible
+// and lit; false when there is none. ext is the view sweep's running
 // extremum before this facet (max of the x on its left for tView <= 0, min
 // of the x on its right for tView > 0).
-inline double facetRatio(double xi, double xj, const FacetInterval& vis, const FacetInterval* lit,
-                         bool fromLeft, double ext, double s0, double s1, double len,
-                         const FootprintWeight* weight) {
-  if (!(vis.u0 < vis.u1)) return 0.0;
-  double a, b;
+inline bool facetSpan(double xi, double xj, const FacetInterval& vis, const FacetInterval* lit,
+                      bool fromLeft, double ext, double& a, double& b) {
+  if (!(vis.u0 < vis.u1)) return false;
   if (fromLeft) {
     a = vis.u0 <= 0.0 ? xi : (xi < ext && ext < xj ? ext : atU(vis.u0, xi, xj));
     b = atU(vis.u1, xi, xj);
@@ -49,11 +48,19 @@ inline double facetRatio(double xi, double xj, const FacetInterval& vis, const F
     b = vis.u1 >= 1.0 ? xj : (xi < ext && ext < xj ? ext : atU(vis.u1, xi, xj));
   }
   if (lit) {
-    if (!(lit->u0 < lit->u1)) return 0.0;
+    if (!(lit->u0 < lit->u1)) return false;
     const double la = atU(lit->u0, xi, xj), lb = atU(lit->u1, xi, xj);
     if (la > a) a = la;
     if (lb < b) b = lb;
   }
+  return true;
+}
+
+// The footprint's weight of [a, b]: clipped to S = [s0, s1] (equation 3),
+// its length over len = s1 - s0, or its measure under the projected box
+// filter.
+inline double clippedMeasure(double a, double b, double s0, double s1, double len,
+                             const FootprintWeight* weight) {
   const double lo = a > s0 ? a : s0;
   const double hi = b < s1 ? b : s1;
   if (!(hi > lo)) return 0.0;
@@ -61,6 +68,60 @@ inline double facetRatio(double xi, double xj, const FacetInterval& vis, const F
   // where its pieces meet), and a ratio is a measure (docs/numerics.md).
   return weight ? std::max(0.0, weight->cdf(hi) - weight->cdf(lo))
                 : (hi - lo) / len;  // <= 1: inside S
+}
+
+// r of one facet with projected ends xi < xj (facetSpan, then the weight).
+inline double facetRatio(double xi, double xj, const FacetInterval& vis, const FacetInterval* lit,
+                         bool fromLeft, double ext, double s0, double s1, double len,
+                         const FootprintWeight* weight) {
+  double a, b;
+  if (!facetSpan(xi, xj, vis, lit, fromLeft, ext, a, b)) return 0.0;
+  return clippedMeasure(a, b, s0, s1, len, weight);
+}
+
+// One sweep over the facets in the view sweep's order (left to right with
+// the running max for tView <= 0, mirrored for tView > 0), calling
+// visit(i, xi, xj, fromLeft, ext) for each facet facing the viewer.
+template <class Visit>
+void sweepFacets(const UnifiedSection& s, double tView, Visit&& visit) {
+  const int n = s.facetCount();
+  const Vec2d* p = s.points.data();
+  if (tView <= 0.0) {
+    double xi = p[0].x - p[0].y * tView;
+    double m = xi;
+    for (int i = 0; i < n; ++i) {
+      const double xj = p[i + 1].x - p[i + 1].y * tView;
+      visit(i, xi, xj, true, m);
+      if (xj > m) m = xj;
+      xi = xj;
+    }
+  } else {
+    double xj = p[n].x - p[n].y * tView;
+    double m = xj;
+    for (int i = n - 1; i >= 0; --i) {
+      const double xi = p[i].x - p[i].y * tView;
+      visit(i, xi, xj, false, m);
+      if (xi < m) m = xi;
+      xj = xi;
+    }
+  }
+}
+
+double clampedSlope(double t) {
+  if (!(t == t)) return 0.0;
+  return std::clamp(t, -kMaxSlope, kMaxSlope);
+}
+
+// The density of the footprint's weight at x: 1 / len on S, or the
+// projected box filter's trapezoid (the derivative of FootprintWeight::cdf).
+double density(double x, double s0, double s1, double len, const FootprintWeight* weight) {
+  if (!weight) return x > s0 && x < s1 ? 1.0 / len : 0.0;
+  double hi = std::abs(weight->a), lo = std::abs(weight->b);
+  if (lo > hi) std::swap(hi, lo);
+  const double y = std::abs(x);
+  if (y >= hi + lo) return 0.0;
+  if (lo <= 0.0 || y <= hi - lo) return 1.0 / (2.0 * hi);
+  return (hi + lo - y) / (4.0 * hi * lo);
 }
 
 }  // namespace
@@ -93,35 +154,60 @@ void facetRatios(const UnifiedSection& s, double tView, const FacetInterval* vis
     for (int i = 0; i < n; ++i) ratios[i] = 0.0;
     return;
   }
-  if (!(tView == tView)) tView = 0.0;
-  if (tView > kMaxSlope) tView = kMaxSlope;
-  if (tView < -kMaxSlope) tView = -kMaxSlope;
-  const Vec2d* p = s.points.data();
-  if (tView <= 0.0) {
-    // Same order and running max as the view sweep of visibleIntervals.
-    double xi = p[0].x - p[0].y * tView;
-    double m = xi;
-    for (int i = 0; i < n; ++i) {
-      const double xj = p[i + 1].x - p[i + 1].y * tView;
-      ratios[i] = xj > xi ? facetRatio(xi, xj, visible[i], lit ? lit + i : nullptr, true, m, s0,
-                                       s1, len, weight)
-                          : 0.0;
-      if (xj > m) m = xj;
-      xi = xj;
-    }
-  } else {
-    // Mirror image: right to left with the running min.
-    double xj = p[n].x - p[n].y * tView;
-    double m = xj;
-    for (int i = n - 1; i >= 0; --i) {
-      const double xi = p[i].x - p[i].y * tView;
-      ratios[i] = xj > xi ? facetRatio(xi, xj, visible[i], lit ? lit + i : nullptr, false, m, s0,
-                                       s1, len, weight)
-                          : 0.0;
-      if (xi < m) m = xi;
-      xj = xi;
-    }
+  sweepFacets(s, clampedSlope(tView), [&](int i, double xi, double xj, bool fromLeft, double m) {
+    ratios[i] = xj > xi ? facetRatio(xi, xj, visible[i], lit ? lit + i : nullptr, fromLeft, m, s0,
+                                     s1, len, weight)
+                        : 0.0;
+  });
+}
+
+void facetSpans(const UnifiedSection& s, double tView, const FacetInterval* visible,
+                const FacetInterval* lit, FacetInterval* spans) {
+  sweepFacets(s, clampedSlope(tView), [&](int i, double xi, double xj, bool fromLeft, double m) {
+    double a = 0, b = 0;
+    if (!(xj > xi) || !facetSpan(xi, xj, visible[i], lit ? lit + i : nullptr, fromLeft, m, a, b))
+      a = b = 0;
+    spans[i] = {a, b};
+  });
+}
+
+// Sum over i < count of the weight of span + i P (paper 4.2 on a periodic
+// run). The weight's density is linear between its breakpoints (the ends
+// of S and the trapezoid's knees), so the weight of an interval lying
+// between two of them is its length times the density at its midpoint, and
+// that is linear in i: a stretch of such shifts sums exactly to (count)
+// (length) (density at the mean midpoint). Only the shifts whose interval
+// straddles a breakpoint are weighed one by one, as facetRatios does.
+double periodicMeasure(const FacetInterval& span, double P, long count, double s0, double s1,
+                       const FootprintWeight* weight) {
+  const double a = span.u0, b = span.u1, len = s1 - s0;
+  if (!(b > a) || count <= 0 || !(s1 > s0) || !(len < HUGE_VAL) || !(P > 0)) return 0.0;
+  double knots[6] = {s0, s1, 0, 0, 0, 0};
+  int nk = 2;
+  if (weight) {
+    double hi = std::abs(weight->a), lo = std::abs(weight->b);
+    if (lo > hi) std::swap(hi, lo);
+    for (double k : {hi + lo, hi - lo}) knots[nk++] = k, knots[nk++] = -k;
   }
+  std::sort(knots, knots + nk);
+  const auto at = [&](long i) { return double(i) * P; };
+  const auto stretch = [&](long i0, long i1) {  // every interval inside one piece
+    const double mid = 0.5 * (a + b) + 0.5 * (at(i0) + at(i1));
+    return double(i1 - i0 + 1) * (b - a) * density(mid, s0, s1, len, weight);
+  };
+  double sum = 0;
+  long i = 0;
+  for (int k = 0; k < nk && i < count; ++k) {
+    const double knot = knots[k];
+    // The shifts whose interval ends at or before this knot.
+    long last = long(std::clamp(std::floor((knot - b) / P), double(i) - 1, double(count - 1)));
+    while (last >= i && b + at(last) > knot) --last;
+    while (last + 1 < count && b + at(last + 1) <= knot) ++last;
+    if (last >= i) sum += stretch(i, last), i = last + 1;
+    for (; i < count && a + at(i) < knot; ++i)  // straddling it
+      sum += clippedMeasure(a + at(i), b + at(i), s0, s1, len, weight);
+  }
+  return sum;  // the shifts left are past the last knot: outside S
 }
 
 }  // namespace furrow

@@ -6,6 +6,7 @@
 
 #include "grooves/array_copies.h"
 #include "grooves/footprint_kernel.h"
+#include "grooves/periodic_run.h"
 
 namespace furrow {
 namespace {
@@ -60,20 +61,6 @@ void placeGroup(const GrooveSurface& surf, const GrooveQuery& q, const Vec2d& T0
 // w -> -w: the section seen from below as if from above (section 6).
 void flipHeights(UnifiedSection& sec) {
   for (Vec2d& p : sec.points) p.y = -p.y;
-}
-
-// 4.3 for one direction: the visible intervals of every facet, or all of
-// every facet when nothing can be occluded from there (no sweep at all).
-bool occlusionIntervals(const UnifiedSection& sec, double t, bool enabled,
-                        std::vector<FacetInterval>& out) {
-  const size_t n = size_t(sec.facetCount());
-  out.resize(n);
-  if (enabled && canOcclude(sec, t)) {
-    visibleIntervals(sec, t, out.data());
-    return true;
-  }
-  std::fill(out.begin(), out.end(), FacetInterval{0.0, 1.0});
-  return false;
 }
 
 // Section 6: each facet's material and ground flag on the unified section
@@ -225,6 +212,19 @@ void groupBeams(const GrooveSurface& surf, const GrooveSettings& settings,
   std::swap(s.found, s.wideFound);
 }
 
+// The runs of the group (FoundGroove::array) replaced by their copies.
+void expandGroupRuns(const GrooveSurface& surf, const GrooveQuery& q, GrooveScratch& s) {
+  const size_t n = s.group.size();
+  for (size_t i = 0; i < n; ++i) {
+    const size_t gi = size_t(s.group[i]);
+    if (s.found[gi].array < 0) continue;
+    const size_t first = s.found.size();
+    expandRun(surf, q, gi, s);
+    s.group[i] = int32_t(first);
+    for (size_t j = first + 1; j < s.found.size(); ++j) s.group.push_back(int32_t(j));
+  }
+}
+
 // Steps 2a-2c for one group of parallel grooves; appends contributions
 // scaled by `weight`. Returns the group's groove coverage (sum of r_view
 // over non-ground facets, unweighted).
@@ -232,27 +232,39 @@ double evaluateGroup(const GrooveSurface& surf, const GrooveSettings& settings,
                      const EffectPlan& plan, const GrooveQuery& q,
                      double weight, GrooveScratch& s, GrooveCounters& counters) {
   const FoundGroove& ref = s.found[size_t(s.group[0])];
-  const Vec2d T0 = ref.at.T, B0{-T0.y, T0.x};  // B = W x T
+  SectionFrame f;
+  f.T0 = ref.at.T;
+  f.B0 = {-f.T0.y, f.T0.x};  // B = W x T
+  const Vec2d T0 = f.T0, B0 = f.B0;
   // Footprint segment S (4.2): the paper's, from the larger projected axis,
   // or the whole support of the projected box filter, weighed as a trapezoid.
   FootprintWeight fw{std::abs(dot(q.A1, B0)), std::abs(dot(q.A2, B0))};
   const bool trapezoid = settings.filter == FootprintFilter::Parallelogram;
   const double pm = std::max(trapezoid ? fw.halfWidth() : std::max(fw.a, fw.b), 1e-200);
   if (trapezoid && !(fw.halfWidth() > 1e-200)) fw = {pm, 0.0};
-  const FootprintWeight* filterWeight = trapezoid ? &fw : nullptr;
-  const double s0 = -pm, s1 = pm;
+  f.weight = trapezoid ? &fw : nullptr;
+  f.s0 = -pm;
+  f.s1 = pm;
+  const double s0 = f.s0, s1 = f.s1;
   // Section 6: a view from within the solid (a ray through glass meeting
   // the surface from below, E.w < 0) sees the heightfield from underneath:
   // the first crossing from below, which is the view from above of the
   // section with w -> -w (the paper's inverted masking order). Such a view
   // is evaluated on the flipped section; no light reaches it directly.
-  const bool inside = q.E.z < 0;
-  const double tView = projectionSlope(B0, inside ? Vec3d{q.E.x, q.E.y, -q.E.z} : q.E);
+  f.inside = q.E.z < 0;
+  const bool inside = f.inside;
+  f.tView = projectionSlope(B0, inside ? Vec3d{q.E.x, q.E.y, -q.E.z} : q.E);
+  const double tView = f.tView;
   double tMax = std::abs(tView);
   for (int k = 0; k < q.lightCount; ++k)
     if (q.L[k].z > 0) tMax = std::max(tMax, std::abs(projectionSlope(B0, q.L[k])));
-  const double reach = std::min((surf.h + surf.d) * tMax, 1e300);
-  placeGroup(surf, q, T0, B0, s0 - reach, s1 + reach, s);
+  f.reach = std::min((surf.h + surf.d) * tMax, 1e300);
+  double coverage = 0;
+  if (s.group.size() == 1 && ref.array >= 0 &&
+      evaluatePeriodicRun(surf, settings, plan, q, f, weight, s, counters, coverage))
+    return coverage;
+  expandGroupRuns(surf, q, s);
+  placeGroup(surf, q, T0, B0, s0 - f.reach, s1 + f.reach, s);
   if (s.placed.empty()) return 0.0;
   double bMin = s0, bMax = s1;
   for (const PlacedProfile& pp : s.placed) {
@@ -263,56 +275,26 @@ double evaluateGroup(const GrooveSurface& surf, const GrooveSettings& settings,
   if (inside) flipHeights(s.section);
   const UnifiedSection& sec = s.section;
   const int nf = sec.facetCount();
-  counters.facets += uint64_t(nf);
-
-  counters.maskingSweeps += occlusionIntervals(sec, tView, plan.enabled(Effect::Masking), s.visible);
-  s.ratios.resize(size_t(nf) * size_t(1 + q.lightCount));
-  double* rView = s.ratios.data();
-  facetRatios(sec, tView, s.visible.data(), nullptr, s0, s1, rView, filterWeight);
-  for (int k = 0; k < q.lightCount; ++k) {
-    double* rk = rView + size_t(nf) * size_t(k + 1);
-    if (inside || !(q.L[k].z > 0)) {  // light below the surface: nothing to compute
-      std::fill(rk, rk + nf, 0.0);
-      ++counters.lightsBelow;
-      continue;
-    }
-    const double tL = projectionSlope(B0, q.L[k]);
-    if (occlusionIntervals(sec, tL, plan.enabled(Effect::Shadowing), s.lit)) {
-      ++counters.shadowSweeps;
-      facetRatios(sec, tView, s.visible.data(), s.lit.data(), s0, s1, rk, filterWeight);
-    } else {
-      std::copy(rView, rView + nf, rk);
-    }
-  }
-
-  double coverage = 0;
+  sectionRatios(sec, f, q, plan, s, counters, nullptr);
+  const double* rView = s.ratios.data();
   const size_t firstOfGroup = s.facets.size();
   for (int i = 0; i < nf; ++i) {
     const FacetSource src = sec.sources[size_t(i)];
-    bool any = rView[i] > 0;
-    for (int k = 0; k < q.lightCount && !any; ++k) any = rView[size_t(nf) * size_t(k + 1) + size_t(i)] > 0;
-    if (!any) continue;
-    if (src.groove >= 0) coverage += rView[i];
-    // Facets that share normal and material (the same profile facet of
-    // several parallel grooves, or every ground facet) are merged.
-    int64_t key = -1;
-    int32_t material = surf.surfaceMaterial;
+    int32_t profile = -1;
+    bool mirrored = false;
     if (src.groove >= 0) {
       const FoundGroove& g = s.found[size_t(s.placedGroove[size_t(src.groove)])];
-      const int32_t profile = g.profile;
-      const GrooveProfileData& pr = surf.profiles[size_t(profile)];
-      material = surf.facetMaterials[size_t(pr.firstFacet + src.facet)];
-      const bool mirrored = dot(g.at.T, T0) < 0;  // as placed by placeGroup
-      key = (int64_t(profile) * 2 + (mirrored ? 1 : 0)) * (int64_t(1) << 32) + src.facet;
+      profile = g.profile;
+      mirrored = dot(g.at.T, T0) < 0;  // as placed by placeGroup
     }
-    Vec3d normal = key < 0 ? Vec3d{0, 0, 1} : sectionNormal(sec, i, B0);
-    if (inside) normal.z = -normal.z;  // back from the flipped section: facing the viewer below
-    accumulateFacet(s, firstOfGroup, key, normal, material, rView[i], rView + nf + i,
-                    q.lightCount, weight, size_t(nf));
+    if (addSectionFacet(surf, sec, i, f, profile, mirrored, rView + i, size_t(nf), q.lightCount,
+                        weight, firstOfGroup, s) &&
+        src.groove >= 0)
+      coverage += rView[i];
   }
   if (inside) flipHeights(s.section);  // the beams follow the real surface
   if (plan.enabled(Effect::Indirect))
-    groupBeams(surf, settings, plan, q, T0, B0, tView, s0, s1, filterWeight, weight, s, counters);
+    groupBeams(surf, settings, plan, q, T0, B0, tView, s0, s1, f.weight, weight, s, counters);
   return coverage;
 }
 
@@ -525,6 +507,72 @@ void accumulateFacet(GrooveScratch& s, size_t first, int64_t key, const Vec3d& n
     s.rLit[size_t(fc.litOffset + k)] += rLit[size_t(k) * litStride] * weight;
 }
 
+bool occlusionIntervals(const UnifiedSection& sec, double t, bool enabled,
+                        std::vector<FacetInterval>& out) {
+  const size_t n = size_t(sec.facetCount());
+  out.resize(n);
+  if (enabled && canOcclude(sec, t)) {
+    visibleIntervals(sec, t, out.data());
+    return true;
+  }
+  std::fill(out.begin(), out.end(), FacetInterval{0.0, 1.0});
+  return false;
+}
+
+void sectionRatios(const UnifiedSection& sec, const SectionFrame& f, const GrooveQuery& q,
+                   const EffectPlan& plan, GrooveScratch& s, GrooveCounters& counters,
+                   FacetInterval* spans) {
+  const int nf = sec.facetCount();
+  counters.facets += uint64_t(nf);
+  counters.maskingSweeps +=
+      occlusionIntervals(sec, f.tView, plan.enabled(Effect::Masking), s.visible);
+  s.ratios.resize(size_t(nf) * size_t(1 + q.lightCount));
+  double* rView = s.ratios.data();
+  facetRatios(sec, f.tView, s.visible.data(), nullptr, f.s0, f.s1, rView, f.weight);
+  if (spans) facetSpans(sec, f.tView, s.visible.data(), nullptr, spans);
+  for (int k = 0; k < q.lightCount; ++k) {
+    double* rk = rView + size_t(nf) * size_t(k + 1);
+    FacetInterval* sk = spans ? spans + size_t(nf) * size_t(k + 1) : nullptr;
+    if (f.inside || !(q.L[k].z > 0)) {  // light below the surface: nothing to compute
+      std::fill(rk, rk + nf, 0.0);
+      if (sk) std::fill(sk, sk + nf, FacetInterval{});
+      ++counters.lightsBelow;
+      continue;
+    }
+    const double tL = projectionSlope(f.B0, q.L[k]);
+    if (occlusionIntervals(sec, tL, plan.enabled(Effect::Shadowing), s.lit)) {
+      ++counters.shadowSweeps;
+      facetRatios(sec, f.tView, s.visible.data(), s.lit.data(), f.s0, f.s1, rk, f.weight);
+      if (sk) facetSpans(sec, f.tView, s.visible.data(), s.lit.data(), sk);
+    } else {
+      std::copy(rView, rView + nf, rk);
+      if (sk) std::copy(spans, spans + nf, sk);
+    }
+  }
+}
+
+bool addSectionFacet(const GrooveSurface& surf, const UnifiedSection& sec, int i,
+                     const SectionFrame& f, int32_t profile, bool mirrored, const double* r,
+                     size_t stride, int lightCount, double weight, size_t first,
+                     GrooveScratch& s) {
+  bool any = r[0] > 0;
+  for (int k = 0; k < lightCount && !any; ++k) any = r[stride * size_t(k + 1)] > 0;
+  if (!any) return false;
+  // Facets that share normal and material (the same profile facet of
+  // several parallel grooves, or every ground facet) are merged.
+  int64_t key = -1;
+  int32_t material = surf.surfaceMaterial;
+  if (profile >= 0) {
+    const int32_t facet = sec.sources[size_t(i)].facet;
+    material = surf.facetMaterials[size_t(surf.profiles[size_t(profile)].firstFacet + facet)];
+    key = (int64_t(profile) * 2 + (mirrored ? 1 : 0)) * (int64_t(1) << 32) + facet;
+  }
+  Vec3d normal = key < 0 ? Vec3d{0, 0, 1} : sectionNormal(sec, i, f.B0);
+  if (f.inside) normal.z = -normal.z;  // back from the flipped section: facing the viewer below
+  accumulateFacet(s, first, key, normal, material, r[0], r + stride, lightCount, weight, stride);
+  return true;
+}
+
 namespace {
 
 // 6.2: parts that leave the surface in the same direction after the same
@@ -576,10 +624,10 @@ bool evaluate(const GrooveSurface& surf, const GrooveSettings& settings, const E
   s.facets.clear();
   s.rLit.clear();
   s.beams.clear();
-  findGrooves(surf, plan, q, s, counters);
+  findGrooves(surf, plan, q, s, counters, settings.periodicRuns);
   if (s.found.empty() && !s.pastEnd) return false;
   ++counters.footprintsWithGrooves;
-  counters.grooves += s.found.size();
+  for (const FoundGroove& g : s.found) counters.grooves += uint64_t(g.copies());
 
   // 4.2: oversample where the straight, constant-scale approximation is
   // poor: curvature x footprint size, or relative scale change across it.
@@ -611,7 +659,7 @@ bool evaluate(const GrooveSurface& surf, const GrooveSettings& settings, const E
       sub.A2 = q.A2 * (1.0 / k);
       ++counters.subFootprints;
       GrooveCounters scratchCounters;  // sub-footprints are not footprints
-      findGrooves(surf, plan, sub, s, scratchCounters);
+      findGrooves(surf, plan, sub, s, scratchCounters, settings.periodicRuns);
       counters.peakEnlargements += scratchCounters.peakEnlargements;
       if ((!s.found.empty() || s.pastEnd) &&
           evaluateSingle(surf, settings, plan, sub, w, s, counters)) {

@@ -52,6 +52,17 @@ struct FoundGroove {
   int32_t profile = 0;  // its profile
   Vec2d shift;     // UV translation of the path's piece: repeat tile plus array offset
   PathPoint at;    // nearest point, tangent, scale (an array copy's scale included)
+  // A periodic run (a uniform array's copies meeting the footprint, F
+  // inside every copy's segment): this entry stands for the copies
+  // `before` below to `after` above its own, copy k + 1 being copy k
+  // shifted by the array's pitch along its direction. path, shift and at
+  // are those of the run's copy nearest to F, as the per-copy entries
+  // would have them (expandRun writes those). One entry: 4.1 costs the
+  // same for ten copies or a thousand.
+  int32_t array = -1;  // the run's array, -1: not a run
+  int32_t before = 0, after = 0;
+  Vec2d tile;          // the run's repeat tile
+  int32_t copies() const { return 1 + before + after; }
 };
 
 struct GrooveScratch {
@@ -76,6 +87,7 @@ struct GrooveScratch {
   UnifiedSection section;
   std::vector<FacetInterval> visible, lit;
   std::vector<double> ratios;
+  std::vector<FacetInterval> spans;  // a periodic run's period, before the clip to S
   IntersectionScratch section5;
   // Section 6 on a cross-section: each facet's material and whether it is
   // ground, every light's lit intervals (light-major), the beam stack.
@@ -102,8 +114,16 @@ bool evaluateFootprint(const GrooveSurface& surface, const GrooveSettings& setti
                        GrooveCounters& counters);
 
 // 4.1 on its own (exposed for tests): grooves whose enlarged box meets the
-// footprint, one per path, nearest point first found.
+// footprint, one per path, nearest point first found. With runs, a uniform
+// array's copies come as periodic runs (FoundGroove::array), else one
+// entry per copy.
 void findGrooves(const GrooveSurface& surface, const EffectPlan& plan, const GrooveQuery& q,
-                 GrooveScratch& scratch, GrooveCounters& counters);
+                 GrooveScratch& scratch, GrooveCounters& counters, bool runs = false);
+
+// The copies of run s.found[index] appended to s.found one entry each, as
+// findGrooves without runs finds them (the same nearest points, scales
+// and shifts, to the bit).
+void expandRun(const GrooveSurface& surface, const GrooveQuery& q, size_t index,
+               GrooveScratch& s);
 
 }  // namespace furrow

@@ -45,6 +45,10 @@ struct GrooveArray {
   Vec2d dir;                  // unit
   double pitch = 0, phase = 0;
   uint32_t firstPiece = 0, pieceCount = 0;  // its live pieces in GrooveSurface::arrayPieces
+  // One straight segment of constant scale and every copy of the same scale
+  // and profile: the copies meeting a footprint are a periodic run, found
+  // and integrated as one (docs/grooves.md, cost per footprint).
+  bool uniform = false;
   Vec2d offset(long k) const { return dir * (phase + double(k) * pitch); }
 };
 

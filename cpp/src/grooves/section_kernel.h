@@ -68,6 +68,21 @@ void facetRatios(const UnifiedSection& s, double tView, const FacetInterval* vis
                  const FacetInterval* lit, double s0, double s1, double* ratios,
                  const FootprintWeight* weight = nullptr);
 
+// The x-interval on the base line of each facet's part that is visible and
+// lit, as facetRatios weighs it before the footprint clip: spans[i] =
+// {x0, x1} (stored in u0, u1), x0 >= x1 when there is none.
+void facetSpans(const UnifiedSection& s, double tView, const FacetInterval* visible,
+                const FacetInterval* lit, FacetInterval* spans);
+
+// Sum over i = 0 .. count - 1 of the footprint weight (as facetRatios's) of
+// the interval span + i P, P > 0: one facet of every period of a periodic
+// run (docs/grooves.md, cost per footprint). Exact: closed form over the
+// shifts whose interval lies between two breakpoints of the weight's
+// density, one by one for the few that straddle one; O(breakpoints +
+// straddlers), whatever count is.
+double periodicMeasure(const FacetInterval& span, double P, long count, double s0, double s1,
+                       const FootprintWeight* weight = nullptr);
+
 // Whether any facet of the section can be occluded from slope t: false iff
 // the projected points x = b - w t are monotone non-decreasing (then
 // visibleIntervals is exactly the identity and occlusion work can be
