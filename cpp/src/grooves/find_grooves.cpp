@@ -51,6 +51,11 @@ bool twinFree(const GrooveSurface& surface, const PieceBounds& pb, const Vec2d& 
   return safe(e.x, e.y, box.x) && safe(e.y, e.x, box.y);
 }
 
+// Fewer copies than this are found one by one: the periodic path needs at
+// least 4m + 2 >= 10 of them (periodic_run.cpp) and below that a run would
+// only be expanded again.
+constexpr long kMinRunCopies = 10;
+
 }  // namespace
 
 void findGrooves(const GrooveSurface& surface, const EffectPlan& plan, const GrooveQuery& q,
@@ -135,7 +140,11 @@ void findGrooves(const GrooveSurface& surface, const EffectPlan& plan, const Gro
     }
   };
   visitCandidates(surface, lo, hi, false, [&](const PieceCandidate& c) {
-    if (c.copies == 1) return single(c);
+    if (c.copies < kMinRunCopies) {
+      for (long k = c.copy0; k < c.copy0 + c.copies; ++k)
+        single(c.copies == 1 ? c : copyCandidate(surface, size_t(c.array), c.piece, k, c.tile));
+      return;
+    }
     // A uniform array's copies c.copy0 .. k1: a run when F lies strictly
     // inside the first and the last copy's segment (then inside every one:
     // the parameter is linear in k), so that no copy has an end to drop,
