@@ -31,3 +31,11 @@ def test_footprints_cover_the_requested_grooves_whatever_the_threads():
     assert fixed[0]["footprints"] == fixed[1]["footprints"] == 2000
     assert fixed[0]["grooves_found_mean"] == fixed[1]["grooves_found_mean"]
     assert fixed[0]["footprints_with_grooves"] == fixed[1]["footprints_with_grooves"]
+
+
+def test_copy_by_copy_finds_the_same_grooves():
+    """--copy-by-copy times the reference path on the same footprints."""
+    rows = [kernel_bench((100,), threads=1, seconds=1e-9, copy_by_copy=c)["rows"][0]
+            for c in (False, True)]
+    assert rows[0]["grooves_found_mean"] == rows[1]["grooves_found_mean"]
+    assert rows[0]["footprints_with_grooves"] == rows[1]["footprints_with_grooves"]

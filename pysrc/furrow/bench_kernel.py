@@ -11,7 +11,9 @@ render calls evaluateFootprint (4.1 to 4.4) per grooved pixel sample. The
 footprints are evaluated once untimed, so every thread's scratch has grown
 and the timed pass allocates nothing; then timed over enough footprints to
 last about --seconds. Footprints/s is footprints / timed seconds; the
-found counts are deterministic (the same for any --threads).
+found counts are deterministic (the same for any --threads). The run is
+integrated once per period (docs/grooves.md, cost per footprint);
+--copy-by-copy times the copy-by-copy path it is tested against.
 """
 import argparse
 import math
@@ -60,10 +62,11 @@ def _directions():
     return [math.sin(view), 0.0, math.cos(view)], [[-math.sin(light), 0.0, math.cos(light)]]
 
 
-def kernel_bench(grooves=GROOVES, threads=0, seconds=0.5, seed=0) -> dict:
+def kernel_bench(grooves=GROOVES, threads=0, seconds=0.5, seed=0, copy_by_copy=False) -> dict:
     """One row per grooves-per-footprint value: footprints/s of the kernel."""
     from . import _core
     scene, surface = _surface()
+    _core.set_groove_settings(scene, periodic_runs=not copy_by_copy)
     E, L = _directions()
     rows = []
     for g in grooves:
@@ -85,15 +88,16 @@ def kernel_bench(grooves=GROOVES, threads=0, seconds=0.5, seed=0) -> dict:
     return {
         "threads": threads or len(os.sched_getaffinity(0)),
         "periodic_run": {"grooves": COUNT, "pitch_uv": 1.0 / COUNT, "profile": "V",
-                         "view_deg": VIEW_DEG, "light_deg": LIGHT_DEG},
+                         "view_deg": VIEW_DEG, "light_deg": LIGHT_DEG,
+                         "integrated": "copy by copy" if copy_by_copy else "once per period"},
         "rows": rows,
         "measured_at": time.strftime("%Y-%m-%d %H:%M:%S"),
     }
 
 
 def format_table(r: dict) -> str:
-    lines = [f"per-footprint kernel, periodic run of {r['periodic_run']['grooves']} V grooves, "
-             f"{r['threads']} threads",
+    lines = [f"per-footprint kernel, periodic run of {r['periodic_run']['grooves']} V grooves "
+             f"({r['periodic_run']['integrated']}), {r['threads']} threads",
              f"{'grooves/fp':>10} {'found':>8} {'footprints':>11} {'seconds':>8} "
              f"{'M fp/s':>8} {'ns/fp':>9}"]
     for row in r["rows"]:
@@ -116,12 +120,15 @@ def add_kernel_parser(kinds):
                    help="timed seconds per row, about (default 0.5)")
     p.add_argument("--seed", type=integer(0, 2 ** 32 - 1), default=0,
                    help="footprint centres' seed (default 0)")
+    p.add_argument("--copy-by-copy", action="store_true",
+                   help="evaluate the run's copies one by one (the exact reference of the "
+                   "once-per-period integration)")
     p.add_argument("--out", metavar="FILE.json", help="also write the figures as JSON")
     p.set_defaults(func=_run_kernel)
 
 
 def _run_kernel(args) -> int:
-    r = kernel_bench(tuple(args.grooves), args.threads, args.seconds, args.seed)
+    r = kernel_bench(tuple(args.grooves), args.threads, args.seconds, args.seed, args.copy_by_copy)
     print(format_table(r))
     if args.out:
         publish_json(args.out, r)
