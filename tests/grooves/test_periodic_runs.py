@@ -16,7 +16,8 @@ from furrow import _core
 K = _core.kernel
 
 
-def _surface(profile, count, pitch, direction, template, scales=None, profiles=None):
+def _surface(profile, count, pitch, direction, template, scales=None, profiles=None,
+             repeat=False):
     scene = _core.Scene()
     profile = np.asarray(profile, float)
     extra = [] if profiles is None else [np.asarray(p, float) for p in profiles]
@@ -25,7 +26,8 @@ def _surface(profile, count, pitch, direction, template, scales=None, profiles=N
     surface = _core.add_groove_surface(
         scene, points, counts, np.full(int(counts.sum() - len(counts)), -1, np.int32),
         np.asarray(template, float), np.array([2], np.int32), np.zeros(1, np.int32), np.ones(2),
-        np.zeros(1, np.int32), np.zeros(1, np.int32), array_templates=np.zeros(1, np.int32),
+        np.zeros(1, np.int32), np.zeros(1, np.int32), repeat=repeat,
+        array_templates=np.zeros(1, np.int32),
         array_counts=np.array([count], np.int32), array_directions=np.array([direction], float),
         array_pitches=np.array([pitch]), array_phases=np.zeros(1),
         copy_scales=np.ones(count) if scales is None else np.asarray(scales, float),
@@ -105,6 +107,30 @@ def test_periodic_run_matches_copy_by_copy(filt):
         worst = max(worst, err)
     assert runs > 40  # the shortcut engaged
     assert worst < 1e-12, worst
+
+
+@pytest.mark.parametrize("template", [[(0.0, 0.0), (0.0, 1.0)], [(0.1, 0.2), (0.3, 0.7)],
+                                      [(0.0, -0.2), (0.0, 1.3)]])
+def test_periodic_run_with_repeat_matches_copy_by_copy(template):
+    """uvWrap = repeat: copies found in the neighbouring tiles too; a run only
+    where no copy can be met in two tiles (a tile-long groove along an axis,
+    or a short one), else copy by copy (the 1.5-tile groove)."""
+    FILTER[0] = "parallelogram"
+    rng = np.random.default_rng(8)
+    runs, worst = 0, 0.0
+    for _ in range(60):
+        count = int(rng.integers(100, 400))
+        pitch = 1.0 / count
+        scene, surface = _surface(_random_profile(rng, pitch * rng.uniform(0.3, 1.2)), count,
+                                  pitch, [1.0, 0.0], template, repeat=True)
+        g = rng.uniform(10, 60) * pitch
+        F = [rng.uniform(-1.2, 1.2), rng.uniform(-1.0, 2.0)]  # other tiles, their edges
+        r, err = _compare(scene, surface, F, [g, 0.0], [0.0, 2 * pitch], _direction(rng, 75),
+                          [_direction(rng, 75)])
+        runs += r
+        worst = max(worst, err)
+    assert worst < 1e-12, worst
+    assert (runs == 0) == (template[1][1] - template[0][1] > 1)
 
 
 def test_run_broken_by_a_copy_scale_or_profile_stays_exact():
