@@ -79,7 +79,9 @@ void facetSpans(const UnifiedSection& s, double tView, const FacetInterval* visi
 // run (docs/grooves.md, cost per footprint). Exact: closed form over the
 // shifts whose interval lies between two breakpoints of the weight's
 // density, one by one for the few that straddle one; O(breakpoints +
-// straddlers), whatever count is.
+// straddlers), whatever count is. Only for the box filter's weights (S
+// uniform, or the trapezoid): it relies on their density being linear
+// between breakpoints; a pixel filter of another shape needs its own sum.
 double periodicMeasure(const FacetInterval& span, double P, long count, double s0, double s1,
                        const FootprintWeight* weight = nullptr);
 
