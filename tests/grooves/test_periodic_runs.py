@@ -197,3 +197,25 @@ def test_periodic_measure_is_the_sum_over_shifts(trapezoid):
             brute = np.sum(hi[keep] - lo[keep]) / (s1 - s0)
         got = K.periodic_measure(x0, x1, P, count, s0, s1, a, b, trapezoid)
         assert got == pytest.approx(brute, rel=1e-10, abs=1e-12)
+
+
+@pytest.mark.parametrize("name", ["tent", "gaussian", "blackman-harris"])
+def test_a_pixel_filter_weighs_a_run_copy_by_copy(name):
+    """periodicMeasure is the box filter's closed form: under another pixel
+    filter a run is expanded, and the result is the copy-by-copy one."""
+    rng = np.random.default_rng(7)
+    count, pitch = 400, 1.0 / 400
+    scene, surface = _surface(_random_profile(rng, 0.8 * pitch), count, pitch, [1.0, 0.0],
+                              [(0.0, -0.5), (0.0, 1.5)])
+    F, A1, A2 = [0.5, 0.5], [60 * pitch, 0.0], [0.0, 2 * pitch]
+    E, L = _direction(rng, 60), [_direction(rng, 45)]
+    got = []
+    for periodic in (True, False):
+        _core.set_groove_settings(scene, periodic_runs=periodic)
+        got.append(_core.evaluate_footprint(scene, surface, F, A1, A2, E, L, filter=name))
+    assert got[0]["periodic_runs"] == 0
+    a, b = _by_facet(got[0]), _by_facet(got[1])
+    assert set(a) == set(b) and all(np.array_equal(a[k], b[k]) for k in a)
+    _core.set_groove_settings(scene)
+    box = _core.evaluate_footprint(scene, surface, F, A1, A2, E, L)
+    assert box["periodic_runs"] == 1  # the same footprint takes the shortcut under the box
