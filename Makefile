@@ -96,7 +96,7 @@ CLANGXX ?= clang++-14
 FUZZ_RUNS ?= 1000000
 FUZZ_SEED ?= 1
 FUZZ_BIN := build/fuzz/fuzz_footprint
-FUZZ_SOURCES := cpp/fuzz/fuzz_footprint.cpp $(wildcard cpp/src/grooves/*.cpp)
+FUZZ_SOURCES := cpp/fuzz/fuzz_footprint.cpp $(wildcard cpp/src/grooves/*.cpp cpp/src/core/*.cpp)
 FUZZ_HEADERS := $(wildcard cpp/src/grooves/*.h cpp/src/core/*.h)
 
 .PHONY: fuzz fuzz-deps

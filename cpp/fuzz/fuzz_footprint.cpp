@@ -1,7 +1,10 @@
 // libFuzzer target for the per-footprint groove kernel (issue 5): bytes are
 // decoded into a small GrooveSurfaceInput (1-3 profiles, 1-4 paths, lines or
 // cubic Beziers, open or closed, any scales) and a GrooveQuery (footprint
-// centre and half-axes, view, 0-3 lights), then
+// centre and half-axes, view, 0-3 lights) - and, from the bytes after
+// those, the same query again over the paths repeated as 0-2 procedural
+// arrays (up to 120 copies: periodic runs), periodic runs on or off, under
+// a box, tent, Gaussian or Blackman-Harris pixel filter - then
 //   buildGrooveSurface   (std::invalid_argument = refused input, fine) and
 //   evaluateFootprint
 // run, and the outputs are checked:
@@ -38,6 +41,7 @@
 #include "scene/scene_checks.h"
 #include "grooves/build_groove_surface.h"
 #include "grooves/effect_plan.h"
+#include "core/pixel_filter.h"
 #include "grooves/footprint_kernel.h"
 
 using namespace furrow;
@@ -143,6 +147,65 @@ void dump(const GrooveSurfaceInput& in, const GrooveQuery& q, const GrooveSurfac
   for (const FacetContribution& f : sc.facets)
     std::fprintf(stderr, "facet key %lld ground %d n (%g, %g, %g) r_view %.17g\n",
                  (long long)f.key, int(f.ground), f.normal.x, f.normal.y, f.normal.z, f.rView);
+}
+
+// The footprint evaluated (4.1-6) and its outputs checked (the list at the
+// top of this file).
+void checkFootprint(const GrooveSurfaceInput& in, const GrooveSurface& s,
+                    const GrooveSettings& settings, const EffectPlan& plan, const GrooveQuery& q,
+                    bool valid) {
+  GrooveScratch scratch;
+  GrooveCounters counters;
+  if (!evaluateFootprint(s, settings, plan, q, scratch, counters)) return;
+
+  if (std::getenv("FUZZ_DUMP")) dump(in, q, s, scratch);
+  double sumView = 0, sumLit[3] = {0, 0, 0};
+  for (const FacetContribution& f : scratch.facets) {
+    check(f.litOffset >= 0 && size_t(f.litOffset + q.lightCount) <= scratch.rLit.size(),
+          "litOffset", f.litOffset);
+    check(std::isfinite(f.rView) && f.rView >= 0, "r_view", f.rView);
+    const double len = length(f.normal);
+    check(std::isfinite(len) && std::fabs(len - 1) < 1e-9, "normal length", len);
+    sumView += f.rView;
+    for (int k = 0; k < q.lightCount; ++k) {
+      const double rl = scratch.rLit[size_t(f.litOffset + k)];
+      check(std::isfinite(rl) && rl >= 0, "r_lit", rl);
+      sumLit[k] += rl;
+      if (valid) check(rl <= f.rView + 1e-12, "r_lit > r_view", rl - f.rView);
+    }
+    if (valid) {
+      // Facets face the viewer's side: from within the solid (section 6's
+      // inverted order, E.z < 0) that is below the surface.
+      const double facing = q.E.z < 0 ? -f.normal.z : f.normal.z;
+      check(facing >= -1e-12, "normal facing away from the viewer's side", facing);
+      check(f.material == in.surfaceMaterial || (f.material >= 0 && f.material <= 3),
+            "material id", f.material);
+    }
+  }
+  // Section 6: beams carry finite, non-negative shares of the footprint,
+  // and what leaves the surface never exceeds the footprint.
+  double escaped = 0;
+  for (const BeamEscape& e : scratch.beams.escapes) {
+    check(std::isfinite(e.weight.x) && e.weight.x >= 0, "escape weight", e.weight.x);
+    check(e.depth >= 1 && e.depth <= settings.maxDepth, "escape depth", e.depth);
+    escaped += std::max({e.weight.x, e.weight.y, e.weight.z});
+  }
+  for (const BeamHit& h : scratch.beams.hits) {
+    check(std::isfinite(h.ratio) && h.ratio >= 0 && h.ratio <= 1 + 1e-9, "beam ratio", h.ratio);
+    check(std::isfinite(h.throughput.x) && h.throughput.x >= 0, "throughput", h.throughput.x);
+    for (int k = 0; k < q.lightCount; ++k) {
+      const double l = scratch.beams.hitLit[size_t(h.litOffset + k)];
+      check(std::isfinite(l) && l >= 0 && l <= h.ratio + 1e-12, "beam r_lit", l);
+    }
+  }
+  if (valid && settings.allowed[size_t(Effect::Masking)])
+    check(escaped <= 1 + 1e-6, "sum of escapes", escaped);
+  // With masking switched off (--effects masking=off, an ablation) facets
+  // overlapping in projection are all counted: sums above 1 are expected.
+  if (valid && settings.allowed[size_t(Effect::Masking)]) {
+    check(sumView <= 1 + 1e-6, "sum r_view", sumView);
+    for (int k = 0; k < q.lightCount; ++k) check(sumLit[k] <= 1 + 1e-6, "sum r_lit", sumLit[k]);
+  }
 }
 
 }  // namespace
@@ -283,57 +346,43 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
 
   EffectPlan plan = planEffects({s}, size_t(q.lightCount), settings);
   planIndirect(plan, settings, {size_t(mirrors & 15 ? 1 : 0), 0, size_t(mirrors >> 4 ? 1 : 0)});
-  GrooveScratch scratch;
-  GrooveCounters counters;
-  if (!evaluateFootprint(s, settings, plan, q, scratch, counters)) return 0;
+  checkFootprint(in, s, settings, plan, q, valid);
 
-  if (std::getenv("FUZZ_DUMP")) dump(in, q, s, scratch);
-  double sumView = 0, sumLit[3] = {0, 0, 0};
-  for (const FacetContribution& f : scratch.facets) {
-    check(f.litOffset >= 0 && size_t(f.litOffset + q.lightCount) <= scratch.rLit.size(),
-          "litOffset", f.litOffset);
-    check(std::isfinite(f.rView) && f.rView >= 0, "r_view", f.rView);
-    const double len = length(f.normal);
-    check(std::isfinite(len) && std::fabs(len - 1) < 1e-9, "normal length", len);
-    sumView += f.rView;
-    for (int k = 0; k < q.lightCount; ++k) {
-      const double rl = scratch.rLit[size_t(f.litOffset + k)];
-      check(std::isfinite(rl) && rl >= 0, "r_lit", rl);
-      sumLit[k] += rl;
-      if (valid) check(rl <= f.rView + 1e-12, "r_lit > r_view", rl - f.rView);
-    }
-    if (valid) {
-      // Facets face the viewer's side: from within the solid (section 6's
-      // inverted order, E.z < 0) that is below the surface.
-      const double facing = q.E.z < 0 ? -f.normal.z : f.normal.z;
-      check(facing >= -1e-12, "normal facing away from the viewer's side", facing);
-      check(f.material == in.surfaceMaterial || (f.material >= 0 && f.material <= 3),
-            "material id", f.material);
-    }
-  }
-  // Section 6: beams carry finite, non-negative shares of the footprint,
-  // and what leaves the surface never exceeds the footprint.
-  double escaped = 0;
-  for (const BeamEscape& e : scratch.beams.escapes) {
-    check(std::isfinite(e.weight.x) && e.weight.x >= 0, "escape weight", e.weight.x);
-    check(e.depth >= 1 && e.depth <= settings.maxDepth, "escape depth", e.depth);
-    escaped += std::max({e.weight.x, e.weight.y, e.weight.z});
-  }
-  for (const BeamHit& h : scratch.beams.hits) {
-    check(std::isfinite(h.ratio) && h.ratio >= 0 && h.ratio <= 1 + 1e-9, "beam ratio", h.ratio);
-    check(std::isfinite(h.throughput.x) && h.throughput.x >= 0, "throughput", h.throughput.x);
-    for (int k = 0; k < q.lightCount; ++k) {
-      const double l = scratch.beams.hitLit[size_t(h.litOffset + k)];
-      check(std::isfinite(l) && l >= 0 && l <= h.ratio + 1e-12, "beam r_lit", l);
+  // Issue 14, from the bytes after the query (inputs that end before them
+  // run as before): the same footprint over the surface with procedural
+  // arrays of its paths added - runs of 10 or more identical copies take
+  // the once-per-period path unless periodicRuns is off - and weighed by
+  // a pixel filter other than the box.
+  const int nArrays = r.range(0, 2);
+  if (nArrays == 0) return 0;
+  for (int i = 0; i < nArrays; ++i) {
+    in.arrayTemplates.push_back(r.range(0, nPaths - 1 + (valid ? 0 : 1)));
+    const int count = (r.byte() & 1) ? r.range(1, 30) : 10 * r.range(1, 12);
+    in.arrayCounts.push_back(count);
+    in.arrayDirections.push_back({r.real(), r.real()});
+    const double pitch = r.real(extent) / count;
+    in.arrayPitches.push_back(valid ? std::fabs(pitch) : pitch);
+    in.arrayPhases.push_back(r.real());
+    const uint8_t copies = r.byte();  // uniform, one other scale, or alternating profiles
+    const double scale = (copies & 1) ? std::fabs(r.real()) : 1.0;
+    for (int k = 0; k < count; ++k) {
+      in.copyScales.push_back((copies & 2) && k == count / 2 ? 2.0 * scale : scale);
+      in.copyProfiles.push_back((copies & 4) ? k % (nProfiles + (valid ? 0 : 1))
+                                             : (copies >> 3) % nProfiles);
     }
   }
-  if (valid && settings.allowed[size_t(Effect::Masking)])
-    check(escaped <= 1 + 1e-6, "sum of escapes", escaped);
-  // With masking switched off (--effects masking=off, an ablation) facets
-  // overlapping in projection are all counted: sums above 1 are expected.
-  if (valid && settings.allowed[size_t(Effect::Masking)]) {
-    check(sumView <= 1 + 1e-6, "sum r_view", sumView);
-    for (int k = 0; k < q.lightCount; ++k) check(sumLit[k] <= 1 + 1e-6, "sum r_lit", sumLit[k]);
+  GrooveSurface arrays;
+  try {
+    arrays = buildGrooveSurface(in);
+  } catch (const std::invalid_argument&) {
+    return 0;
   }
+  settings.periodicRuns = !(r.byte() & 1);
+  const PixelFilter filter(PixelFilterKind(r.range(0, 3)), 0.5 + 3.5 * double(r.byte()) / 255.0);
+  if (r.byte() & 1) q.filter = &filter;
+  EffectPlan arrayPlan = planEffects({arrays}, size_t(q.lightCount), settings);
+  planIndirect(arrayPlan, settings,
+               {size_t(mirrors & 15 ? 1 : 0), 0, size_t(mirrors >> 4 ? 1 : 0)});
+  checkFootprint(in, arrays, settings, arrayPlan, q, valid);
   return 0;
 }
