@@ -9,7 +9,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 PIP := $(PY) -m pip --disable-pip-version-check -q
 APT_PACKAGES := libembree-dev libopenimageio-dev libopenexr-dev libtbb-dev cmake g++ python3-dev python3-venv
-PY_DEPS := scikit-build-core pybind11 usd-core numpy pytest hypothesis jinja2 dask distributed
+PY_DEPS := scikit-build-core pybind11 usd-core numpy matplotlib pytest hypothesis jinja2 dask distributed
 SOURCES := $(shell find cpp pysrc plugin -type f -not -name '*.pyc' -not -path '*/__pycache__/*' 2>/dev/null) pyproject.toml
 
 .PHONY: render test sysdeps install schema stages test-asan clean

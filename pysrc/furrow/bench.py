@@ -444,14 +444,24 @@ def _write_md(path, runs, s):
 
 
 def _write_png(path, runs, s):
-    from .bench_plot import loglog_plot
+    """Error against render seconds, one curve per label; each geometry
+    curve again, dashed in its colour, at render + build seconds (the
+    geometry a user would model costs its build too; the grooves method
+    builds nothing)."""
+    from .bench_plot import Series, loglog_plot
     labels = list(dict.fromkeys(r.label for r in runs))
-    series = [(label, [(r.render_seconds, r.rel_rmse) for r in runs if r.label == label])
-              for label in labels]
+    series = []
+    for label in labels:
+        mine = [r for r in runs if r.label == label]
+        series.append(Series(label, [(r.render_seconds, r.rel_rmse) for r in mine]))
+        if mine[0].method == "geometry":
+            series.append(Series(f"{label} + build",
+                                 [(r.render_seconds + r.build_seconds, r.rel_rmse) for r in mine],
+                                 dashed=True, color_of=label))
     title = (f"{pathlib.Path(s['stage']).name} {s['resolution'][0]}x{s['resolution'][1]}, "
              f"geometry build {s['geometry_build_seconds']:.3f} s")
-    img = loglog_plot(series, "render seconds", "relative RMSE", title)
-    publish_image(path, img)
+    loglog_plot(path, series, "seconds (dashed: render + geometry build)", "relative RMSE",
+                title)
 
 
 def _run_accuracy(args) -> int:
