@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <unordered_map>
 
@@ -60,9 +61,6 @@ GrooveGeometry buildGrooveGeometry(const MeshInput& mesh, const GrooveSurfaceInp
   checkProfiles(in);
   GrooveGeometry out;
   GeometryInfo& info = out.info;
-  size_t peak = 0;
-  auto sample = [&](size_t bytes) { peak = std::max(peak, bytes); };
-
   const BaseMesh base(mesh);
   std::vector<int32_t> firstFacet, firstPoint;
   {
@@ -114,67 +112,84 @@ GrooveGeometry buildGrooveGeometry(const MeshInput& mesh, const GrooveSurfaceInp
   }
   info.pieces = int64_t(pieces.size());
   info.strips = int64_t(strips.size());
-  const size_t fixedBytes = base.bytes() + stripBytes(strips);
-  sample(fixedBytes + pieces.size() * (4 * sizeof(Vec2d) + 2 * sizeof(double) + 2 * sizeof(int32_t)));
+
+  // Everything the build holds, for the meter (phases add their scratch).
+  std::optional<CellComplex> cx;
+  std::vector<Member> winner;
+  Lifted lifted;
+  Welded welded;
+  Triangles tris;
+  std::vector<int32_t> srcTri;
+  std::vector<Plane> cellPlane;  // texture-space normals need the winning planes
+  std::vector<Vec3d> points;
+  std::vector<uint8_t> keep;
+  PeakMeter meter(
+      [&] {
+        return base.bytes() + stripBytes(strips) + pieces.bytes() + (cx ? cx->bytes() : 0) +
+               winner.capacity() * sizeof(Member) + lifted.bytes() + welded.bytes() +
+               tris.bytes() + srcTri.capacity() * 4 + cellPlane.capacity() * sizeof(Plane) +
+               points.capacity() * sizeof(Vec3d) + keep.capacity() + out.bytes();
+      },
+      [&] {
+        if (cx) cx->edges.resetPeak();
+      });
+  meter.note();
   pieces = StraightPieces();
 
   // The cell complex and its phases; what the output needs of it is kept
   // (world vertices, triangles, their base triangles and planes).
-  Lifted lifted;
-  Triangles tris;
-  std::vector<int32_t> srcTri;
-  std::vector<Plane> cellPlane;  // texture-space normals need the winning planes
   size_t nCell = 0, nWall = 0;
+  cx.emplace(1e-9 * scaleUv);
   {
-    CellComplex cx(1e-9 * scaleUv);
     // Base triangles as cells; corners with the same point and UV are one vertex.
-    {
-      std::unordered_map<CornerKey, int32_t, CornerHash> vertexOf;
-      vertexOf.reserve(3 * base.size());
-      for (size_t t = 0; t < base.size(); ++t) {
-        if (!base.valid(t)) continue;
-        int32_t verts[3];
-        for (int c = 0; c < 3; ++c) {
-          const Vec2d p = base.uv(t, c);
-          const auto [it, added] = vertexOf.try_emplace({base.index(t, c), p.x, p.y}, 0);
-          if (added) it->second = cx.addVertex(p.x, p.y);
-          verts[c] = it->second;
-        }
-        cx.addCell(verts, 3, int32_t(t), -1);
+    std::unordered_map<CornerKey, int32_t, CornerHash> vertexOf;
+    vertexOf.reserve(3 * base.size());
+    for (size_t t = 0; t < base.size(); ++t) {
+      if (!base.valid(t)) continue;
+      int32_t verts[3];
+      for (int c = 0; c < 3; ++c) {
+        const Vec2d p = base.uv(t, c);
+        const auto [it, added] = vertexOf.try_emplace({base.index(t, c), p.x, p.y}, 0);
+        if (added) it->second = cx->addVertex(p.x, p.y);
+        verts[c] = it->second;
       }
+      cx->addCell(verts, 3, int32_t(t), -1);
     }
-    std::vector<Member> winner;
-    auto complexBytes = [&] { return fixedBytes + cx.bytes() + winner.capacity() * sizeof(Member); };
-    info.quadtreeSplits = subdivide(cx, strips);
-    sample(complexBytes());
-    carve(cx, strips);
-    sample(complexBytes());
-    resolve(cx, strips, winner);
-    sample(complexBytes());
-    info.merges = mergeCells(cx, winner, base, strips);
-    splitTwistingJumps(cx, winner, strips);
-    sample(complexBytes());
-    for (int32_t c = 0; c < int32_t(cx.cellCount()); ++c) info.cells += cx.alive(c);
-
-    Welded welded;
-    weld(cx, winner, strips, lifted, welded);
-    triangulate(cx, winner, strips, in.facetMaterials, in.surfaceMaterial, welded, lifted, tris);
-    nCell = tris.cell.size();
-    buildWalls(cx, winner, strips, in.facetMaterials, in.surfaceMaterial, welded, lifted, tris);
-    nWall = tris.material.size() - nCell;
-    srcTri.resize(nCell + nWall);
-    for (size_t i = 0; i < nCell; ++i) srcTri[i] = cx.tri(tris.cell[i]);
-    for (size_t i = 0; i < nWall; ++i) srcTri[nCell + i] = lifted.tri[tris.index[3 * (nCell + i)]];
-    if (base.hasNormals()) {
-      cellPlane.resize(nCell);
-      for (size_t i = 0; i < nCell; ++i) {
-        const Member m = winner[size_t(tris.cell[i])];
-        if (!m.ground()) cellPlane[i] = planeOf(strips, m);
-      }
-    }
-    sample(complexBytes() + lifted.bytes() + welded.bytes() + tris.bytes() + srcTri.capacity() * 4 +
-           cellPlane.capacity() * sizeof(Plane));
+    // a node of the map: its key and value, the next pointer and the cached hash
+    meter.note(vertexOf.size() * (sizeof(CornerKey) + 4 * sizeof(void*)) +
+               vertexOf.bucket_count() * sizeof(void*));
   }
+  info.quadtreeSplits = subdivide(*cx, strips);
+  meter.note();
+  carve(*cx, strips, meter);
+  resolve(*cx, strips, winner, meter);
+  info.merges = mergeCells(*cx, winner, base, strips, meter);
+  splitTwistingJumps(*cx, winner, strips, meter);
+  for (int32_t c = 0; c < int32_t(cx->cellCount()); ++c) info.cells += cx->alive(c);
+
+  weld(*cx, winner, strips, lifted, welded, meter);
+  triangulate(*cx, winner, strips, in.facetMaterials, in.surfaceMaterial, welded, lifted, tris);
+  meter.note();
+  nCell = tris.cell.size();
+  buildWalls(*cx, winner, strips, in.facetMaterials, in.surfaceMaterial, welded, lifted, tris,
+             meter);
+  nWall = tris.material.size() - nCell;
+  srcTri.resize(nCell + nWall);
+  for (size_t i = 0; i < nCell; ++i) srcTri[i] = cx->tri(tris.cell[i]);
+  for (size_t i = 0; i < nWall; ++i) srcTri[nCell + i] = lifted.tri[tris.index[3 * (nCell + i)]];
+  if (base.hasNormals()) {
+    cellPlane.resize(nCell);
+    for (size_t i = 0; i < nCell; ++i) {
+      const Member m = winner[size_t(tris.cell[i])];
+      if (!m.ground()) cellPlane[i] = planeOf(strips, m);
+    }
+  }
+  meter.note();
+  // The complex, its winners and the weld are done with.
+  cx.reset();
+  std::vector<Member>().swap(winner);
+  welded = Welded();
+  std::vector<int32_t>().swap(tris.cell);
   std::vector<Strip>().swap(strips);
 
   // Lift to world points; passthrough triangles (no UV area) unchanged.
@@ -182,7 +197,7 @@ GrooveGeometry buildGrooveGeometry(const MeshInput& mesh, const GrooveSurfaceInp
   std::vector<size_t> passthrough;
   for (size_t t = 0; t < base.size(); ++t)
     if (!base.valid(t)) passthrough.push_back(t);
-  std::vector<Vec3d> points(nLifted + 3 * passthrough.size());
+  points.resize(nLifted + 3 * passthrough.size());
   for (size_t i = 0; i < nLifted; ++i)
     points[i] = base.lift(size_t(lifted.tri[i]), lifted.uv[i], lifted.height[i]);
   for (size_t k = 0; k < passthrough.size(); ++k)
@@ -202,7 +217,7 @@ GrooveGeometry buildGrooveGeometry(const MeshInput& mesh, const GrooveSurfaceInp
   const double extent =
       points.empty() ? 1.0 : std::max(1e-30, std::max({phi.x - plo.x, phi.y - plo.y, phi.z - plo.z}));
   const double minArea2 = (1e-12 * extent) * (1e-12 * extent);  // |cross| = twice the area
-  std::vector<uint8_t> keep(nTri);
+  keep.resize(nTri);
   size_t kept = 0;
   for (size_t t = 0; t < nTri; ++t) {
     const Vec3d P0 = points[tris.index[3 * t]], P1 = points[tris.index[3 * t + 1]],
@@ -212,6 +227,8 @@ GrooveGeometry buildGrooveGeometry(const MeshInput& mesh, const GrooveSurfaceInp
     if (keep[t] && t >= nCell && t < nCell + nWall) ++info.wallTriangles;
   }
 
+  // The world points as float32, then each kept triangle's indices,
+  // material and normals, into arrays of their exact size.
   out.points.resize(3 * points.size());
   for (size_t i = 0; i < points.size(); ++i) {
     out.points[3 * i] = float(points[i].x);
@@ -261,14 +278,10 @@ GrooveGeometry buildGrooveGeometry(const MeshInput& mesh, const GrooveSurfaceInp
         out.uvs.insert(out.uvs.end(), {float(p.x), float(p.y)});
       }
   }
+  meter.note();
   info.triangles = int64_t(kept);
   info.chordalTolerance = tolerance;
-  const size_t outBytes = out.points.capacity() * 4 + out.indices.capacity() * 4 +
-                          out.normals.capacity() * 4 + out.uvs.capacity() * 4 +
-                          out.materials.capacity() * 4;
-  sample(base.bytes() + lifted.bytes() + tris.bytes() + points.capacity() * sizeof(Vec3d) +
-         keep.capacity() + srcTri.capacity() * 4 + outBytes);
-  info.peakBytes = int64_t(peak);
+  info.peakBytes = int64_t(meter.peak());
   info.buildSeconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;

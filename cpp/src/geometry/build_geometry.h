@@ -23,8 +23,9 @@ struct GeometryInfo {
   int64_t quadtreeSplits = 0, merges = 0;
   double chordalTolerance = 0;
   double buildSeconds = 0;  // the whole build, this function's wall clock
-  // The largest sum of the builder's own structures (vector capacities)
-  // sampled at the end of every phase and with the output built.
+  // The largest sum of the builder's own structures (vector capacities,
+  // the output's included) noted by every phase where its scratch is
+  // largest (peak_meter.h).
   int64_t peakBytes = 0;
 };
 
@@ -35,6 +36,10 @@ struct GrooveGeometry {
   std::vector<float> uvs;          // 6 per triangle, or empty
   std::vector<int32_t> materials;  // per triangle, core material ids
   GeometryInfo info;
+  size_t bytes() const {
+    return (points.capacity() + normals.capacity() + uvs.capacity()) * sizeof(float) +
+           indices.capacity() * sizeof(uint32_t) + materials.capacity() * sizeof(int32_t);
+  }
 };
 
 // Triangles of `mesh` grooved by `grooves` (its grid fields are unused).

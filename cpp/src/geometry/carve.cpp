@@ -56,7 +56,7 @@ void carveStrip(CellComplex& cx, const std::vector<Strip>& strips, int32_t index
 
 }  // namespace
 
-void carve(CellComplex& cx, const std::vector<Strip>& strips) {
+void carve(CellComplex& cx, const std::vector<Strip>& strips, PeakMeter& meter) {
   double cellSize = 0;  // no grid for a few strips
   Vec2d lo{INFINITY, INFINITY}, hi{-INFINITY, -INFINITY};
   if (strips.size() > 32) {  // bucket the cells by the typical strip width
@@ -84,7 +84,9 @@ void carve(CellComplex& cx, const std::vector<Strip>& strips) {
   cx.beginQueries(lo, hi, cellSize);
   std::vector<int32_t> near;
   for (int32_t i = 0; i < int32_t(strips.size()); ++i) carveStrip(cx, strips, i, near);
+  meter.note(near.capacity() * sizeof(int32_t));  // the index and the cells at their largest
   cx.endQueries();
+  cx.compact(meter);
 }
 
 }  // namespace furrow::geometry

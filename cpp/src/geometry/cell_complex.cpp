@@ -3,21 +3,22 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace furrow::geometry {
 namespace {
 
 
-int blockClass(uint32_t cap) {
-  int k = 0;
-  while ((4u << k) < cap) ++k;
+// The smallest k with 4 << k >= n.
+uint32_t blockClass(uint32_t n) {
+  uint32_t k = 0;
+  while ((4u << k) < n) ++k;
   return k;
 }
 
 }  // namespace
 
-uint32_t CellComplex::allocBlock(uint32_t cap) {
-  const size_t k = size_t(blockClass(cap));
+uint32_t CellComplex::allocBlock(uint32_t k) {
   if (freeBlocks_.size() <= k) freeBlocks_.resize(k + 1);
   if (!freeBlocks_[k].empty()) {
     const uint32_t s = freeBlocks_[k].back();
@@ -29,19 +30,21 @@ uint32_t CellComplex::allocBlock(uint32_t cap) {
   return s;
 }
 
-void CellComplex::freeBlock(uint32_t start, uint32_t cap) {
-  freeBlocks_[size_t(blockClass(cap))].push_back(start);
+void CellComplex::freeBlock(uint32_t start, uint32_t k) {
+  if (freeBlocks_.size() <= k) freeBlocks_.resize(k + 1);  // none after compact()
+  freeBlocks_[k].push_back(start);
 }
 
 int32_t CellComplex::addCell(const int32_t* verts, int n, int32_t tri, int32_t members) {
+  if (uint32_t(n) > kMaxCellVertices) throw std::length_error("geometry: a cell of over 2^24 vertices");
   int32_t c = int32_t(cells_.size());
   if (reuseIds_ && !freeCells_.empty()) {
     c = freeCells_.back();
     freeCells_.pop_back();
   }
   Cell cell;
-  cell.cap = 4u << blockClass(uint32_t(n));
-  cell.start = allocBlock(cell.cap);
+  cell.capLog = blockClass(uint32_t(n));
+  cell.start = allocBlock(cell.capLog);
   cell.n = uint32_t(n);
   cell.tri = tri;
   cell.members = members;
@@ -59,7 +62,7 @@ void CellComplex::kill(int32_t c) {
   const int32_t* v = arena_.data() + cell.start;
   const int n = int(cell.n);
   for (int i = 0; i < n; ++i) edges.remove(edgeKey(v[i], v[(i + 1) % n]), c);
-  freeBlock(cell.start, cell.cap);
+  freeBlock(cell.start, cell.capLog);
   cell.n = 0;
   if (reuseIds_) freeCells_.push_back(c);
 }
@@ -145,13 +148,14 @@ void CellComplex::insertOnEdge(int32_t a, int32_t b, int32_t k) {
   edges.erase(key);
   for (int32_t d : edgeCells_) {
     Cell& cell = cells_[size_t(d)];
-    if (cell.n == cell.cap) {  // move to a block twice the size
-      const uint32_t start = allocBlock(2 * cell.cap);
+    if (cell.n == cell.cap()) {  // move to a block twice the size
+      if (cell.n == kMaxCellVertices) throw std::length_error("geometry: a cell of over 2^24 vertices");
+      const uint32_t start = allocBlock(cell.capLog + 1);
       std::copy(arena_.begin() + cell.start, arena_.begin() + cell.start + cell.n,
                 arena_.begin() + start);
-      freeBlock(cell.start, cell.cap);
+      freeBlock(cell.start, cell.capLog);
       cell.start = start;
-      cell.cap *= 2;
+      ++cell.capLog;
     }
     int32_t* v = arena_.data() + cell.start;
     const uint32_t n = cell.n;
@@ -266,6 +270,43 @@ void CellComplex::endQueries() {
   std::vector<uint32_t>().swap(stamp_);
 }
 
+void CellComplex::compact(PeakMeter& meter) {
+  const size_t nEdges = edges.size();
+  edges = EdgeMap();  // rebuilt from the cells below
+  cells_.erase(std::remove_if(cells_.begin(), cells_.end(), [](const Cell& c) { return c.n == 0; }),
+               cells_.end());
+  meter.note(cells_.size() * sizeof(Cell));  // shrinking copies them
+  cells_.shrink_to_fit();
+  pack(meter);
+  edges.reserve(nEdges);
+  meter.note();
+  for (int32_t c = 0; c < int32_t(cells_.size()); ++c) {
+    const int32_t* v = verts(c);
+    const int n = size(c);
+    for (int i = 0; i < n; ++i) edges.add(edgeKey(v[i], v[(i + 1) % n]), c);
+  }
+}
+
+void CellComplex::pack(PeakMeter& meter) {
+  size_t slots = 0;
+  for (const Cell& c : cells_)
+    if (c.n > 0) slots += c.cap();
+  std::vector<int32_t> arena;
+  arena.reserve(slots);
+  for (Cell& c : cells_) {
+    if (c.n == 0) continue;
+    const uint32_t start = uint32_t(arena.size());
+    arena.insert(arena.end(), arena_.begin() + c.start, arena_.begin() + c.start + c.n);
+    arena.resize(start + c.cap());
+    c.start = start;
+  }
+  meter.note(arena.capacity() * sizeof(int32_t));  // the old and new arenas
+  arena_.swap(arena);
+  std::vector<int32_t>().swap(arena);
+  std::vector<std::vector<uint32_t>>().swap(freeBlocks_);
+  std::vector<int32_t>().swap(freeCells_);
+}
+
 void CellComplex::near(const Vec2d* poly, int n, std::vector<int32_t>& out) {
   out.clear();
   if (stamp_.size() < cells_.size()) stamp_.resize(cells_.size() + cells_.size() / 2, 0);
@@ -299,7 +340,7 @@ size_t CellComplex::bytes() const {
              memberNodes_.capacity() * sizeof(MemberNode) + bucketHead_.capacity() * sizeof(int32_t) + bucketNodes_.capacity() * sizeof(BucketNode) +
              freeNodes_.capacity() * sizeof(int32_t) + stamp_.capacity() * sizeof(uint32_t);
   for (const auto& f : freeBlocks_) b += f.capacity() * sizeof(uint32_t);
-  return b;
+  return b + freeBlocks_.capacity() * sizeof(freeBlocks_[0]);
 }
 
 }  // namespace furrow::geometry

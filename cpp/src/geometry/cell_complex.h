@@ -31,6 +31,7 @@
 
 #include "core/vec.h"
 #include "geometry/edge_map.h"
+#include "geometry/peak_meter.h"
 #include "geometry/strip.h"
 
 namespace furrow::geometry {
@@ -92,16 +93,33 @@ class CellComplex {
   // poly[0..n) covers: every cell that meets it (and a few near it).
   void near(const Vec2d* poly, int n, std::vector<int32_t>& out);
 
+  // Renumber the live cells 0.. in their old order, pack their vertex
+  // lists and rebuild the edge map at their size (after carving, before any
+  // id is reused: every order the later phases walk in is kept, cells by id
+  // and each edge's cells, which are ascending while no id is reused).
+  void compact(PeakMeter& meter);
+  // Pack the live cells' vertex lists into an arena of their size and drop
+  // the free lists (after the last phase that makes cells: merging leaves
+  // most blocks free; a later cell would take a new id).
+  void pack(PeakMeter& meter);
+
+  // Bytes of every array the complex holds (capacities; the edge map's
+  // largest since the meter's last note, a rehash's two tables included).
   size_t bytes() const;
 
   std::vector<double> us, vs;  // vertex coordinates
   EdgeMap edges;
 
  private:
+  // 16 bytes: a floor's carving makes millions, most of them split again.
   struct Cell {
-    uint32_t start = 0, n = 0, cap = 0;
+    uint32_t start = 0;       // into arena_
+    uint32_t n : 24, capLog : 8;  // vertices; the block holds 4 << capLog
     int32_t tri = -1, members = -1;
+    Cell() : n(0), capLog(0) {}
+    uint32_t cap() const { return 4u << capLog; }
   };
+  static constexpr uint32_t kMaxCellVertices = (1u << 24) - 1;
   struct MemberNode {
     Member m;
     int32_t next;
@@ -109,8 +127,9 @@ class CellComplex {
   struct BucketNode {
     int32_t cell, next;
   };
-  uint32_t allocBlock(uint32_t cap);
-  void freeBlock(uint32_t start, uint32_t cap);
+  uint32_t allocBlock(uint32_t capLog);
+  void freeBlock(uint32_t start, uint32_t capLog);
+
   template <class F>
   void rasterize(const Vec2d* poly, int n, F&& row) const;
   void registerCell(int32_t c);

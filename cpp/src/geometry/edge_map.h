@@ -3,8 +3,11 @@
 // per edge): a cell split or merge touches a handful of edges, and the
 // complex of a large floor has millions. An edge has one or two cells on a
 // manifold mesh; more (a non-manifold base mesh) spill into a side list.
-// Cells keep the order they were added in (walls orient by it).
+// Cells keep the order they were added in (walls orient by it). A slot is
+// 16 bytes and the table at most 5/8 full (tombstones included), at least
+// 1/4 live after it grows.
 #pragma once
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -25,13 +28,13 @@ class EdgeMap {
   // Number of cells on edge `key` (0: no such edge).
   int count(uint64_t key) const {
     const int64_t s = find(key);
-    return s < 0 ? 0 : vals_[size_t(s)].n;
+    return s < 0 ? 0 : cellCount(slots_[size_t(s)]);
   }
   // The cells on edge `key` into out (cleared first).
   void cells(uint64_t key, std::vector<int32_t>& out) const {
     out.clear();
     const int64_t s = find(key);
-    if (s >= 0) list(vals_[size_t(s)], out);
+    if (s >= 0) list(slots_[size_t(s)], out);
   }
   void add(uint64_t key, int32_t cell);
   void remove(uint64_t key, int32_t cell);  // erases the edge when it has no cell left
@@ -40,25 +43,38 @@ class EdgeMap {
   // Every edge key, ascending (a deterministic order to walk them in).
   std::vector<uint64_t> sortedKeys() const;
   size_t size() const { return live_; }
-  size_t bytes() const;
+  // Rehash into the smallest table that holds the live edges at most half
+  // full (after a phase that removed many).
+  void shrink();
+  // Room for `edges` live edges without a rehash (the table at most half full).
+  void reserve(size_t edges);
+  // The largest size since resetPeak(), a rehash's old and new tables
+  // counted together (both are alive while it copies).
+  size_t bytes() const { return std::max(peak_, currentBytes()); }
+  void resetPeak() const { peak_ = 0; }
 
  private:
   static constexpr uint64_t kEmpty = ~uint64_t(0), kTomb = ~uint64_t(0) - 1;
-  struct Cells {
-    int32_t n = 0;
-    int32_t c[2] = {-1, -1};
-    int32_t more = -1;  // spill list (cells beyond the first two)
+  // 16 bytes: the key and the first two cells. c1 == -1: one cell; c1 <=
+  // -2: the edge has more than two (non-manifold), cells 2.. are in
+  // spill_[-2 - c1] with the second one first.
+  struct Slot {
+    uint64_t key = kEmpty;
+    int32_t c0 = -1, c1 = -1;
   };
+  int cellCount(const Slot& s) const;
   size_t slotOf(uint64_t key) const { return size_t((key * 0x9E3779B97F4A7C15ull) >> shift_); }
   int64_t find(uint64_t key) const;
-  void list(const Cells& v, std::vector<int32_t>& out) const;
+  void list(const Slot& v, std::vector<int32_t>& out) const;
   void rehash(size_t capacity);
+  size_t currentBytes() const;
+  void notePeak() { peak_ = std::max(peak_, currentBytes()); }
 
-  std::vector<uint64_t> keys_;
-  std::vector<Cells> vals_;
+  std::vector<Slot> slots_;
   std::vector<std::vector<int32_t>> spill_;
   std::vector<int32_t> freeSpill_;
   size_t live_ = 0, used_ = 0, mask_ = 0;
+  mutable size_t peak_ = 0;
   int shift_ = 0;
 };
 

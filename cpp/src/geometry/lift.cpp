@@ -24,7 +24,7 @@ int32_t Welded::at(const CellComplex& cx, int32_t c, int32_t v) const {
 }
 
 void weld(const CellComplex& cx, const std::vector<Member>& winner,
-          const std::vector<Strip>& strips, Lifted& lifted, Welded& w) {
+          const std::vector<Strip>& strips, Lifted& lifted, Welded& w, PeakMeter& meter) {
   // Every live cell corner (cell order), then grouped by vertex id (a
   // counting sort) and by height within a vertex.
   const size_t ncell = cx.cellCount(), nvert = cx.us.size();
@@ -85,6 +85,8 @@ void weld(const CellComplex& cx, const std::vector<Member>& winner,
     }
   }
   w.levelStart[nvert] = int32_t(lifted.height.size());
+  meter.note(height.capacity() * sizeof(double) +
+             (count.capacity() + order.capacity() + cellOf.capacity()) * sizeof(int32_t));
 }
 
 void triangulate(const CellComplex& cx, const std::vector<Member>& winner,

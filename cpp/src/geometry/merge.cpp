@@ -105,9 +105,10 @@ void dropStraight(CellComplex& cx, int32_t v, int32_t cell) {
 }  // namespace
 
 int mergeCells(CellComplex& cx, std::vector<Member>& winner, const BaseMesh& base,
-               const std::vector<Strip>& strips) {
+               const std::vector<Strip>& strips, PeakMeter& meter) {
   int merges = 0;
   std::vector<uint64_t> work = cx.edges.sortedKeys();
+  meter.note(work.capacity() * sizeof(uint64_t));
   std::vector<int32_t> cells, pc, pd, ring;
   std::vector<Member> mc, md;
   while (!work.empty()) {
@@ -154,7 +155,12 @@ int mergeCells(CellComplex& cx, std::vector<Member>& winner, const BaseMesh& bas
     for (int i = 0; i < n; ++i) work.push_back(edgeKey(uv[i], uv[(i + 1) % n]));
     ++merges;
   }
+  meter.note(work.capacity() * sizeof(uint64_t));
+  std::vector<uint64_t>().swap(work);
   winner.resize(cx.cellCount());
+  cx.edges.shrink();  // merging removed most edges
+  meter.note();
+  cx.pack(meter);
   return merges;
 }
 

@@ -28,17 +28,21 @@ inline double heightOf(const std::vector<Strip>& strips, Member m, double u, dou
 // Phase 0; returns the number of quadtree nodes split.
 int subdivide(CellComplex& cx, const std::vector<Strip>& strips);
 // Phase 1.
-void carve(CellComplex& cx, const std::vector<Strip>& strips);
+// Notes the meter with the carving index at its largest, then compacts cx.
+void carve(CellComplex& cx, const std::vector<Strip>& strips, PeakMeter& meter);
 // Phase 2: winner[c] for every live cell (indexed by cell id; ground or a member).
-void resolve(CellComplex& cx, const std::vector<Strip>& strips, std::vector<Member>& winner);
+void resolve(CellComplex& cx, const std::vector<Strip>& strips, std::vector<Member>& winner,
+             PeakMeter& meter);
 // Phase 2b: returns the number of merges; updates winner. A merged cell keeps
 // only the memberships of strips with vertical facets (all that the walls'
 // materials read after the rule is resolved).
+// Shrinks the edge map and packs the arena to the cells left (the last
+// phase that makes cells).
 int mergeCells(CellComplex& cx, std::vector<Member>& winner, const BaseMesh& base,
-               const std::vector<Strip>& strips);
+               const std::vector<Strip>& strips, PeakMeter& meter);
 // Split every edge whose jump changes sign along it at the crossing.
 void splitTwistingJumps(CellComplex& cx, const std::vector<Member>& winner,
-                        const std::vector<Strip>& strips);
+                        const std::vector<Strip>& strips, PeakMeter& meter);
 
 // World vertices being built (UV point, height, base triangle), lifted to
 // world points at the end.
@@ -71,7 +75,7 @@ struct Welded {
   }
 };
 void weld(const CellComplex& cx, const std::vector<Member>& winner,
-          const std::vector<Strip>& strips, Lifted& lifted, Welded& welded);
+          const std::vector<Strip>& strips, Lifted& lifted, Welded& welded, PeakMeter& meter);
 
 // Triangles of the lifted surface: three world ids each, and per triangle
 // its cell (cell triangles) or its UV edge direction (walls).
@@ -92,7 +96,8 @@ void triangulate(const CellComplex& cx, const std::vector<Member>& winner,
 // Phase 4: walls along jumps (after triangulate: appended to out).
 void buildWalls(const CellComplex& cx, const std::vector<Member>& winner,
                 const std::vector<Strip>& strips, const std::vector<int32_t>& facetMaterials,
-                int32_t surfaceMaterial, const Welded& welded, Lifted& lifted, Triangles& out);
+                int32_t surfaceMaterial, const Welded& welded, Lifted& lifted, Triangles& out,
+                PeakMeter& meter);
 
 inline int32_t materialOf(const std::vector<Strip>& strips, const std::vector<int32_t>& facetMaterials,
                           int32_t surfaceMaterial, Member m) {

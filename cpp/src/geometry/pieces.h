@@ -31,6 +31,11 @@ struct StraightPieces {
   std::vector<int32_t> path;     // source path index
   std::vector<Vec2d> m0, m1;     // unit normals of the start / end lines (T if perpendicular)
   size_t size() const { return p0.size(); }
+  size_t bytes() const {
+    return (p0.capacity() + p1.capacity() + m0.capacity() + m1.capacity()) * sizeof(Vec2d) +
+           (s0.capacity() + s1.capacity()) * sizeof(double) +
+           (profile.capacity() + path.capacity()) * sizeof(int32_t);
+  }
   void append(const StraightPieces& o, size_t k, Vec2d shift);
 };
 

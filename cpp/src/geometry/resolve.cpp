@@ -90,7 +90,8 @@ bool crossing(const CellComplex& cx, int32_t c, const std::vector<const Plane*>&
 
 }  // namespace
 
-void resolve(CellComplex& cx, const std::vector<Strip>& strips, std::vector<Member>& winner) {
+void resolve(CellComplex& cx, const std::vector<Strip>& strips, std::vector<Member>& winner,
+             PeakMeter& meter) {
   std::vector<int32_t> stack;
   for (int32_t c = 0; c < int32_t(cx.cellCount()); ++c)
     if (cx.alive(c)) stack.push_back(c);
@@ -150,6 +151,7 @@ void resolve(CellComplex& cx, const std::vector<Strip>& strips, std::vector<Memb
     }
     winner[size_t(c)] = members[best];
   }
+  meter.note(stack.capacity() * sizeof(int32_t));
   winner.resize(cx.cellCount());
 }
 

@@ -26,14 +26,19 @@ struct Pair {
   int32_t a, b, C, D;
 };
 
-// Every interior edge between cells of different winners, by ascending key.
-void pairs(const CellComplex& cx, const std::vector<Member>& winner, std::vector<Pair>& out) {
-  out.clear();
+// f(pair) for every interior edge between cells of different winners, by
+// ascending key, as they are found (not stored: a floor has millions). f may
+// split the edge it is given (insertOnEdge): that changes no other edge's cells.
+template <class F>
+void forEachPair(const CellComplex& cx, const std::vector<Member>& winner, PeakMeter& meter,
+                 F&& f) {
   std::vector<int32_t> cells;
-  for (uint64_t key : cx.edges.sortedKeys()) {
+  const std::vector<uint64_t> keys = cx.edges.sortedKeys();
+  meter.note(keys.capacity() * sizeof(uint64_t));
+  for (uint64_t key : keys) {
     cx.edges.cells(key, cells);
     if (cells.size() == 2 && winner[size_t(cells[0])] != winner[size_t(cells[1])])
-      out.push_back({keyFirst(key), keySecond(key), cells[0], cells[1]});
+      f(Pair{keyFirst(key), keySecond(key), cells[0], cells[1]});
   }
 }
 
@@ -94,11 +99,9 @@ void side(const Welded& w, const Lifted& lifted, int32_t v, double hFrom, double
 }  // namespace
 
 void splitTwistingJumps(CellComplex& cx, const std::vector<Member>& winner,
-                        const std::vector<Strip>& strips) {
-  std::vector<Pair> ps;
-  pairs(cx, winner, ps);
+                        const std::vector<Strip>& strips, PeakMeter& meter) {
   const double eps = cx.eps;
-  for (const Pair& p : ps) {
+  forEachPair(cx, winner, meter, [&](const Pair& p) {
     const Vec2d A = cx.vertex(p.a), B = cx.vertex(p.b);
     const Member mc = winner[size_t(p.C)], md = winner[size_t(p.D)];
     const double da = heightOf(strips, mc, A.x, A.y) - heightOf(strips, md, A.x, A.y);
@@ -108,22 +111,21 @@ void splitTwistingJumps(CellComplex& cx, const std::vector<Member>& winner,
       const int32_t k = cx.addVertex(A.x + t * (B.x - A.x), A.y + t * (B.y - A.y));
       cx.insertOnEdge(p.a, p.b, k);
     }
-  }
+  });
 }
 
 void buildWalls(const CellComplex& cx, const std::vector<Member>& winner,
                 const std::vector<Strip>& strips, const std::vector<int32_t>& facetMaterials,
-                int32_t surfaceMaterial, const Welded& welded, Lifted& lifted, Triangles& out) {
+                int32_t surfaceMaterial, const Welded& welded, Lifted& lifted, Triangles& out,
+                PeakMeter& meter) {
   const double eps = cx.eps;
-  std::vector<Pair> ps;
-  pairs(cx, winner, ps);
   std::vector<Vec2d> coords;
   std::vector<int32_t> ids, pieces;
   std::vector<Member> members;
-  for (const Pair& p : ps) {
+  forEachPair(cx, winner, meter, [&](const Pair& p) {
     const int32_t aC = welded.at(cx, p.C, p.a), aD = welded.at(cx, p.D, p.a);
     const int32_t bC = welded.at(cx, p.C, p.b), bD = welded.at(cx, p.D, p.b);
-    if (aC == aD && bC == bD) continue;
+    if (aC == aD && bC == bD) return;
     const Vec2d A = cx.vertex(p.a), B = cx.vertex(p.b);
     const double mu = 0.5 * (A.x + B.x), mv = 0.5 * (A.y + B.y);
     const double hc = heightOf(strips, winner[size_t(p.C)], mu, mv);
@@ -149,7 +151,8 @@ void buildWalls(const CellComplex& cx, const std::vector<Member>& winner,
     const Vec2d c = cx.centroid(hc < hd ? p.C : p.D);
     const bool lowerOnLeft = cross(B - A, c - A) > 0;
     out.wallDir.insert(out.wallDir.end(), size_t(k), lowerOnLeft ? A - B : B - A);
-  }
+  });
+  meter.note();
 }
 
 }  // namespace furrow::geometry
