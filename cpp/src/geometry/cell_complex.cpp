@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 namespace furrow::geometry {
@@ -215,6 +216,7 @@ void CellComplex::rasterize(const Vec2d* poly, int n, F&& row) const {
 }
 
 void CellComplex::registerCell(int32_t c) {
+  if (freeNodes_.empty() && bucketNodes_.size() >= collectAt_) collectNodes();
   const int32_t* v = verts(c);
   const int n = size(c);
   poly_.resize(size_t(n));
@@ -257,8 +259,26 @@ void CellComplex::beginQueries(Vec2d lo, Vec2d hi, double cellSize) {
   while (treeLeaves_ < gridN_) treeLeaves_ *= 2;
   margin_ = 2 * eps + 1e-12 * gridSize_;
   bucketHead_.assign(size_t(gridN_) * 2 * size_t(treeLeaves_), -1);
+  collectAt_ = SIZE_MAX;
   for (int32_t c = 0; c < int32_t(cells_.size()); ++c)
     if (alive(c)) registerCell(c);
+  collectAt_ = std::max<size_t>(4096, 2 * bucketNodes_.size());
+}
+
+void CellComplex::collectNodes() {
+  size_t live = 0;
+  for (int32_t& head : bucketHead_)
+    for (int32_t* link = &head; *link >= 0;) {
+      const int32_t e = *link;
+      if (alive(bucketNodes_[size_t(e)].cell)) {
+        ++live;
+        link = &bucketNodes_[size_t(e)].next;
+      } else {
+        *link = bucketNodes_[size_t(e)].next;
+        freeNodes_.push_back(e);
+      }
+    }
+  collectAt_ = std::max<size_t>(4096, 2 * live);
 }
 
 void CellComplex::endQueries() {

@@ -133,6 +133,12 @@ class CellComplex {
   template <class F>
   void rasterize(const Vec2d* poly, int n, F&& row) const;
   void registerCell(int32_t c);
+  // Unlink the nodes of dead cells from every bucket (a query unlinks only
+  // those it meets, and a split cell spanning many rows leaves nodes in
+  // rows no later strip visits): run when the nodes in use reach twice the
+  // live ones of the last collection, so memory stays within twice the live
+  // index and the sweeps cost O(1) a node. Lists keep their order.
+  void collectNodes();
   int bucketIndex(double x, double origin) const;
 
   std::vector<Cell> cells_;
@@ -149,6 +155,7 @@ class CellComplex {
   std::vector<int32_t> bucketHead_;  // per row, 2 treeLeaves_ segment tree nodes
   std::vector<BucketNode> bucketNodes_;
   std::vector<int32_t> freeNodes_;
+  size_t collectAt_ = 0;  // bucketNodes_ size that triggers collectNodes()
   std::vector<uint32_t> stamp_;     // per cell: the last query that listed it
   uint32_t query_ = 0;
   std::vector<Vec2d> poly_;

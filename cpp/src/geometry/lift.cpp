@@ -32,7 +32,7 @@ void weld(const CellComplex& cx, const std::vector<Member>& winner,
   int64_t total = 0;
   for (size_t c = 0; c < ncell; ++c)
     if (cx.alive(int32_t(c))) {
-      w.cornerStart[c] = total;
+      w.cornerStart[c] = int32_t(total);  // checked below
       total += cx.size(int32_t(c));
     }
   if (total >= INT32_MAX) throw std::length_error("geometry: more than 2^31 cell corners");

@@ -107,13 +107,21 @@ void dropStraight(CellComplex& cx, int32_t v, int32_t cell) {
 int mergeCells(CellComplex& cx, std::vector<Member>& winner, const BaseMesh& base,
                const std::vector<Strip>& strips, PeakMeter& meter) {
   int merges = 0;
-  std::vector<uint64_t> work = cx.edges.sortedKeys();
-  meter.note(work.capacity() * sizeof(uint64_t));
+  // The work list: every edge by descending key, the edges of each merged
+  // cell taken first (a stack over the sorted keys, without copying them).
+  const std::vector<uint64_t> sorted = cx.edges.sortedKeys();
+  size_t next = sorted.size();
+  std::vector<uint64_t> work;
   std::vector<int32_t> cells, pc, pd, ring;
   std::vector<Member> mc, md;
-  while (!work.empty()) {
-    const uint64_t key = work.back();
-    work.pop_back();
+  while (!work.empty() || next > 0) {
+    uint64_t key;
+    if (!work.empty()) {
+      key = work.back();
+      work.pop_back();
+    } else {
+      key = sorted[--next];
+    }
     cx.edges.cells(key, cells);
     if (cells.size() != 2) continue;
     const int32_t C = cells[0], D = cells[1];
@@ -155,7 +163,7 @@ int mergeCells(CellComplex& cx, std::vector<Member>& winner, const BaseMesh& bas
     for (int i = 0; i < n; ++i) work.push_back(edgeKey(uv[i], uv[(i + 1) % n]));
     ++merges;
   }
-  meter.note(work.capacity() * sizeof(uint64_t));
+  meter.note((sorted.capacity() + work.capacity()) * sizeof(uint64_t));
   std::vector<uint64_t>().swap(work);
   winner.resize(cx.cellCount());
   cx.edges.shrink();  // merging removed most edges

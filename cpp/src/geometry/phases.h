@@ -66,12 +66,12 @@ struct Lifted {
 // c's vertices in order (offsets cornerStart[c]); the world ids of complex
 // vertex v are levelStart[v] .. levelStart[v + 1], by ascending height.
 struct Welded {
-  std::vector<int64_t> cornerStart;  // per cell id, into corner
+  std::vector<int32_t> cornerStart;  // per cell id, into corner (< 2^31 corners)
   std::vector<int32_t> corner;
   std::vector<int32_t> levelStart;   // per vertex id + 1
   int32_t at(const CellComplex& cx, int32_t c, int32_t v) const;
   size_t bytes() const {
-    return cornerStart.capacity() * 8 + corner.capacity() * 4 + levelStart.capacity() * 4;
+    return (cornerStart.capacity() + corner.capacity() + levelStart.capacity()) * 4;
   }
 };
 void weld(const CellComplex& cx, const std::vector<Member>& winner,
