@@ -34,9 +34,10 @@ BYTES_PER_FACE_VERTEX = 192
 BYTES_PER_PATH_VERTEX = 128
 # A straight groove piece of the geometry method (cpp/src/geometry): its
 # strips, cells and triangles in the builder and the core. Measured on the C++
-# builder: ~600 bytes a triangle at its peak (geometry.peak_bytes) and 10 to
-# 2 200 triangles a piece (figure 14: 14, a 448 x 448 tiled floor: 2 200), so
-# 128 KB a piece stays a bound for all but the densest crossings.
+# builder: 230-770 bytes a triangle at its peak (geometry.peak_bytes,
+# docs/geometry.md) and 10 to 2 200 triangles a piece (figure 14: 14, a
+# 448 x 448 tiled floor: 2 200), so 128 KB a piece stays a bound for all but
+# the densest crossings.
 BYTES_PER_GEOMETRY_PIECE = 128 * 1024
 # A copy of a procedural groove array (groove:array:count) in the grooves
 # method: its per-copy scale and profile (the adapter's float64 / int64 and
