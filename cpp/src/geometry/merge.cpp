@@ -109,7 +109,7 @@ int mergeCells(CellComplex& cx, std::vector<Member>& winner, const BaseMesh& bas
   int merges = 0;
   // The work list: every edge by descending key, the edges of each merged
   // cell taken first (a stack over the sorted keys, without copying them).
-  const std::vector<uint64_t> sorted = cx.edges.sortedKeys();
+  std::vector<uint64_t> sorted = cx.edges.sortedKeys();
   size_t next = sorted.size();
   std::vector<uint64_t> work;
   std::vector<int32_t> cells, pc, pd, ring;
@@ -164,11 +164,14 @@ int mergeCells(CellComplex& cx, std::vector<Member>& winner, const BaseMesh& bas
     ++merges;
   }
   meter.note((sorted.capacity() + work.capacity()) * sizeof(uint64_t));
+  std::vector<uint64_t>().swap(sorted);
   std::vector<uint64_t>().swap(work);
   winner.resize(cx.cellCount());
-  cx.edges.shrink();  // merging removed most edges
-  meter.note();
+  // Merging freed most blocks and edges: pack the arena first, so that the
+  // edge map's rehash (two tables at once) comes on top of the smaller one.
   cx.pack(meter);
+  cx.edges.shrink();
+  meter.note();
   return merges;
 }
 
