@@ -10,6 +10,7 @@ import pytest
 
 from brute_height import surface_height
 from furrow import patterns
+from furrow.delegate.mesh_adapter import MeshData
 from furrow.geometry import build_groove_geometry
 from surfaces import grooves, plane_mesh, ray_heights, to_uvh
 
@@ -210,6 +211,37 @@ def test_builds_are_deterministic_and_report_their_cost():
     assert a.info["build_seconds"] > 0
     # the builder's own structures at their largest: at least the triangles it returns
     assert a.info["peak_bytes"] >= a.indices.nbytes + a.points.nbytes
+
+
+def test_an_edge_of_three_triangles_builds_deterministically():
+    """A non-manifold base mesh: two fins share the edge 0-1 of a ground
+    triangle (same points and UVs there, UVs stacked over it), so the
+    complex's edge map holds three cells on that edge (its spill list) and
+    grooves crossing it split all three. The build is deterministic, every
+    point finite, every index in range, and each fin keeps triangles on its
+    own plane (its points are raised from it by at most the groove depth)."""
+    pts = np.array([(0, 0, 0), (1, 0, 0), (1, 1, 0), (0.5, -0.4, 0.8), (0.3, 0.6, -0.7)],
+                   np.float32)
+    tris = np.array([(0, 1, 2), (0, 1, 3), (0, 1, 4)], np.uint32)
+    uvs = np.array([[(0, 0), (1, 0), (1, 1)], [(0, 0), (1, 0), (0.5, 0.5)],
+                    [(0, 0), (1, 0), (0.3, 0.8)]], np.float32)
+    g = grooves(P.parallel(7, angle_deg=80).paths + P.parallel(3, angle_deg=10).paths,
+                [P.v_profile(0.05, 0.02), P.square_profile(0.04, 0.015)],
+                profile_index=[0] * 7 + [1] * 3)
+    mesh = MeshData(pts, tris, np.zeros((0,), np.float32), uvs)
+    a, b = (build_groove_geometry(mesh, g, 1e-3) for _ in range(2))
+    for name in ("points", "indices", "triangle_materials"):
+        assert np.array_equal(getattr(a, name), getattr(b, name)), name
+    assert np.isfinite(a.points).all() and a.indices.max() < len(a.points)
+    # every output point lies within the deepest groove (depth 0.02 x the
+    # triangle's UV-to-world scale) of one of the three base triangles' planes
+    from furrow import _core
+    scale = _core.uv_to_world_scales(pts, tris, uvs).max()
+    P0 = pts[tris[:, 0]].astype(float)
+    n = np.cross(pts[tris[:, 1]] - P0, pts[tris[:, 2]] - P0).astype(float)
+    n /= np.linalg.norm(n, axis=1, keepdims=True)
+    dist = np.abs(np.einsum("tj,ptj->pt", n, a.points[:, None, :].astype(float) - P0[None]))
+    assert dist.min(axis=1).max() <= 0.02 * scale * (1 + 1e-5)
 
 
 @pytest.mark.slow
