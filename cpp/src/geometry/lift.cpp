@@ -24,7 +24,7 @@ int32_t Welded::at(const CellComplex& cx, int32_t c, int32_t v) const {
 }
 
 void weld(const CellComplex& cx, const std::vector<Member>& winner,
-          const std::vector<Strip>& strips, Lifted& lifted, Welded& w) {
+          const std::vector<Strip>& strips, Lifted& lifted, Welded& w, PeakMeter& meter) {
   // Every live cell corner (cell order), then grouped by vertex id (a
   // counting sort) and by height within a vertex.
   const size_t ncell = cx.cellCount(), nvert = cx.us.size();
@@ -32,7 +32,7 @@ void weld(const CellComplex& cx, const std::vector<Member>& winner,
   int64_t total = 0;
   for (size_t c = 0; c < ncell; ++c)
     if (cx.alive(int32_t(c))) {
-      w.cornerStart[c] = total;
+      w.cornerStart[c] = int32_t(total);  // checked below
       total += cx.size(int32_t(c));
     }
   if (total >= INT32_MAX) throw std::length_error("geometry: more than 2^31 cell corners");
@@ -85,6 +85,8 @@ void weld(const CellComplex& cx, const std::vector<Member>& winner,
     }
   }
   w.levelStart[nvert] = int32_t(lifted.height.size());
+  meter.note(height.capacity() * sizeof(double) +
+             (count.capacity() + order.capacity() + cellOf.capacity()) * sizeof(int32_t));
 }
 
 void triangulate(const CellComplex& cx, const std::vector<Member>& winner,

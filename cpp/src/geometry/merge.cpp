@@ -105,14 +105,23 @@ void dropStraight(CellComplex& cx, int32_t v, int32_t cell) {
 }  // namespace
 
 int mergeCells(CellComplex& cx, std::vector<Member>& winner, const BaseMesh& base,
-               const std::vector<Strip>& strips) {
+               const std::vector<Strip>& strips, PeakMeter& meter) {
   int merges = 0;
-  std::vector<uint64_t> work = cx.edges.sortedKeys();
+  // The work list: every edge by descending key, the edges of each merged
+  // cell taken first (a stack over the sorted keys, without copying them).
+  std::vector<uint64_t> sorted = cx.edges.sortedKeys();
+  size_t next = sorted.size();
+  std::vector<uint64_t> work;
   std::vector<int32_t> cells, pc, pd, ring;
   std::vector<Member> mc, md;
-  while (!work.empty()) {
-    const uint64_t key = work.back();
-    work.pop_back();
+  while (!work.empty() || next > 0) {
+    uint64_t key;
+    if (!work.empty()) {
+      key = work.back();
+      work.pop_back();
+    } else {
+      key = sorted[--next];
+    }
     cx.edges.cells(key, cells);
     if (cells.size() != 2) continue;
     const int32_t C = cells[0], D = cells[1];
@@ -154,7 +163,15 @@ int mergeCells(CellComplex& cx, std::vector<Member>& winner, const BaseMesh& bas
     for (int i = 0; i < n; ++i) work.push_back(edgeKey(uv[i], uv[(i + 1) % n]));
     ++merges;
   }
+  meter.note((sorted.capacity() + work.capacity()) * sizeof(uint64_t));
+  std::vector<uint64_t>().swap(sorted);
+  std::vector<uint64_t>().swap(work);
   winner.resize(cx.cellCount());
+  // Merging freed most blocks and edges: pack the arena first, so that the
+  // edge map's rehash (two tables at once) comes on top of the smaller one.
+  cx.pack(meter);
+  cx.edges.shrink();
+  meter.note();
   return merges;
 }
 
