@@ -45,7 +45,18 @@ chordal tolerance and at 1e-4, which show that floor. Sweep: the grooves method 
 method at spp 1, 4, 16, ... up to --max-spp, plain and adaptive. Prints the
 time gain at equal error (the geometry spp and render seconds needed to
 reach the grooves method's 1-spp error, or 1% if larger) and the memory
-gain; writes DIR/accuracy.csv, DIR/accuracy.md, DIR/accuracy.png."""
+gain; writes DIR/accuracy.csv, DIR/accuracy.md, DIR/accuracy.png.
+
+--peer mitsuba adds Mitsuba 3 (llvm_ad_rgb, an optional dependency) as a
+second geometry renderer: the same triangles, camera, lights and
+UsdPreviewSurface BRDF, direct lighting, box filter, stratified samples,
+the same spp sweep (each timed after a warm-up render of the same spp:
+no scene load or JIT compilation in its seconds). Its render at the
+largest spp must agree with furrow's within their noise; the time gain is
+then also given against the faster of the two geometry renderers, and
+furrow's throughput against Mitsuba's (geometry seconds per spp, and the
+grooves method at 1 spp against Mitsuba's 1-spp render of the stage
+without grooves)."""
 
 
 @dataclass
@@ -88,6 +99,9 @@ def add_bench_parser(sub):
                    "sweep (default 1e-5 UV units)")
     p.add_argument("--threads", type=int, default=0, help="worker threads (default: all cores)")
     p.add_argument("--camera", metavar="PRIM_PATH", help="camera prim (default: settings)")
+    p.add_argument("--peer", choices=["mitsuba"],
+                   help="also render the geometry method's triangles with Mitsuba 3 "
+                   "(pip install mitsuba==3.9.1; see above)")
     p.set_defaults(func=_run_accuracy)
     from .bench_overhead import add_overhead_parser
     add_overhead_parser(kinds)
@@ -155,7 +169,7 @@ class _Progress:
             sys.stderr.flush()
 
 
-def _translate(stage, method, camera, resolution, chordal_tolerance=None):
+def _translate(stage, method, camera, resolution, chordal_tolerance=None, core=None):
     from pxr import Usd
 
     from .delegate import SceneDelegate
@@ -163,7 +177,7 @@ def _translate(stage, method, camera, resolution, chordal_tolerance=None):
     delegate = SceneDelegate(stage, Usd.TimeCode.EarliestTime(), method=method)
     if chordal_tolerance is not None:
         delegate.settings.grooves.chordal_tolerance = chordal_tolerance
-    scene = delegate.translate(camera, resolution)
+    scene = delegate.translate(camera, resolution, core=core)
     return delegate, scene, time.perf_counter() - t0
 
 
@@ -174,16 +188,27 @@ def _translate(stage, method, camera, resolution, chordal_tolerance=None):
 QUICK_SECONDS, QUICK_REPEATS = 1.0, 3
 
 
+def fastest(once):
+    """once() -> (image, seconds): the image and the fastest seconds of
+    QUICK_REPEATS calls when the first takes under QUICK_SECONDS."""
+    image, seconds = once()
+    if seconds < QUICK_SECONDS:
+        seconds = min([seconds] + [once()[1] for _ in range(QUICK_REPEATS - 1)])
+    return image, seconds
+
+
 def _render(core, scene, spp, seed, threads, adaptive=False):
     w, h = scene.resolution
+    runs = []
 
     def once():
-        return core.render(scene.core, w, h, spp=spp, seed=seed, threads=threads,
-                           adaptive=adaptive, jitter=scene.jitter)
-    image, stats = once()
-    if stats["render_seconds"] < QUICK_SECONDS:
-        stats["render_seconds"] = min([stats["render_seconds"]] + [
-            once()[1]["render_seconds"] for _ in range(QUICK_REPEATS - 1)])
+        image, stats = core.render(scene.core, w, h, spp=spp, seed=seed, threads=threads,
+                                   adaptive=adaptive, jitter=scene.jitter)
+        runs.append(stats)
+        return image, stats["render_seconds"]
+    image, seconds = fastest(once)
+    stats = runs[0]
+    stats["render_seconds"] = seconds
     return image, stats
 
 
@@ -212,11 +237,16 @@ def _has_bezier(stage):
 
 def run_accuracy(stage_path, out_dir, resolution=None, reference_spp=4096, max_spp=1024,
                  threads=0, camera=None, progress=False, log=print,
-                 reference_tolerance=1e-5):
+                 reference_tolerance=1e-5, peer=None):
     from . import _core
     from .stage_io import open_stage
     if reference_spp < 1 or max_spp < 1:
         raise FurrowError("--reference-spp and --max-spp must be at least 1")
+    recorded = None
+    if peer:  # before any work: says how to install Mitsuba when it is absent
+        from . import bench_peer_mitsuba as mitsuba
+        mitsuba.mitsuba_module()
+        recorded = mitsuba.RecordingScene()
     if not reference_tolerance > 0:
         raise FurrowError("--reference-chordal-tolerance must be > 0 (UV units)")
     out = pathlib.Path(out_dir)
@@ -228,7 +258,7 @@ def run_accuracy(stage_path, out_dir, resolution=None, reference_spp=4096, max_s
     curved = _has_bezier(stage)
     stage_tolerance = g_delegate.settings.grooves.chordal_tolerance
     m_delegate, m_scene, m_load = _translate(stage, "geometry", camera, resolution,
-                                             reference_tolerance if curved else None)
+                                             reference_tolerance if curved else None, recorded)
     if not m_delegate.geometry_info:
         raise FurrowError("the stage has no grooved mesh to compare", file=stage_path)
     triangles = sum(i["triangles"] for i in m_delegate.geometry_info)
@@ -242,7 +272,7 @@ def run_accuracy(stage_path, out_dir, resolution=None, reference_spp=4096, max_s
     floor_tols = [t for t in floor_tols if t > chordal]
     configs = _grooves_configs(g_delegate.settings.grooves)
     total = (1 + 2 * len(geo_spp) - (1 if 1 in geo_spp else 0) + sum(len(c[4]) for c in configs)
-             + len(floor_tols) * len(floor_spp))
+             + len(floor_tols) * len(floor_spp) + (len(geo_spp) + 1 if peer else 0))
     bar = _Progress(total, progress)
 
     bar.step(f"reference: geometry {reference_spp} spp")
@@ -265,6 +295,22 @@ def run_accuracy(stage_path, out_dir, resolution=None, reference_spp=4096, max_s
             image, stats = _render(_core, m_scene, spp, 0, threads, adaptive)
             measure(Run("geometry", label, spp, adaptive, build_seconds=build_seconds), image,
                     stats)
+
+    peer_plain = None
+    if peer:  # the same triangles in Mitsuba, then its 1-spp render of the plain stage
+        bar.step(f"{mitsuba.LABEL}: exporting")
+        peer_runs = mitsuba.sweep(
+            mitsuba.MitsubaPeer(mitsuba.peer_scene(recorded, m_scene.resolution,
+                                                   m_scene.light_paths), threads),
+            geo_spp, reference, errors, bar, fastest)
+        for spp, seconds, rel_rmse, max_abs in peer_runs:
+            runs.append(Run("mitsuba", mitsuba.LABEL, spp, render_seconds=seconds,
+                            rel_rmse=rel_rmse, max_abs=max_abs))
+        bar.step(f"{mitsuba.LABEL}: the stage without grooves, 1 spp")
+        plain = mitsuba.MitsubaPeer(mitsuba.plain_peer_scene(stage_path, camera, resolution),
+                                    threads)
+        peer_plain = fastest(lambda: plain.render(1))[1]
+        bar.advance()
 
     for tol in floor_tols:  # the tessellation's own error, at the stage's tolerance and 1e-4
         bar.step(f"geometry: tessellating to {tol:g}")
@@ -298,6 +344,8 @@ def run_accuracy(stage_path, out_dir, resolution=None, reference_spp=4096, max_s
     publish_image(out / "reference.png", reference)
     publish_image(out / "grooves.png", first_grooves)
     summary = _summary(runs, configs[0][0], ref_stats)
+    if peer:
+        summary["peer"] = _peer_summary(runs, summary, peer_plain)
     summary.update(stage=str(stage_path), resolution=(w, h), reference_spp=reference_spp,
                    triangles=triangles, chordal_tolerance=chordal, bench_seconds=bench_seconds,
                    geometry_build_seconds=build_seconds, geometry_peak_bytes=peak_bytes,
@@ -321,16 +369,9 @@ def _summary(runs, default_label, ref_stats):
         curve = [(r.spp, r.render_seconds, r.rel_rmse) for r in runs
                  if r.label == label or (label == "geometry adaptive" and r.label == "geometry"
                                          and r.spp == 1)]
-        seconds, spp = equal_error(curve, target)
         geo_mem = next(r.memory_bytes for r in runs if r.label == "geometry")
-        longest = max(c[1] for c in curve)
-        s[label] = {"seconds": seconds, "spp": spp,
-                    "time_gain": seconds / grooves.render_seconds if seconds else None,
-                    # not reached: the gain exceeds that of the sweep's longest render
-                    "time_gain_above": None if seconds else longest / grooves.render_seconds,
-                    "max_spp": max(c[0] for c in curve),
-                    "memory_bytes": geo_mem,
-                    "memory_gain": geo_mem / max(1, grooves.memory_bytes)}
+        s[label] = dict(_equal_error_entry(curve, target, grooves.render_seconds),
+                        memory_bytes=geo_mem, memory_gain=geo_mem / max(1, grooves.memory_bytes))
     # Memory at equal error: the coarsest tessellation whose error floor (its
     # best render) reaches the target; a coarser one that does not bounds it.
     tess = {}
@@ -348,6 +389,65 @@ def _summary(runs, default_label, ref_stats):
         "gain_above": below[-1][0] / max(1, grooves.memory_bytes) if below else None,
         "above_label": below[-1][1] if below else None}
     return s
+
+
+def _equal_error_entry(curve, target, grooves_seconds):
+    """A geometry curve [(spp, seconds, error)] at the target error: its spp,
+    seconds and the grooves method's time gain there."""
+    seconds, spp = equal_error(curve, target)
+    longest = max(c[1] for c in curve)
+    return {"seconds": seconds, "spp": spp, "longest_seconds": longest,
+            "time_gain": seconds / grooves_seconds if seconds else None,
+            # not reached: the gain exceeds that of the sweep's longest render
+            "time_gain_above": None if seconds else longest / grooves_seconds,
+            "max_spp": max(c[0] for c in curve)}
+
+
+def _peer_summary(runs, s, plain_seconds):
+    """Mitsuba's curve beside furrow's geometry method (bench_peer_mitsuba):
+    its agreement with furrow's, its equal-error point, the time gain against
+    the faster geometry renderer, and the throughput ratios."""
+    from . import bench_peer_mitsuba as mitsuba
+    g = s["grooves"]
+    geo = {r.spp: r for r in runs if r.label == "geometry"}
+    mit = {r.spp: r for r in runs if r.method == "mitsuba"}
+    p = _equal_error_entry([(r.spp, r.render_seconds, r.rel_rmse) for r in mit.values()],
+                           s["target_error"], g.render_seconds)
+    p.update(label=mitsuba.LABEL, plain_seconds=plain_seconds,
+             agreement=mitsuba.agreement({k: r.rel_rmse for k, r in geo.items()},
+                                         {k: r.rel_rmse for k, r in mit.items()}),
+             throughput=mitsuba.throughput({k: r.render_seconds for k, r in geo.items()},
+                                           {k: r.render_seconds for k, r in mit.items()}),
+             grooves_over_plain=g.render_seconds / plain_seconds, faster=None)
+    if p["agreement"]["agree"]:
+        e = s["geometry"]
+        p["faster"] = mitsuba.gain_against_faster(g.render_seconds, {
+            "furrow geometry": (e["seconds"], e["longest_seconds"]),
+            mitsuba.LABEL: (p["seconds"], p["longest_seconds"])})
+    return p
+
+
+def _peer_lines(s):
+    from .bench_peer_mitsuba import AGREE_RATIO
+    p, g = s["peer"], s["grooves"]
+    a = p["agreement"]
+    lines = [f"  {p['label']}: at {a['spp']} spp {a['mitsuba_error']:.4f} off the reference, "
+             f"furrow's geometry {a['furrow_error']:.4f} (ratio {a['ratio']:.2f}, their noise "
+             f"allows {AGREE_RATIO:g}): " + ("the two geometry renders agree" if a["agree"] else
+                                  "they DISAGREE, no time gain against Mitsuba is reported")]
+    if p["faster"] is not None:
+        lines.append(f"  {p['label']}: " + (
+            f"~{p['spp']:.0f} spp, {p['seconds']:.3f} s -> time gain {p['time_gain']:.2f}x"
+            if p["seconds"] else f"does not reach the target within {p['max_spp']} spp -> "
+            f"time gain > {p['time_gain_above']:.2f}x"))
+        f = p["faster"]
+        lines.append(f"  time gain against the faster geometry renderer ({f['renderer']}): "
+                     f"{'' if f['reached'] else '> '}{f['time_gain']:.2f}x")
+    lines.append("  throughput, furrow geometry s / Mitsuba s: " + ", ".join(
+        f"{spp} spp {r:.2f}x" for spp, r in p["throughput"].items()))
+    lines.append(f"  grooves 1 spp {g.render_seconds:.3f} s / Mitsuba's plain (no grooves) 1-spp "
+                 f"render {p['plain_seconds']:.3f} s = {p['grooves_over_plain']:.2f}x")
+    return lines
 
 
 def _fmt(x, digits=3):
@@ -387,6 +487,8 @@ def _summary_lines(s):
                  f"triangles {s['geometry_build_seconds']:.3f} s, peak "
                  f"{s['geometry_peak_bytes'] / max(1, s['triangles']):.0f} bytes a triangle), "
                  f"grooves {s['grooves_load_seconds']:.1f} s; not in render seconds")
+    if "peer" in s:
+        lines += _peer_lines(s)
     lines.append(f"  bench time {s['bench_seconds']:.1f} s (reference {s['reference_seconds']:.1f} s)")
     return lines
 
@@ -419,7 +521,7 @@ def _write_md(path, runs, s):
         lines.append(f"| {r.label} | {r.spp} | {'yes' if r.adaptive else ''} | {over} | "
                      f"{r.effects if r.method == 'grooves' else ''} | {r.render_seconds:.3f} | "
                      f"{r.rel_rmse:.4f} | {r.max_abs:.4f} | {r.refined_pixels or ''} | "
-                     f"{r.memory_bytes / 1024:.1f} | "
+                     f"{f'{r.memory_bytes / 1024:.1f}' if r.memory_bytes else ''} | "
                      f"{f'{r.build_seconds:.3f}' if r.method == 'geometry' else ''} |")
     lines += ["", "## Gain at equal error (cf. the paper's Table 1)", "",
               "| | target rel. RMSE | grooves s | geometry spp | geometry s | time gain | "
@@ -433,6 +535,18 @@ def _write_md(path, runs, s):
                      f"{_fmt(e['seconds'])} | "
                      f"{_fmt(e['time_gain']) if e['time_gain'] else '> ' + _fmt(e['time_gain_above'])} | "
                      f"{e['memory_gain']:.2f} |")
+    p = s.get("peer")
+    if p and p["faster"]:
+        f = p["faster"]
+        reached = p["seconds"] is not None
+        lines.append(f"| {p['label']} | {s['target_error']:.4f} | {g.render_seconds:.3f} | "
+                     f"{_fmt(p['spp']) if reached else '> ' + str(p['max_spp'])} | "
+                     f"{_fmt(p['seconds'])} | "
+                     f"{_fmt(p['time_gain']) if reached else '> ' + _fmt(p['time_gain_above'])}"
+                     " | |")
+        lines.append(f"| faster geometry renderer ({f['renderer']}) | {s['target_error']:.4f} | "
+                     f"{g.render_seconds:.3f} | | {_fmt(f['seconds'])} | "
+                     f"{'' if f['reached'] else '> '}{_fmt(f['time_gain'])} | |")
     lines += ["", f"Memory gain: geometry as `{m['label']}` (the coarsest tessellation whose "
               "best render reaches the target error), grooves as groove data + base mesh + "
               "BVH." + (f" At least {m['gain_above']:.2f}x: `{m['above_label']}` does not reach "
@@ -458,5 +572,5 @@ def _run_accuracy(args) -> int:
     run_accuracy(args.stage, args.out, tuple(args.res) if args.res else None,
                  args.reference_spp, args.max_spp, args.threads, args.camera,
                  progress=sys.stderr.isatty(),
-                 reference_tolerance=args.reference_chordal_tolerance)
+                 reference_tolerance=args.reference_chordal_tolerance, peer=args.peer)
     return 0

@@ -244,8 +244,11 @@ class SceneDelegate:
             self._place(child, compose(local, mats))
 
     # -- translation -------------------------------------------------------------
-    def translate(self, camera_path=None, resolution=None, effects=None) -> TranslatedScene:
-        core = self._core = _core.Scene()
+    def translate(self, camera_path=None, resolution=None, effects=None,
+                  core=None) -> TranslatedScene:
+        """core: the _core.Scene to fill (default a new one; the Mitsuba
+        peer passes one that records what it is given, bench_peer_mitsuba)."""
+        core = self._core = _core.Scene() if core is None else core
         gs = self.settings.grooves.with_overrides(effects or {})
         _core.set_groove_settings(core, disabled=sorted(gs.disabled),
                                   oversampling_tolerance=gs.oversampling_tolerance,
