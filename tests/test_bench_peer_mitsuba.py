@@ -5,7 +5,6 @@ which the two geometry renderers agree."""
 import importlib.util
 import math
 import pathlib
-import subprocess
 import sys
 
 import numpy as np
@@ -182,19 +181,21 @@ def test_gain_against_the_faster_renderer():
     assert g["renderer"] == "b" and not g["reached"] and g["time_gain"] == 12.0
 
 
-def test_not_installed_is_one_line(tmp_path):
-    code = ("import sys; sys.modules['mitsuba'] = None\n"
-            "from furrow.cli import main\n"
-            f"sys.exit(main(['bench', 'accuracy', {str(STAGES / 'fig14.usda')!r}, '--peer', 'mitsuba', "
-            f"'--out', {str(tmp_path / 'o')!r}]))")
-    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
-    assert r.returncode == 1
-    lines = r.stderr.strip().splitlines()
-    assert len(lines) == 1 and "pip install mitsuba==3.9.1" in lines[0], r.stderr
+def test_not_installed_is_one_line(tmp_path, monkeypatch, capsys):
+    import furrow.bench_peer_mitsuba as peer
+    from furrow.cli import main
+    monkeypatch.setitem(sys.modules, "mitsuba", None)  # import mitsuba fails
+    monkeypatch.setattr(peer, "_MI", None)
+    code = main(["bench", "accuracy", str(STAGES / "fig14.usda"), "--peer", "mitsuba",
+                 "--out", str(tmp_path / "o")])
+    err = capsys.readouterr().err
+    lines = err.strip().splitlines()
+    assert code == 1 and len(lines) == 1 and "pip install mitsuba==3.9.1" in lines[0], err
     assert "libllvm19" in lines[0] and "DRJIT_LIBLLVM_PATH" in lines[0]
     assert not (tmp_path / "o").exists()  # refused before any work
 
 
+@pytest.mark.slow  # ~5 s: Mitsuba's start and JIT compilation
 @pytest.mark.skipif(not HAS_MITSUBA, reason="mitsuba is not installed (optional)")
 def test_bsdf_is_furrows_preview_surface(fig14):
     """The Mitsuba BSDF against furrow's evalPreviewSurface (the C++ one)
@@ -211,22 +212,25 @@ def test_bsdf_is_furrows_preview_surface(fig14):
         bsdf = mi.load_dict({"type": "furrow_preview_surface",
                              **{k: (v.tolist() if hasattr(v, "tolist") else v)
                                 for k, v in params.items()}})
-        for _ in range(20):
-            e, light = rng.normal(size=3), rng.normal(size=3)
-            e[2], light[2] = abs(e[2]), abs(light[2])
-            e, light = e / np.linalg.norm(e), light / np.linalg.norm(light)
-            want = core.evaluate([0, 0, 1], e.tolist(), light.tolist())
-            for side in (1, -1):
-                si = mi.SurfaceInteraction3f()
-                si.wi = mi.Vector3f(float(e[0]), float(e[1]), float(side * e[2]))
-                wo = mi.Vector3f(float(light[0]), float(light[1]), float(side * light[2]))
-                for component, expect in ((0, want[0]), (1, want[1])):
-                    ctx = mi.BSDFContext()
-                    ctx.component = component
-                    got = np.array(bsdf.eval(ctx, si, wo)).ravel()
-                    np.testing.assert_allclose(got, expect, rtol=2e-4, atol=1e-6)
+        e, light = rng.normal(size=(2, 64, 3))
+        e[:, 2], light[:, 2] = abs(e[:, 2]), abs(light[:, 2])
+        e /= np.linalg.norm(e, axis=1)[:, None]
+        light /= np.linalg.norm(light, axis=1)[:, None]
+        want = np.array([core.evaluate([0, 0, 1], a.tolist(), b.tolist())
+                         for a, b in zip(e, light)])  # (64, lobe, rgb)
+        for side in (1, -1):
+            si = mi.SurfaceInteraction3f()
+            si.wi = mi.Vector3f(*(mi.Float(c) for c in (e * [1, 1, side]).T))
+            wo = mi.Vector3f(*(mi.Float(c) for c in (light * [1, 1, side]).T))
+            for component in (0, 1):
+                ctx = mi.BSDFContext()
+                ctx.component = component
+                got = np.array(bsdf.eval(ctx, si, wo))
+                got = got.T if got.shape[0] == 3 else got
+                np.testing.assert_allclose(got, want[:, component], rtol=2e-4, atol=1e-6)
 
 
+@pytest.mark.slow  # ~5 s: Mitsuba's JIT compilation and 2 x 590k furrow samples
 @pytest.mark.skipif(not HAS_MITSUBA, reason="mitsuba is not installed (optional)")
 def test_the_two_geometry_renderers_agree(fig14):
     """fig14's triangles at 64x36: Mitsuba's render is as far from furrow's
@@ -241,3 +245,47 @@ def test_the_two_geometry_renderers_agree(fig14):
     noise = errors(other, ref)[0]
     assert errors(image, ref)[0] <= 1.5 * noise
     assert abs(float(image[..., 3].mean()) - float(ref[..., 3].mean())) < 0.01  # coverage
+
+
+def _bench_summary(mitsuba_errors):
+    from furrow import bench
+    runs = [bench.Run("grooves", "grooves", 1, render_seconds=0.1, rel_rmse=0.01, memory_bytes=10)]
+    for spp, err in zip((1, 4, 16, 64), (0.2, 0.1, 0.05, 0.005)):
+        runs.append(bench.Run("geometry", "geometry", spp, render_seconds=spp * 0.04,
+                              rel_rmse=err, memory_bytes=1000))
+    for spp, err in zip((1, 4, 16, 64), mitsuba_errors):
+        runs.append(bench.Run("mitsuba", "mitsuba llvm_ad_rgb", spp, render_seconds=spp * 0.01,
+                              rel_rmse=err))
+    s = bench._summary(runs, "grooves", {})
+    s["peer"] = bench._peer_summary(runs, s, 0.02)
+    s.update(stage="x.usda", resolution=(8, 8), reference_spp=256, triangles=2,
+             chordal_tolerance=1e-3, bench_seconds=1.0, geometry_build_seconds=0.0,
+             geometry_peak_bytes=0, threads=2, geometry_load_seconds=0.0,
+             grooves_load_seconds=0.0, reference_seconds=1.0)
+    return runs, s
+
+
+def test_bench_reports_the_gain_against_the_faster_renderer(tmp_path):
+    from furrow import bench
+    runs, s = _bench_summary((0.4, 0.1, 0.05, 0.006))
+    p = s["peer"]
+    assert p["agreement"]["agree"] and p["agreement"]["ratio"] == pytest.approx(1.2)
+    # Both reach the 1% target between 16 and 64 spp (log-log); Mitsuba is
+    # 4x faster per spp, so it is the faster renderer.
+    assert p["faster"]["renderer"] == "mitsuba llvm_ad_rgb"
+    assert p["faster"]["time_gain"] == pytest.approx(p["seconds"] / 0.1)
+    assert p["throughput"] == {1: pytest.approx(4.0), 4: pytest.approx(4.0),
+                               16: pytest.approx(4.0), 64: pytest.approx(4.0)}
+    assert p["grooves_over_plain"] == pytest.approx(5.0)
+    text = "\n".join(bench._summary_lines(s))
+    assert "the two geometry renders agree" in text and "faster geometry renderer" in text
+    bench._write_md(tmp_path / "a.md", runs, s)
+    assert "| faster geometry renderer (mitsuba llvm_ad_rgb) |" in (tmp_path / "a.md").read_text()
+
+
+def test_bench_refuses_a_gain_against_a_disagreeing_renderer():
+    from furrow import bench
+    _, s = _bench_summary((0.4, 0.1, 0.05, 0.02))  # 4x furrow's error at 64 spp
+    assert not s["peer"]["agreement"]["agree"] and s["peer"]["faster"] is None
+    text = "\n".join(bench._summary_lines(s))
+    assert "DISAGREE" in text and "time gain against the faster" not in text

@@ -517,7 +517,7 @@ def _write_md(path, runs, s):
              "rel. RMSE | max abs err | refined px | memory KiB | build s |",
              "|---|---:|:-:|---|---|---:|---:|---:|---:|---:|---:|"]
     for r in runs:
-        over = "" if r.method == "geometry" else f"{r.tolerance:g}, {r.max_k}"
+        over = "" if r.method != "grooves" else f"{r.tolerance:g}, {r.max_k}"
         lines.append(f"| {r.label} | {r.spp} | {'yes' if r.adaptive else ''} | {over} | "
                      f"{r.effects if r.method == 'grooves' else ''} | {r.render_seconds:.3f} | "
                      f"{r.rel_rmse:.4f} | {r.max_abs:.4f} | {r.refined_pixels or ''} | "
