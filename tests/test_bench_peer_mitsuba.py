@@ -289,3 +289,21 @@ def test_bench_refuses_a_gain_against_a_disagreeing_renderer():
     assert not s["peer"]["agreement"]["agree"] and s["peer"]["faster"] is None
     text = "\n".join(bench._summary_lines(s))
     assert "DISAGREE" in text and "time gain against the faster" not in text
+
+
+@pytest.mark.slow  # the whole benchmark at 32x18: ~40 s on the loaded 2-core machine
+@pytest.mark.skipif(not HAS_MITSUBA, reason="mitsuba is not installed (optional)")
+def test_bench_accuracy_with_the_peer(tmp_path, capsys):
+    import csv
+
+    from furrow.cli import main
+    out = tmp_path / "bench"
+    rc = main(["bench", "accuracy", str(STAGES / "fig14.usda"), "--out", str(out), "--res", "32",
+               "18", "--reference-spp", "64", "--max-spp", "16", "--threads", "2", "--peer",
+               "mitsuba"])
+    text = capsys.readouterr().out
+    assert rc == 0 and "mitsuba llvm_ad_rgb: at 16 spp" in text
+    assert "throughput, furrow geometry s / Mitsuba s: 1 spp" in text
+    rows = [r for r in csv.DictReader(open(out / "accuracy.csv")) if r["method"] == "mitsuba"]
+    assert [int(r["spp"]) for r in rows] == [1, 4, 16]
+    assert all(float(r["render_seconds"]) > 0 and float(r["rel_rmse"]) > 0 for r in rows)
