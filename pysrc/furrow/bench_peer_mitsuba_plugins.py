@@ -72,11 +72,21 @@ class DirectIntegrator(mi.SamplingIntegrator):
         valid = active & si.is_valid()
         bsdf = si.bsdf(ray)
         result = mi.Color3f(0.0)
+        # Shadow rays leave from furrow's self-intersection offset
+        # (cpp/src/render/direct_lighting.cpp: max(|p|, 1) 1e-5 along the
+        # geometric normal, on the viewer's side), not Mitsuba's spawn_ray
+        # offset ((1 + |p|) ~1e-4): that lifts them above fig14's shallow
+        # grooves and misses part of their self-shadowing.
+        ng = dr.select(dr.dot(si.n, ray.d) > 0, -si.n, si.n)
+        mag = dr.maximum(dr.max(dr.abs(si.p)), 1.0)
+        origin = si.p + ng * (mag * 1e-5)
         for emitter in scene.emitters():
             kd, ks = self.lobes[emitter.id()]
             ds, weight = emitter.sample_direction(si, sampler.next_2d(valid), valid)
             lit = valid & (ds.pdf != 0)
-            lit &= ~scene.ray_test(si.spawn_ray_to(ds.p), lit)
+            shadow = mi.Ray3f(origin, ds.d)
+            shadow.maxt = ds.dist * (1.0 - 1e-6)
+            lit &= ~scene.ray_test(shadow, lit)
             wo = si.to_local(ds.d)
             f = mi.Color3f(0.0)
             for lobe, factor in ((DIFFUSE, kd), (SPECULAR, ks)):
