@@ -40,8 +40,8 @@ from .errors import FurrowError
 
 VARIANT = "llvm_ad_rgb"
 INSTALL_HINT = ("--peer mitsuba needs Mitsuba 3: .venv/bin/pip install mitsuba==3.9.1; its "
-                "llvm_ad_rgb variant needs LLVM >= 16 (Debian 12: apt-get install libllvm19, "
-                "then DRJIT_LIBLLVM_PATH=/usr/lib/x86_64-linux-gnu/libLLVM-19.so)")
+                "llvm_ad_rgb variant needs a newer LLVM than Debian 12's 14/15 (apt-get install "
+                "libllvm19, then DRJIT_LIBLLVM_PATH=/usr/lib/x86_64-linux-gnu/libLLVM-19.so)")
 # Samples of one Mitsuba render call at most: a JIT render holds every
 # sample's state at once, so a large spp is split into passes of one seed
 # each (64 spp at 640x360).
