@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .errors import FurrowError
+from .interrupts import run_interruptible
 from .outputs import publish_image
 
 GEOMETRY_SPP = (1, 4, 16, 64, 256, 1024)
@@ -205,8 +206,9 @@ def _render(core, scene, spp, seed, threads, adaptive=False):
     runs = []
 
     def once():
-        image, stats = core.render(scene.core, w, h, spp=spp, seed=seed, threads=threads,
-                                   adaptive=adaptive, jitter=scene.jitter)
+        image, stats = run_interruptible(core.render, scene.core, w, h, spp=spp, seed=seed,
+                                         threads=threads, adaptive=adaptive,
+                                         jitter=scene.jitter)
         runs.append(stats)
         return image, stats["render_seconds"]
     image, seconds = fastest(once)

@@ -23,6 +23,7 @@ import numpy as np
 
 from .contract import integer
 from .errors import FurrowError
+from .interrupts import run_interruptible
 from .outputs import publish_json
 from .pixel_filter import FILTERS, parse_filter
 from .stage_io import open_stage
@@ -91,8 +92,8 @@ def filters_bench(stage_path, res, m=4, rows=48, threads=0, filters=None) -> dic
     coarse = SceneDelegate(open_stage(stage_path)).translate(resolution=res)
     renders = {}
     for name, width in filters:
-        img, st = _core.render(coarse.core, W, H, threads=threads, filter=name,
-                               filter_width=width)
+        img, st = run_interruptible(_core.render, coarse.core, W, H, threads=threads,
+                                    filter=name, filter_width=width)
         renders[(name, width)] = (img, st["render_seconds"])
     alpha = renders[filters[0]][0][..., 3]
     full = np.flatnonzero((alpha >= 1.0).all(axis=1))
@@ -105,8 +106,8 @@ def filters_bench(stage_path, res, m=4, rows=48, threads=0, filters=None) -> dic
     fy0, fy1 = max(0, y0 * m - pad), min(H * m, y1 * m + pad)
     fine_scene = SceneDelegate(open_stage(stage_path)).translate(resolution=(W * m, H * m))
     t0 = time.perf_counter()
-    fine_img, fine_stats = _core.render(fine_scene.core, W * m, H * m, threads=threads,
-                                        region=(0, fy0, W * m, fy1))
+    fine_img, fine_stats = run_interruptible(_core.render, fine_scene.core, W * m, H * m,
+                                             threads=threads, region=(0, fy0, W * m, fy1))
     fine = _luma(fine_img)
     table = []
     for name, width in filters:

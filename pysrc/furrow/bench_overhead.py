@@ -14,6 +14,7 @@ import numpy as np
 from pxr import Usd
 
 from .errors import FurrowError
+from .interrupts import run_interruptible
 from .outputs import publish_json
 from .stage_io import open_stage
 
@@ -31,7 +32,8 @@ def _without_grooves(stage: Usd.Stage) -> int:
 def _best_render(scene, res, threads, repeats) -> dict:
     """The statistics of the fastest of `repeats` renders."""
     from . import _core  # here, not at the top: every command's parser imports this module
-    runs = [_core.render(scene.core, *res, threads=threads)[1] for _ in range(repeats)]
+    runs = [run_interruptible(_core.render, scene.core, *res, threads=threads)[1]
+            for _ in range(repeats)]
     return min(runs, key=lambda st: st["render_seconds"])
 
 

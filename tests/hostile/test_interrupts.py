@@ -37,6 +37,21 @@ def test_signal_stops_the_vinyl_render(tmp_path, signum, rc):
 
 
 
+def test_signal_stops_a_benchmark_render(tmp_path):
+    """Benchmarks render through the same cancellable core call: a signal
+    in the middle of bench accuracy's reference render ends it at once."""
+    proc = kit.start(["bench", "accuracy", VINYL, "--out", tmp_path / "acc", "--res", "640",
+                      "400", "--reference-spp", "1024", "--max-spp", "1",
+                      "--reference-chordal-tolerance", "1e-3"], cwd=tmp_path)
+    time.sleep(4.0)
+    assert proc.poll() is None, "the benchmark ended before the signal"
+    res, latency = _signal(proc, signal.SIGTERM)
+    assert res.rc == 143, res.stderr
+    # The core polls the cancel flag per pixel row: a 16-pixel row of 1024
+    # samples each is the wait (the renders' own test sees 8 spp rows).
+    assert "Traceback" not in res.stderr and latency < 1.0, (latency, res.stderr)
+
+
 def _blocked_opening_a_pipe(pid) -> bool:
     """Whether a thread of the process waits in open(2) of a named pipe for
     a writer (the kernel's wait channel `wait_for_partner`)."""
