@@ -73,14 +73,15 @@ def product_stage(tmp_path):
     settings = add_render_settings(stage, "/Render/Settings", [
         ("Main", "main.exr", None, [("color", "color", "color3h", ""),
                                     ("alpha", "alpha", "float", "A")])])
-    stage.GetPrimAtPath("/Render/Settings/Main").CreateAttribute(
-        ATTR, Sdf.ValueTypeNames.String).Set("rle")
     stage.SetMetadata("renderSettingsPrimPath", str(settings.GetPath()))
+    product = stage.GetPrimAtPath("/Render/Settings/Main")
+    product.CreateAttribute(ATTR, Sdf.ValueTypeNames.String).Set("rle")
     stage.Save()
     return path
 
 
 def test_product_compression_and_half_beauty(tmp_path, product_stage):
+    """The product's rle and its color3h beauty, then --exr-compression."""
     r = furrow("render", product_stage.name, cwd=tmp_path)
     assert r.returncode == 0, r.stderr
     main = _core.read_image(str(tmp_path / "main.exr"))
