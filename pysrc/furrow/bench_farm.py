@@ -103,5 +103,5 @@ def _run_farm_bench(args) -> int:
         from .outputs import publish_json
         publish_json(args.out, {"stage": args.stage, "frames": len(frames),
                                 "exr_compression": args.exr_compression,
-                                     "resolution": list(args.res), "runs": runs})
+                                "resolution": list(args.res), "runs": runs})
     return 0

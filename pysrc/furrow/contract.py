@@ -24,6 +24,7 @@ MIN_CHORDAL_TOLERANCE = 1e-7
 # zips zip piz (and b44/b44a on float channels); pxr24 rounds float to 24
 # bits; dwaa/dwab are lossy.
 EXR_COMPRESSIONS = ("none", "rle", "zips", "zip", "piz", "pxr24", "b44", "b44a", "dwaa", "dwab")
+COMPRESSION_ATTR = "driver:parameters:OpenEXR:compression"  # husk's, on RenderProducts
 
 EXIT_CODES_HELP = ("Exit status: 0 success, 1 invalid arguments or scene data (one line "
                    "naming the file, prim, attribute or flag, the value and the allowed "

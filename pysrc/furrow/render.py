@@ -129,18 +129,21 @@ def _products(req: RenderRequest, stage, settings) -> list:
     if not req.products:
         spec = ProductSpec(name="", camera=req.camera, resolution=req.resolution,
                            vars=beauty_vars(), motion_blur=not settings.prim or
-                           motion_blur_allowed((UsdRender.Settings(settings.prim),)),
-                           compression=req.exr_compression or "zip")
-        return [(spec, [expand(o) for o in req.outputs])]
-    products = read_products(stage, UsdRender.Settings(settings.prim)) if settings.prim else []
-    if not products:
-        raise FurrowError("no outputs: pass -o OUT.exr, or give the render settings "
-                          "RenderProducts")
-    for spec in products:
+                           motion_blur_allowed((UsdRender.Settings(settings.prim),)))
+        planned = [(spec, [expand(o) for o in req.outputs])]
+    else:
+        products = read_products(stage, UsdRender.Settings(settings.prim)) \
+            if settings.prim else []
+        if not products:
+            raise FurrowError("no outputs: pass -o OUT.exr, or give the render settings "
+                              "RenderProducts")
+        planned = [(spec, [os.path.join(req.base_dir or "", expand(spec.name))])
+                   for spec in products]
+    for spec, _ in planned:  # the command line over the products' own
         spec.camera = req.camera or spec.camera
         spec.compression = req.exr_compression or spec.compression
         spec.resolution = tuple(req.resolution) if req.resolution else spec.resolution
-    return [(spec, [os.path.join(req.base_dir or "", expand(spec.name))]) for spec in products]
+    return planned
 
 
 def _metadata(req, stage_path, spec, cam, cam_path, mesh_paths, seconds) -> dict:

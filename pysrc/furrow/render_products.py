@@ -21,8 +21,8 @@ import numpy as np
 from pxr import Gf, UsdRender
 
 from .delegate.camera_adapter import CONFORM_POLICIES
+from .contract import COMPRESSION_ATTR
 from .errors import FurrowError
-from .validation.scene_checks import COMPRESSION_ATTR
 
 
 @dataclass(frozen=True)

@@ -248,8 +248,6 @@ void bindRender(py::module_& m) {
          const std::string& compression, const std::vector<std::string>& halfChannels) {
         if (pixels.ndim() != 3 || size_t(pixels.shape(2)) != channels.size())
           throw py::value_error("write_exr: expected an (H, W, channels) array");
-        if (!isExrCompression(compression))
-          throw py::value_error("write_exr: unknown OpenEXR compression '" + compression + "'");
         ExrImage img;
         img.height = int(pixels.shape(0));
         img.width = int(pixels.shape(1));

@@ -43,7 +43,8 @@ struct ExrImage {
 };
 
 // Written to exactly this path as writeImage (furrow.outputs publishes it).
-// Throws std::invalid_argument for an unknown compression.
+// Throws std::invalid_argument (Python's ValueError) for an unknown
+// compression, before anything is written.
 void writeExr(const std::string& path, const ExrImage& image);
 
 // Reads every channel of an EXR as float (also: the check that a file is

@@ -12,7 +12,8 @@ import math
 import numpy as np
 from pxr import Sdf, Usd, UsdGeom, UsdLux
 
-from ..contract import EXR_COMPRESSIONS, MAX_GRID_PER_SIDE, MAX_PIXELS_PER_SIDE, range_text
+from ..contract import (COMPRESSION_ATTR, EXR_COMPRESSIONS, MAX_GRID_PER_SIDE,
+                        MAX_PIXELS_PER_SIDE, range_text)
 from ..errors import FurrowError
 from ..pixel_filter import FILTER_ATTR, FILTERS, MAX_WIDTH, WIDTH_ATTR
 from .checks import show
@@ -499,7 +500,6 @@ def resolution_findings(prim: Usd.Prim, times) -> list:
     return _components(prim, "resolution", times, 1, MAX_PIXELS_PER_SIDE)
 
 
-COMPRESSION_ATTR = "driver:parameters:OpenEXR:compression"  # husk's, on RenderProducts
 RENDER_SETTINGS_ATTRS = ("pixelAspectRatio", "dataWindowNDC", "aspectRatioConformPolicy",
                          COMPRESSION_ATTR)
 
