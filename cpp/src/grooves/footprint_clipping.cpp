@@ -173,6 +173,20 @@ void facetSpans(const UnifiedSection& s, double tView, const FacetInterval* visi
   });
 }
 
+void facetHeights(const UnifiedSection& s, double tView, const FacetInterval* visible, double s0,
+                  double s1, double* heights) {
+  const Vec2d* p = s.points.data();
+  for (int i = 0; i < s.facetCount(); ++i) heights[i] = 0.5 * (p[i].y + p[i + 1].y);
+  sweepFacets(s, clampedSlope(tView), [&](int i, double xi, double xj, bool fromLeft, double m) {
+    double a = 0, b = 0;
+    if (!(xj > xi) || !facetSpan(xi, xj, visible[i], nullptr, fromLeft, m, a, b)) return;
+    if (std::min(b, s1) > std::max(a, s0)) a = std::max(a, s0), b = std::min(b, s1);
+    // The projection x = b - w tView is linear along the facet.
+    const double t = std::clamp((0.5 * (a + b) - xi) / (xj - xi), 0.0, 1.0);
+    heights[i] = p[i].y + (p[i + 1].y - p[i].y) * t;
+  });
+}
+
 // Sum over i < count of the weight of span + i P (paper 4.2 on a periodic
 // run). The weight's density is linear between its breakpoints (the ends
 // of S and the trapezoid's knees), so the weight of an interval lying

@@ -529,8 +529,8 @@ bool evaluateSection5(const GrooveSurface& surf, const GrooveSettings& settings,
 }  // namespace
 
 void accumulateFacet(GrooveScratch& s, size_t first, int64_t key, const Vec3d& normal,
-                     int32_t material, double rView, const double* rLit, int lightCount,
-                     double weight, size_t litStride) {
+                     int32_t material, double height, double rView, const double* rLit,
+                     int lightCount, double weight, size_t litStride) {
   // Pieces of one facet merge only when their normals agree: a sliver left
   // by rounding where two grooves touch (a few ulps long) has a meaningless
   // direction and must not lend it to the whole facet (docs/numerics.md).
@@ -550,7 +550,12 @@ void accumulateFacet(GrooveScratch& s, size_t first, int64_t key, const Vec3d& n
     s.facets.push_back(fc);
   }
   FacetContribution& fc = s.facets[slot];
-  fc.rView += rView * weight;
+  const double add = rView * weight;
+  if (add > fc.heightWeight || (add == fc.heightWeight && height < fc.height)) {
+    fc.height = height;
+    fc.heightWeight = add;
+  }
+  fc.rView += add;
   for (int k = 0; k < lightCount; ++k)
     s.rLit[size_t(fc.litOffset + k)] += rLit[size_t(k) * litStride] * weight;
 }
@@ -577,6 +582,8 @@ void sectionRatios(const UnifiedSection& sec, const SectionFrame& f, const Groov
   s.ratios.resize(size_t(nf) * size_t(1 + q.lightCount));
   double* rView = s.ratios.data();
   facetRatios(sec, f.tView, s.visible.data(), nullptr, f.s0, f.s1, rView, f.weight);
+  s.heights.resize(size_t(nf));
+  facetHeights(sec, f.tView, s.visible.data(), f.s0, f.s1, s.heights.data());
   if (spans) facetSpans(sec, f.tView, s.visible.data(), nullptr, spans);
   for (int k = 0; k < q.lightCount; ++k) {
     double* rk = rView + size_t(nf) * size_t(k + 1);
@@ -617,7 +624,11 @@ bool addSectionFacet(const GrooveSurface& surf, const UnifiedSection& sec, int i
   }
   Vec3d normal = key < 0 ? Vec3d{0, 0, 1} : sectionNormal(sec, i, f.B0);
   if (f.inside) normal.z = -normal.z;  // back from the flipped section: facing the viewer below
-  accumulateFacet(s, first, key, normal, material, r[0], r + stride, lightCount, weight, stride);
+  // Where the footprint sees the facet (facetHeights, from sectionRatios).
+  // Views from within the solid keep the hit's depth.
+  const double height = key < 0 || f.inside ? 0.0 : s.heights[size_t(i)];
+  accumulateFacet(s, first, key, normal, material, height, r[0], r + stride, lightCount, weight,
+                  stride);
   return true;
 }
 

@@ -48,6 +48,12 @@ struct FacetContribution {
   int32_t litOffset = 0;  // into GrooveScratch::rLit, lightCount entries
   bool ground = false;    // the base surface between / around grooves
   int64_t key = -1;       // merge key: -1 ground, else (profile, mirrored, facet)
+  // Texture-space height w where a light at a finite distance is evaluated
+  // for the facet (grooved_shading.cpp): that of its piece with the largest
+  // weighted r_view (0 on the ground). Merged pieces differ in height only by
+  // their grooves' scales; the largest, unlike a mean, does not depend on the
+  // order the pieces come in (an array and its explicit copies render alike).
+  double height = 0, heightWeight = 0;
 };
 
 struct FoundGroove {
@@ -90,6 +96,7 @@ struct GrooveScratch {
   UnifiedSection section;
   std::vector<FacetInterval> visible, lit;
   std::vector<double> ratios;
+  std::vector<double> heights;  // each section facet's lit height (facetHeights)
   std::vector<FacetInterval> spans;  // a periodic run's period, before the clip to S
   IntersectionScratch section5;
   // Section 6 on a cross-section: each facet's material and whether it is
@@ -105,9 +112,10 @@ struct GrooveScratch {
 // the contributions from index `first` on, merged with an earlier one of
 // the same key and normal so that the BRDF is evaluated once per distinct
 // facet (4.4). Used by the segment (4.2) and the polygon (5.5) paths.
+// height: the piece's mean texture-space height (FacetContribution::height).
 void accumulateFacet(GrooveScratch& s, size_t first, int64_t key, const Vec3d& normal,
-                     int32_t material, double rView, const double* rLit, int lightCount,
-                     double weight, size_t litStride = 1);
+                     int32_t material, double height, double rView, const double* rLit,
+                     int lightCount, double weight, size_t litStride = 1);
 
 // Returns false when no groove affects the footprint (the caller shades
 // the base surface). Otherwise scratch.facets / scratch.rLit hold every

@@ -193,8 +193,13 @@ void polygonRatios(const GrooveSurface& surf, const EffectPlan& plan, const Groo
       }
       rLit[k] = std::min(s.lit.area() / footArea, rView);
     }
+    double height = 0;  // the face's mean vertex height (0 on the ground)
+    if (!f.ground) {
+      for (int v = 0; v < f.n; ++v) height += f.v[v].z;
+      height /= std::max(f.n, 1);
+    }
     accumulateFacet(out, firstFacet, f.ground ? -1 : f.key, f.ground ? Vec3d{0, 0, 1} : f.normal,
-                    f.material, rView, rLit, q.lightCount, weight);
+                    f.material, height, rView, rLit, q.lightCount, weight);
   }
   // The faces partition the footprint; rounding may leave the sum a few ulps
   // above 1, which must not brighten the pixel.

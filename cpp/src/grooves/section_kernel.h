@@ -79,6 +79,13 @@ void facetRatios(const UnifiedSection& s, double tView, const FacetInterval* vis
 void facetSpans(const UnifiedSection& s, double tView, const FacetInterval* visible,
                 const FacetInterval* lit, FacetInterval* spans);
 
+// The mean height w of each facet's visible part inside S (the part the
+// footprint sees, visible as for facetRatios): where a light at a finite
+// distance lights it (grooved_shading.cpp). A facet seen only outside S
+// takes its visible part's, one not seen at all its middle.
+void facetHeights(const UnifiedSection& s, double tView, const FacetInterval* visible, double s0,
+                  double s1, double* heights);
+
 // Sum over i = 0 .. count - 1 of the footprint weight (as facetRatios's) of
 // the interval span + i P, P > 0: one facet of every period of a periodic
 // run (docs/grooves.md, cost per footprint). Exact: closed form over the

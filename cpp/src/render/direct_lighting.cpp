@@ -76,7 +76,8 @@ struct Sampling {
                                                       : std::numeric_limits<float>::infinity();
         if (!occluded(rtc, org, s.wi, tfar)) {
           const double w = bsdf ? powerHeuristic(s.pdf, bsdf->pdf(s.wi)) : 1.0;
-          if (w > 0) out[n++] = {s.wi, s.irradiance * float(w), l.diffuse, l.specular};
+          if (w > 0)
+            out[n++] = {s.wi, s.irradiance * float(w), l.diffuse, l.specular, s.distance};
         }
       }
       if (!(bsdfPdf > 0)) continue;

@@ -1,6 +1,7 @@
 #include "render/grooved_shading.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "render/direct_lighting.h"
 #include "render/material_eval.h"
@@ -97,15 +98,36 @@ GroovedRadiance shadeGrooved(const Scene& scene, const GrooveSurface& surface,
   out.plain = false;
 
   // Adds one facet seen from wo with normal N (world), covering `ratio` of
-  // the footprint and `lit[k]` of it lit by light k.
+  // the footprint and `lit[k]` of it lit by light k. A light at a finite
+  // distance is seen from where the facet is: its sample point is kept and
+  // the facet's point is where the view ray through the footprint centre
+  // reaches the facet's height, so the direction turns and the irradiance
+  // goes by the inverse square of the distance (a point light 0.25 above a
+  // floor 0.01 deep: 8% less). The kernel's occlusion keeps the footprint's
+  // one direction per light (the paper's 4.3).
+  const double slope = 1.0 / std::max(q.E.z, 1e-2);  // the view ray's run per unit of height
   const auto facet = [&](Rgb& acc, const PreviewSurface& m, const Vec3d& N, const Vec3d& wo,
-                         double ratio, const double* lit) {
+                         double height, double ratio, const double* lit) {
     acc += m.emissiveColor * float(ratio);
+    // Seen from within the solid (glass), facets keep the hit's depth.
+    const double h = si.frontFacing ? height : 0.0;
+    const Vec3d lift = (frame.col[0] * (q.E.x * slope) + frame.col[1] * (q.E.y * slope) +
+                        frame.col[2]) * h;
     for (int k = 0; k < nl; ++k) {
       if (!(lit[k] > 0)) continue;
-      const BrdfTerms b = evalPreviewSurface(m, N, wo, lights[k].wi);
+      Vec3d wi = lights[k].wi;
+      float falloff = 1.0f;
+      if (h != 0 && std::isfinite(lights[k].distance)) {
+        const Vec3d toLight = wi * lights[k].distance - lift;
+        const double d = length(toLight);
+        if (d > 0) {
+          wi = toLight / d;
+          falloff = float(lights[k].distance * lights[k].distance / (d * d));
+        }
+      }
+      const BrdfTerms b = evalPreviewSurface(m, N, wo, wi);
       acc += (b.diffuse * lights[k].diffuse + b.specular * lights[k].specular) *
-             lights[k].irradiance * float(lit[k]);
+             lights[k].irradiance * (falloff * float(lit[k]));
     }
   };
   // A facet's shading normal (world). A normal map bends it in the facet's
@@ -121,14 +143,14 @@ GroovedRadiance shadeGrooved(const Scene& scene, const GrooveSurface& surface,
   materials.begin(scene, si);
   for (const FacetContribution& f : scratch.facets) {
     const MaterialSample& m = materials.get(f.material);
-    facet(out.radiance, m.surface, shadingNormal(m, f.ground, f.normal), si.wo, f.rView,
-          scratch.rLit.data() + f.litOffset);  // (no lights: an empty vector's data)
+    facet(out.radiance, m.surface, shadingNormal(m, f.ground, f.normal), si.wo, f.height,
+          f.rView, scratch.rLit.data() + f.litOffset);  // (no lights: an empty vector's data)
   }
   // Section 6.1: the facets the beams meet, lit by the same light samples.
   for (const BeamHit& h : scratch.beams.hits) {
     const MaterialSample& m = materials.get(h.material);
     Rgb seen;
-    facet(seen, m.surface, shadingNormal(m, h.ground, h.normal), frame.vectorToWorld(h.wo),
+    facet(seen, m.surface, shadingNormal(m, h.ground, h.normal), frame.vectorToWorld(h.wo), 0.0,
           h.ratio, scratch.beams.hitLit.data() + h.litOffset);
     out.radiance += seen * Rgb(h.throughput);
   }

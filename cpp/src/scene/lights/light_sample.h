@@ -16,6 +16,11 @@ struct LightSample {
   Vec3d wi;         // unit, towards the light, world space
   Rgb irradiance;   // at normal incidence, before the cosine
   float diffuse = 1, specular = 1;  // LightAPI inputs:diffuse / inputs:specular
+  // To the sampled point of the light; infinite for lights at infinity
+  // (distant, dome) and for BSDF-sampled directions, whose estimate does
+  // not scale with the receiver's distance. The groove kernel moves a
+  // finite light's sample to each facet's depth (grooved_shading.cpp).
+  double distance = INFINITY;
 };
 
 struct LiSample {
