@@ -99,8 +99,10 @@ def add_frame_options(p):
                    "(a first pass of at most 4 samples; pixels above 5%% contrast get all)")
     p.add_argument("--edge-spp", type=integer(1, MAX_SPP), default=16, metavar="N",
                    help="at --spp 1, pixels on a coverage edge (their centre ray meets another "
-                   "mesh, or the background, than a neighbour's: silhouettes) are re-sampled "
-                   "with N strata (default 16; 1 = off). Counted in --stats as edge_pixels")
+                   "mesh, or the background, than a neighbour's: silhouettes) or, on a grooved "
+                   "surface, on a hard shadow's edge (other point or sharp distant lights reach "
+                   "their centre than a neighbour's) are re-sampled with N strata (default 16; "
+                   "1 = off). Counted in --stats as edge_pixels")
     p.add_argument("--chordal-tolerance", type=real(MIN_CHORDAL_TOLERANCE, math.inf),
                    metavar="UV",
                    default=None,

@@ -56,6 +56,11 @@ struct Sampling {
   const PreviewSurfaceSampler* bsdf = nullptr;
   Vec3d bsdfWi;
   double bsdfPdf = 0, bsdfFree = -1;
+  // The hard-shadow signature (sampleLights' deltaMask), or null; maskOnly:
+  // trace the delta lights' shadow rays only, record nothing else.
+  uint32_t* deltaMask = nullptr;
+  bool maskOnly = false;
+  int lightIndex = 0;
 
   double unoccluded() {
     if (bsdfFree < 0) {
@@ -68,13 +73,17 @@ struct Sampling {
   template <class Light>
   void all(const std::vector<Light>& lights) {
     for (const Light& l : lights) {
+      const int j = lightIndex++;
       const double u1 = rng.uniform(), u2 = rng.uniform();
       LiSample s;
-      if (l.sampleLi(query, u1, u2, s) && dot(s.wi, si.ng) > 0) {  // below: no work
+      if (l.sampleLi(query, u1, u2, s) && dot(s.wi, si.ng) > 0 &&  // below: no work
+          !(maskOnly && std::isfinite(s.pdf))) {
         ++shadowRays;
         const double tfar = std::isfinite(s.distance) ? s.distance * (1.0 - 1e-6)
                                                       : std::numeric_limits<float>::infinity();
         if (!occluded(rtc, org, s.wi, tfar)) {
+          if (deltaMask && std::isinf(s.pdf) && j < 32) *deltaMask |= uint32_t(1) << j;
+          if (maskOnly) continue;
           const double w = bsdf ? powerHeuristic(s.pdf, bsdf->pdf(s.wi)) : 1.0;
           if (w > 0)
             out[n++] = {s.wi, s.irradiance * float(w), l.diffuse, l.specular, s.distance};
@@ -104,16 +113,30 @@ struct Sampling {
 }  // namespace
 
 int sampleLights(const Scene& scene, RTCScene rtc, const SurfaceInteraction& si, Rng& rng,
-                 LightSample* out, uint64_t& shadowRays) {
+                 LightSample* out, uint64_t& shadowRays, uint32_t* deltaMask) {
   Sampling s{rtc, si, {si.p, si.ns}, offsetOrigin(si), rng, out, 0, shadowRays};
+  s.deltaMask = deltaMask;
   s.lights(scene);
   return s.n;
 }
 
+uint32_t deltaLightMask(const Scene& scene, RTCScene rtc, const SurfaceInteraction& si,
+                        uint64_t& shadowRays) {
+  uint32_t mask = 0;
+  Rng rng(0, 0);  // delta lights draw nothing from it
+  Sampling s{rtc, si, {si.p, si.ns}, offsetOrigin(si), rng, nullptr, 0, shadowRays};
+  s.deltaMask = &mask;
+  s.maskOnly = true;
+  s.lights(scene);
+  return mask;
+}
+
 int sampleLightsMis(const Scene& scene, RTCScene rtc, const SurfaceInteraction& si,
-                    const PreviewSurface& m, Rng& rng, LightSample* out, uint64_t& shadowRays) {
+                    const PreviewSurface& m, Rng& rng, LightSample* out, uint64_t& shadowRays,
+                    uint32_t* deltaMask) {
   const PreviewSurfaceSampler bsdf(m, si.ns, si.wo);
   Sampling s{rtc, si, {si.p, si.ns}, offsetOrigin(si), rng, out, 0, shadowRays, &bsdf};
+  s.deltaMask = deltaMask;
   const double uLobe = rng.uniform(), u1 = rng.uniform(), u2 = rng.uniform();
   if (bsdf.sample(uLobe, u1, u2, s.bsdfWi) && dot(s.bsdfWi, si.ng) > 0)
     s.bsdfPdf = bsdf.pdf(s.bsdfWi);

@@ -16,8 +16,12 @@ namespace furrow {
 // by the scene and above the geometric surface); returns n. out must hold
 // scene.lightCount() entries. Area and dome lights draw their sample
 // positions from rng; a pixel's samples average them (--spp converges).
+// deltaMask (when not null) receives the hard-shadow signature of si: bit j
+// set when the j-th light (scene order, j < 32) is a delta light (a point,
+// a sharp distant light) whose shadow ray is unoccluded. Those rays are the
+// same whatever rng draws, so deltaLightMask gives the same bits.
 int sampleLights(const Scene& scene, RTCScene rtc, const SurfaceInteraction& si, Rng& rng,
-                 LightSample* out, uint64_t& shadowRays);
+                 LightSample* out, uint64_t& shadowRays, uint32_t* deltaMask = nullptr);
 
 // The same with multiple importance sampling for a plain surface of material
 // m (Veach's power heuristic): each light's sample is weighted against the
@@ -26,7 +30,14 @@ int sampleLights(const Scene& scene, RTCScene rtc, const SurfaceInteraction& si,
 // lights) weighted against the light's density. Glossy reflections of large
 // lights converge much faster. out must hold 2 scene.lightCount() entries.
 int sampleLightsMis(const Scene& scene, RTCScene rtc, const SurfaceInteraction& si,
-                    const PreviewSurface& m, Rng& rng, LightSample* out, uint64_t& shadowRays);
+                    const PreviewSurface& m, Rng& rng, LightSample* out, uint64_t& shadowRays,
+                    uint32_t* deltaMask = nullptr);
+
+// The hard-shadow signature of si alone (sampleLights' deltaMask), tracing
+// only the delta lights' shadow rays: for pixels whose shading is not
+// rendered (the apron of a bucket).
+uint32_t deltaLightMask(const Scene& scene, RTCScene rtc, const SurfaceInteraction& si,
+                        uint64_t& shadowRays);
 
 // UsdPreviewSurface response of a smooth surface with normal si.ns.
 Rgb shadePlain(const PreviewSurface& m, const SurfaceInteraction& si, const LightSample* lights,

@@ -112,9 +112,13 @@ Rgb Integrator::shade(SurfaceInteraction& si, const RayDifferential& ray, int de
   RenderCounters& c = ts.counters;
   LightSample* lights = ts.lights[size_t(depth)].data();
   const Mesh& mesh = scene_.meshes[size_t(si.mesh)];
+  if (depth == 0) ts.deltaMask = 0;
   if (mesh.grooveSurface >= 0 && si.hasUV) {
+    // The footprint integrates the grooves' own shadows; a hard shadow cast
+    // by other geometry is one ray per pixel: its edges are refined too.
+    uint32_t* deltaMask = depth == 0 ? &ts.deltaMask : nullptr;
     ts.grooveCounters.insideViews += !si.frontFacing;  // through glass, from below
-    const int n = sampleLights(scene_, rtc_, si, rng, lights, c.shadowRays);
+    const int n = sampleLights(scene_, rtc_, si, rng, lights, c.shadowRays, deltaMask);
     const GrooveSurface& surface = scene_.grooveSurfaces[size_t(mesh.grooveSurface)];
     GrooveScratch& gs = ts.grooves[size_t(depth)];
     const GroovedRadiance g = shadeGrooved(scene_, surface, grooves_, plan_, si, ray.filter,

@@ -39,6 +39,9 @@ struct IntegratorScratch {
   std::vector<std::vector<int32_t>> escapeOrder; // [depth]: the escapes a footprint traces
   RenderCounters counters;
   GrooveCounters grooveCounters;
+  // The hard-shadow signature of the last camera hit shaded (sampleLights'
+  // deltaMask): the coverage-edge pass compares it between neighbours.
+  uint32_t deltaMask = 0;
   IntegratorScratch(size_t lightCount, int maxDepth);
 };
 

@@ -61,6 +61,16 @@ struct TileContext {
 
 constexpr int kMiss = -1;
 
+// What the edge pass compares between neighbouring pixel centres: the
+// geometry met (geometryKey, kMiss for the background) and, on a grooved
+// surface, which delta lights reach it (sampleLights' deltaMask): the
+// footprint integrates the grooves' own shadows exactly, but a hard shadow
+// cast on it by other geometry is one ray per pixel, whose edge would alias.
+using CentreKey = uint64_t;
+CentreKey centreKey(int geom, uint32_t deltaMask) {
+  return geom == kMiss ? 0 : (uint64_t(uint32_t(geom) + 1) << 32) | deltaMask;
+}
+
 // Per-thread working memory: grown by the first footprints, then reused by
 // every sample of every tile the thread renders (no allocation per sample).
 using TileScratch = IntegratorScratch;
@@ -125,7 +135,7 @@ struct PixelValue {
   Rgb sum;
   int covered = 0;
   float minLum = INFINITY, maxLum = 0;
-  int firstGeom = kMiss;  // what the first sample met (the centre at spp 1)
+  CentreKey first = 0;  // what the first sample met (the centre at spp 1): centreKey
 };
 
 // All samples of one sampler in one pixel, each weighing 1 / count (the
@@ -143,7 +153,7 @@ PixelValue samplePixel(const TileContext& tc, const PixelSampler& sampler, int x
     int geom = kMiss;
     const Rgb L = traceSample(tc, sampler, i, x + o.x, y + o.y, lightRng, ts, geom);
     const bool hit = geom != kMiss;
-    if (i == 0) v.firstGeom = geom;
+    if (i == 0) v.first = centreKey(geom, ts.deltaMask);
     const float lum = 0.2126f * L.x + 0.7152f * L.y + 0.0722f * L.z;
     v.sum += L;
     v.covered += hit;
@@ -164,13 +174,15 @@ void writePixel(const PixelRect& region, int x, int y, const PixelValue& v, int 
 }
 
 // Coverage-edge antialiasing of one tile rendered at spp 1, once every
-// pixel's centre-ray geometry id is known (`centres`, over tc.apron): a
-// pixel that meets other geometry than one of its neighbours within
+// pixel's centre key is known (`centres`, over tc.apron): a pixel that
+// meets other geometry, or is reached by other delta lights, than one of
+// its neighbours within
 // tc.edgeReach (the 8 neighbours for a filter of radius <= 1 pixel: an edge
 // inside the support lies between two centres at most that far apart) is
 // re-sampled with the edge sampler. The decision depends on the pixel grid
 // only, never on the tiling or the threads.
-void refineCoverageEdges(const TileContext& tc, const std::vector<int>& centres, int x0, int x1,
+void refineCoverageEdges(const TileContext& tc, const std::vector<CentreKey>& centres, int x0,
+                         int x1,
                          int y0, int y1, float* rgba, TileScratch& ts) {
   const RenderSettings& s = tc.settings;
   auto at = [&](int x, int y) { return centres[tc.apron.index(x, y)]; };
@@ -188,9 +200,9 @@ void refineCoverageEdges(const TileContext& tc, const std::vector<int>& centres,
     }
 }
 
-// centres: when not empty, receives each pixel's first-sample geometry id.
+// centres: when not empty, receives each pixel's first-sample centre key.
 void renderTile(const TileContext& tc, int x0, int x1, int y0, int y1, float* rgba,
-                std::vector<int>& centres, TileScratch& ts) {
+                std::vector<CentreKey>& centres, TileScratch& ts) {
   const RenderSettings& s = tc.settings;
   for (int y = y0; y < y1 && !cancelled(s); ++y)
     for (int x = x0; x < x1; ++x) {
@@ -206,7 +218,7 @@ void renderTile(const TileContext& tc, int x0, int x1, int y0, int y1, float* rg
         }
       }
       writePixel(tc.region, x, y, v, used->count(), rgba);
-      if (!centres.empty()) centres[tc.apron.index(x, y)] = v.firstGeom;
+      if (!centres.empty()) centres[tc.apron.index(x, y)] = v.first;
     }
 }
 
@@ -266,9 +278,10 @@ void forEachTile(const PixelRect& g, const RenderSettings& s,
                     });
 }
 
-// The centre-ray geometry of the apron pixels outside the region: what the
-// first pass found for the region's own (spp 1: sample 0 is the centre).
-void apronCentres(const TileContext& tc, std::vector<int>& centres, TileScratch& ts) {
+// The centre keys of the apron pixels outside the region: what the first
+// pass found for the region's own (spp 1: sample 0 is the centre), the
+// delta lights' shadow rays being the same rays as the shading's.
+void apronCentres(const TileContext& tc, std::vector<CentreKey>& centres, TileScratch& ts) {
   const PixelRect& a = tc.apron;
   for (int y = a.y0; y < a.y1; ++y)
     for (int x = a.x0; x < a.x1; ++x) {
@@ -276,8 +289,12 @@ void apronCentres(const TileContext& tc, std::vector<int>& centres, TileScratch&
       SurfaceInteraction si;
       int geom = kMiss;
       RayDifferential ray;
-      primaryHit(tc, x + 0.5, y + 0.5, {0.5, 0.5}, {0.5, 0.5}, ts.counters, si, geom, ray);
-      centres[a.index(x, y)] = geom;
+      const bool hit =
+          primaryHit(tc, x + 0.5, y + 0.5, {0.5, 0.5}, {0.5, 0.5}, ts.counters, si, geom, ray);
+      const bool grooved =
+          hit && tc.scene.meshes[size_t(si.mesh)].grooveSurface >= 0 && si.hasUV;
+      centres[a.index(x, y)] = centreKey(
+          geom, grooved ? deltaLightMask(tc.scene, tc.rtc, si, ts.counters.shadowRays) : 0);
     }
 }
 
@@ -322,7 +339,7 @@ RenderResult render(const Scene& scene, const RenderSettings& settings) {
   Progress progress(settings.progress, settings.alfProgress, edges ? 2 * tiles : tiles);
   tbb::enumerable_thread_specific<TileScratch> scratch(
       [&] { return TileScratch(lightCount, grooveSettings.maxDepth); });
-  std::vector<int> centres(edges ? apron.count() : 0, kMiss);
+  std::vector<CentreKey> centres(edges ? apron.count() : 0, 0);
   forEachTile(region, settings, scratch, [&](int x0, int x1, int y0, int y1, TileScratch& ts) {
     renderTile(tc, x0, x1, y0, y1, out.rgba.data(), centres, ts);
     progress.tick();
