@@ -117,6 +117,8 @@ def add_bench_parser(sub):
     add_kernel_parser(kinds)
     from .bench_filters import add_filters_parser
     add_filters_parser(kinds)
+    from .bench_reference import add_reference_parser
+    add_reference_parser(kinds)
 
 
 # -- metrics --------------------------------------------------------------------
