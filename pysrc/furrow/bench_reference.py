@@ -117,6 +117,7 @@ def _variant_layer(stage_path, variant, res, folder) -> tuple:
                 over.OverridePrim(prim.GetPath()).SetActive(False)
         light = UsdLux.DistantLight.Define(over, "/FurrowBench/GrazingSun")
         light.CreateIntensityAttr(3.0)
+        light.CreateAngleAttr(0.0)  # sharp (UsdLux's default is 0.53 degrees: soft, sampled)
         e = math.radians(GRAZING_DEG)
         to_light = side * math.cos(e) * 0.8 + np.cross(up, side) * math.cos(e) * 0.6 + \
             up * math.sin(e)
