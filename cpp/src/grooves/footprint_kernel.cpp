@@ -582,8 +582,6 @@ void sectionRatios(const UnifiedSection& sec, const SectionFrame& f, const Groov
   s.ratios.resize(size_t(nf) * size_t(1 + q.lightCount));
   double* rView = s.ratios.data();
   facetRatios(sec, f.tView, s.visible.data(), nullptr, f.s0, f.s1, rView, f.weight);
-  s.heights.resize(size_t(nf));
-  facetHeights(sec, f.tView, s.visible.data(), f.s0, f.s1, s.heights.data());
   if (spans) facetSpans(sec, f.tView, s.visible.data(), nullptr, spans);
   for (int k = 0; k < q.lightCount; ++k) {
     double* rk = rView + size_t(nf) * size_t(k + 1);
@@ -624,9 +622,11 @@ bool addSectionFacet(const GrooveSurface& surf, const UnifiedSection& sec, int i
   }
   Vec3d normal = key < 0 ? Vec3d{0, 0, 1} : sectionNormal(sec, i, f.B0);
   if (f.inside) normal.z = -normal.z;  // back from the flipped section: facing the viewer below
-  // Where the footprint sees the facet (facetHeights, from sectionRatios).
+  // Where the footprint sees the facet (s.visible: sectionRatios' masking).
   // Views from within the solid keep the hit's depth.
-  const double height = key < 0 || f.inside ? 0.0 : s.heights[size_t(i)];
+  const double height = key < 0 || f.inside || !s.facetHeights
+                            ? 0.0
+                            : facetSeenHeight(sec, i, f.tView, s.visible[size_t(i)], f.s0, f.s1);
   accumulateFacet(s, first, key, normal, material, height, r[0], r + stride, lightCount, weight,
                   stride);
   return true;
@@ -670,6 +670,7 @@ bool evaluate(const GrooveSurface& surf, const GrooveSettings& settings, const E
 bool evaluateFootprint(const GrooveSurface& surf, const GrooveSettings& settings,
                        const EffectPlan& plan, const GrooveQuery& q, GrooveScratch& s,
                        GrooveCounters& counters) {
+  s.facetHeights = q.facetHeights;
   const bool any = evaluate(surf, settings, plan, q, s, counters);
   mergeEscapes(s.beams.escapes);
   return any;

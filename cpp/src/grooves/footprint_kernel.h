@@ -37,6 +37,9 @@ struct GrooveQuery {
   // The pixel filter weighing the footprint, its support spanned by A1, A2
   // (grooves/filtered_measure.h); null: the box (a uniform footprint).
   const PixelFilter* filter = nullptr;
+  // Whether facets report the height they are seen at (FacetContribution::
+  // height): only lights at a finite distance use it.
+  bool facetHeights = false;
 };
 
 // One facet's share of the footprint: r_view with masking only (for
@@ -96,9 +99,9 @@ struct GrooveScratch {
   UnifiedSection section;
   std::vector<FacetInterval> visible, lit;
   std::vector<double> ratios;
-  std::vector<double> heights;  // each section facet's lit height (facetHeights)
   std::vector<FacetInterval> spans;  // a periodic run's period, before the clip to S
   IntersectionScratch section5;
+  bool facetHeights = false;  // this footprint's GrooveQuery::facetHeights
   // Section 6 on a cross-section: each facet's material and whether it is
   // ground, every light's lit intervals (light-major), the beam stack.
   std::vector<int32_t> sectionMaterial;

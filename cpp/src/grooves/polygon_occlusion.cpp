@@ -194,7 +194,7 @@ void polygonRatios(const GrooveSurface& surf, const EffectPlan& plan, const Groo
       rLit[k] = std::min(s.lit.area() / footArea, rView);
     }
     double height = 0;  // the face's mean vertex height (0 on the ground)
-    if (!f.ground) {
+    if (!f.ground && out.facetHeights) {
       for (int v = 0; v < f.n; ++v) height += f.v[v].z;
       height /= std::max(f.n, 1);
     }

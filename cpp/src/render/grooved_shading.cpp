@@ -94,6 +94,8 @@ GroovedRadiance shadeGrooved(const Scene& scene, const GrooveSurface& surface,
   q.metric = &metric;
   q.bounces = bounces;
   q.filter = filter;
+  for (int k = 0; k < nl && si.frontFacing; ++k)
+    q.facetHeights = q.facetHeights || std::isfinite(lights[k].distance);
   if (!evaluateFootprint(surface, settings, plan, q, scratch, counters)) return out;
   out.plain = false;
 
