@@ -44,3 +44,16 @@ def test_a_stage_without_grooves_is_refused(tmp_path):
     plain.write_text('#usda 1.0\ndef Mesh "M" {}\n')
     r = _bench(str(plain), "--variants", "ortho")
     assert r.returncode == 1 and "GrooveSurfaceAPI" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_interior_error_leaves_the_outline_out():
+    """Pixels partly covered, or next to one, are not the interior."""
+    import numpy as np
+    from furrow.bench_reference import interior_error
+    ref = np.zeros((8, 8, 4), np.float32)
+    ref[1:7, 1:7] = (1.0, 1.0, 1.0, 1.0)
+    img = ref.copy()
+    img[1, 1:7, :3] = 5.0  # the outline row, wrong
+    assert interior_error(img, ref) == 0.0
+    img[3, 3, :3] = 2.0  # an interior pixel, wrong by 1 of 1
+    assert interior_error(img, ref) == np.sqrt(1 / 16)

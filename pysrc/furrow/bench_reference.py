@@ -11,7 +11,10 @@ Views and the light are added in a layer over the stage (its lights
 deactivated there for grazing-light), never written into it. The error is
 the relative RMSE per pixel over the pixels the reference covers (as in
 `furrow bench accuracy`); issue 9's acceptance asks <= 2% (goal 1%) on
-fig15, fig16, default and scratches.
+fig15, fig16, default and scratches. Beside it, the same over the interior:
+pixels both images cover wholly, with their 8 neighbours (the outline,
+where the geometry method also shows the grooves' notches in the mesh's
+border, left out).
 """
 import dataclasses
 import math
@@ -127,6 +130,25 @@ def _variant_layer(stage_path, variant, res, folder) -> tuple:
     return path, cam_path
 
 
+def interior_error(image, reference) -> float:
+    """Relative RMSE over the pixels wholly covered in both images whose 8
+    neighbours are too."""
+    full = (image[..., 3] >= 1.0) & (reference[..., 3] >= 1.0)
+    inner = full.copy()
+    inner[1:, :] &= full[:-1, :]
+    inner[:-1, :] &= full[1:, :]
+    inner[:, 1:] &= full[:, :-1]
+    inner[:, :-1] &= full[:, 1:]
+    inner[0, :] = inner[-1, :] = False
+    inner[:, 0] = inner[:, -1] = False
+    if not inner.any():
+        return float("nan")
+    a = image[..., :3][inner].astype(np.float64)
+    r = reference[..., :3][inner].astype(np.float64)
+    norm = math.sqrt(float(np.mean(r * r)))
+    return math.sqrt(float(np.mean((a - r) ** 2))) / norm if norm > 0 else float("inf")
+
+
 def _measure(stage_path, variant, args, folder) -> dict:
     from .bench import errors
     from .render import RenderRequest, render
@@ -141,6 +163,7 @@ def _measure(stage_path, variant, args, folder) -> dict:
     tr = time.perf_counter() - t0
     err, peak = errors(grooves.image, reference.image)
     return {"stage": stage_path, "variant": variant, "relative_rmse": err, "max_abs": peak,
+            "interior_relative_rmse": interior_error(grooves.image, reference.image),
             "grooves_seconds": tg, "reference_seconds": tr,
             "section5_footprints": grooves.stats["counters"].get("section5_footprints", 0),
             "edge_pixels": grooves.stats["counters"].get("edge_pixels", 0)}
@@ -163,7 +186,9 @@ def _run(args) -> int:
                 r = _measure(stage_path, variant, args, folder)
                 rows.append(r)
                 print(f"  {os.path.basename(stage_path):16s} {variant:14s} "
-                      f"{100 * r['relative_rmse']:6.2f}%  (grooves {r['grooves_seconds']:.2f} s, "
+                      f"{100 * r['relative_rmse']:6.2f}%  interior "
+                      f"{100 * r['interior_relative_rmse']:5.2f}%  (grooves "
+                      f"{r['grooves_seconds']:.2f} s, "
                       f"reference {r['reference_seconds']:.1f} s, "
                       f"{r['section5_footprints']} section-5 footprints)", flush=True)
     worst = max(rows, key=lambda r: r["relative_rmse"])
