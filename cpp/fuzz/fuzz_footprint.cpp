@@ -164,6 +164,7 @@ void checkFootprint(const GrooveSurfaceInput& in, const GrooveSurface& s,
     check(f.litOffset >= 0 && size_t(f.litOffset + q.lightCount) <= scratch.rLit.size(),
           "litOffset", f.litOffset);
     check(std::isfinite(f.rView) && f.rView >= 0, "r_view", f.rView);
+    check(std::isfinite(f.height), "facet height", f.height);
     const double len = length(f.normal);
     check(std::isfinite(len) && std::fabs(len - 1) < 1e-9, "normal length", len);
     sumView += f.rView;
@@ -343,6 +344,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   q.lightCount = r.range(0, 3);
   for (int k = 0; k < q.lightCount; ++k) L[k] = r.unit();
   q.L = L;
+  q.facetHeights = true;  // as under a point light: every facet reports its seen height
 
   EffectPlan plan = planEffects({s}, size_t(q.lightCount), settings);
   planIndirect(plan, settings, {size_t(mirrors & 15 ? 1 : 0), 0, size_t(mirrors >> 4 ? 1 : 0)});
