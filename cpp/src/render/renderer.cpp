@@ -176,14 +176,12 @@ void writePixel(const PixelRect& region, int x, int y, const PixelValue& v, int 
 // Coverage-edge antialiasing of one tile rendered at spp 1, once every
 // pixel's centre key is known (`centres`, over tc.apron): a pixel that
 // meets other geometry, or is reached by other delta lights, than one of
-// its neighbours within
-// tc.edgeReach (the 8 neighbours for a filter of radius <= 1 pixel: an edge
-// inside the support lies between two centres at most that far apart) is
-// re-sampled with the edge sampler. The decision depends on the pixel grid
-// only, never on the tiling or the threads.
+// its neighbours within tc.edgeReach (the 8 neighbours for a filter of
+// radius <= 1 pixel: an edge inside the support lies between two centres at
+// most that far apart) is re-sampled with the edge sampler. The decision
+// depends on the pixel grid only, never on the tiling or the threads.
 void refineCoverageEdges(const TileContext& tc, const std::vector<CentreKey>& centres, int x0,
-                         int x1,
-                         int y0, int y1, float* rgba, TileScratch& ts) {
+                         int x1, int y0, int y1, float* rgba, TileScratch& ts) {
   const RenderSettings& s = tc.settings;
   auto at = [&](int x, int y) { return centres[tc.apron.index(x, y)]; };
   for (int y = y0; y < y1 && !cancelled(s); ++y)
