@@ -80,27 +80,26 @@ class StageRun:
     """One validate_stage. The ValidationContext calls the prim tasks from
     its worker threads, where every call into Python contends for the GIL
     (twice the calling thread's time, measured on 10,000 Xforms): the tasks
-    only record (rule, prim) and errors() checks them on the calling thread.
-    A stage traversal gives every instance proxy of a prototype prim, whose
-    opinions are the prototype prim's: a rule that reads only the prim's own
-    values (Rule.per_prototype) is checked once per prototype prim."""
+    only record (rule, prim) in `pending` and errors() checks them on the
+    calling thread. A rule that reads only the prim's own values
+    (Rule.per_prototype) is checked once per prototype prim for all its
+    instance proxies, which are looked up only when it finds something
+    (`proxied`: (rule, dispatch.Proxied))."""
 
     def __init__(self):
         self.pending = []
-        self._by_prototype = {}  # (rule id, prototype prim path) -> findings
+        self.proxied = []
 
     def errors(self) -> list:
         """[(rule, UsdValidation.ValidationError)] of the recorded prims."""
-        return [(rule, validation_error(rule, prim, finding))
-                for rule, prim in self.pending for finding in self._findings(rule, prim)]
-
-    def _findings(self, rule: Rule, prim: Usd.Prim) -> list:
-        if not (rule.per_prototype and prim.IsInstanceProxy()):
-            return _check(rule, prim)
-        key = (rule.id, prim.GetPrimInPrototype().GetPath())
-        if key not in self._by_prototype:
-            self._by_prototype[key] = _check(rule, prim)
-        return self._by_prototype[key]
+        errors = [(rule, validation_error(rule, prim, finding))
+                  for rule, prim in self.pending for finding in _check(rule, prim)]
+        for rule, item in self.proxied:
+            findings = _check(rule, item.prim)
+            stage = item.prim.GetStage()
+            for proxy in map(stage.GetPrimAtPath, item.proxy_paths()) if findings else ():
+                errors += [(rule, validation_error(rule, proxy, f)) for f in findings]
+        return errors
 
 
 _run = None  # the StageRun of the validate_stage in progress

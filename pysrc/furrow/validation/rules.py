@@ -9,7 +9,7 @@ validator named rule.id ("furrow:" + rule.name).
 import functools
 import math
 from dataclasses import dataclass
-from typing import Callable
+from typing import Callable, Optional
 
 import numpy as np
 from pxr import Tf, Usd, UsdGeom
@@ -44,7 +44,9 @@ class Rule:
     schemas: identifiers of the schemas (typed or applied API) whose prims
         the rule checks. error: the UsdValidation error name of its findings.
     doc: what the rule requires. fix: one-line repair, shown per finding.
-    per_prototype: see registry.StageRun.
+    per_prototype: see registry.StageRun. screen: a test of many prims at
+    once, True where check(prim) is certainly [] (validate_stage checks
+    the others one by one).
     """
 
     name: str
@@ -56,6 +58,7 @@ class Rule:
     # The findings depend on the prim's own values only (not its path, its
     # targets or its ancestors): equal on every instance proxy of a prim.
     per_prototype: bool = False
+    screen: Optional[Callable[[list], np.ndarray]] = None
 
     @property
     def id(self) -> str:
@@ -478,7 +481,8 @@ RULES = (
          "Every xformOp of a prim holds finite values at every authored time, and so does "
          "their product.",
          "replace NaN and infinite xformOp values with finite numbers",
-         scene_checks.transform_findings, per_prototype=True),
+         scene_checks.transform_findings, per_prototype=True,
+         screen=scene_checks.surely_finite_transforms),
     Rule("RenderSettingsResolution", ("RenderSettingsBase",), "OutOfRange",
          "A RenderSettings or RenderProduct resolution has both sides in [1, 65536] pixels.",
          "set resolution to (width, height) with 1 <= each <= 65536",

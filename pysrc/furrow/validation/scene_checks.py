@@ -125,6 +125,43 @@ def local_transform_findings(prim: Usd.Prim, times, xf=None, ops=None) -> list:
     return []
 
 
+def surely_finite_transforms(prims: list) -> np.ndarray:
+    """For each Xformable prim, True when transform_findings(prim) is
+    certainly []: its xformOps have no time samples and their values at
+    the default time and their product are finite. The values are read as
+    transform_findings reads them and tested in one numpy call per value
+    type (10,000 instances: 10,000 matrices at once); False (a time
+    sample, a value numpy cannot take, a non-finite number, an error)
+    leaves the prim to transform_findings, which names what it finds."""
+    sure = np.zeros(len(prims), bool)
+    default = Usd.TimeCode.Default()
+    by_type = {}  # value type -> ([values], [prim numbers])
+    for k, prim in enumerate(prims):
+        try:
+            xf = UsdGeom.Xformable(prim)
+            ops = xf.GetOrderedXformOps()
+            if any(op.GetNumTimeSamples() for op in ops):
+                continue
+            values = [op.Get(default) for op in ops]
+            values.append(xf.GetLocalTransformation(default))
+        except Exception:  # transform_findings reports it
+            continue
+        sure[k] = True
+        for value in values:
+            if value is not None:
+                held = by_type.setdefault(type(value), ([], []))
+                held[0].append(value)
+                held[1].append(k)
+    for values, owners in by_type.values():
+        try:
+            array = np.asarray(values, np.float64).reshape(len(values), -1)
+            finite = np.isfinite(array).all(axis=1)
+        except (TypeError, ValueError):  # e.g. a quaternion: checked one by one
+            finite = np.zeros(len(values), bool)
+        sure[np.asarray(owners)[~finite]] = False
+    return sure
+
+
 def world_transform_findings(prim: Usd.Prim, times) -> list:
     """The prim's world transform is finite and invertible (a camera or a
     light needs a frame). A non-finite op is reported on the prim that has
