@@ -73,3 +73,16 @@ def instancer_placements(prim, time):
 def compose(local: np.ndarray, to_parent: np.ndarray) -> np.ndarray:
     """(N, 4, 4) row-vector matrices followed by (K, 4, 4) ones: (N K, 4, 4)."""
     return np.einsum("nij,kjl->knil", local, to_parent).reshape(-1, 4, 4)
+
+
+def merged_placements(placements: list) -> list:
+    """Consecutive placements of one prototype without nested placements as
+    one: the core receives the same instances in the same order, in one
+    add_instances call instead of one per instance."""
+    out = []
+    for proto, mats in placements:
+        if out and out[-1][0] is proto and not proto.placements:
+            out[-1][1].append(mats)
+        else:
+            out.append((proto, [mats]))
+    return [(proto, mats[0] if len(mats) == 1 else np.concatenate(mats)) for proto, mats in out]

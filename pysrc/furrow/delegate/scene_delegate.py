@@ -24,7 +24,7 @@ from .gprim_adapter import BUILDERS as GPRIM_BUILDERS, translate_gprim
 from .groove_adapter import add_groove_surface, read_groove_surface
 from .ignored import Ignored
 from .instance_adapter import (Group, Proto, as_matrix, binding_key, compose,
-                               instancer_placements)
+                               instancer_placements, merged_placements)
 from .light_adapter import ADAPTERS as LIGHT_ADAPTERS, light_emits
 from .material_adapter import MaterialTable
 from .mesh_adapter import flattened, translate_mesh
@@ -125,8 +125,13 @@ class SceneDelegate:
         return cam, str(cam_prim.GetPath()), res
 
     # -- the walk ----------------------------------------------------------------
-    def _pruned(self, prim) -> bool:
-        """Invisible, guide and proxy prims are skipped with their subtree."""
+    def _pruned(self, prim, names) -> bool:
+        """Invisible, guide and proxy prims are skipped with their subtree.
+        names: the prim's authored property names (one call for what would
+        be two attribute reads on every prim): unauthored, visibility is
+        inherited and purpose default, which prune nothing."""
+        if "visibility" not in names and "purpose" not in names:
+            return False
         img = UsdGeom.Imageable(prim)
         if not img:
             return False
@@ -148,13 +153,25 @@ class SceneDelegate:
         # through its instance proxies.
         it = self.index.walk_scene() if world else iter(
             Usd.PrimRange(root, Usd.TraverseInstanceProxies(Usd.PrimDefaultPredicate)))
+        instances = []  # the world's native instances: (placement number, Gf matrix)
         for prim in it:
-            if self._pruned(prim):
+            names = prim.GetAuthoredPropertyNames()
+            if self._pruned(prim, names):
                 it.PruneChildren()
                 continue
-            if prim.IsInstance() and (world or prim != root):
-                group.placements.append((self._native_proto(prim), rel(prim)[None]))
-                it.PruneChildren()
+            # In the world, instances are known by path (one call for two).
+            path = prim.GetPath() if world else None
+            prototype = self._world_instances.get(path) if world else \
+                prim.IsInstance() and prim != root and str(prim.GetPrototype().GetPath())
+            if prototype:
+                proto = self._native_proto(prim, prototype, path or prim.GetPath(), names)
+                if world:  # the index holds no prim inside an instance: nothing to prune
+                    instances.append((len(group.placements),
+                                      self.xform_cache.GetLocalToWorldTransform(prim)))
+                    group.placements.append((proto, None))
+                else:
+                    group.placements.append((proto, rel(prim)[None]))
+                    it.PruneChildren()
                 continue
             kind = prim.GetTypeName()
             if prim.IsA(UsdGeom.PointInstancer):
@@ -175,42 +192,49 @@ class SceneDelegate:
                 self.ignored.add(f"prim type {kind}", prim)
                 if prim.IsA(UsdGeom.Gprim):
                     it.PruneChildren()
+        if instances:  # their matrices converted at once (as_matrix's values)
+            mats = np.array([m for _, m in instances], np.float64).reshape(-1, 1, 4, 4)
+            for (k, _), m in zip(instances, mats):
+                group.placements[k] = (group.placements[k][0], m)
         return group
 
-    def _native_proto(self, inst) -> Proto:
-        """The core prototype of a native instance: its USD prototype's
-        gprims as the instance proxies resolve their materials."""
-        proto_path = str(inst.GetPrototype().GetPath())
+    def _native_proto(self, inst, proto_path: str, path, names) -> Proto:
+        """The core prototype of a native instance (at path, of the USD
+        prototype at proto_path): the prototype's gprims as the instance
+        proxies resolve their materials (names: the instance's authored
+        property names)."""
         first = self._templates.get(proto_path)
         if first is None:
             first = self._templates[proto_path] = inst
         key = (proto_path, None)
-        if self._bound_above(inst):  # bindings above the instance may differ per instance
+        if self._bound_at(path, names):  # bindings above the instance may differ per instance
             rels = [p.GetPath().MakeRelativePath(first.GetPath()) for p, _ in
                     self._template_group(first).gprims]
-            key = (proto_path, tuple(binding_key(self.stage.GetPrimAtPath(
-                inst.GetPath().AppendPath(r))) for r in rels))
+            key = (proto_path, tuple(binding_key(self.stage.GetPrimAtPath(path.AppendPath(r)))
+                                     for r in rels))
         if key not in self._protos:
             self._protos[key] = self._make_proto(
                 self._template_group(first) if inst == first else self._gather(inst, False))
         return self._protos[key]
 
-    def _bound_above(self, prim) -> bool:
-        """Whether the prim or an ancestor has material bindings (direct or
-        collection-based): only then can instance proxies of one prototype
-        resolve to different materials. Cached per ancestor."""
-        return self._bound_at(prim.GetPath(), prim)
-
-    def _bound_at(self, path, prim=None) -> bool:
-        """_bound_above by path: ancestors are looked up by path, and only
-        fetched from the stage when not cached yet."""
+    def _bound_at(self, path, names=None) -> bool:
+        """Whether the prim at path or an ancestor has material bindings
+        (direct or collection-based, both material:binding relationships):
+        only then can instance proxies of one prototype resolve to
+        different materials. names: the prim's authored property names,
+        when read; ancestors are looked up by path, cached."""
         if path in self._binds:
             return self._binds[path]
-        prim = prim or self.stage.GetPrimAtPath(path)
-        # Names first (one call), the relationship only for a binding's name.
-        bound = prim.HasAPI(UsdShade.MaterialBindingAPI) or any(
-            n.startswith("material:binding") and prim.GetRelationship(n)
-            for n in prim.GetPropertyNames())
+        if names is None:
+            names = self.stage.GetPrimAtPath(path).GetAuthoredPropertyNames()
+        prim = None
+        bound = False
+        for n in names:
+            if n.startswith("material:binding"):
+                prim = prim or self.stage.GetPrimAtPath(path)
+                if prim.GetRelationship(n):
+                    bound = True
+                    break
         parent = path.GetParentPath()
         result = bound or (parent != Sdf.Path.absoluteRootPath and self._bound_at(parent))
         self._binds[path] = result
@@ -277,11 +301,16 @@ class SceneDelegate:
         self._materials = MaterialTable(core, self.ignored)
         self._mesh_paths, self._lights = out.mesh_paths, []
         self._protos, self._templates, self._groups, self._binds = {}, {}, {}, {}
+        # Every instance's path -> its prototype's (those inside prototypes
+        # have prototype paths, which no prim of the world has).
+        self._world_instances = {inst.GetPath(): str(proto.GetPath())
+                                 for proto in self.stage.GetPrototypes()
+                                 for inst in proto.GetInstances()}
         self._instances = self._prototypes = 0
         world = self._gather(self.stage.GetPseudoRoot(), True)
         for prim, m in world.gprims:
             self._add_gprim(prim, m, -1)
-        for proto, mats in world.placements:
+        for proto, mats in merged_placements(world.placements):
             self._place(proto, mats)
         emitting = False  # some light sends light (non-zero emission and response)
         for prim in self._lights:
