@@ -1,9 +1,12 @@
 """furrow bench instancing: N native instances of one 100k-triangle
 prototype, rendered by `furrow render` in a child process each, for two
 counts (default 100 and 10,000): render and load seconds, memory_bytes from
---stats and the child's peak resident memory. Issue 11's target: the large
-count under 2 GB and within 2x the time of the small one (docs/conventions.md
-"Instancing" has the figures)."""
+--stats, the child's peak resident memory and its whole wall time (process
+start to exit: Python, pxr and furrow imported, the stage written out).
+Issue 11's target: the large count under 2 GB and within 2x the time of the
+small one; the time ratio is printed three ways: render only, load + render
+(--stats), whole process (docs/conventions.md "Instancing" has the
+figures)."""
 import argparse
 import json
 import math
@@ -11,6 +14,7 @@ import os
 import subprocess
 import sys
 import tempfile
+import time
 
 import numpy as np
 from pxr import Gf, Sdf, Usd, UsdGeom, UsdLux, Vt
@@ -74,8 +78,10 @@ def run_one(stage_path, res, threads, edge_spp) -> dict:
     cmd = [sys.executable, "-m", "furrow.cli", "render", str(stage_path), "-o",
            str(stage_path) + ".exr", "--res", str(res[0]), str(res[1]), "--stats", stats_path,
            "--threads", str(threads), "--edge-spp", str(edge_spp)]
+    start = time.perf_counter()
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     _, status, usage = os.wait4(proc.pid, 0)
+    wall = time.perf_counter() - start
     proc.returncode = os.waitstatus_to_exitcode(status)
     err = proc.stderr.read()
     if proc.returncode != 0:
@@ -84,7 +90,7 @@ def run_one(stage_path, res, threads, edge_spp) -> dict:
     return {"render_seconds": stats["render_seconds"], "load_seconds": stats["load_seconds"],
             "memory_bytes": stats["memory_bytes"], "instances": stats["instances"],
             "prototypes": stats["prototypes"], "peak_rss_bytes": usage.ru_maxrss * 1024,
-            "edge_pixels": stats["counters"]["edge_pixels"]}
+            "edge_pixels": stats["counters"]["edge_pixels"], "process_seconds": wall}
 
 
 def bench(counts=(100, 10000), res=(640, 480), threads=0, edge_spp=1, folder=None) -> dict:
@@ -100,6 +106,7 @@ def bench(counts=(100, 10000), res=(640, 480), threads=0, edge_spp=1, folder=Non
     out["render_time_ratio"] = large["render_seconds"] / small["render_seconds"]
     out["total_time_ratio"] = ((large["render_seconds"] + large["load_seconds"]) /
                                (small["render_seconds"] + small["load_seconds"]))
+    out["process_time_ratio"] = large["process_seconds"] / small["process_seconds"]
     return out
 
 
@@ -120,12 +127,12 @@ def _run(args) -> int:
     result = bench(tuple(args.counts), tuple(args.res), args.threads, args.edge_spp)
     for r in result["runs"]:
         print(f"{r['count']:>6} instances: render {r['render_seconds']:.2f} s, load "
-              f"{r['load_seconds']:.2f} s, peak RSS {r['peak_rss_bytes'] / 2**20:.0f} MiB, "
+              f"{r['load_seconds']:.2f} s, process {r['process_seconds']:.2f} s, peak RSS {r['peak_rss_bytes'] / 2**20:.0f} MiB, "
               f"meshes {r['memory_bytes']['meshes'] / 2**20:.1f} MiB, BVH "
               f"{r['memory_bytes']['bvh'] / 2**20:.1f} MiB, {r['prototypes']} prototype(s), "
               f"{r['edge_pixels']} edge pixels")
     print(f"render time ratio {result['render_time_ratio']:.2f}, with loading "
-          f"{result['total_time_ratio']:.2f}")
+          f"{result['total_time_ratio']:.2f}, whole process {result['process_time_ratio']:.2f}")
     if args.out:
         with open(args.out, "w") as f:
             json.dump(result, f, indent=2)
