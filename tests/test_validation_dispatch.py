@@ -115,8 +115,7 @@ def test_screened_transforms_have_no_findings(stacks):
     """The screen says 'certainly []' only where the rule finds nothing
     (transform_findings, an error in it a finding), whatever the ops, their
     values, inverses and samples; it says it for every prim of finite,
-    unsampled ops with finite products (orient aside: a quaternion is left
-    to the rule, which cannot check it)."""
+    unsampled ops with finite products."""
     stage = Usd.Stage.CreateInMemory()
     prims = []
     for k, stack in enumerate(stacks):
@@ -129,7 +128,7 @@ def test_screened_transforms_have_no_findings(stacks):
         findings = _check(RULES_BY_ID["furrow:FiniteTransform"], prim)
         if screened:
             assert findings == [], (stack, findings)
-        plain = all(math.isfinite(v) and abs(v) < 1e100 and not sampled and kind != "orient"
+        plain = all(math.isfinite(v) and abs(v) < 1e100 and not sampled
                     for kind, v, _, sampled in stack)
         if plain:
             assert screened, stack
@@ -141,3 +140,17 @@ def test_the_screen_leaves_an_unreadable_transform_to_the_exact_check():
     prim.CreateAttribute("xformOp:translate", Sdf.ValueTypeNames.String).Set("far")
     UsdGeom.Xformable(prim).GetXformOpOrderAttr().Set(["xformOp:translate"])
     assert not surely_finite_transforms([prim])[0]
+
+
+def test_an_orient_op_is_checked_as_its_four_numbers():
+    """A quaternion is read as (real, imaginary): finite passes (it used to
+    be reported as 'cannot be checked'), a NaN component names the op."""
+    stage = Usd.Stage.CreateInMemory()
+    good = UsdGeom.Xform.Define(stage, "/Good")
+    good.AddOrientOp().Set(Gf.Quatf(0.5, 0.5, 0.5, 0.5))
+    bad = UsdGeom.Xform.Define(stage, "/Bad")
+    bad.AddOrientOp().Set(Gf.Quatf(1, math.nan, 0, 0))
+    issues = [(i.prim, i.property, i.message) for i in validate_stage(stage)
+              if i.rule == "furrow:FiniteTransform"]
+    assert issues == [("/Bad", "xformOp:orient", "is (1, nan, 0, 0); allowed: finite values")]
+    assert list(surely_finite_transforms([good.GetPrim(), bad.GetPrim()])) == [True, False]

@@ -10,7 +10,7 @@ RANGE".
 import math
 
 import numpy as np
-from pxr import Sdf, Usd, UsdGeom, UsdLux
+from pxr import Gf, Sdf, Usd, UsdGeom, UsdLux
 
 from ..contract import (COMPRESSION_ATTR, EXR_COMPRESSIONS, MAX_GRID_PER_SIDE,
                         MAX_PIXELS_PER_SIDE, range_text)
@@ -91,6 +91,17 @@ def _components(prim, name, times, lo, hi) -> list:
     return []
 
 
+_QUATERNIONS = (Gf.Quatd, Gf.Quatf, Gf.Quath)
+
+
+def _numbers(value) -> np.ndarray:
+    """An xformOp value as float64 numbers; an orient op's quaternion (which
+    numpy cannot take) as its real and imaginary parts."""
+    if isinstance(value, _QUATERNIONS):
+        return np.array([value.GetReal(), *value.GetImaginary()], np.float64)
+    return np.asarray(value, np.float64)
+
+
 def _finite_matrix(m) -> bool:
     return bool(np.isfinite(np.array(m, np.float64)).all())
 
@@ -115,8 +126,8 @@ def local_transform_findings(prim: Usd.Prim, times, xf=None, ops=None) -> list:
     for op in xf.GetOrderedXformOps() if ops is None else ops:
         for time in times:
             value = op.Get(time)
-            if value is not None and not np.isfinite(np.asarray(value, np.float64)).all():
-                return [Finding(op.GetName(), f"is {show(np.asarray(value, np.float64))}"
+            if value is not None and not np.isfinite(_numbers(value)).all():
+                return [Finding(op.GetName(), f"is {show(_numbers(value))}"
                                               f"{_at(time)}; allowed: finite values")]
     for time in times:
         if not _finite_matrix(xf.GetLocalTransformation(time)):
@@ -150,13 +161,13 @@ def surely_finite_transforms(prims: list) -> np.ndarray:
         for value in values:
             if value is not None:
                 held = by_type.setdefault(type(value), ([], []))
-                held[0].append(value)
+                held[0].append(_numbers(value) if isinstance(value, _QUATERNIONS) else value)
                 held[1].append(k)
     for values, owners in by_type.values():
         try:
             array = np.asarray(values, np.float64).reshape(len(values), -1)
             finite = np.isfinite(array).all(axis=1)
-        except (TypeError, ValueError):  # e.g. a quaternion: checked one by one
+        except (TypeError, ValueError):  # e.g. a string: checked one by one
             finite = np.zeros(len(values), bool)
         sure[np.asarray(owners)[~finite]] = False
     return sure
