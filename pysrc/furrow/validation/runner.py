@@ -43,7 +43,7 @@ def validate_stage(stage: Usd.Stage, label: str = "", index: StageIndex = None) 
     """
     index = index or StageIndex(stage)
     dispatch = Dispatch(stage, index, RULES)
-    validators = dict(zip((rule.id for rule in RULES), register_validators()))
+    validators = {v.GetMetadata().name: v for v in register_validators()}
     context = UsdValidation.ValidationContext(
         [validators[rule.id] for rule in RULES if not rule.per_prototype])
     placed = [prim for prim, rules in dispatch.world if not all(r.per_prototype for r in rules)]
