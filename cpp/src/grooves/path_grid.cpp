@@ -71,7 +71,7 @@ void PathGrid::build(const std::vector<PieceBounds>& pieces, int resU, int resV,
 
   // Two passes (count, fill) into CSR storage.
   const size_t cells = size_t(nu_) * size_t(nv_);
-  cellStart_.assign(cells + 1, 0);
+  std::vector<uint32_t> start(cells + 1, 0);
   auto forCells = [&](const PieceBounds& pc, auto&& fn) {
     const Vec2d a = pc.lo, b = pc.hi;
     // clampedCell: pieces far outside a repeat tile must not overflow long.
@@ -82,11 +82,13 @@ void PathGrid::build(const std::vector<PieceBounds>& pieces, int resU, int resV,
     for (long j = j0; j <= j1; ++j)
       for (long i = i0; i <= i1; ++i) fn(size_t(j) * size_t(nu_) + size_t(i));
   };
-  for (const PieceBounds& pc : pieces) forCells(pc, [&](size_t c) { ++cellStart_[c + 1]; });
-  for (size_t c = 0; c < cells; ++c) cellStart_[c + 1] += cellStart_[c];
-  items_.assign(cellStart_[cells], 0);
-  std::vector<uint32_t> fill(cellStart_.begin(), cellStart_.end() - 1);
-  for (const PieceBounds& pc : pieces) forCells(pc, [&](size_t c) { items_[fill[c]++] = pc.id; });
+  for (const PieceBounds& pc : pieces) forCells(pc, [&](size_t c) { ++start[c + 1]; });
+  for (size_t c = 0; c < cells; ++c) start[c + 1] += start[c];
+  std::vector<uint32_t> items(start[cells], 0);
+  std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+  for (const PieceBounds& pc : pieces) forCells(pc, [&](size_t c) { items[fill[c]++] = pc.id; });
+  cellStart_.assign(start);
+  items_.assign(items);
 }
 
 }  // namespace furrow

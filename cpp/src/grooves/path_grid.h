@@ -1,12 +1,15 @@
 // Uniform grid over the groove paths in UV space (paper section 4.1): each
 // cell lists the ids of the path pieces whose bounds overlap it. Only paths are stored,
-// not groove geometry, so editing profiles never rebuilds the grid.
+// not groove geometry, so editing profiles never rebuilds the grid. The
+// lists and their offsets are 16-bit where the surface's ids and entry
+// count fit (core/index_array.h), each chosen per surface.
 #pragma once
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
 
+#include "core/index_array.h"
 #include "core/vec.h"
 
 namespace furrow {
@@ -52,9 +55,10 @@ class PathGrid {
   template <class Visit>
   void visitBoxBoundary(Vec2d lo, Vec2d hi, Visit&& visit, bool wholeBox = false) const;
 
-  size_t memoryBytes() const {
-    return cellStart_.size() * sizeof(uint32_t) + items_.size() * sizeof(uint32_t);
-  }
+  size_t memoryBytes() const { return cellStart_.memoryBytes() + items_.memoryBytes(); }
+  // Whether the piece lists / their offsets take 32 bits an entry.
+  bool wideItems() const { return items_.wide(); }
+  bool wideOffsets() const { return cellStart_.wide(); }
 
  private:
   template <class Visit>
@@ -63,8 +67,8 @@ class PathGrid {
   int nu_ = 0, nv_ = 0;
   Vec2d lo_, cell_{1, 1};
   bool repeat_ = false;
-  std::vector<uint32_t> cellStart_;  // CSR: items_[cellStart_[c] .. cellStart_[c+1])
-  std::vector<uint32_t> items_;
+  IndexArray cellStart_;  // CSR: items_[cellStart_[c] .. cellStart_[c+1])
+  IndexArray items_;
 };
 
 template <class Visit>
@@ -79,7 +83,7 @@ void PathGrid::visitCell(long i, long j, Visit& visit) const {
     return;
   }
   const size_t c = size_t(j) * size_t(nu_) + size_t(i);
-  for (uint32_t k = cellStart_[c]; k < cellStart_[c + 1]; ++k) visit(items_[k], shift);
+  items_.forEach(cellStart_[c], cellStart_[c + 1], [&](uint32_t id) { visit(id, shift); });
 }
 
 template <class Visit>
