@@ -164,8 +164,13 @@ void footprintFaces(const GrooveSurface& surf, const GrooveQuery& q, const Secti
     if (b.hi.x < lo.x || b.lo.x > hi.x || b.hi.y < lo.y || b.lo.y > hi.y) continue;
     const Face& f = e->faces[i];
     if (!r.needs(q, f.normal, b.lo + D, b.hi + D)) continue;
-    Vec3d bufA[ConvexPolygon::kMaxVertices], bufB[ConvexPolygon::kMaxVertices];
-    Vec3d *v = bufA, *w = bufB;
+    // Left uninitialised (only [0, n) is read), as Face's storage: zeroing
+    // 2 x 24 vertices per face cost as much as the cuts.
+    union Buffer {
+      Vec3d v[ConvexPolygon::kMaxVertices];
+      Buffer() {}
+    } bufA, bufB;
+    Vec3d *v = bufA.v, *w = bufB.v;
     int n = f.n;
     for (int k = 0; k < n; ++k) v[k] = {f.v[k].x + D.x, f.v[k].y + D.y, f.v[k].z};
     auto side = [&](int axis, double bound, double sign) {

@@ -56,6 +56,21 @@ bool boxesMeet(const Box& a, const Box& b) {
   return !(a.hi.x <= b.lo.x || a.lo.x >= b.hi.x || a.hi.y <= b.lo.y || a.lo.y >= b.hi.y);
 }
 
+// The bounds, in the projection along the light `light`, of the fragments
+// (in the view's projection) carried along the view onto face f's plane.
+Box litBounds(const FragmentSet& fragments, const Face& f, const Projector& view,
+              const Projector& light) {
+  Box b{{INFINITY, INFINITY}, {-INFINITY, -INFINITY}};
+  const Vec2d k = view.k - light.k;
+  for (const ConvexPolygon& p : fragments.items)
+    for (int i = 0; i < p.n; ++i) {
+      const Vec2d x = p.v[i] + k * view.height(f, p.v[i]);
+      b.lo = {std::min(b.lo.x, x.x), std::min(b.lo.y, x.y)};
+      b.hi = {std::max(b.hi.x, x.x), std::max(b.hi.y, x.y)};
+    }
+  return b;
+}
+
 // Where face g lies against the plane of face f, which faces the viewer (or
 // the light): +1 wholly on the viewer's side (g hides f wherever their
 // projections overlap), -1 wholly beyond it or in it (g cannot hide f), 0
@@ -160,10 +175,17 @@ void polygonRatios(const GrooveSurface& surf, const EffectPlan& plan, const Groo
         }
         const ConvexPolygon& Pf = s.lightProj[base + size_t(ti)];
         const Box& fBox = s.lightBox[base + size_t(ti)];
+        // Culling by the footprint's projected bounds (5.4): only a face
+        // whose projection meets that of f's part seen in the footprint
+        // (the fragments carried along the view onto f's plane, then along
+        // the light) can shadow it; f itself spans the whole region.
+        const Box seenBox = litBounds(s.fragments, f, view, light);
         for (size_t gi = 0; gi < nf && !Pf.empty() && !s.lit.items.empty(); ++gi) {
           const Face& g = s.faces[gi];
           const ConvexPolygon& Pg = s.lightProj[base + gi];
-          if (gi == size_t(ti) || Pg.empty() || !boxesMeet(s.lightBox[base + gi], fBox)) continue;
+          if (gi == size_t(ti) || Pg.empty() || !boxesMeet(s.lightBox[base + gi], fBox) ||
+              !boxesMeet(s.lightBox[base + gi], seenBox))
+            continue;
           // As for masking: a face wholly on the light's side of f's plane
           // shadows f wherever their projections overlap (its whole
           // projection, carried onto f's plane, clipped by the fragments).
