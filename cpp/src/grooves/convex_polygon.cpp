@@ -1,6 +1,5 @@
 #include "grooves/convex_polygon.h"
 
-#include <algorithm>
 #include <utility>
 
 namespace furrow {
@@ -127,18 +126,8 @@ ConvexPolygon intersectClean(const ConvexPolygon& in, const ConvexPolygon& other
 
 int FragmentSet::subtract(const ConvexPolygon& qIn) {
   if (qIn.empty() || items.empty()) return 0;
-  // Most subtrahends miss every fragment (occluders are culled by boxes
-  // against the whole target): decided on qIn's bounds, which hold the
-  // cleaned q's, before any cleaning.
-  Vec2d qlo, qhi;
-  qIn.bounds(qlo, qhi);
-  const auto misses = [&](const ConvexPolygon& f) {
-    Vec2d lo, hi;
-    f.bounds(lo, hi);
-    return hi.x <= qlo.x || lo.x >= qhi.x || hi.y <= qlo.y || lo.y >= qhi.y;
-  };
-  if (std::all_of(items.begin(), items.end(), misses)) return 0;
   const ConvexPolygon q = withoutNearDuplicates(qIn);
+  Vec2d qlo, qhi;
   q.bounds(qlo, qhi);
   const double extent = std::max(qhi.x - qlo.x, qhi.y - qlo.y);
   // A sliver (rounding where faces meet) removes nothing: skip it.
@@ -164,8 +153,10 @@ int FragmentSet::subtract(const ConvexPolygon& qIn) {
     return false;
   };
   for (const ConvexPolygon& f : items) {
-    if (misses(f) || items.size() + next.size() > kMaxFragments || separates(q, f) ||
-        separates(f, q)) {
+    Vec2d lo, hi;
+    f.bounds(lo, hi);
+    if (hi.x <= qlo.x || lo.x >= qhi.x || hi.y <= qlo.y || lo.y >= qhi.y ||
+        items.size() + next.size() > kMaxFragments || separates(q, f) || separates(f, q)) {
       next.push_back(f);
       continue;
     }
