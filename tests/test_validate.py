@@ -342,6 +342,8 @@ DEFECTS = [
            custom_attr(R, "furrow:pixelFilter", "sinc", Sdf.ValueTypeNames.Token)),
     Defect("furrow:RenderSettingsPixelFilter", R, "furrow:pixelFilterWidth",
            custom_attr(R, "furrow:pixelFilterWidth", NAN, Sdf.ValueTypeNames.Float)),
+    Defect("furrow:RenderSettingsSection5Footprint", R, "furrow:section5Footprint",
+           custom_attr(R, "furrow:section5Footprint", "rhombus", Sdf.ValueTypeNames.Token)),
     Defect("furrow:CameraValues", "/Cam", "exposure:fStop", camera("exposure:fStop", 0.0)),
     Defect("furrow:CameraValues", "/Cam", "exposure", camera("exposure", NAN)),
     Defect("furrow:CameraValues", "/Cam", "focusDistance", camera("focusDistance", -1.0)),

@@ -4,7 +4,8 @@
 // centre and half-axes, view, 0-3 lights) - and, from the bytes after
 // those, the same query again over the paths repeated as 0-2 procedural
 // arrays (up to 120 copies: periodic runs), periodic runs on or off, under
-// a box, tent, Gaussian or Blackman-Harris pixel filter - then
+// a box, tent, Gaussian or Blackman-Harris pixel filter; section 5 by
+// polygons and, for half the inputs, again by 5.6's two segments - then
 //   buildGrooveSurface   (std::invalid_argument = refused input, fine) and
 //   evaluateFootprint
 // run, and the outputs are checked:
@@ -208,6 +209,19 @@ void checkFootprint(const GrooveSurfaceInput& in, const GrooveSurface& s,
   }
 }
 
+// checkFootprint in the default section-5 mode (polygons) and, when
+// `segments`, again with 5.6's two segments: every input keeps testing the
+// polygon path it always tested.
+void checkModes(const GrooveSurfaceInput& in, const GrooveSurface& s,
+                const GrooveSettings& settings, const EffectPlan& plan, const GrooveQuery& q,
+                bool valid, bool segments) {
+  checkFootprint(in, s, settings, plan, q, valid);
+  if (!segments) return;
+  GrooveSettings seg = settings;
+  seg.section5Footprint = Section5Footprint::Segments;
+  checkFootprint(in, s, seg, plan, q, valid);
+}
+
 }  // namespace
 
 // A camera and a light decoded from the input: accepted values must be safe
@@ -316,7 +330,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   GrooveSettings settings;
   const uint8_t off = r.byte();
   for (int e = 0; e < kEffectCount; ++e) settings.allowed[size_t(e)] = !((off >> e) & 1);
-  settings.oversamplingTolerance = (r.byte() & 1) ? 0.25 : 1e-3;
+  const uint8_t tolerance = r.byte();
+  settings.oversamplingTolerance = (tolerance & 1) ? 0.25 : 1e-3;
+  const bool segments = tolerance & 2;  // also 5.6's two segments (checkModes)
   settings.maxOversampling = r.range(1, 4);
   // Section 6: up to 8 bounces over materials 0-3, some of them mirrors.
   settings.maxDepth = r.range(0, 8);
@@ -346,7 +362,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
 
   EffectPlan plan = planEffects({s}, size_t(q.lightCount), settings);
   planIndirect(plan, settings, {size_t(mirrors & 15 ? 1 : 0), 0, size_t(mirrors >> 4 ? 1 : 0)});
-  checkFootprint(in, s, settings, plan, q, valid);
+  checkModes(in, s, settings, plan, q, valid, segments);
 
   // Issue 14, from the bytes after the query (inputs that end before them
   // run as before): the same footprint over the surface with procedural
@@ -383,6 +399,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   EffectPlan arrayPlan = planEffects({arrays}, size_t(q.lightCount), settings);
   planIndirect(arrayPlan, settings,
                {size_t(mirrors & 15 ? 1 : 0), 0, size_t(mirrors >> 4 ? 1 : 0)});
-  checkFootprint(in, arrays, settings, arrayPlan, q, valid);
+  checkModes(in, arrays, settings, arrayPlan, q, valid, segments);
   return 0;
 }

@@ -11,7 +11,8 @@ import sys
 
 from . import __version__
 from .contract import (EXIT_CODES_HELP, EXR_COMPRESSIONS, MAX_PIXELS_PER_SIDE, MAX_SEED,
-                       MAX_SPP, MAX_THREADS, MIN_CHORDAL_TOLERANCE, integer, real)
+                       MAX_SPP, MAX_THREADS, MIN_CHORDAL_TOLERANCE, SECTION5_FOOTPRINTS,
+                       integer, real)
 from .errors import EXIT_INVALID, FurrowError
 from .resources import format_bytes
 from .frames import has_frame_token
@@ -122,6 +123,13 @@ def add_frame_options(p):
                    "pixels, in (0, 16]. Samples are drawn from the filter; at --spp 1 the "
                    "groove kernel weighs the footprint, the filter's support, by it "
                    "(docs/conventions.md)")
+    p.add_argument("--section5-footprint", choices=SECTION5_FOOTPRINTS, default=None,
+                   help="how a footprint holding crossing grooves or a groove end (paper "
+                   "section 5) is measured, over the render settings' "
+                   "furrow:section5Footprint: polygon (default: the exact projected pixel, "
+                   "ratios by area) or segments (the paper's 5.6 alternative: the footprint's "
+                   "two axes, ratios by length, combined by Jones-Perry weighting; faster, "
+                   "less accurate, docs/accuracy.md)")
     p.add_argument("--effects", metavar="LIST", default="",
                    help="override the render settings' groove effects, e.g. "
                    "'masking=off,shadowing=off'; effects: masking, shadowing, peaks, "
@@ -151,7 +159,8 @@ def request_from_args(args):
         alf_progress=not quiet and not sys.stderr.isatty(), effects=effects,
         adaptive=args.adaptive, chordal_tolerance=args.chordal_tolerance,
         edge_spp=args.edge_spp, settings=args.settings, motion_samples=args.motion_samples,
-        exr_compression=args.exr_compression, pixel_filter=pixel_filter)
+        exr_compression=args.exr_compression, pixel_filter=pixel_filter,
+        section5_footprint=args.section5_footprint)
 
 
 def frames_of(args) -> list:

@@ -25,6 +25,12 @@ MIN_CHORDAL_TOLERANCE = 1e-7
 # bits; dwaa/dwab are lossy.
 EXR_COMPRESSIONS = ("none", "rle", "zips", "zip", "piz", "pxr24", "b44", "b44a", "dwaa", "dwab")
 COMPRESSION_ATTR = "driver:parameters:OpenEXR:compression"  # husk's, on RenderProducts
+# How a footprint holding crossings or ends (paper section 5) is measured:
+# by polygon areas (the default) or along its two axes with Jones-Perry
+# weighting (the paper's 5.6 alternative; docs/grooves.md). The core's
+# set_groove_settings takes the same tokens.
+SECTION5_FOOTPRINTS = ("polygon", "segments")
+SECTION5_ATTR = "furrow:section5Footprint"  # on RenderSettings, as furrow:pixelFilter
 
 EXIT_CODES_HELP = ("Exit status: 0 success, 1 invalid arguments or scene data (one line "
                    "naming the file, prim, attribute or flag, the value and the allowed "

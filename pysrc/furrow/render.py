@@ -68,6 +68,9 @@ class RenderRequest:
     # Every EXR's compression (one of contract.EXR_COMPRESSIONS); None: each
     # product's driver:parameters:OpenEXR:compression, else zip.
     exr_compression: Optional[str] = None
+    # How section-5 footprints are measured (contract.SECTION5_FOOTPRINTS);
+    # None: the render settings' furrow:section5Footprint, else polygon.
+    section5_footprint: Optional[str] = None
 
 
 @dataclass
@@ -104,6 +107,10 @@ def _check_request(req: RenderRequest) -> None:
     if req.exr_compression is not None and req.exr_compression not in contract.EXR_COMPRESSIONS:
         raise FurrowError(f"--exr-compression '{req.exr_compression}' is unknown "
                           f"({', '.join(contract.EXR_COMPRESSIONS)})")
+    if req.section5_footprint is not None and \
+            req.section5_footprint not in contract.SECTION5_FOOTPRINTS:
+        raise FurrowError(f"--section5-footprint '{req.section5_footprint}' is unknown "
+                          f"({', '.join(contract.SECTION5_FOOTPRINTS)})")
     if req.products and req.outputs:
         raise FurrowError("-o replaces the RenderProducts: give one or the other")
 
@@ -255,7 +262,8 @@ def render(req: RenderRequest) -> RenderOutcome:
                     {**{p: {".exr"} for p in paths},
                      **({stats_path: {".json"}} if stats_path else {})}))
             first = products[0][0]
-            scene = delegate.translate(first.camera, first.resolution, req.effects)
+            scene = delegate.translate(first.camera, first.resolution, req.effects,
+                                       section5_footprint=req.section5_footprint)
             if req.method == "geometry" and any(v.source.startswith("groove:")
                                                 for spec, _ in products for v in spec.vars):
                 raise FurrowError("groove AOVs need --method grooves (geometry has no "
@@ -297,8 +305,9 @@ def _render_products(req, stage, delegate, scene, products, outputs, stats_path,
                     d = SceneDelegate(stage, Usd.TimeCode(t), method=req.method,
                                       settings_path=req.settings, index=delegate.index)
                     d.settings.grooves = delegate.settings.grooves
-                    shutter_scenes[t] = d, d.translate(spec.camera, spec.resolution,
-                                                       req.effects)
+                    shutter_scenes[t] = d, d.translate(
+                        spec.camera, spec.resolution, req.effects,
+                        section5_footprint=req.section5_footprint)
             load_seconds += time.perf_counter() - t1
             # Summed in shutter order: the same bits on every machine.
             views = [_render_view(req, *shutter_scenes[t], spec, rect, False) for t in times]
@@ -417,6 +426,8 @@ def _stats(req, delegate, scene, core_stats, load_seconds, w, h, cam_path) -> di
         "adaptive": req.adaptive,
         "edge_spp": req.edge_spp if req.spp == 1 and not req.adaptive else None,
         "pixel_filter": dict(zip(("name", "width"), pixel_filter_of(req, delegate))),
+        "section5_footprint": req.section5_footprint or
+        delegate.settings.grooves.section5_footprint,
         "memory_estimate_bytes": delegate.budget.total,
         # Why the image can only be black, if it can (docs/input-contract.md).
         "warnings": scene.warnings,

@@ -92,11 +92,15 @@ def _normals(gd, hits, direction, eps):
 
 def footprint(gd, F, A1, A2, E, lights, n=48, steps=400, eps=1e-7):
     """(mean lit * max(0, N.L) per light, share seen at ground level with
-    N = +W) over an n x n stratified grid of the footprint."""
-    F, A1, A2, E = (np.asarray(x, float) for x in (F, A1, A2, E))
+    N = +W) over an n x n stratified grid of the footprint; with A2 None,
+    over n stratified points of the segment F + t A1, t in [-1, 1]."""
+    F, A1, E = (np.asarray(x, float) for x in (F, A1, E))
     g = (np.arange(n) + 0.5) / n * 2 - 1
-    a, b = np.meshgrid(g, g)
-    uv = F + a.reshape(-1, 1) * A1 + b.reshape(-1, 1) * A2
+    if A2 is None:
+        uv = F + g.reshape(-1, 1) * A1
+    else:
+        a, b = np.meshgrid(g, g)
+        uv = F + a.reshape(-1, 1) * A1 + b.reshape(-1, 1) * np.asarray(A2, float)
     hmax = max(float(np.max(gd.profile_points[:, 1] * np.max(gd.path_scales))), 0.0) + 1e-9
     dmin = min(float(np.min(gd.profile_points[:, 1] * np.max(gd.path_scales))), 0.0) - 1e-9
     down = -E / np.linalg.norm(E)

@@ -78,7 +78,7 @@ int addGrooveSurface(Scene& s, const DoubleArray& profilePoints, const IntArray&
 
 void setGrooveSettings(Scene& s, const std::vector<std::string>& disabled, double tolerance,
                        int maxOversampling, const std::string& filter, int maxDepth,
-                       bool periodicRuns) {
+                       bool periodicRuns, const std::string& section5Footprint) {
   GrooveSettings g;
   for (const std::string& name : disabled) {
     Effect e;
@@ -97,6 +97,9 @@ void setGrooveSettings(Scene& s, const std::vector<std::string>& disabled, doubl
   g.maxOversampling = maxOversampling;
   g.maxDepth = maxDepth;
   g.periodicRuns = periodicRuns;
+  if (section5Footprint == "polygon") g.section5Footprint = Section5Footprint::Polygon;
+  else if (section5Footprint == "segments") g.section5Footprint = Section5Footprint::Segments;
+  else throw py::value_error("section-5 footprint must be polygon or segments");
   s.grooveSettings = g;
 }
 
@@ -164,6 +167,7 @@ py::object evaluateFootprintPy(const Scene& s, int surface, const std::vector<do
   d["shadow_sweeps"] = counters.shadowSweeps;
   d["sub_footprints"] = counters.subFootprints;
   d["section5_footprints"] = counters.section5Footprints;
+  d["section5_segment_footprints"] = counters.section5SegmentFootprints;
   // Section 6: the parts that leave the surface (texture-space direction,
   // weight, bounces) and the counters of the beams.
   py::list escapes;
@@ -255,9 +259,10 @@ void bindGrooves(py::module_& m) {
   m.def("set_groove_settings", &setGrooveSettings, py::arg("scene"), py::arg("disabled") = std::vector<std::string>{},
         py::arg("oversampling_tolerance") = 0.25, py::arg("max_oversampling") = 4,
         py::arg("footprint_filter") = "parallelogram", py::arg("max_depth") = 8,
-        py::arg("periodic_runs") = true,
+        py::arg("periodic_runs") = true, py::arg("section5_footprint") = "polygon",
         "periodic_runs=False: a uniform array's copies copy by copy (the exact reference of "
-        "the once-per-period integration)");
+        "the once-per-period integration); section5_footprint: polygon (areas, the default) "
+        "or segments (the paper's two axes with Jones-Perry weighting, 5.6)");
   m.def("evaluate_footprint", &evaluateFootprintPy, py::arg("scene"), py::arg("surface"),
         py::arg("F"), py::arg("A1"), py::arg("A2"), py::arg("E"),
         py::arg("lights") = std::vector<std::vector<double>>{}, py::arg("filter") = "box",

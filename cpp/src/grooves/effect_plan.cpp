@@ -69,13 +69,19 @@ EffectPlan planEffects(const std::vector<GrooveSurface>& surfaces, size_t lightC
          "all paths are straight with constant scale");
   // Section 5: only where a surface has crossings (non-parallel pieces,
   // bends) or open paths; per footprint only where they are in its region.
+  // How such a footprint is measured (furrow:section5Footprint) is part of
+  // the reason: polygons, or the paper's two segments (5.6).
+  const std::string measured =
+      st.section5Footprint == Section5Footprint::Segments
+          ? "by two segments weighted as Jones and Perry (section 5.6)"
+          : "as polygons (section 5)";
   decide(plan, st, Effect::Intersections, crossing > 0,
          surfaces_have(crossing, "non-parallel grooves (crossings, bends)") +
-             ": footprints holding them are evaluated as polygons (section 5)",
+             ": footprints holding them are evaluated " + measured,
          "all grooves of each surface are parallel");
   decide(plan, st, Effect::Ends, ends > 0,
          surfaces_have(ends, "paths with ends") +
-             ": footprints holding an end are evaluated as polygons (section 5)",
+             ": footprints holding an end are evaluated " + measured,
          "every path is a closed loop");
   planIndirect(plan, st, {});
   return plan;

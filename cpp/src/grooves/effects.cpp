@@ -32,6 +32,7 @@ void GrooveCounters::add(const GrooveCounters& o) {
   subFootprints += o.subFootprints;
   section5Footprints += o.section5Footprints;
   section5Fallbacks += o.section5Fallbacks;
+  section5SegmentFootprints += o.section5SegmentFootprints;
   crossings += o.crossings;
   intersectedEnds += o.intersectedEnds;
   isolatedEnds += o.isolatedEnds;

@@ -39,6 +39,11 @@ constexpr int kMaxBounceDepth = 64;
 // How the footprint is weighed on the cross-section plane (4.2).
 enum class FootprintFilter { LargestAxis, Parallelogram };
 
+// How a section-5 footprint is measured (5.5-5.6): by polygon areas (the
+// default, exact for the box filter) or along its two axes, combined by
+// Jones-Perry weighting (the paper's faster alternative).
+enum class Section5Footprint { Polygon, Segments };
+
 struct GrooveSettings {
   std::array<bool, kEffectCount> allowed;  // user switches (render settings / --effects)
   FootprintFilter filter = FootprintFilter::Parallelogram;
@@ -53,6 +58,7 @@ struct GrooveSettings {
   // (periodic_run.h); off: copy by copy, the exact reference it is tested
   // against.
   bool periodicRuns = true;
+  Section5Footprint section5Footprint = Section5Footprint::Polygon;
   GrooveSettings() { allowed.fill(true); }
   const FacetOptics* opticsOf(int32_t material) const {
     return material >= 0 && size_t(material) < optics.size() ? &optics[size_t(material)] : nullptr;
@@ -75,6 +81,7 @@ struct GrooveCounters {
   // Section 5 (intersections and ends), per footprint that takes that path.
   uint64_t section5Footprints = 0;    // evaluated with polygons
   uint64_t section5Fallbacks = 0;     // too many strips or grazing: evaluated as in section 4
+  uint64_t section5SegmentFootprints = 0;  // of section5Footprints, measured by segments (5.6)
   uint64_t crossings = 0;             // pairs of non-parallel strips, summed
   uint64_t intersectedEnds = 0;       // ends inside another groove (5.1 distance test)
   uint64_t isolatedEnds = 0;

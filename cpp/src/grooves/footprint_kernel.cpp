@@ -514,7 +514,12 @@ bool evaluateSection5(const GrooveSurface& surf, const GrooveSettings& settings,
   footprintFaces(surf, q, region, foot.area(), x, counters);
   counters.facets += x.faces.size();
   const size_t firstFacet = s.facets.size();
-  polygonRatios(surf, plan, q, foot, weight, x, s, counters);
+  if (settings.section5Footprint == Section5Footprint::Segments) {
+    ++counters.section5SegmentFootprints;
+    segmentRatios(surf, plan, q, weight, x, s);
+  } else {
+    polygonRatios(surf, plan, q, foot, weight, x, s, counters);
+  }
   // Section 6 on polygons is not built yet: each mirror facet's visible
   // share reflects once, straight out of the surface (counted).
   for (size_t f = firstFacet; f < s.facets.size(); ++f) {

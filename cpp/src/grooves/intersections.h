@@ -10,6 +10,8 @@
 //                            the other grooves' sections, walls, ends
 //   face_cache.cpp           5.6 faces reused by the footprints that share strips
 //   polygon_occlusion.cpp    5.4-5.5 masking, shadowing, ratio by area
+//   segment_occlusion.cpp    5.6 the same on the footprint's two axes, combined
+//                            by Jones-Perry weighting (segment_spans.cpp: spans)
 #pragma once
 #include <algorithm>
 #include <cstdint>
@@ -20,6 +22,7 @@
 #include "grooves/cross_section.h"
 #include "grooves/effects.h"
 #include "grooves/groove_data.h"
+#include "grooves/segment_spans.h"
 
 namespace furrow {
 
@@ -134,6 +137,7 @@ struct IntersectionScratch {
   std::vector<Box> viewBox, lightBox;
   std::vector<int32_t> targets, shadowers;
   FragmentSet lit;
+  SegmentScratch segments;  // 5.6's two-segment alternative (segment_occlusion.cpp)
   // 5.6: the faces of recently met sets of strips (face_cache.cpp), per
   // thread; what an entry holds depends on its key alone.
   struct CachedFaces {
@@ -219,5 +223,11 @@ void footprintFaces(const GrooveSurface& surf, const GrooveQuery& q, const Secti
 void polygonRatios(const GrooveSurface& surf, const EffectPlan& plan, const GrooveQuery& q,
                    const ConvexPolygon& foot, double weight, IntersectionScratch& s,
                    GrooveScratch& out, GrooveCounters& counters);
+
+// 5.6's alternative to polygonRatios: the same faces, occluders and
+// outputs, measured along the footprint's two axes (q.A1, q.A2 through its
+// centre) by length and combined by Jones-Perry weighting.
+void segmentRatios(const GrooveSurface& surf, const EffectPlan& plan, const GrooveQuery& q,
+                   double weight, IntersectionScratch& s, GrooveScratch& out);
 
 }  // namespace furrow

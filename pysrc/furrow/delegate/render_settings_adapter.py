@@ -9,6 +9,7 @@ from typing import Optional
 
 from pxr import UsdRender
 
+from ..contract import SECTION5_ATTR
 from ..errors import FurrowError
 from ..pixel_filter import settings_filter
 from ..stage_index import StageIndex
@@ -25,13 +26,17 @@ class GrooveSettingsData:
     chordal_tolerance: float = 1e-3
     footprint_filter: str = "parallelogram"
     max_depth: int = 8
+    # furrow:section5Footprint on the RenderSettings prim (contract.SECTION5_FOOTPRINTS)
+    section5_footprint: str = "polygon"
 
-    def with_overrides(self, overrides: dict) -> "GrooveSettingsData":
-        """overrides: effect name -> True (simulate where needed) / False (off)."""
+    def with_overrides(self, overrides: dict, section5_footprint=None) -> "GrooveSettingsData":
+        """overrides: effect name -> True (simulate where needed) / False (off);
+        section5_footprint: the CLI's --section5-footprint (None: keep)."""
         disabled = set(self.disabled)
         for name, on in overrides.items():
             (disabled.discard if on else disabled.add)(name)
-        return dataclasses.replace(self, disabled=disabled)
+        return dataclasses.replace(self, disabled=disabled, section5_footprint=section5_footprint
+                                   or self.section5_footprint)
 
 
 @dataclass
@@ -45,6 +50,9 @@ class RenderSettingsData:
 
 def _groove_settings(prim) -> GrooveSettingsData:
     data = GrooveSettingsData()
+    # Validated beforehand by furrow:RenderSettingsSection5Footprint.
+    attr = prim.GetAttribute(SECTION5_ATTR)
+    data.section5_footprint = str((attr.Get() if attr else None) or "polygon")
     if not prim.HasAPI("GrooveRenderSettingsAPI"):
         return data
 

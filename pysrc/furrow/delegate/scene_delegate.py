@@ -245,16 +245,18 @@ class SceneDelegate:
 
     # -- translation -------------------------------------------------------------
     def translate(self, camera_path=None, resolution=None, effects=None,
-                  core=None) -> TranslatedScene:
+                  core=None, section5_footprint=None) -> TranslatedScene:
         """core: the _core.Scene to fill (default a new one; the Mitsuba
-        peer passes one that records what it is given, bench_peer_mitsuba)."""
+        peer passes one that records what it is given, bench_peer_mitsuba);
+        section5_footprint: --section5-footprint over the render settings'."""
         core = self._core = _core.Scene() if core is None else core
-        gs = self.settings.grooves.with_overrides(effects or {})
+        gs = self.settings.grooves.with_overrides(effects or {}, section5_footprint)
         _core.set_groove_settings(core, disabled=sorted(gs.disabled),
                                   oversampling_tolerance=gs.oversampling_tolerance,
                                   max_oversampling=gs.max_oversampling,
                                   footprint_filter=gs.footprint_filter,
-                                  max_depth=gs.max_depth)
+                                  max_depth=gs.max_depth,
+                                  section5_footprint=gs.section5_footprint)
         self.chordal_tolerance = gs.chordal_tolerance
         cam, cam_path, res = self.frame_camera(camera_path, resolution)
         source = "--res" if resolution else "the render settings' resolution"

@@ -14,7 +14,7 @@ from typing import Callable
 import numpy as np
 from pxr import Tf, Usd, UsdGeom
 
-from ..contract import MIN_CHORDAL_TOLERANCE
+from ..contract import MIN_CHORDAL_TOLERANCE, SECTION5_ATTR
 from ..delegate.render_settings_adapter import EFFECTS
 from ..pixel_filter import FILTER_ATTR, WIDTH_ATTR
 from .checks import (array_length, bad_targets, index_range, name_entries,
@@ -499,6 +499,11 @@ RULES = (
          "author one of the filter names and a width in (0, 16] pixels (docs/conventions.md)",
          at_stage_times(scene_checks.pixel_filter_findings,
                         (FILTER_ATTR, WIDTH_ATTR))),
+    Rule("RenderSettingsSection5Footprint", ("RenderSettings",), "OutOfRange",
+         "A RenderSettings prim's furrow:section5Footprint is polygon or segments, at every "
+         "authored time.",
+         "author polygon (the default) or segments (docs/grooves.md, section 5.6)",
+         at_stage_times(scene_checks.section5_footprint_findings, (SECTION5_ATTR,))),
 )
 
 RULES_BY_ID = {rule.id: rule for rule in RULES}

@@ -13,7 +13,7 @@ import numpy as np
 from pxr import Sdf, Usd, UsdGeom, UsdLux
 
 from ..contract import (COMPRESSION_ATTR, EXR_COMPRESSIONS, MAX_GRID_PER_SIDE,
-                        MAX_PIXELS_PER_SIDE, range_text)
+                        MAX_PIXELS_PER_SIDE, SECTION5_ATTR, SECTION5_FOOTPRINTS, range_text)
 from ..errors import FurrowError
 from ..pixel_filter import FILTER_ATTR, FILTERS, MAX_WIDTH, WIDTH_ATTR
 from .checks import show
@@ -549,6 +549,20 @@ def pixel_filter_findings(prim: Usd.Prim, times) -> list:
             return [Finding(FILTER_ATTR, f"is '{name}'{_at(time)}; allowed: "
                                          f"{', '.join(FILTERS)}")]
     return _scalar(prim, WIDTH_ATTR, times, 0, MAX_WIDTH, lo_open=True)
+
+
+def section5_footprint_findings(prim: Usd.Prim, times) -> list:
+    """furrow:section5Footprint a token, polygon or segments (contract.py)."""
+    attr = prim.GetAttribute(SECTION5_ATTR)
+    for time in times if attr and attr.HasAuthoredValue() else ():
+        value = attr.Get(time)
+        if value is not None and not isinstance(value, str):
+            return [Finding(SECTION5_ATTR, f"holds {attr.GetTypeName()} {value!r}{_at(time)}; "
+                                           "expected a token")]
+        if value is not None and value not in SECTION5_FOOTPRINTS:
+            return [Finding(SECTION5_ATTR, f"is '{value}'{_at(time)}; allowed: "
+                                           f"{', '.join(SECTION5_FOOTPRINTS)}")]
+    return []
 
 
 def _token(prim, name, times) -> list:
