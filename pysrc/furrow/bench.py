@@ -113,6 +113,8 @@ def add_bench_parser(sub):
     add_instancing_parser(kinds)
     from .bench_section5 import add_section5_parser
     add_section5_parser(kinds)
+    from .bench_section5_modes import add_section5_modes_parser
+    add_section5_modes_parser(kinds)
     from .bench_kernel import add_kernel_parser
     add_kernel_parser(kinds)
     from .bench_filters import add_filters_parser

@@ -11,7 +11,9 @@ kind of view (theta 70 degrees) and lit by its sun, centred near the
 crossing point; a sample of them is first checked to be on the intended
 path. The
 kernel alone, one thread, the best of --repeats: microseconds per
-footprint on each surface and their ratio (the acceptance asks <= 6).
+footprint on each surface and their ratio (the acceptance asks <= 6). The
+crossing is timed twice: measured by polygons (the default) and by the
+paper's two segments (5.6, furrow:section5Footprint = segments).
 """
 import argparse
 import math
@@ -30,9 +32,10 @@ SUN = [[0.723, 0.507, 0.469]]  # fig15's sun (rotateXYZ 62, 0, 125: 28 degrees u
 SAMPLE = 500  # footprints checked for their path
 
 
-def _surface(paths):
+def _surface(paths, section5_footprint="polygon"):
     from . import _core
     scene = _core.Scene()
+    _core.set_groove_settings(scene, section5_footprint=section5_footprint)
     pts = np.concatenate([np.asarray(p, float) for p in paths])
     n = len(paths)
     _core.add_groove_surface(
@@ -91,9 +94,11 @@ def _microseconds(scene, fp, repeats):
 def section5_cost(grooves=2, footprints=20000, half=0.002, repeats=5) -> dict:
     fp = _footprints(footprints, half)
     crossing, parallel = _surface(_crossing(grooves)), _surface(_parallel(grooves, half))
+    segments = _surface(_crossing(grooves), "segments")
     p_cross, g_cross = _on_polygons(crossing, fp)
     p_par, g_par = _on_polygons(parallel, fp)
     us_cross = _microseconds(crossing, fp, repeats)
+    us_seg = _microseconds(segments, fp, repeats)
     us_par = _microseconds(parallel, fp, repeats)
     return {
         "grooves": grooves,
@@ -102,17 +107,21 @@ def section5_cost(grooves=2, footprints=20000, half=0.002, repeats=5) -> dict:
         "threads": 1,
         "crossing": {"us_per_footprint": us_cross, "polygon_path": p_cross,
                      "mean_grooves_found": g_cross},
+        "crossing_segments": {"us_per_footprint": us_seg,
+                              "ratio_to_polygons": us_seg / us_cross},
         "parallel": {"us_per_footprint": us_par, "polygon_path": p_par,
                      "mean_grooves_found": g_par},
         "ratio": us_cross / us_par,
+        "segments_ratio": us_seg / us_par,
         "target_ratio": 6.0,
         "measured_at": time.strftime("%Y-%m-%d %H:%M:%S"),
     }
 
 
 def add_section5_parser(kinds):
-    p = kinds.add_parser("section5", help="per-footprint cost of the polygon path (section 5) "
-                         "against parallel grooves (section 4)", description=__doc__,
+    p = kinds.add_parser("section5", help="per-footprint cost of the polygon path (section 5), "
+                         "and of its two-segment alternative, against parallel grooves "
+                         "(section 4)", description=__doc__,
                          formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--grooves", type=int, default=2, metavar="N",
                    help="grooves in each footprint (default 2: a plain crossing)")
@@ -128,15 +137,18 @@ def _run_section5(args) -> int:
     if args.grooves < 2 or args.footprints < 1:
         raise FurrowError("--grooves must be at least 2 and --footprints at least 1")
     r = section5_cost(args.grooves, args.footprints, repeats=max(1, args.repeats))
-    c, p = r["crossing"], r["parallel"]
+    c, p, s = r["crossing"], r["parallel"], r["crossing_segments"]
     n = min(SAMPLE, r["footprints"])
     print(f"furrow bench section5: {r['grooves']} grooves per footprint, {r['footprints']} "
           f"footprints, 1 thread (kernel only)\n"
           f"  crossing: {c['us_per_footprint']:.2f} us per footprint (polygon path "
           f"{c['polygon_path']}/{n} sampled, {c['mean_grooves_found']:.1f} grooves found)\n"
+          f"  crossing by segments: {s['us_per_footprint']:.2f} us per footprint "
+          f"({s['ratio_to_polygons']:.2f}x the polygons)\n"
           f"  parallel: {p['us_per_footprint']:.2f} us per footprint (polygon path "
           f"{p['polygon_path']}/{n} sampled, {p['mean_grooves_found']:.1f} grooves found)\n"
-          f"  ratio {r['ratio']:.1f}x (target <= {r['target_ratio']:.0f}x)")
+          f"  ratio {r['ratio']:.1f}x (target <= {r['target_ratio']:.0f}x), by segments "
+          f"{r['segments_ratio']:.1f}x")
     if args.json:
         publish_json(args.json, r)
     return 0

@@ -48,6 +48,20 @@ def _light(elevation, azimuth):
     return (np.cos(e) * np.sin(a), -np.cos(e) * np.cos(a), np.sin(e))
 
 
+def footprint_cases(per_view, seed=3):
+    """(F, A1, A2, E, L): pixel-sized footprints (0.2 / 64 across, stretched
+    along the view) within 0.05 of the layouts' crossing point, per_view of
+    them under each of ANGLES[1:]."""
+    rng = np.random.default_rng(seed)
+    h = 0.2 / 64
+    for tilt, elev, azim in ANGLES[1:]:
+        t = np.radians(tilt)
+        E = (np.sin(t), 0.0, np.cos(t))
+        L = _light(elev, azim)
+        for _ in range(per_view):
+            yield 0.5 + rng.uniform(-0.05, 0.05, 2), (h / np.cos(t), 0.0), (0.0, h), E, L
+
+
 @pytest.mark.parametrize("layout", ["cross", "tee", "corner", "end", "oblique"])
 @pytest.mark.parametrize("profile", ["v", "box"])
 def test_footprints_match_brute_force(layout, profile):
@@ -55,21 +69,13 @@ def test_footprints_match_brute_force(layout, profile):
     paths = _paths(layout)
     scene, idx = kit.Surface([prof], paths).build()
     gd = bs.surface_data([prof], paths)
-    rng = np.random.default_rng(3)
-    h = 0.2 / 64
     worst = 0.0
-    for tilt, elev, azim in ANGLES[1:]:
-        t = np.radians(tilt)
-        E = (np.sin(t), 0.0, np.cos(t))
-        L = _light(elev, azim)
-        for _ in range(3):
-            F = 0.5 + rng.uniform(-0.05, 0.05, 2)
-            A1 = (h / np.cos(t), 0.0)
-            res = kit.evaluate(scene, idx, F, A1, (0.0, h), E, [L])
-            kit.check_footprint(res, 1)
-            got, _ = bs.kernel_terms(res, [L])
-            want, _ = bs.footprint(gd, F, A1, (0.0, h), E, [L], n=24, steps=300)
-            worst = max(worst, abs(got[0] - want[0]))
+    for F, A1, A2, E, L in footprint_cases(3):
+        res = kit.evaluate(scene, idx, F, A1, A2, E, [L])
+        kit.check_footprint(res, 1)
+        got, _ = bs.kernel_terms(res, [L])
+        want, _ = bs.footprint(gd, F, A1, A2, E, [L], n=24, steps=300)
+        worst = max(worst, abs(got[0] - want[0]))
     # 24 x 24 rays per footprint: the brute force itself is good to ~1/24
     # of an edge's contrast; the kernel is exact.
     assert worst < 0.03, worst

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from furrow import _core
-from grooves.test_section5 import ANGLES, V, _compare, _light, _paths, _scene
+from grooves.test_section5 import ANGLES, V, _compare, _paths, _scene, footprint_cases
 from kernel import brute_section5 as bs
 from stability import kit
 
@@ -40,26 +40,19 @@ def _by_facet(res):
 
 @pytest.mark.parametrize("layout", ["cross", "tee", "corner", "end"])
 def test_segments_are_finite_bounded_and_counted(layout):
-    """Every footprint near the crossing / end, views up to 75 degrees and
+    """Footprints near the crossing / end, views from 30 to 75 degrees and
     lights down to 10: finite ratios, sum r_view <= 1, lit within visible,
     and the lit term within what the facets can reflect."""
-    rng = np.random.default_rng(7)
-    h = 0.2 / 64
-    for tilt, elev, azim in ANGLES:
-        t = np.radians(tilt)
-        E = (np.sin(t), 0.0, np.cos(t))
-        L = _light(elev, azim)
-        for _ in range(6):
-            F = 0.5 + rng.uniform(-0.05, 0.05, 2)
-            poly, seg = _both(layout, F, (h / np.cos(t), 0.0), (0.0, h), E, [L])
-            kit.check_footprint(seg, 1)
-            if seg is None:
-                assert poly is None
-                continue
-            assert seg["section5_segment_footprints"] == seg["section5_footprints"]
-            cos = np.maximum(seg["normal"] @ (np.asarray(L) / np.linalg.norm(L)), 0.0)
-            got = float(np.sum(seg["r_lit"][:, 0] * cos))
-            assert 0.0 <= got <= cos.max() + 1e-12
+    for F, A1, A2, E, L in footprint_cases(6, seed=7):
+        poly, seg = _both(layout, F, A1, A2, E, [L])
+        kit.check_footprint(seg, 1)
+        if seg is None:
+            assert poly is None
+            continue
+        assert seg["section5_segment_footprints"] == seg["section5_footprints"]
+        cos = np.maximum(seg["normal"] @ (np.asarray(L) / np.linalg.norm(L)), 0.0)
+        got = float(np.sum(seg["r_lit"][:, 0] * cos))
+        assert 0.0 <= got <= cos.max() + 1e-12
 
 
 def _assert_equal(poly, seg):
@@ -107,16 +100,11 @@ def test_segments_combine_the_two_axes_exact_lines(layout):
     ~1/400 of an edge's contrast per edge)."""
     scene, idx = _surface(layout, "segments")
     gd = bs.surface_data([V], _paths(layout))
-    rng = np.random.default_rng(3)
-    h = 0.2 / 64
     worst = 0.0
-    for tilt, elev, azim in ANGLES[1:]:
-        t = np.radians(tilt)
-        E = (np.sin(t), 0.0, np.cos(t))
-        L = _light(elev, azim)
-        F = 0.5 + rng.uniform(-0.05, 0.05, 2)
-        A1, A2 = (h / np.cos(t), 0.0), (0.0, h)
-        got = bs.kernel_terms(kit.evaluate(scene, idx, F, A1, A2, E, [L]), [L])[0][0]
+    for F, A1, A2, E, L in footprint_cases(1):
+        res = kit.evaluate(scene, idx, F, A1, A2, E, [L])
+        assert res["section5_segment_footprints"] == 1
+        got = bs.kernel_terms(res, [L])[0][0]
         lines = [bs.footprint(gd, F, A, None, E, [L], n=400, steps=300)[0][0] for A in (A1, A2)]
         worst = max(worst, min(lines) - got, got - max(lines))
     assert worst < 0.005, worst

@@ -62,12 +62,17 @@ def test_flag_and_settings(tmp_path):
 @pytest.mark.parametrize("value", ["sinc", "tent:nan", "tent:-1", "tent:0", "gaussian:1e9",
                                    "box:inf", "tent:wide", ":2", ""])
 def test_bad_flag_is_one_line(tmp_path, value):
-    r = run("render", _stage(tmp_path / "a.usda"), "-o", tmp_path / "o.exr",
-            f"--filter={value}")
+    assert_flag_refused(_stage(tmp_path / "a.usda"), tmp_path / "o.exr", "--filter", value)
+
+
+def assert_flag_refused(stage, out, flag, value):
+    """render STAGE -o OUT FLAG=VALUE: exit 1, one line naming the flag, no
+    output written."""
+    r = run("render", stage, "-o", out, f"{flag}={value}")
     assert r.returncode == 1, r.stderr
     lines = r.stderr.strip().splitlines()
-    assert len(lines) == 1 and "--filter" in lines[0] and "Traceback" not in r.stderr
-    assert not (tmp_path / "o.exr").exists()
+    assert len(lines) == 1 and flag in lines[0] and "Traceback" not in r.stderr
+    assert not out.exists()
 
 
 @pytest.mark.parametrize("name,width,fragment", [

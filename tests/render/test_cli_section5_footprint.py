@@ -9,7 +9,7 @@ import pytest
 from pxr import Gf, Sdf, Usd, UsdRender
 
 from grooves.scenes import grooved_plane
-from render.test_cli_filter import run
+from render.test_cli_filter import assert_flag_refused, run
 
 V = np.array([(-0.05, 0.0), (0.0, -0.04), (0.05, 0.0)])
 CROSS = [np.array([(0.5, -0.1), (0.5, 1.1)]), np.array([(-0.1, 0.5), (1.1, 0.5)])]
@@ -57,12 +57,8 @@ def test_flag_and_settings(tmp_path):
 
 @pytest.mark.parametrize("value", ["rhombus", "", "Segments"])
 def test_bad_flag_is_one_line(tmp_path, value):
-    r = run("render", _stage(tmp_path / "a.usda"), "-o", tmp_path / "o.exr",
-            f"--section5-footprint={value}")
-    assert r.returncode == 1, r.stderr
-    lines = r.stderr.strip().splitlines()
-    assert len(lines) == 1 and "--section5-footprint" in lines[0] and "Traceback" not in r.stderr
-    assert not (tmp_path / "o.exr").exists()
+    assert_flag_refused(_stage(tmp_path / "a.usda"), tmp_path / "o.exr", "--section5-footprint",
+                        value)
 
 
 @pytest.mark.parametrize("value,type_name,fragment", [

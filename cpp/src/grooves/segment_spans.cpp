@@ -60,20 +60,16 @@ void subtractSpan(std::vector<SegmentSpan>& set, const SegmentSpan& c, bool shad
       tmp.push_back(s);
       continue;
     }
-    if (c.lo - s.lo > kMinSpan) {  // the part before c
-      SegmentSpan a = s;
-      a.hi = c.lo;
-      a.wHi = c.wLo;
-      a.shadowHi = shadow;
-      tmp.push_back(a);
-    }
-    if (s.hi - c.hi > kMinSpan) {  // the part after c
-      SegmentSpan b = s;
-      b.lo = c.hi;
-      b.wLo = c.wHi;
-      b.shadowLo = shadow;
-      tmp.push_back(b);
-    }
+    // The parts of s before and after c, each ended by c's edge there.
+    SegmentSpan before = s, after = s;
+    before.hi = c.lo;
+    before.wHi = c.wLo;
+    before.shadowHi = shadow;
+    after.lo = c.hi;
+    after.wLo = c.wHi;
+    after.shadowLo = shadow;
+    if (before.hi - before.lo > kMinSpan) tmp.push_back(before);
+    if (after.hi - after.lo > kMinSpan) tmp.push_back(after);
   }
   set.swap(tmp);
 }

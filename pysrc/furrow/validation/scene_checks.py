@@ -539,29 +539,26 @@ def _compression_findings(prim, times) -> list:
 def pixel_filter_findings(prim: Usd.Prim, times) -> list:
     """furrow:pixelFilter one of the pixel filters, furrow:pixelFilterWidth
     a number in (0, 16] pixels (pixel_filter.py)."""
-    name_attr, width_attr = prim.GetAttribute(FILTER_ATTR), prim.GetAttribute(WIDTH_ATTR)
-    for time in times:
-        name = name_attr.Get(time) if name_attr else None
-        if name is not None and not isinstance(name, str):
-            return [Finding(FILTER_ATTR, f"holds {name_attr.GetTypeName()} {name!r}{_at(time)}; "
-                                         "expected a token")]
-        if name is not None and name not in FILTERS:
-            return [Finding(FILTER_ATTR, f"is '{name}'{_at(time)}; allowed: "
-                                         f"{', '.join(FILTERS)}")]
-    return _scalar(prim, WIDTH_ATTR, times, 0, MAX_WIDTH, lo_open=True)
+    return (_custom_token(prim, FILTER_ATTR, times, FILTERS) or
+            _scalar(prim, WIDTH_ATTR, times, 0, MAX_WIDTH, lo_open=True))
 
 
 def section5_footprint_findings(prim: Usd.Prim, times) -> list:
     """furrow:section5Footprint a token, polygon or segments (contract.py)."""
-    attr = prim.GetAttribute(SECTION5_ATTR)
-    for time in times if attr and attr.HasAuthoredValue() else ():
+    return _custom_token(prim, SECTION5_ATTR, times, SECTION5_FOOTPRINTS)
+
+
+def _custom_token(prim, name, times, allowed) -> list:
+    """A finding when the namespaced attribute `name` (no schema gives it
+    allowedTokens) holds something other than a token among `allowed`."""
+    attr = prim.GetAttribute(name)
+    for time in times if attr else ():
         value = attr.Get(time)
         if value is not None and not isinstance(value, str):
-            return [Finding(SECTION5_ATTR, f"holds {attr.GetTypeName()} {value!r}{_at(time)}; "
-                                           "expected a token")]
-        if value is not None and value not in SECTION5_FOOTPRINTS:
-            return [Finding(SECTION5_ATTR, f"is '{value}'{_at(time)}; allowed: "
-                                           f"{', '.join(SECTION5_FOOTPRINTS)}")]
+            return [Finding(name, f"holds {attr.GetTypeName()} {value!r}{_at(time)}; "
+                                  "expected a token")]
+        if value is not None and value not in allowed:
+            return [Finding(name, f"is '{value}'{_at(time)}; allowed: {', '.join(allowed)}")]
     return []
 
 
