@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from furrow import _core
+from furrow.render import RenderRequest, render
 from grooves.test_section5 import ANGLES, V, _compare, _paths, _scene, footprint_cases
 from kernel import brute_section5 as bs
 from stability import kit
@@ -96,8 +97,8 @@ def test_segments_combine_the_two_axes_exact_lines(layout):
     """Independent of the kernel: the result is a convex combination of the
     two axes' line integrals, each brute-forced along its axis (400 view
     rays and shadow marches). Measured worst outside [line 1, line 2]:
-    7e-4 over these layouts and views (the brute force's own resolution is
-    ~1/400 of an edge's contrast per edge)."""
+    3.5e-5 (corner; cross 1e-12, oblique 2e-8), where the brute force's
+    own resolution is ~1/400 of an edge's contrast per edge."""
     scene, idx = _surface(layout, "segments")
     gd = bs.surface_data([V], _paths(layout))
     worst = 0.0
@@ -107,7 +108,14 @@ def test_segments_combine_the_two_axes_exact_lines(layout):
         got = bs.kernel_terms(res, [L])[0][0]
         lines = [bs.footprint(gd, F, A, None, E, [L], n=400, steps=300)[0][0] for A in (A1, A2)]
         worst = max(worst, min(lines) - got, got - max(lines))
-    assert worst < 0.005, worst
+    assert worst < 1e-3, worst
+
+
+def test_segment_renders_do_not_depend_on_the_thread_count(tmp_path):
+    stage = _scene(tmp_path, "cross", V, *ANGLES[2])
+    images = [render(RenderRequest(stage=stage, outputs=[], resolution=(32, 32), threads=n,
+                                   section5_footprint="segments")).image for n in (1, 2)]
+    assert np.array_equal(np.asarray(images[0]), np.asarray(images[1]))
 
 
 @pytest.mark.parametrize("layout", ["cross", "tee", "corner", "end"])
