@@ -57,3 +57,8 @@ def test_interior_error_leaves_the_outline_out():
     assert interior_error(img, ref) == 0.0
     img[3, 3, :3] = 2.0  # an interior pixel, wrong by 1 of 1
     assert interior_error(img, ref) == np.sqrt(1 / 16)
+
+
+def test_a_missing_stage_is_unreadable(tmp_path):
+    r = _bench(str(tmp_path / "nope.usda"), "--variants", "ortho")
+    assert r.returncode == 2 and "no such file" in r.stderr and "Traceback" not in r.stderr

@@ -79,10 +79,11 @@ def _look_at(eye, target, up):
 def _variant_layer(stage_path, variant, res, folder) -> tuple:
     """(layer path, camera path or None) of one variant over the stage."""
     from pxr import Sdf, Usd, UsdGeom, UsdLux
-    stage = Usd.Stage.Open(stage_path)
+
+    from .stage_io import open_stage
     if variant == "stage":
         return stage_path, None
-    root = stage.GetRootLayer()
+    root = open_stage(stage_path).GetRootLayer()
     path = os.path.join(folder, f"{os.path.basename(stage_path)}.{variant}.usda")
     layer = Sdf.Layer.CreateNew(path)
     layer.subLayerPaths.append(os.path.abspath(stage_path))
@@ -143,10 +144,10 @@ def interior_error(image, reference) -> float:
     inner[:, 0] = inner[:, -1] = False
     if not inner.any():
         return float("nan")
-    a = image[..., :3][inner].astype(np.float64)
-    r = reference[..., :3][inner].astype(np.float64)
-    norm = math.sqrt(float(np.mean(r * r)))
-    return math.sqrt(float(np.mean((a - r) ** 2))) / norm if norm > 0 else float("inf")
+    from .bench import errors
+    masked = reference.copy()
+    masked[~inner, 3] = 0.0  # errors() weighs the pixels the reference covers
+    return errors(image, masked)[0]
 
 
 def _measure(stage_path, variant, args, folder) -> dict:
