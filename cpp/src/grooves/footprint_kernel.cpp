@@ -288,8 +288,8 @@ double evaluateGroup(const GrooveSurface& surf, const GrooveSettings& settings,
       profile = g.profile;
       mirrored = dot(g.at.T, T0) < 0;  // as placed by placeGroup
     }
-    if (addSectionFacet(surf, sec, i, f, profile, mirrored, rView + i, size_t(nf), q.lightCount,
-                        weight, firstOfGroup, s) &&
+    if (addSectionFacet(surf, sec, i, f, profile, mirrored, rView + i, size_t(nf), q, weight,
+                        firstOfGroup, s) &&
         src.groove >= 0)
       coverage += rView[i];
   }
@@ -611,10 +611,10 @@ void sectionRatios(const UnifiedSection& sec, const SectionFrame& f, const Groov
 
 bool addSectionFacet(const GrooveSurface& surf, const UnifiedSection& sec, int i,
                      const SectionFrame& f, int32_t profile, bool mirrored, const double* r,
-                     size_t stride, int lightCount, double weight, size_t first,
+                     size_t stride, const GrooveQuery& q, double weight, size_t first,
                      GrooveScratch& s) {
   bool any = r[0] > 0;
-  for (int k = 0; k < lightCount && !any; ++k) any = r[stride * size_t(k + 1)] > 0;
+  for (int k = 0; k < q.lightCount && !any; ++k) any = r[stride * size_t(k + 1)] > 0;
   if (!any) return false;
   // Facets that share normal and material (the same profile facet of
   // several parallel grooves, or every ground facet) are merged.
@@ -629,10 +629,10 @@ bool addSectionFacet(const GrooveSurface& surf, const UnifiedSection& sec, int i
   if (f.inside) normal.z = -normal.z;  // back from the flipped section: facing the viewer below
   // Where the footprint sees the facet (s.visible: sectionRatios' masking).
   // Views from within the solid keep the hit's depth.
-  const double height = key < 0 || f.inside || !s.facetHeights
+  const double height = key < 0 || f.inside || !q.facetHeights
                             ? 0.0
                             : facetSeenHeight(sec, i, f.tView, s.visible[size_t(i)], f.s0, f.s1);
-  accumulateFacet(s, first, key, normal, material, height, r[0], r + stride, lightCount, weight,
+  accumulateFacet(s, first, key, normal, material, height, r[0], r + stride, q.lightCount, weight,
                   stride);
   return true;
 }
@@ -675,7 +675,6 @@ bool evaluate(const GrooveSurface& surf, const GrooveSettings& settings, const E
 bool evaluateFootprint(const GrooveSurface& surf, const GrooveSettings& settings,
                        const EffectPlan& plan, const GrooveQuery& q, GrooveScratch& s,
                        GrooveCounters& counters) {
-  s.facetHeights = q.facetHeights;
   const bool any = evaluate(surf, settings, plan, q, s, counters);
   mergeEscapes(s.beams.escapes);
   return any;

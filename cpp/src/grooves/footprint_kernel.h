@@ -101,7 +101,6 @@ struct GrooveScratch {
   std::vector<double> ratios;
   std::vector<FacetInterval> spans;  // a periodic run's period, before the clip to S
   IntersectionScratch section5;
-  bool facetHeights = false;  // this footprint's GrooveQuery::facetHeights
   // Section 6 on a cross-section: each facet's material and whether it is
   // ground, every light's lit intervals (light-major), the beam stack.
   std::vector<int32_t> sectionMaterial;

@@ -98,8 +98,8 @@ bool evaluatePeriodicRun(const GrooveSurface& surf, const GrooveSettings& settin
   const size_t first = s.facets.size();
   const auto add = [&](int i, const double* r, size_t stride) {
     const bool groove = s.section.sources[size_t(i)].groove >= 0;
-    if (addSectionFacet(surf, s.section, i, f, groove ? run.profile : -1, false, r, stride,
-                        q.lightCount, weight, first, s) &&
+    if (addSectionFacet(surf, s.section, i, f, groove ? run.profile : -1, false, r, stride, q,
+                        weight, first, s) &&
         groove)
       coverage += r[0];
   };

@@ -41,7 +41,7 @@ void sectionRatios(const UnifiedSection& sec, const SectionFrame& f, const Groov
 // added) when every ratio is 0.
 bool addSectionFacet(const GrooveSurface& surf, const UnifiedSection& sec, int i,
                      const SectionFrame& f, int32_t profile, bool mirrored, const double* r,
-                     size_t stride, int lightCount, double weight, size_t first,
+                     size_t stride, const GrooveQuery& q, double weight, size_t first,
                      GrooveScratch& s);
 
 // The group s.group = {one run} (FoundGroove::array >= 0) evaluated once

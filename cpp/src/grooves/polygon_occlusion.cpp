@@ -164,7 +164,7 @@ void polygonRatios(const GrooveSurface& surf, const EffectPlan& plan, const Groo
       rLit[k] = std::min(s.lit.area() / footArea, rView);
     }
     accumulateFacet(out, firstFacet, f.ground ? -1 : f.key, f.ground ? Vec3d{0, 0, 1} : f.normal,
-                    f.material, seenHeight(f, out.facetHeights), rView, rLit, q.lightCount,
+                    f.material, seenHeight(f, q.facetHeights), rView, rLit, q.lightCount,
                     weight);
   }
   // The faces partition the footprint; rounding may leave the sum a few ulps

@@ -220,7 +220,7 @@ void segmentRatios(const GrooveSurface& surf, const EffectPlan& plan, const Groo
     const Face& f = s.faces[size_t(en.face)];
     const double k = weight * axisWeight[axis] / std::max(total[axis], 1.0);
     accumulateFacet(out, firstFacet, f.ground ? -1 : f.key, f.ground ? Vec3d{0, 0, 1} : f.normal,
-                    f.material, seenHeight(f, out.facetHeights), en.rView,
+                    f.material, seenHeight(f, q.facetHeights), en.rView,
                     g.lits.data() + en.litOffset, q.lightCount, k);
   }
 }
