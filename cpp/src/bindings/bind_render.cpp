@@ -68,6 +68,7 @@ py::dict countersDict(const RenderResult& r) {
   c["periodic_runs"] = g.periodicRuns;
   c["periodic_copies"] = g.periodicCopies;
   c["inside_views"] = g.insideViews;
+  c["facet_shadow_rays"] = g.facetShadowRays;  // of shadow_rays
   c["depth_exhausted"] = g.depthExhausted;
   c["depth_reached"] = g.depthReached;
   return c;

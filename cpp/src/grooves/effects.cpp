@@ -52,6 +52,7 @@ void GrooveCounters::add(const GrooveCounters& o) {
   beamsTruncated += o.beamsTruncated;
   beamsApproximated += o.beamsApproximated;
   insideViews += o.insideViews;
+  facetShadowRays += o.facetShadowRays;
   periodicRuns += o.periodicRuns;
   periodicCopies += o.periodicCopies;
   sectionsWidened += o.sectionsWidened;

@@ -102,6 +102,7 @@ struct GrooveCounters {
   uint64_t beamsTruncated = 0;        // beyond 16384 beams in one footprint, dropped
   uint64_t beamsApproximated = 0;     // polygon-path facets reflected without inter-reflection
   uint64_t insideViews = 0;           // footprints seen from within the solid (through glass)
+  uint64_t facetShadowRays = 0;       // cast-shadow rays traced from facets below the surface
   uint64_t periodicRuns = 0;          // runs of identical copies integrated once per period
   uint64_t periodicCopies = 0;        // their interior copies, weighed in closed form
   uint64_t sectionsWidened = 0;       // sections re-placed wider for beams leaving them below a peak

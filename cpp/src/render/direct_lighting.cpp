@@ -11,9 +11,14 @@ namespace {
 
 // Self-intersection offset proportional to the coordinates' magnitude
 // (float BVH precision), along the geometric normal.
-Vec3d offsetOrigin(const SurfaceInteraction& si) {
-  const double mag = std::max({std::abs(si.p.x), std::abs(si.p.y), std::abs(si.p.z), 1.0});
-  return si.p + si.ng * (mag * 1e-5);
+Vec3d offsetOrigin(const Vec3d& p, const Vec3d& ng) {
+  const double mag = std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z), 1.0});
+  return p + ng * (mag * 1e-5);
+}
+
+double shadowRayLength(double distance) {
+  return std::isfinite(distance) ? distance * (1.0 - 1e-6)
+                                 : std::numeric_limits<float>::infinity();
 }
 
 bool occluded(RTCScene rtc, const Vec3d& org, const Vec3d& dir, double tfar) {
@@ -60,6 +65,7 @@ struct Sampling {
   // trace the delta lights' shadow rays only, record nothing else.
   uint32_t* deltaMask = nullptr;
   bool maskOnly = false;
+  bool keepOccluded = false;
   int lightIndex = 0;
 
   double unoccluded() {
@@ -79,14 +85,13 @@ struct Sampling {
       if (l.sampleLi(query, u1, u2, s) && dot(s.wi, si.ng) > 0 &&  // below: no work
           !(maskOnly && std::isfinite(s.pdf))) {
         ++shadowRays;
-        const double tfar = std::isfinite(s.distance) ? s.distance * (1.0 - 1e-6)
-                                                      : std::numeric_limits<float>::infinity();
-        if (!occluded(rtc, org, s.wi, tfar)) {
-          if (deltaMask && std::isinf(s.pdf) && j < 32) *deltaMask |= uint32_t(1) << j;
-          if (maskOnly) continue;
+        const bool blocked = occluded(rtc, org, s.wi, shadowRayLength(s.distance));
+        if (!blocked && deltaMask && std::isinf(s.pdf) && j < 32) *deltaMask |= uint32_t(1) << j;
+        if (!maskOnly && (!blocked || keepOccluded)) {
           const double w = bsdf ? powerHeuristic(s.pdf, bsdf->pdf(s.wi)) : 1.0;
           if (w > 0)
-            out[n++] = {s.wi, s.irradiance * float(w), l.diffuse, l.specular, s.distance};
+            out[n++] = {s.wi, s.irradiance * float(w), l.diffuse, l.specular, s.distance,
+                        blocked};
         }
       }
       if (!(bsdfPdf > 0)) continue;
@@ -113,18 +118,26 @@ struct Sampling {
 }  // namespace
 
 int sampleLights(const Scene& scene, RTCScene rtc, const SurfaceInteraction& si, Rng& rng,
-                 LightSample* out, uint64_t& shadowRays, uint32_t* deltaMask) {
-  Sampling s{rtc, si, {si.p, si.ns}, offsetOrigin(si), rng, out, 0, shadowRays};
+                 LightSample* out, uint64_t& shadowRays, uint32_t* deltaMask,
+                 bool keepOccluded) {
+  Sampling s{rtc, si, {si.p, si.ns}, offsetOrigin(si.p, si.ng), rng, out, 0, shadowRays};
   s.deltaMask = deltaMask;
+  s.keepOccluded = keepOccluded;
   s.lights(scene);
   return s.n;
+}
+
+bool shadowRayBlocked(RTCScene rtc, const Vec3d& p, const Vec3d& ng, const Vec3d& dir,
+                      double tfar, uint64_t& shadowRays) {
+  ++shadowRays;
+  return occluded(rtc, offsetOrigin(p, ng), dir, shadowRayLength(tfar));
 }
 
 uint32_t deltaLightMask(const Scene& scene, RTCScene rtc, const SurfaceInteraction& si,
                         uint64_t& shadowRays) {
   uint32_t mask = 0;
   Rng rng(0, 0);  // delta lights draw nothing from it
-  Sampling s{rtc, si, {si.p, si.ns}, offsetOrigin(si), rng, nullptr, 0, shadowRays};
+  Sampling s{rtc, si, {si.p, si.ns}, offsetOrigin(si.p, si.ng), rng, nullptr, 0, shadowRays};
   s.deltaMask = &mask;
   s.maskOnly = true;
   s.lights(scene);
@@ -135,7 +148,7 @@ int sampleLightsMis(const Scene& scene, RTCScene rtc, const SurfaceInteraction& 
                     const PreviewSurface& m, Rng& rng, LightSample* out, uint64_t& shadowRays,
                     uint32_t* deltaMask) {
   const PreviewSurfaceSampler bsdf(m, si.ns, si.wo);
-  Sampling s{rtc, si, {si.p, si.ns}, offsetOrigin(si), rng, out, 0, shadowRays, &bsdf};
+  Sampling s{rtc, si, {si.p, si.ns}, offsetOrigin(si.p, si.ng), rng, out, 0, shadowRays, &bsdf};
   s.deltaMask = deltaMask;
   const double uLobe = rng.uniform(), u1 = rng.uniform(), u2 = rng.uniform();
   if (bsdf.sample(uLobe, u1, u2, s.bsdfWi) && dot(s.bsdfWi, si.ng) > 0)
@@ -148,6 +161,7 @@ Rgb shadePlain(const PreviewSurface& m, const SurfaceInteraction& si, const Ligh
                int n) {
   Rgb L = m.emissiveColor;
   for (int i = 0; i < n; ++i) {
+    if (lights[i].occluded) continue;
     const BrdfTerms b = evalPreviewSurface(m, si.ns, si.wo, lights[i].wi);
     L += (b.diffuse * lights[i].diffuse + b.specular * lights[i].specular) * lights[i].irradiance;
   }

@@ -20,8 +20,17 @@ namespace furrow {
 // set when the j-th light (scene order, j < 32) is a delta light (a point,
 // a sharp distant light) whose shadow ray is unoccluded. Those rays are the
 // same whatever rng draws, so deltaLightMask gives the same bits.
+// keepOccluded: samples whose shadow ray is blocked are kept too, marked
+// LightSample::occluded (a grooved surface re-traces them from its facets).
 int sampleLights(const Scene& scene, RTCScene rtc, const SurfaceInteraction& si, Rng& rng,
-                 LightSample* out, uint64_t& shadowRays, uint32_t* deltaMask = nullptr);
+                 LightSample* out, uint64_t& shadowRays, uint32_t* deltaMask = nullptr,
+                 bool keepOccluded = false);
+
+// Whether the segment from p (offset along the geometric normal ng against
+// self-intersection, as every shadow ray's origin) along the unit dir meets
+// the scene before tfar (infinite: anywhere). Counts one shadow ray.
+bool shadowRayBlocked(RTCScene rtc, const Vec3d& p, const Vec3d& ng, const Vec3d& dir,
+                      double tfar, uint64_t& shadowRays);
 
 // The same with multiple importance sampling for a plain surface of material
 // m (Veach's power heuristic): each light's sample is weighted against the
@@ -39,7 +48,8 @@ int sampleLightsMis(const Scene& scene, RTCScene rtc, const SurfaceInteraction& 
 uint32_t deltaLightMask(const Scene& scene, RTCScene rtc, const SurfaceInteraction& si,
                         uint64_t& shadowRays);
 
-// UsdPreviewSurface response of a smooth surface with normal si.ns.
+// UsdPreviewSurface response of a smooth surface with normal si.ns
+// (occluded samples skipped).
 Rgb shadePlain(const PreviewSurface& m, const SurfaceInteraction& si, const LightSample* lights,
                int n);
 

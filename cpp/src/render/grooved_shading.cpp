@@ -79,8 +79,8 @@ GroovedRadiance shadeGrooved(const Scene& scene, const GrooveSurface& surface,
                              const GrooveSettings& settings, const EffectPlan& plan,
                              const SurfaceInteraction& si, const PixelFilter* filter,
                              const LightSample* lights, int n, int bounces,
-                             GrooveScratch& scratch, FootprintMaterials& materials,
-                             GrooveCounters& counters) {
+                             RTCScene rtc, GrooveScratch& scratch, FootprintMaterials& materials,
+                             GrooveCounters& counters, uint64_t& shadowRays) {
   GroovedRadiance out;
   const TextureFrame frame(si);
   if (!frame.valid) return out;
@@ -94,20 +94,45 @@ GroovedRadiance shadeGrooved(const Scene& scene, const GrooveSurface& surface,
   q.metric = &metric;
   q.bounces = bounces;
   q.filter = filter;
-  for (int k = 0; k < nl && si.frontFacing; ++k)
-    q.facetHeights = q.facetHeights || std::isfinite(lights[k].distance);
+  // Every light needs the facets' heights: a finite one is evaluated there,
+  // and any light's cast shadow is traced from there (below).
+  q.facetHeights = nl > 0 && si.frontFacing;
   if (!evaluateFootprint(surface, settings, plan, q, scratch, counters)) return out;
   out.plain = false;
 
   // Adds one facet seen from wo with normal N (world), covering `ratio` of
-  // the footprint and `lit[k]` of it lit by light k. A light at a finite
-  // distance is seen from where the facet is: its sample point is kept and
-  // the facet's point is where the view ray through the footprint centre
-  // reaches the facet's height, so the direction turns and the irradiance
-  // goes by the inverse square of the distance (a point light 0.25 above a
-  // floor 0.01 deep: 8% less). The kernel's occlusion keeps the footprint's
-  // one direction per light (the paper's 4.3).
+  // the footprint and `lit[k]` of it lit by light k. A facet is lit from
+  // where it is: the point where the view ray through the footprint centre
+  // reaches the facet's height. A light at a finite distance keeps its
+  // sample point, so the direction turns and the irradiance goes by the
+  // inverse square of the distance (a point light 0.25 above a floor 0.01
+  // deep: 8% less). The kernel's occlusion keeps the footprint's one
+  // direction per light (the paper's 4.3), which only sees the grooves.
   const double slope = 1.0 / std::max(q.E.z, 1e-2);  // the view ray's run per unit of height
+  // Shadows cast by the rest of the scene: a facet below the surface sends
+  // its own shadow ray, from where the ray from its point towards the light
+  // leaves the surface's plane, d / tan(elevation) from the footprint's
+  // point for a facet d deep (under a light 10 degrees high, 5.7 d): the
+  // cast shadow on a joint's lit wall is shifted by that much, as on the
+  // geometry method's triangles. Offsets within an eighth of the
+  // footprint's narrow half-axis keep the footprint's own ray (no pixel
+  // sample resolves less: 16 edge strata are a quarter of the pixel).
+  const double sameRay = 0.125 * std::sqrt(std::min(dot(si.dpdx, si.dpdx), dot(si.dpdy, si.dpdy)));
+  const auto castShadowed = [&](const LightSample& l, const Vec3d& lift, const Vec3d& wi,
+                                double reach) {
+    const double up = dot(wi, si.ng), below = -dot(lift, si.ng);
+    if (below <= 0) {  // a peak above the plane: its ray leaves from the facet itself
+      if (length(lift) <= sameRay) return l.occluded;
+      ++counters.facetShadowRays;
+      return shadowRayBlocked(rtc, si.p + lift, si.ng, wi, reach, shadowRays);
+    }
+    if (!(up > 0)) return true;  // the light is not above the plane where the facet is
+    const double t = below / up;
+    const Vec3d exit = si.p + lift + wi * t;
+    if (length(exit - si.p) <= sameRay) return l.occluded;
+    ++counters.facetShadowRays;
+    return shadowRayBlocked(rtc, exit, si.ng, wi, reach - t, shadowRays);
+  };
   const auto facet = [&](Rgb& acc, const PreviewSurface& m, const Vec3d& N, const Vec3d& wo,
                          double height, double ratio, const double* lit) {
     acc += m.emissiveColor * float(ratio);
@@ -116,17 +141,20 @@ GroovedRadiance shadeGrooved(const Scene& scene, const GrooveSurface& surface,
     const Vec3d lift = (frame.col[0] * (q.E.x * slope) + frame.col[1] * (q.E.y * slope) +
                         frame.col[2]) * h;
     for (int k = 0; k < nl; ++k) {
-      if (!(lit[k] > 0)) continue;
+      if (!(lit[k] > 0) || (h == 0 && lights[k].occluded)) continue;
       Vec3d wi = lights[k].wi;
+      double reach = lights[k].distance;
       float falloff = 1.0f;
       if (h != 0 && std::isfinite(lights[k].distance)) {
         const Vec3d toLight = wi * lights[k].distance - lift;
         const double d = length(toLight);
         if (d > 0) {
           wi = toLight / d;
+          reach = d;
           falloff = float(lights[k].distance * lights[k].distance / (d * d));
         }
       }
+      if (h != 0 && castShadowed(lights[k], lift, wi, reach)) continue;
       const BrdfTerms b = evalPreviewSurface(m, N, wo, wi);
       acc += (b.diffuse * lights[k].diffuse + b.specular * lights[k].specular) *
              lights[k].irradiance * (falloff * float(lit[k]));

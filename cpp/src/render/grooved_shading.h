@@ -3,6 +3,10 @@
 // evaluates each facet's UsdPreviewSurface with its own normal (4.4), its
 // material (textures included) evaluated once per footprint.
 #pragma once
+#include <embree3/rtcore.h>
+
+#include <cstdint>
+
 #include "grooves/footprint_kernel.h"
 #include "render/footprint_materials.h"
 #include "render/interaction.h"
@@ -17,6 +21,9 @@ namespace furrow {
 // chains leave the surface, their directions already in world space.
 // `bounces`: specular bounces before this footprint (of the budget).
 // `filter`: the pixel filter weighing the footprint (GrooveQuery::filter).
+// `lights` holds the samples occluded at si too (LightSample::occluded):
+// facets below the surface trace their own shadow rays in rtc (counted in
+// shadowRays).
 struct GroovedRadiance {
   Rgb radiance;
   bool plain = true;
@@ -25,8 +32,8 @@ GroovedRadiance shadeGrooved(const Scene& scene, const GrooveSurface& surface,
                              const GrooveSettings& settings, const EffectPlan& plan,
                              const SurfaceInteraction& si, const PixelFilter* filter,
                              const LightSample* lights, int n, int bounces,
-                             GrooveScratch& scratch, FootprintMaterials& materials,
-                             GrooveCounters& counters);
+                             RTCScene rtc, GrooveScratch& scratch, FootprintMaterials& materials,
+                             GrooveCounters& counters, uint64_t& shadowRays);
 
 // The groove AOVs of a footprint, seen from the viewer (no lights).
 struct GrooveAov {

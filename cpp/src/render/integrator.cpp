@@ -118,12 +118,13 @@ Rgb Integrator::shade(SurfaceInteraction& si, const RayDifferential& ray, int de
     // by other geometry is one ray per pixel: its edges are refined too.
     uint32_t* deltaMask = depth == 0 ? &ts.deltaMask : nullptr;
     ts.grooveCounters.insideViews += !si.frontFacing;  // through glass, from below
-    const int n = sampleLights(scene_, rtc_, si, rng, lights, c.shadowRays, deltaMask);
+    const int n = sampleLights(scene_, rtc_, si, rng, lights, c.shadowRays, deltaMask, true);
     const GrooveSurface& surface = scene_.grooveSurfaces[size_t(mesh.grooveSurface)];
     GrooveScratch& gs = ts.grooves[size_t(depth)];
     const GroovedRadiance g = shadeGrooved(scene_, surface, grooves_, plan_, si, ray.filter,
-                                           lights, n, depth, gs, ts.materials[size_t(depth)],
-                                           ts.grooveCounters);
+                                           lights, n, depth, rtc_, gs,
+                                           ts.materials[size_t(depth)], ts.grooveCounters,
+                                           c.shadowRays);
     if (g.plain) {  // no groove here: the base material as on a plain surface
       const PreviewSurface base = evaluateMaterial(scene_, surface.surfaceMaterial, si);
       return shadePlain(base, si, lights, n) + specular(si, ray, base, depth, rng, ts);

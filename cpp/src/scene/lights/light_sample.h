@@ -21,6 +21,10 @@ struct LightSample {
   // not scale with the receiver's distance. The groove kernel moves a
   // finite light's sample to each facet's depth (grooved_shading.cpp).
   double distance = INFINITY;
+  // Its shadow ray from the shading point meets the scene. Only grooved
+  // surfaces are given such samples (sampleLights' keepOccluded): a facet
+  // seen below the surface sends its own shadow ray (grooved_shading.cpp).
+  bool occluded = false;
 };
 
 struct LiSample {
