@@ -204,6 +204,7 @@ py::tuple kernelRate(const Scene& s, int surface, const DoubleArray& footprints,
     q.E = v3(E, "E");
     q.L = L.data();
     q.lightCount = int(L.size());
+    q.facetHeights = !L.empty();  // as a render asks (grooved_shading.cpp: cast shadows)
   }
   uint64_t with = 0, grooves = 0;
   double seconds;
