@@ -11,9 +11,9 @@ import math
 import numpy as np
 from pxr import UsdGeom
 
-from furrow import authoring, patterns
 from furrow.render import RenderRequest, render
-from stagekit import bind, distant_light, new_stage, ortho_camera, plane, preview_material
+from stagekit import (bind, box_groove_along_v, distant_light, new_stage, ortho_camera, plane,
+                      preview_material)
 
 RES = 64
 APERTURE = 0.8  # world units across the image: x in [-0.4, 0.4]
@@ -39,12 +39,7 @@ def _stage(path, depth_uv=DEPTH / 2, edge_x=FLOOR_EDGE, wall=True):
         xf.SetTranslate((0.525, 0.0, height / 2))
         xf.SetScale((0.025, 1.0, height / 2))
         bind(cube, white)
-    # 0.2 UV wide: 0.4 world.
-    prof = authoring.define_profile(stage, "/World/Grooves/Box",
-                                    patterns.square_profile(HALF_WIDTH, depth_uv))
-    gset = authoring.define_groove_set(stage, "/World/Grooves/Set",
-                                       [np.array([(0.5, -0.1), (0.5, 1.1)])], [prof])
-    authoring.apply_groove_surface(m.GetPrim(), [gset])
+    box_groove_along_v(stage, m, HALF_WIDTH, depth_uv)  # 0.2 UV wide: 0.4 world
     stage.Save()
     return str(path)
 

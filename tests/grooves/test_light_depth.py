@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 from pxr import UsdGeom
 
-from furrow import authoring, patterns
 from furrow.render import RenderRequest, render
-from stagekit import bind, new_stage, ortho_camera, plane, preview_material, sphere_light
+from stagekit import (bind, box_groove_along_v, new_stage, ortho_camera, plane,
+                      preview_material, sphere_light)
 
 RES = 64
 APERTURE = 0.8  # world units across the image: u in [0.3, 0.7]
@@ -30,11 +30,7 @@ def _stage(path, depth_uv, light=LIGHT, tilt_deg=0.0):
     UsdGeom.XformCommonAPI(cam).SetTranslate((5.0 * np.sin(t), 0.0, 5.0 * np.cos(t)))
     UsdGeom.XformCommonAPI(cam).SetRotate((0.0, tilt_deg, 0.0))
     sphere_light(stage, "/World/Lamp", light, intensity=1.0)
-    prof = authoring.define_profile(stage, "/World/Grooves/Box",
-                                    patterns.square_profile(0.2, depth_uv))
-    gset = authoring.define_groove_set(stage, "/World/Grooves/Set",
-                                       [np.array([(0.5, -0.1), (0.5, 1.1)])], [prof])
-    authoring.apply_groove_surface(m.GetPrim(), [gset])
+    box_groove_along_v(stage, m, 0.2, depth_uv)
     stage.Save()
     return str(path)
 
