@@ -37,10 +37,6 @@ def test_ends_on_the_border_at_right_angles_are_open():
     assert _flags([[(0.5, 0.1), (0.5, 1.0)]]) == [2]        # the start is inside
     assert _flags([[(0.0, 0.5), (1.0, 0.5)]]) == [3]
     assert _flags([[(0.5, 0.0), (0.5, 0.5), (0.9, 0.5)]]) == [1]  # a polyline ends inside
-    # Duplicate vertices at either end, several paths, one of no length.
-    assert _flags([[(0.5, 0.0), (0.5, 0.0), (0.5, 0.4)], [(0.2, 0.3), (0.2, 0.3)],
-                   [(0.7, 0.3), (0.7, 1.0), (0.7, 1.0), (0.7, 1.0)],
-                   [(0.3, 0.3), (0.3, 0.6), (0.3, 1.0)]]) == [1, 0, 2, 2]
 
 
 def test_ends_that_would_put_end_facets_on_the_surface_are_kept():

@@ -49,46 +49,42 @@ def border_edges(uv_triangles: np.ndarray):
     return a, b, n
 
 
-def _border_lines(edges, tol):
-    """The border as straight lines: (normal, offset, merged [lo, hi]
-    intervals along the line's direction (-n.y, n.x)) for each set of border
-    edges on one line with one outward normal."""
+def _covered(edges, p, out, half_width, slide, tol) -> bool:
+    """Whether the border has an edge with outward normal `out` through p,
+    and the border edges along that line cover p's offsets in [slide[0] -
+    half_width, slide[1] + half_width] along it."""
     a, b, n = edges
-    lines = []
-    used = np.zeros(len(a), bool)
-    for i in range(len(a)):
-        if used[i]:
+    line = (np.einsum("ij,j->i", n, out) >= 1.0 - ALIGN) & \
+        (np.abs(np.einsum("ij,j->i", a - p, out)) <= tol) & \
+        (np.abs(np.einsum("ij,j->i", b - p, out)) <= tol)
+    if not line.any():
+        return False
+    u = np.array([-out[1], out[0]])
+    lo = np.minimum((a[line] - p) @ u, (b[line] - p) @ u)
+    hi = np.maximum((a[line] - p) @ u, (b[line] - p) @ u)
+    covered, need = slide[0] - half_width, slide[1] + half_width
+    for s, e in sorted(zip(lo, hi)):  # covered: how far from the start they reach
+        if e < covered - tol:
             continue
-        c = float(n[i] @ a[i])
-        same = ~used & (n @ n[i] >= 1.0 - ALIGN) & (np.abs(a @ n[i] - c) <= tol) & \
-            (np.abs(b @ n[i] - c) <= tol)
-        used |= same
-        u = np.array([-n[i][1], n[i][0]])
-        ta, tb = a[same] @ u, b[same] @ u
-        merged = []
-        for lo, hi in sorted(zip(np.minimum(ta, tb), np.maximum(ta, tb))):
-            if merged and lo <= merged[-1][1] + tol:
-                merged[-1][1] = max(merged[-1][1], hi)
-            else:
-                merged.append([lo, hi])
-        lines.append((n[i], c, np.array(merged)))
-    return lines
+        if s > covered + tol:
+            return False  # a gap
+        covered = max(covered, e)
+        if covered >= need - tol:
+            return True
+    return False
 
 
-def _first_moves(points, first, last):
-    """Per path [first, last] (inclusive vertex indices, first rising): the
-    index of its first vertex that differs from the one before it, -1 if
-    none (the path has no length)."""
-    moved = np.any(points[1:] != points[:-1], axis=1)  # vertex k+1 differs from k
-    idx = np.where(moved, np.arange(1, len(points)), len(points))
-    out = np.full(len(first), -1)
-    for_paths = last > first
-    if len(idx) and for_paths.any():
-        # the smallest k in (first, last] whose vertex moved from its predecessor
-        mins = np.minimum.reduceat(np.append(idx, len(points)), first[for_paths])
-        ok = mins <= last[for_paths]
-        out[np.nonzero(for_paths)[0][ok]] = mins[ok]
-    return out
+def _end_tangents(points: np.ndarray):
+    """Unit directions of travel at a path's start and end (towards its
+    first distinct vertex, from its last distinct one), None where the path
+    has no length."""
+    moved = np.any(points != points[0], axis=1)
+    if not moved.any():
+        return None, None
+    t0 = points[np.argmax(moved)] - points[0]
+    back = np.any(points != points[-1], axis=1)
+    t1 = points[-1] - points[len(points) - 1 - np.argmax(back[::-1])]
+    return t0 / np.hypot(*t0), t1 / np.hypot(*t1)
 
 
 def open_path_ends(data, uv_triangles: np.ndarray) -> np.ndarray:
@@ -103,54 +99,40 @@ def open_path_ends(data, uv_triangles: np.ndarray) -> np.ndarray:
         return flags
     uv = np.asarray(uv_triangles, np.float64).reshape(-1, 2)
     tol = TOLERANCE * max(1.0, float(np.max(uv.max(0) - uv.min(0))))
-    pts = np.asarray(data.path_points, np.float32).astype(np.float64)  # as the core stores them
-    first = np.concatenate([[0], np.cumsum(data.path_counts)[:-1]]).astype(np.int64)
-    last = first + np.asarray(data.path_counts, np.int64) - 1
-    # Directions of travel at each end: from the start to its first moving
-    # vertex, into the end from its last one (the same search, reversed).
-    k0 = _first_moves(pts, first, last)
-    rev = pts[::-1]  # the paths reversed, in reverse order (reduceat wants rising starts)
-    k1 = _first_moves(rev, (len(pts) - 1 - last)[::-1], (len(pts) - 1 - first)[::-1])[::-1]
-    moving = (k0 >= 0) & ~np.asarray(data.path_periodic, bool)
-    t0 = pts[np.maximum(k0, 0)] - pts[first]
-    t1 = pts[last] - rev[np.maximum(k1, 0)]
-    # Half-widths: the profile's largest |b| times the scale at the end
-    # (an array's copies: their largest profile and copy scale).
-    counts = np.asarray(data.profile_counts)
-    reach = np.maximum.reduceat(np.abs(data.profile_points[:, 0]),
-                                np.concatenate([[0], np.cumsum(counts)[:-1]]))
-    width = reach[data.path_profiles].astype(np.float64)
-    slide = np.zeros((npath, 2))  # each copy's offset range along the array's direction
-    along = np.zeros((npath, 2))
+    counts = data.profile_counts
+    starts = np.concatenate([[0], np.cumsum(counts)])
+    reach = np.array([np.abs(data.profile_points[s:e, 0]).max()
+                      for s, e in zip(starts[:-1], starts[1:])])
+    arrays = {int(t): k for k, t in enumerate(data.array_templates)}
     copy_start = np.concatenate([[0], np.cumsum(data.array_counts)]).astype(np.int64)
-    for k, t in enumerate(np.asarray(data.array_templates, np.int64)):
-        c0, c1 = copy_start[k], copy_start[k + 1]
-        width[t] = reach[np.unique(data.copy_profiles[c0:c1])].max() * \
-            float(np.max(data.copy_scales[c0:c1]))
-        offsets = data.array_phases[k] + np.array([0, data.array_counts[k] - 1]) * \
-            data.array_pitches[k]
-        slide[t] = (offsets.min(), offsets.max())
-        along[t] = data.array_directions[k]
-    scales = np.asarray(data.path_scales, np.float64)
-    for bit, p, t, scale in ((1, pts[first], -t0, scales[first]), (2, pts[last], t1, scales[last])):
-        length = np.hypot(t[:, 0], t[:, 1])
-        ok = moving & (length > 0)
-        out = t / np.where(length > 0, length, 1.0)[:, None]
-        w = width * scale
-        spread = np.max(np.abs(slide), axis=1)
-        # The copies' ends stay on the border's line only if the array
-        # slides along it.
-        ok &= np.abs(np.einsum("ij,ij->i", along, out)) * spread <= tol
-        for n, c, merged in _border_lines(edges, tol):
-            on = ok & (out @ n >= 1.0 - ALIGN) & (np.abs(p @ n - c) <= tol)
-            if not on.any():
-                continue
-            u = np.array([-n[1], n[0]])
-            sign = along[on] @ u
-            s0, s1 = slide[on, 0] * sign, slide[on, 1] * sign
-            lo = p[on] @ u + np.minimum(s0, s1) - w[on]
-            hi = p[on] @ u + np.maximum(s0, s1) + w[on]
-            j = np.searchsorted(merged[:, 0], lo + tol, side="right") - 1
-            inside = (j >= 0) & (hi <= merged[np.maximum(j, 0), 1] + tol)
-            flags[np.nonzero(on)[0][inside]] |= bit
+    first = np.concatenate([[0], np.cumsum(data.path_counts)]).astype(np.int64)
+    for i in range(npath):
+        if data.path_periodic[i]:
+            continue
+        pts = data.path_points[first[i]:first[i + 1]].astype(np.float32).astype(np.float64)
+        t0, t1 = _end_tangents(pts)
+        if t0 is None:
+            continue
+        scales = data.path_scales[first[i]:first[i + 1]]
+        slide, half_width = (0.0, 0.0), reach[data.path_profiles[i]]
+        along = None
+        if i in arrays:  # every copy: the ends offset by dir (phase + k pitch)
+            k = arrays[i]
+            c0, c1 = copy_start[k], copy_start[k + 1]
+            along = np.asarray(data.array_directions[k], np.float64)
+            offsets = data.array_phases[k] + np.array([0, data.array_counts[k] - 1]) * \
+                data.array_pitches[k]
+            half_width = max(reach[p] for p in set(data.copy_profiles[c0:c1].tolist())) * \
+                float(np.max(data.copy_scales[c0:c1]))
+            spread = (float(offsets.min()), float(offsets.max()))
+        for bit, p, out, scale in ((1, pts[0], -t0, scales[0]), (2, pts[-1], t1, scales[-1])):
+            w = half_width * float(scale)
+            if along is not None:
+                if abs(float(along @ out)) * max(map(abs, spread)) > tol:
+                    continue  # the copies' ends leave the border's line
+                u = np.array([-out[1], out[0]])
+                sign = float(along @ u)
+                slide = tuple(sorted((spread[0] * sign, spread[1] * sign)))
+            if _covered(edges, p, out, w, slide, tol):
+                flags[i] |= bit
     return flags
