@@ -105,7 +105,7 @@ def test_edge_to_edge_grooves_render_as_grooves_running_off_the_surface(tmp_path
 def test_a_crossing_at_the_border_runs_the_grooves_off_it(tmp_path):
     """Section 5 (the crossing) with the grooves' ends on the border: the
     strips run on past it (no end facets), nearer the triangles than the
-    end walls at the border were: 5.67% before, 4.23% now (this view,
+    end walls at the border were: 5.67% before, 3.84% now (this view,
     against 64 spp)."""
     at = _stage(tmp_path / "at.usda", 0.0, 1.0, crossing=True)
     g, s = _render(at, "grooves")

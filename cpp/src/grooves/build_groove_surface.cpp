@@ -179,16 +179,6 @@ void summarise(GrooveSurface& s, const std::vector<PieceBounds>& live,
     s.h = std::max(s.h, pr.wMax * m);
     s.d = std::max(s.d, -pr.wMin * m);
   };
-  // How far open ends run on (their faces finite): the pattern's extent,
-  // plus 2 w below. 0 (every end kept) where it overflows.
-  Vec2d plo{INFINITY, INFINITY}, phi{-INFINITY, -INFINITY};
-  for (const std::vector<PieceBounds>* v : {&live, &extent})
-    for (const PieceBounds& b : *v) {
-      plo = {std::min(plo.x, b.lo.x), std::min(plo.y, b.lo.y)};
-      phi = {std::max(phi.x, b.hi.x), std::max(phi.y, b.hi.y)};
-    }
-  const double diagonal = plo.x <= phi.x ? length(phi - plo) : 0.0;
-  s.runOff = std::isfinite(diagonal) ? diagonal : 0.0;
   std::vector<char> isTemplate(s.pathCount(), 0);
   for (const GrooveArray& g : s.arrays) isTemplate[g.templatePath] = 1;
   for (size_t i = 0; i < s.pathCount(); ++i) {
@@ -204,10 +194,13 @@ void summarise(GrooveSurface& s, const std::vector<PieceBounds>& live,
     for (uint32_t c = g.firstCopy; c < g.firstCopy + uint32_t(g.count); ++c)
       bound(s.copyProfile[c], m * double(s.copyScale[c]));
   }
-  const double runOff = s.runOff + 2.0 * s.w;
-  s.runOff = s.runOff > 0 && std::isfinite(runOff) ? runOff : 0.0;
-  for (size_t i = 0; i < s.pathCount() && s.runOff == 0; ++i)  // no open ends after all
-    s.anyEnds = s.anyEnds || !s.periodic(i);
+  Vec2d lo{INFINITY, INFINITY}, hi{-INFINITY, -INFINITY};
+  for (const std::vector<PieceBounds>* v : {&live, &extent})
+    for (const PieceBounds& b : *v) {
+      lo = {std::min(lo.x, b.lo.x), std::min(lo.y, b.lo.y)};
+      hi = {std::max(hi.x, b.hi.x), std::max(hi.y, b.hi.y)};
+    }
+  if (lo.x <= hi.x) s.runOff = length(hi - lo) + 2.0 * s.w;
   bool haveDir = false;
   Vec2d dir0;
   uint32_t previousPath = UINT32_MAX;

@@ -223,9 +223,8 @@ Section5Kinds findStrips(const GrooveSurface& surf, const GrooveQuery& q, const 
     // A polyline segment joins the next at a joint: where the one's end
     // wall reaches the region, the other (holding the joint point, within
     // w of the region) is part of the surface there too, even if its band
-    // misses the region itself. (An end on the UV border joins nothing.)
-    const bool joint = !cubic && (!(st.end0 || (surf.openStart(path) && surf.startsPath(path, piece))) ||
-                                  !(st.end1 || (surf.openEnd(path) && surf.endsPath(path, piece))));
+    // misses the region itself.
+    const bool joint = !cubic && (!st.end0 || !st.end1);
     if (!meetsBox(surf, st, centre, half) &&
         !(joint && meetsBox(surf, st, centre, half + Vec2d{surf.w, surf.w})))
       continue;

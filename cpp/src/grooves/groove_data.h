@@ -95,9 +95,8 @@ struct GrooveSurface {
   size_t pathIdCount() const { return pathCount() + copyCount; }
   bool cubic(size_t path) const { return pathFlags[path] & kPathCubic; }
   bool periodic(size_t path) const { return pathFlags[path] & kPathPeriodic; }
-  // (runOff is 0 where the pattern's extent overflows: every end is kept.)
-  bool openStart(size_t path) const { return (pathFlags[path] & kPathOpenStart) && runOff > 0; }
-  bool openEnd(size_t path) const { return (pathFlags[path] & kPathOpenEnd) && runOff > 0; }
+  bool openStart(size_t path) const { return pathFlags[path] & kPathOpenStart; }
+  bool openEnd(size_t path) const { return pathFlags[path] & kPathOpenEnd; }
   int step(size_t path) const { return cubic(path) ? 3 : 1; }
 
   // The path a piece (its first vertex) belongs to: the last CSR offset at
