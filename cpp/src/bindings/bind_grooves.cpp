@@ -55,8 +55,7 @@ int addGrooveSurface(Scene& s, const DoubleArray& profilePoints, const IntArray&
                      int surfaceMaterial, const IntArray& arrayTemplates,
                      const IntArray& arrayCounts, const DoubleArray& arrayDirections,
                      const DoubleArray& arrayPitches, const DoubleArray& arrayPhases,
-                     const DoubleArray& copyScales, const IntArray& copyProfiles,
-                     const IntArray& pathOpenEnds) {
+                     const DoubleArray& copyScales, const IntArray& copyProfiles) {
   GrooveSurfaceInput in = grooveSurfaceInput(profilePoints, profileCounts, facetMaterials,
                                              pathPoints, pathCounts, pathProfiles, pathScales,
                                              pathCubic, pathPeriodic, repeat, surfaceMaterial);
@@ -67,10 +66,6 @@ int addGrooveSurface(Scene& s, const DoubleArray& profilePoints, const IntArray&
   in.arrayPhases = toVector<double>(arrayPhases, 1, "array_phases");
   in.copyScales = toVector<double>(copyScales, 1, "copy_scales");
   in.copyProfiles = toVector<int32_t>(copyProfiles, 1, "copy_profiles");
-  for (int32_t f : toVector<int32_t>(pathOpenEnds, 1, "path_open_ends")) {
-    if (f < 0 || f > 3) throw py::value_error("path_open_ends: values are 0-3 (bit 0 start, bit 1 end)");
-    in.pathOpenEnds.push_back(uint8_t(f));
-  }
   in.gridU = grid.first;
   in.gridV = grid.second;
   try {
@@ -248,13 +243,11 @@ void bindGrooves(py::module_& m) {
         py::arg("array_templates") = IntArray(0), py::arg("array_counts") = IntArray(0),
         py::arg("array_directions") = DoubleArray(0), py::arg("array_pitches") = DoubleArray(0),
         py::arg("array_phases") = DoubleArray(0), py::arg("copy_scales") = DoubleArray(0),
-        py::arg("copy_profiles") = IntArray(0), py::arg("path_open_ends") = IntArray(0),
+        py::arg("copy_profiles") = IntArray(0),
         "Add a grooved surface's data (section 3); returns its index for add_mesh. Path "
         "vertices and scales are stored in float32, the schema's precision. Procedural "
         "arrays: per array its template path index, count, direction (n, 2), pitch and "
-        "phase; per copy its scale factor and profile. path_open_ends: per path (or empty), "
-        "bit 0 its start, bit 1 its end lies on the base mesh's UV border (no end there; "
-        "for a template, every copy's)");
+        "phase; per copy its scale factor and profile");
   m.def(
       "groove_surface_bytes",
       [](const Scene& s, int surface) {

@@ -62,9 +62,7 @@ void addPath(const GrooveSurfaceInput& in, size_t pathIndex, size_t first, Groov
     s.pathScales.push_back(float(scale));
   }
   s.pathProfile.push_back(profile);
-  const uint8_t open = in.pathOpenEnds.empty() || periodic ? 0 : in.pathOpenEnds[pathIndex];
-  s.pathFlags.push_back(uint8_t((cubic ? kPathCubic : 0) | (periodic ? kPathPeriodic : 0) |
-                                (open & 1 ? kPathOpenStart : 0) | (open & 2 ? kPathOpenEnd : 0)));
+  s.pathFlags.push_back(uint8_t((cubic ? kPathCubic : 0) | (periodic ? kPathPeriodic : 0)));
   s.pathStart.push_back(uint32_t(s.pathVertices.size()));
   // Duplicate vertices make zero-length segments (and a Bezier whose control
   // points coincide, a zero-length curve) that add nothing: they stay in the
@@ -169,8 +167,7 @@ void scaleRange(const GrooveSurface& s, size_t i, double& lo, double& hi) {
   }
 }
 
-void summarise(GrooveSurface& s, const std::vector<PieceBounds>& live,
-               const std::vector<PieceBounds>& extent) {
+void summarise(GrooveSurface& s, const std::vector<PieceBounds>& live) {
   // w, h, d over every drawn path: the CSR paths but templates, and each
   // copy with its profile and scale factor.
   auto bound = [&](int32_t profile, double m) {
@@ -185,7 +182,7 @@ void summarise(GrooveSurface& s, const std::vector<PieceBounds>& live,
     double lo, m;
     scaleRange(s, i, lo, m);
     if (!isTemplate[i]) bound(s.pathProfile[i], m);
-    s.anyEnds = s.anyEnds || !(s.periodic(i) || (s.openStart(i) && s.openEnd(i)));
+    s.anyEnds = s.anyEnds || !s.periodic(i);
     s.varyingScale = s.varyingScale || lo != m;
   }
   for (const GrooveArray& g : s.arrays) {
@@ -194,13 +191,6 @@ void summarise(GrooveSurface& s, const std::vector<PieceBounds>& live,
     for (uint32_t c = g.firstCopy; c < g.firstCopy + uint32_t(g.count); ++c)
       bound(s.copyProfile[c], m * double(s.copyScale[c]));
   }
-  Vec2d lo{INFINITY, INFINITY}, hi{-INFINITY, -INFINITY};
-  for (const std::vector<PieceBounds>* v : {&live, &extent})
-    for (const PieceBounds& b : *v) {
-      lo = {std::min(lo.x, b.lo.x), std::min(lo.y, b.lo.y)};
-      hi = {std::max(hi.x, b.hi.x), std::max(hi.y, b.hi.y)};
-    }
-  if (lo.x <= hi.x) s.runOff = length(hi - lo) + 2.0 * s.w;
   bool haveDir = false;
   Vec2d dir0;
   uint32_t previousPath = UINT32_MAX;
@@ -243,8 +233,7 @@ GrooveSurface buildGrooveSurface(const GrooveSurfaceInput& in) {
   s.surfaceMaterial = in.surfaceMaterial;
   addProfiles(in, s);
   const size_t np = in.pathCounts.size();
-  require(in.pathProfiles.size() == np && in.pathCubic.size() == np && in.pathPeriodic.size() == np &&
-              (in.pathOpenEnds.empty() || in.pathOpenEnds.size() == np),
+  require(in.pathProfiles.size() == np && in.pathCubic.size() == np && in.pathPeriodic.size() == np,
           "paths: per-path arrays differ in length");
   require(in.pathScales.size() == in.pathPoints.size(), "paths: one scale per vertex needed");
   std::vector<PieceBounds> live;
@@ -260,8 +249,7 @@ GrooveSurface buildGrooveSurface(const GrooveSurfaceInput& in) {
   s.pathProfile.collapse();
   s.pathFlags.collapse();
   addArrays(in, s, live);
-  const std::vector<PieceBounds> extent = arrayExtent(s);
-  summarise(s, live, extent);
+  summarise(s, live);
   s.straightArraysOnly = !s.arrays.empty() && live.empty() && !s.anyNonParallel && !s.repeat &&
                          s.arrayPieces.size() == s.arrays.size() &&
                          std::all_of(s.arrays.begin(), s.arrays.end(), [&](const GrooveArray& g) {
@@ -269,7 +257,7 @@ GrooveSurface buildGrooveSurface(const GrooveSurfaceInput& in) {
                                   s.pathStart[g.templatePath + 1] - s.pathStart[g.templatePath] == 2;
                          });
   for (GrooveArray& g : s.arrays) g.uniform = isUniform(s, g);
-  s.grid.build(live, in.gridU, in.gridV, in.repeat, extent);
+  s.grid.build(live, in.gridU, in.gridV, in.repeat, arrayExtent(s));
   return s;
 }
 

@@ -18,9 +18,6 @@ struct GrooveSurfaceInput {
   std::vector<double> pathScales;         // one per path vertex
   std::vector<uint8_t> pathCubic;         // per path: cubic Bezier (else polyline)
   std::vector<uint8_t> pathPeriodic;      // per path: closed loop
-  // Per path (or empty: none): bit 0 its start, bit 1 its end lies on the
-  // base mesh's UV border (kPathOpenStart / kPathOpenEnd).
-  std::vector<uint8_t> pathOpenEnds;
   // Procedural arrays (GrooveArray): the path index of each template (a
   // path of the arrays above, drawn only as its copies), the copies'
   // count, unit-less direction (normalised here), pitch and phase (UV), and

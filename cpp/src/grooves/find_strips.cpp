@@ -66,6 +66,7 @@ bool segmentStrip(const GrooveSurface& surf, uint32_t piece, const Vec2d& shift,
   const Vec2d d = pc.p[1] - pc.p[0];
   const double len = length(d);
   if (!(len > 0)) return false;
+  const bool periodic = surf.periodic(path);
   st = Strip{};
   st.path = int32_t(path);
   st.profile = surf.pathProfile[path];
@@ -73,14 +74,10 @@ bool segmentStrip(const GrooveSurface& surf, uint32_t piece, const Vec2d& shift,
   st.T = d * (1.0 / len);
   st.B = {-st.T.y, st.T.x};
   st.O = pc.p[0] - (origin - shift);
-  // An end on the UV border runs off the surface: the strip goes on past
-  // it, as far as the pattern reaches (GrooveSurface::runOff; its faces
-  // stay finite polygons), which a footprint overlapping the surface
-  // cannot outgrow unless it holds the whole pattern.
-  st.l0 = surf.openStart(path) && surf.startsPath(path, piece) ? -surf.runOff : 0.0;
-  st.l1 = surf.openEnd(path) && surf.endsPath(path, piece) ? len + surf.runOff : len;
-  st.end0 = surf.closedStart(path, piece);
-  st.end1 = surf.closedEnd(path, piece);
+  st.l0 = 0;
+  st.l1 = len;
+  st.end0 = !periodic && surf.startsPath(path, piece);
+  st.end1 = !periodic && surf.endsPath(path, piece);
   st.piece = piece;
   st.shift = shift;
   st.reusable = pc.s[0] == pc.s[1];
@@ -201,17 +198,15 @@ Section5Kinds findStrips(const GrooveSurface& surf, const GrooveQuery& q, const 
       st.scale = at.scale * pk.scale;
       if (!(st.scale > 0)) continue;
       const bool periodic = surf.periodic(path);
-      const bool starts = !periodic && surf.startsPath(path, piece);
-      const bool ends = !periodic && surf.endsPath(path, piece);
-      const bool first = starts && !surf.openStart(path), last = ends && !surf.openEnd(path);
+      const bool first = !periodic && surf.startsPath(path, piece);
+      const bool last = !periodic && surf.endsPath(path, piece);
       // A curved piece is straight within the footprint (4.2): its tangent
-      // line at the nearest point, ending only at a path end (one on the UV
-      // border runs on: it has no end). Where that point is the piece's
-      // joint with the next and the footprint lies beyond it, the next piece
-      // holds the curve there (its tangent line is the right one; this
-      // one's would cross the neighbouring grooves).
+      // line at the nearest point, ending only at a path end. Where that
+      // point is the piece's joint with the next and the footprint lies
+      // beyond it, the next piece holds the curve there (its tangent line
+      // is the right one; this one's would cross the neighbouring grooves).
       const double along = dot(F + centre - at.P, at.T);
-      if ((at.t >= 1.0 && !ends && along > 0) || (at.t <= 0.0 && !starts && along < 0)) continue;
+      if ((at.t >= 1.0 && !last && along > 0) || (at.t <= 0.0 && !first && along < 0)) continue;
       st.T = at.T;
       st.O = at.P - F;
       st.l0 = first ? std::min(0.0, dot(pc.p[0] - at.P, at.T)) : -INFINITY;

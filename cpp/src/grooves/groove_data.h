@@ -31,11 +31,7 @@ struct PathPiece {
   bool cubic = false;
 };
 
-// kPathOpenStart / kPathOpenEnd: that end of a nonperiodic path lies on the
-// base mesh's UV border, crossing it at right angles (its end facets would
-// lie off the surface): the groove runs off the surface there and has no
-// end (groove_borders.py, docs/grooves.md "Ends on the surface's border").
-enum PathFlags : uint8_t { kPathCubic = 1, kPathPeriodic = 2, kPathOpenStart = 4, kPathOpenEnd = 8 };
+enum PathFlags : uint8_t { kPathCubic = 1, kPathPeriodic = 2 };
 
 // A procedural array (GrooveSet groove:array:*): copy k is the template
 // path translated by (phase + k pitch) along the unit direction. The
@@ -84,8 +80,7 @@ struct GrooveSurface {
   double w = 0, h = 0, d = 0;
   bool curved = false;        // some piece is a Bezier or a polyline bends
   bool varyingScale = false;  // scales differ along some path
-  bool anyEnds = false;       // some nonperiodic path has an end off the UV border
-  double runOff = 0;          // the pattern's bounds' diagonal (UV): how far open ends run on
+  bool anyEnds = false;       // some path is nonperiodic
   bool anyNonParallel = false;
   // Every groove is a copy of a one-segment straight template and all are
   // parallel: section 5 can only meet the copies' ends (arrayEndsNear).
@@ -95,8 +90,6 @@ struct GrooveSurface {
   size_t pathIdCount() const { return pathCount() + copyCount; }
   bool cubic(size_t path) const { return pathFlags[path] & kPathCubic; }
   bool periodic(size_t path) const { return pathFlags[path] & kPathPeriodic; }
-  bool openStart(size_t path) const { return pathFlags[path] & kPathOpenStart; }
-  bool openEnd(size_t path) const { return pathFlags[path] & kPathOpenEnd; }
   int step(size_t path) const { return cubic(path) ? 3 : 1; }
 
   // The path a piece (its first vertex) belongs to: the last CSR offset at
@@ -136,14 +129,6 @@ struct GrooveSurface {
     for (uint32_t k = last + 1; k < pathStart[path + 1]; ++k)
       if (!same(k, last)) return false;
     return true;
-  }
-  // The piece holds an end that section 5 renders: its path's first (last)
-  // piece, the path neither periodic nor open there.
-  bool closedStart(size_t path, uint32_t first) const {
-    return !periodic(path) && !openStart(path) && startsPath(path, first);
-  }
-  bool closedEnd(size_t path, uint32_t first) const {
-    return !periodic(path) && !openEnd(path) && endsPath(path, first);
   }
 
   size_t memoryBytes() const {
