@@ -39,9 +39,12 @@ void ConvexPolygon::bounds(Vec2d& lo, Vec2d& hi) const {
   }
 }
 
-ConvexPolygon clip(const ConvexPolygon& in, const HalfPlane& h) {
-  ConvexPolygon out;
-  if (in.n == 0) return out;
+namespace {
+
+// clip into caller-owned `out` (not `in`).
+void clipInto(const ConvexPolygon& in, const HalfPlane& h, ConvexPolygon& out) {
+  out.n = 0;
+  if (in.n == 0) return;
   double dPrev = h.eval(in.v[in.n - 1]);
   Vec2d prev = in.v[in.n - 1];
   for (int i = 0; i < in.n; ++i) {
@@ -57,6 +60,13 @@ ConvexPolygon clip(const ConvexPolygon& in, const HalfPlane& h) {
     prev = cur;
     dPrev = d;
   }
+}
+
+}  // namespace
+
+ConvexPolygon clip(const ConvexPolygon& in, const HalfPlane& h) {
+  ConvexPolygon out;
+  clipInto(in, h, out);
   return out;
 }
 
@@ -90,7 +100,9 @@ void split(const ConvexPolygon& in, const HalfPlane& h, ConvexPolygon& inside,
 }  // namespace
 
 HalfPlane edgeHalfPlane(const ConvexPolygon& p, int i) {
-  const Vec2d a = p.v[i], b = p.v[(i + 1) % p.n];
+  // The next vertex without an integer division (the kernel forms these
+  // half-planes for every edge of every clip and subtraction).
+  const Vec2d a = p.v[i], b = p.v[i + 1 < p.n ? i + 1 : 0];
   const Vec2d e = b - a;
   // Inside (left of a counter-clockwise edge) is cross(e, x - a) >= 0.
   return {e.y, -e.x, -(e.y * a.x - e.x * a.y)};
@@ -119,9 +131,17 @@ ConvexPolygon intersect(const ConvexPolygon& in, const ConvexPolygon& other) {
 
 ConvexPolygon intersectClean(const ConvexPolygon& in, const ConvexPolygon& other) {
   if (other.empty()) return ConvexPolygon{};
-  ConvexPolygon r = in;
-  for (int i = 0; i < other.n && !r.empty(); ++i) r = clip(r, edgeHalfPlane(other, i));
-  return r;
+  // Clipped edge by edge between two buffers: no copy of the polygon per
+  // edge (the kernel clips every face seen against the footprint).
+  ConvexPolygon a, b;
+  const ConvexPolygon* r = &in;
+  ConvexPolygon* next = &a;
+  for (int i = 0; i < other.n && !r->empty(); ++i) {
+    clipInto(*r, edgeHalfPlane(other, i), *next);
+    r = next;
+    next = next == &a ? &b : &a;
+  }
+  return *r;
 }
 
 int FragmentSet::subtract(const ConvexPolygon& qIn) {
@@ -132,7 +152,6 @@ int FragmentSet::subtract(const ConvexPolygon& qIn) {
   const double extent = std::max(qhi.x - qlo.x, qhi.y - qlo.y);
   // A sliver (rounding where faces meet) removes nothing: skip it.
   if (q.empty() || !(q.area() > 1e-24 * extent * extent)) return 0;
-  next.clear();
   int cut = 0;
   // An edge of either polygon with the other wholly outside it (up to
   // rounding: polygons that share an edge) separates them: the fragment is
@@ -152,11 +171,23 @@ int FragmentSet::subtract(const ConvexPolygon& qIn) {
     }
     return false;
   };
-  for (const ConvexPolygon& f : items) {
+  // Is fragment f kept whole, with `kept` fragments already in the result?
+  auto whole = [&](const ConvexPolygon& f, size_t kept) {
     Vec2d lo, hi;
     f.bounds(lo, hi);
-    if (hi.x <= qlo.x || lo.x >= qhi.x || hi.y <= qlo.y || lo.y >= qhi.y ||
-        items.size() + next.size() > kMaxFragments || separates(q, f) || separates(f, q)) {
+    return hi.x <= qlo.x || lo.x >= qhi.x || hi.y <= qlo.y || lo.y >= qhi.y ||
+           items.size() + kept > kMaxFragments || separates(q, f) || separates(f, q);
+  };
+  // Most subtrahends cut nothing (a neighbouring face sharing an edge): the
+  // fragments stay as they are, none copied. From the first one cut on, the
+  // result is built in `next`.
+  size_t first = 0;
+  while (first < items.size() && whole(items[first], first)) ++first;
+  if (first == items.size()) return 0;
+  next.assign(items.begin(), items.begin() + long(first));
+  for (size_t j = first; j < items.size(); ++j) {
+    const ConvexPolygon& f = items[j];
+    if (j > first && whole(f, next.size())) {
       next.push_back(f);
       continue;
     }
