@@ -61,6 +61,10 @@ void polygonRatios(const GrooveSurface& surf, const EffectPlan& plan, const Groo
   const size_t firstFacet = out.facets.size();
   double totalView = 0;
   bool lightProjected[kMaxKernelLights] = {};
+  // Per light, the faces that can shadow (turned to it, not edge-on), in
+  // face order: s.shadowers[shadowFirst[k], shadowEnd[k]).
+  size_t shadowFirst[kMaxKernelLights] = {}, shadowEnd[kMaxKernelLights] = {};
+  s.shadowers.clear();
   for (int32_t ti : s.targets) {
     const Face& f = s.faces[size_t(ti)];
     const ConvexPolygon C = intersectClean(s.viewProj[size_t(ti)], footClean);
@@ -114,11 +118,14 @@ void polygonRatios(const GrooveSurface& surf, const EffectPlan& plan, const Groo
           s.lightBox.resize(base + nf);
         }
         if (!lightProjected[k]) {
+          shadowFirst[k] = s.shadowers.size();
           for (size_t gi = 0; gi < nf; ++gi) {
             s.lightProj[base + gi].n = 0;
             if (dot(s.faces[gi].normal, L) > 0) s.lightProj[base + gi] = project(s.faces[gi], light);
             s.lightBox[base + gi] = boxOf(s.lightProj[base + gi]);
+            if (!s.lightProj[base + gi].empty()) s.shadowers.push_back(int32_t(gi));
           }
+          shadowEnd[k] = s.shadowers.size();
           lightProjected[k] = true;
         }
         const ConvexPolygon& Pf = s.lightProj[base + size_t(ti)];
@@ -128,10 +135,12 @@ void polygonRatios(const GrooveSurface& surf, const EffectPlan& plan, const Groo
         // (the fragments carried along the view onto f's plane, then along
         // the light) can shadow it; f itself spans the whole region.
         const Box seenBox = litBounds(s.fragments, f, view, light);
-        for (size_t gi = 0; gi < nf && !Pf.empty() && !s.lit.items.empty(); ++gi) {
+        for (size_t j = shadowFirst[k];
+             j < shadowEnd[k] && !Pf.empty() && !s.lit.items.empty(); ++j) {
+          const size_t gi = size_t(s.shadowers[j]);
           const Face& g = s.faces[gi];
           const ConvexPolygon& Pg = s.lightProj[base + gi];
-          if (gi == size_t(ti) || Pg.empty() || !boxesMeet(s.lightBox[base + gi], fBox) ||
+          if (gi == size_t(ti) || !boxesMeet(s.lightBox[base + gi], fBox) ||
               !boxesMeet(s.lightBox[base + gi], seenBox))
             continue;
           // As for masking: a face wholly on the light's side of f's plane
@@ -139,19 +148,23 @@ void polygonRatios(const GrooveSurface& surf, const EffectPlan& plan, const Groo
           // projection, carried onto f's plane, clipped by the fragments).
           const int side = sideOf(g, f, tolZ);
           if (side < 0) continue;
-          ConvexPolygon Q = Pg;
+          const ConvexPolygon* Q = &Pg;  // the shadowing part, in the light's projection
+          ConvexPolygon overlap;
           if (side == 0) {
-            Q = intersect(Pg, Pf);
+            overlap = intersect(Pg, Pf);
+            Q = &overlap;
             ++counters.polygonClips;
-            if (Q.empty() || !(Q.area() > 1e-14 * std::max(Pf.area(), 1e-300))) continue;
-            const Vec2d c = Q.centroid();
+            if (overlap.empty() || !(overlap.area() > 1e-14 * std::max(Pf.area(), 1e-300)))
+              continue;
+            const Vec2d c = overlap.centroid();
             if (!(light.height(g, c) > light.height(f, c) + tolZ)) continue;
           }
           // The shadow on f's plane, seen from the view.
           ConvexPolygon onView;
-          for (int v = 0; v < Q.n; ++v) {
-            const double z = light.height(f, Q.v[v]);
-            onView.push(view(Vec3d{Q.v[v].x + light.k.x * z, Q.v[v].y + light.k.y * z, z}));
+          for (int v = 0; v < Q->n; ++v) {
+            const Vec2d& p = Q->v[v];
+            const double z = light.height(f, p);
+            onView.push(view(Vec3d{p.x + light.k.x * z, p.y + light.k.y * z, z}));
           }
           double a = 0;
           for (int v = 1; v + 1 < onView.n; ++v)
