@@ -185,9 +185,29 @@ int CellComplex::bucketIndex(double x, double origin) const {
   return int(std::clamp(std::floor((x - origin) / gridSize_), 0.0, double(gridN_ - 1)));
 }
 
+bool CellComplex::slabRun(const Vec2d* poly, int n, int ra, int rb, int& i0, int& i1) const {
+  const double lo = ra == 0 ? -INFINITY : gridV_ + ra * gridSize_ - margin_;
+  const double hi = rb == gridN_ - 1 ? INFINITY : gridV_ + (rb + 1) * gridSize_ + margin_;
+  double ulo = INFINITY, uhi = -INFINITY;
+  auto take = [&](double u) {
+    ulo = std::min(ulo, u);
+    uhi = std::max(uhi, u);
+  };
+  for (int k = 0; k < n; ++k) {  // the u extent of the polygon within the slab
+    const Vec2d p = poly[k], q = poly[(k + 1) % n];
+    if (p.y >= lo && p.y <= hi) take(p.x);
+    for (double y : {lo, hi})
+      if ((p.y < y && y < q.y) || (q.y < y && y < p.y))
+        take(p.x + (y - p.y) / (q.y - p.y) * (q.x - p.x));
+  }
+  if (!(ulo <= uhi)) return false;
+  i0 = bucketIndex(ulo - margin_, gridU_);
+  i1 = bucketIndex(uhi + margin_, gridU_);
+  return true;
+}
+
 // row(j, i0, i1) for every bucket row j that the convex polygon covers (with
-// margin_ all round), i0..i1 its buckets in that row. The first and last
-// rows and columns extend to infinity (indices are clamped).
+// margin_ all round), i0..i1 its buckets in that row.
 template <class F>
 void CellComplex::rasterize(const Vec2d* poly, int n, F&& row) const {
   double vlo = INFINITY, vhi = -INFINITY;
@@ -196,23 +216,27 @@ void CellComplex::rasterize(const Vec2d* poly, int n, F&& row) const {
     vhi = std::max(vhi, poly[k].y);
   }
   const int j0 = bucketIndex(vlo - margin_, gridV_), j1 = bucketIndex(vhi + margin_, gridV_);
-  for (int j = j0; j <= j1; ++j) {
-    const double lo = j == 0 ? -INFINITY : gridV_ + j * gridSize_ - margin_;
-    const double hi = j == gridN_ - 1 ? INFINITY : gridV_ + (j + 1) * gridSize_ + margin_;
-    double ulo = INFINITY, uhi = -INFINITY;
-    auto take = [&](double u) {
-      ulo = std::min(ulo, u);
-      uhi = std::max(uhi, u);
-    };
-    for (int k = 0; k < n; ++k) {  // the u extent of the polygon within the slab
-      const Vec2d p = poly[k], q = poly[(k + 1) % n];
-      if (p.y >= lo && p.y <= hi) take(p.x);
-      for (double y : {lo, hi})
-        if ((p.y < y && y < q.y) || (q.y < y && y < p.y))
-          take(p.x + (y - p.y) / (q.y - p.y) * (q.x - p.x));
-    }
-    if (ulo <= uhi) row(j, bucketIndex(ulo - margin_, gridU_), bucketIndex(uhi + margin_, gridU_));
+  int i0, i1;
+  for (int j = j0; j <= j1; ++j)
+    if (slabRun(poly, n, j, j, i0, i1)) row(j, i0, i1);
+}
+
+bool CellComplex::meetsRow(int32_t c, int j, int i0, int i1) {
+  const int32_t* v = verts(c);
+  const int n = size(c);
+  poly_.resize(size_t(n));
+  for (int i = 0; i < n; ++i) poly_[size_t(i)] = vertex(v[i]);
+  int a0, a1;
+  return slabRun(poly_.data(), n, j, j, a0, a1) && a0 <= i1 && i0 <= a1;
+}
+
+int32_t CellComplex::rowTree(int r) {
+  if (rowTree_[size_t(r)] < 0) {
+    rowTree_[size_t(r)] = int32_t(bucketHead_.size() / size_t(colSlots_));
+    bucketHead_.resize(bucketHead_.size() + size_t(colSlots_), -1);
+    listed_.resize(listed_.size() + size_t(bitWords_), 0);
   }
+  return rowTree_[size_t(r)];
 }
 
 void CellComplex::registerCell(int32_t c) {
@@ -220,8 +244,15 @@ void CellComplex::registerCell(int32_t c) {
   const int32_t* v = verts(c);
   const int n = size(c);
   poly_.resize(size_t(n));
-  for (int i = 0; i < n; ++i) poly_[size_t(i)] = vertex(v[i]);
-  auto add = [&](int32_t& head) {
+  double vlo = INFINITY, vhi = -INFINITY;
+  for (int i = 0; i < n; ++i) {
+    poly_[size_t(i)] = vertex(v[i]);
+    vlo = std::min(vlo, poly_[size_t(i)].y);
+    vhi = std::max(vhi, poly_[size_t(i)].y);
+  }
+  auto add = [&](int32_t k, int slot) {
+    int32_t& head = bucketHead_[size_t(k) * size_t(colSlots_) + size_t(slot)];
+    listed_[size_t(k) * size_t(bitWords_) + size_t(slot >> 6)] |= uint64_t(1) << (slot & 63);
     int32_t e;
     if (freeNodes_.empty()) {
       e = int32_t(bucketNodes_.size());
@@ -233,14 +264,36 @@ void CellComplex::registerCell(int32_t c) {
     }
     head = e;
   };
-  rasterize(poly_.data(), n, [&](int j, int i0, int i1) {
-    int32_t* tree = bucketHead_.data() + size_t(j) * 2 * size_t(treeLeaves_);
-    // the canonical nodes of the run [i0, i1]
-    for (int l = i0 + treeLeaves_, r = i1 + treeLeaves_ + 1; l < r; l >>= 1, r >>= 1) {
-      if (l & 1) add(tree[l++]);
-      if (r & 1) add(tree[--r]);
+  // In a row node of one row the run is the row's own; over several rows it
+  // is the run over their slab, one column wider each side (float rounding
+  // of the crossings; near() tests the row's own run).
+  auto addRow = [&](int r) {
+    int ra = r, rb = r;
+    while (ra < treeLeaves_) {
+      ra = 2 * ra;
+      rb = 2 * rb + 1;
     }
-  });
+    ra -= treeLeaves_;
+    rb = std::min(rb - treeLeaves_, gridN_ - 1);
+    int i0, i1;
+    if (!slabRun(poly_.data(), n, ra, rb, i0, i1)) return;
+    if (ra < rb) {
+      i0 = std::max(i0 - 1, 0);
+      i1 = std::min(i1 + 1, gridN_ - 1);
+    }
+    const int32_t k = rowTree(r);
+    // the canonical column nodes of the run [i0, i1]
+    for (int l = i0 + treeLeaves_, h = i1 + treeLeaves_ + 1; l < h; l >>= 1, h >>= 1) {
+      if (l & 1) add(k, colSlot_[size_t(l++)]);
+      if (h & 1) add(k, colSlot_[size_t(--h)]);
+    }
+  };
+  // the canonical row nodes of the cell's rows
+  const int j0 = bucketIndex(vlo - margin_, gridV_), j1 = bucketIndex(vhi + margin_, gridV_);
+  for (int l = j0 + treeLeaves_, h = j1 + treeLeaves_ + 1; l < h; l >>= 1, h >>= 1) {
+    if (l & 1) addRow(l++);
+    if (h & 1) addRow(--h);
+  }
 }
 
 void CellComplex::beginQueries(Vec2d lo, Vec2d hi, double cellSize) {
@@ -258,7 +311,17 @@ void CellComplex::beginQueries(Vec2d lo, Vec2d hi, double cellSize) {
   treeLeaves_ = 1;
   while (treeLeaves_ < gridN_) treeLeaves_ *= 2;
   margin_ = 2 * eps + 1e-12 * gridSize_;
-  bucketHead_.assign(size_t(gridN_) * 2 * size_t(treeLeaves_), -1);
+  colSlot_.assign(2 * size_t(treeLeaves_), -1);
+  colSlots_ = 0;
+  for (int x = 1; x < 2 * treeLeaves_; ++x) {  // nodes whose leftmost column is real
+    int first = x;
+    while (first < treeLeaves_) first *= 2;
+    if (first - treeLeaves_ < gridN_) colSlot_[size_t(x)] = colSlots_++;
+  }
+  bitWords_ = (colSlots_ + 63) / 64;
+  rowTree_.assign(2 * size_t(treeLeaves_), -1);
+  bucketHead_.clear();
+  listed_.clear();
   collectAt_ = SIZE_MAX;
   for (int32_t c = 0; c < int32_t(cells_.size()); ++c)
     if (alive(c)) registerCell(c);
@@ -267,8 +330,8 @@ void CellComplex::beginQueries(Vec2d lo, Vec2d hi, double cellSize) {
 
 void CellComplex::collectNodes() {
   size_t live = 0;
-  for (int32_t& head : bucketHead_)
-    for (int32_t* link = &head; *link >= 0;) {
+  for (size_t i = 0; i < bucketHead_.size(); ++i) {
+    for (int32_t* link = &bucketHead_[i]; *link >= 0;) {
       const int32_t e = *link;
       if (alive(bucketNodes_[size_t(e)].cell)) {
         ++live;
@@ -278,6 +341,9 @@ void CellComplex::collectNodes() {
         freeNodes_.push_back(e);
       }
     }
+    const size_t k = i / size_t(colSlots_), slot = i % size_t(colSlots_);
+    if (bucketHead_[i] < 0) listed_[k * size_t(bitWords_) + slot / 64] &= ~(uint64_t(1) << (slot % 64));
+  }
   collectAt_ = std::max<size_t>(4096, 2 * live);
 }
 
@@ -285,6 +351,9 @@ void CellComplex::endQueries() {
   tracking_ = false;
   reuseIds_ = true;
   std::vector<int32_t>().swap(bucketHead_);
+  std::vector<int32_t>().swap(colSlot_);
+  std::vector<int32_t>().swap(rowTree_);
+  std::vector<uint64_t>().swap(listed_);
   std::vector<BucketNode>().swap(bucketNodes_);
   std::vector<int32_t>().swap(freeNodes_);
   std::vector<uint32_t>().swap(stamp_);
@@ -332,24 +401,41 @@ void CellComplex::near(const Vec2d* poly, int n, std::vector<int32_t>& out) {
   if (stamp_.size() < cells_.size()) stamp_.resize(cells_.size() + cells_.size() / 2, 0);
   const uint32_t q = ++query_;
   rasterize(poly, n, [&](int j, int i0, int i1) {
-    int32_t* tree = bucketHead_.data() + size_t(j) * 2 * size_t(treeLeaves_);
-    // every node whose segment meets [i0, i1]: the ancestors of those leaves
-    for (int l = i0 + treeLeaves_, r = i1 + treeLeaves_; l >= 1; l >>= 1, r >>= 1)
-      for (int node = l; node <= r; ++node)
-        for (int32_t* link = &tree[node]; *link >= 0;) {  // dead cells are unlinked as met
-          const int32_t e = *link;
-          const int32_t c = bucketNodes_[size_t(e)].cell;
-          if (alive(c)) {
-            if (stamp_[size_t(c)] != q) {
-              stamp_[size_t(c)] = q;
-              out.push_back(c);
+    for (int r = j + treeLeaves_; r >= 1; r >>= 1) {  // the row nodes over row j
+      const int32_t k = rowTree_[size_t(r)];
+      if (k < 0) continue;
+      int32_t* heads = bucketHead_.data() + size_t(k) * size_t(colSlots_);
+      uint64_t* bits = listed_.data() + size_t(k) * size_t(bitWords_);
+      const bool ownRow = r >= treeLeaves_;
+      // every column node whose segment meets [i0, i1] (the ancestors of those
+      // leaves: consecutive slots per level), its list if not empty
+      for (int l = i0 + treeLeaves_, h = i1 + treeLeaves_; l >= 1; l >>= 1, h >>= 1) {
+        const int s0 = colSlot_[size_t(l)], s1 = colSlot_[size_t(h)];
+        for (int w = s0 >> 6; w <= s1 >> 6; ++w) {
+          uint64_t word = bits[w];
+          if (w == s0 >> 6) word &= ~uint64_t(0) << (s0 & 63);
+          if (w == s1 >> 6 && (s1 & 63) != 63) word &= (uint64_t(1) << ((s1 & 63) + 1)) - 1;
+          for (; word; word &= word - 1) {
+            const int slot = (w << 6) + __builtin_ctzll(word);
+            for (int32_t* link = &heads[slot]; *link >= 0;) {  // dead cells are unlinked as met
+              const int32_t e = *link;
+              const int32_t c = bucketNodes_[size_t(e)].cell;
+              if (alive(c)) {
+                if (stamp_[size_t(c)] != q && (ownRow || meetsRow(c, j, i0, i1))) {
+                  stamp_[size_t(c)] = q;
+                  out.push_back(c);
+                }
+                link = &bucketNodes_[size_t(e)].next;
+              } else {
+                *link = bucketNodes_[size_t(e)].next;
+                freeNodes_.push_back(e);
+              }
             }
-            link = &bucketNodes_[size_t(e)].next;
-          } else {
-            *link = bucketNodes_[size_t(e)].next;
-            freeNodes_.push_back(e);
+            if (heads[slot] < 0) bits[w] &= ~(uint64_t(1) << (slot & 63));
           }
         }
+      }
+    }
   });
   std::sort(out.begin(), out.end());
 }
@@ -357,7 +443,7 @@ void CellComplex::near(const Vec2d* poly, int n, std::vector<int32_t>& out) {
 size_t CellComplex::bytes() const {
   size_t b = (us.capacity() + vs.capacity()) * sizeof(double) + edges.bytes() +
              cells_.capacity() * sizeof(Cell) + freeCells_.capacity() * sizeof(int32_t) + arena_.capacity() * sizeof(int32_t) +
-             memberNodes_.capacity() * sizeof(MemberNode) + bucketHead_.capacity() * sizeof(int32_t) + bucketNodes_.capacity() * sizeof(BucketNode) +
+             memberNodes_.capacity() * sizeof(MemberNode) + (bucketHead_.capacity() + colSlot_.capacity() + rowTree_.capacity()) * sizeof(int32_t) + listed_.capacity() * sizeof(uint64_t) + bucketNodes_.capacity() * sizeof(BucketNode) +
              freeNodes_.capacity() * sizeof(int32_t) + stamp_.capacity() * sizeof(uint32_t);
   for (const auto& f : freeBlocks_) b += f.capacity() * sizeof(uint32_t);
   return b + freeBlocks_.capacity() * sizeof(freeBlocks_[0]);

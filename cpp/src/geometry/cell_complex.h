@@ -14,12 +14,18 @@
 // interact; only the splitting lines look at coordinates. Each cell keeps
 // its base triangle and its groove memberships (strip, facet); splits copy
 // both. While carving, a grid index finds the cells that meet a strip
-// without looking at every cell: the polygons are rasterised into rows of
-// buckets, and each row holds the column runs of its cells in a segment
-// tree (a run in O(log n) canonical nodes, a query visits the ancestors of
-// its columns), so a long sliver between two grooves costs a few nodes, not
-// one per bucket, and a strip meets each cell of its rows at most a few
-// times.
+// without looking at every cell: a square grid of buckets, indexed by a
+// segment tree over its rows whose every node holds a segment tree over the
+// columns. A cell's rows are O(log n) canonical row nodes, and in each its
+// column run over those rows is O(log n) canonical column nodes, so a cell
+// costs O(log^2 n) nodes however many rows it spans (a cell above the groove
+// being carved spans every row above it, and is split again by each
+// groove: registering it in each row made carving parallel grooves cost
+// rows x grooves). A query for a strip rasterises the strip into its rows
+// and visits, per row, the ancestors of the row and of its columns; a cell
+// met through a node of several rows is listed only if its own run in that
+// row meets the strip's (the test the per-row registration made), so the
+// candidates are the same as bucket rows of their own would give.
 //
 // Storage: vertex lists live in one arena in blocks of 4, 8, 16, ...
 // slots, recycled through free lists when cells die; memberships are a
@@ -130,9 +136,18 @@ class CellComplex {
   uint32_t allocBlock(uint32_t capLog);
   void freeBlock(uint32_t start, uint32_t capLog);
 
+  // The bucket columns [i0, i1] that the convex polygon covers within bucket
+  // rows ra..rb (their slab widened by margin_; the first and last rows and
+  // columns extend to infinity); false when it misses the slab.
+  bool slabRun(const Vec2d* poly, int n, int ra, int rb, int& i0, int& i1) const;
+  // row(j, i0, i1) for every bucket row j the polygon covers.
   template <class F>
   void rasterize(const Vec2d* poly, int n, F&& row) const;
+  // Does live cell c's own run in bucket row j meet columns [i0, i1]?
+  bool meetsRow(int32_t c, int j, int i0, int i1);
   void registerCell(int32_t c);
+  // The ordinal of row node r's column tree (allocated on first use).
+  int32_t rowTree(int r);
   // Unlink the nodes of dead cells from every bucket (a query unlinks only
   // those it meets, and a split cell spanning many rows leaves nodes in
   // rows no later strip visits): run when the nodes in use reach twice the
@@ -151,8 +166,18 @@ class CellComplex {
   bool tracking_ = false;
   double gridU_ = 0, gridV_ = 0, gridSize_ = 1, margin_ = 0;
   int gridN_ = 1;
-  int treeLeaves_ = 1;              // columns rounded up to a power of two
-  std::vector<int32_t> bucketHead_;  // per row, 2 treeLeaves_ segment tree nodes
+  int treeLeaves_ = 1;              // rows and columns rounded up to a power of two
+  // Segment tree nodes 1 .. 2 treeLeaves_ - 1 (leaf of row or column j:
+  // treeLeaves_ + j). colSlot_: a column node's head within its row node's
+  // tree (-1: the node covers no real column); rowTree_: a row node's tree
+  // (its ordinal k: heads from k colSlots_, bits from k bitWords_; -1: no
+  // cell listed there yet). Column slots follow node order, so one level's
+  // nodes are consecutive slots.
+  std::vector<int32_t> colSlot_, rowTree_;
+  int colSlots_ = 0, bitWords_ = 0;
+  std::vector<int32_t> bucketHead_;  // colSlots_ list heads per row node in use
+  std::vector<uint64_t> listed_;     // per row node in use: a bit per non-empty list
+                                     // (a strip across the grid skips the empty ones)
   std::vector<BucketNode> bucketNodes_;
   std::vector<int32_t> freeNodes_;
   size_t collectAt_ = 0;  // bucketNodes_ size that triggers collectNodes()
