@@ -63,6 +63,13 @@ CASES = {
     "closed_polylines": (None, lambda: grooves(P.circles(5, 0.1, 0.4, segments=7).paths,
                                                [P.square_profile(0.05, 0.02)], periodic=True)),
     "skewed_mesh": (SKEWED, _tiles_and_scratches),
+    # over 32 strips: carved through the bucket index, whose row nodes over
+    # several rows hold the cells that span them (the sides of slanted cells
+    # move across columns from row to row) and short scratches end among them
+    "indexed_crossings": (None, lambda: grooves(
+        P.parallel(24).paths + P.parallel(16, angle_deg=55).paths + P.scratches(12, 7).paths,
+        [P.v_profile(0.012, 0.006), P.square_profile(0.01, 0.004)],
+        profile_index=[0] * 40 + [1] * 12)),
 }
 
 
