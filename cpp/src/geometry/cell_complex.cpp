@@ -185,7 +185,8 @@ int CellComplex::bucketIndex(double x, double origin) const {
   return int(std::clamp(std::floor((x - origin) / gridSize_), 0.0, double(gridN_ - 1)));
 }
 
-bool CellComplex::slabRun(const Vec2d* poly, int n, int ra, int rb, int& i0, int& i1) const {
+bool CellComplex::slabRun(const Vec2d* poly, int n, int ra, int rb, int& i0, int& i1,
+                          double widen) const {
   const double lo = ra == 0 ? -INFINITY : gridV_ + ra * gridSize_ - margin_;
   const double hi = rb == gridN_ - 1 ? INFINITY : gridV_ + (rb + 1) * gridSize_ + margin_;
   double ulo = INFINITY, uhi = -INFINITY;
@@ -201,8 +202,8 @@ bool CellComplex::slabRun(const Vec2d* poly, int n, int ra, int rb, int& i0, int
         take(p.x + (y - p.y) / (q.y - p.y) * (q.x - p.x));
   }
   if (!(ulo <= uhi)) return false;
-  i0 = bucketIndex(ulo - margin_, gridU_);
-  i1 = bucketIndex(uhi + margin_, gridU_);
+  i0 = bucketIndex(ulo - widen, gridU_);
+  i1 = bucketIndex(uhi + widen, gridU_);
   return true;
 }
 
@@ -218,7 +219,7 @@ void CellComplex::rasterize(const Vec2d* poly, int n, F&& row) const {
   const int j0 = bucketIndex(vlo - margin_, gridV_), j1 = bucketIndex(vhi + margin_, gridV_);
   int i0, i1;
   for (int j = j0; j <= j1; ++j)
-    if (slabRun(poly, n, j, j, i0, i1)) row(j, i0, i1);
+    if (slabRun(poly, n, j, j, i0, i1, margin_)) row(j, i0, i1);
 }
 
 bool CellComplex::meetsRow(int32_t c, int j, int i0, int i1) {
@@ -227,7 +228,7 @@ bool CellComplex::meetsRow(int32_t c, int j, int i0, int i1) {
   poly_.resize(size_t(n));
   for (int i = 0; i < n; ++i) poly_[size_t(i)] = vertex(v[i]);
   int a0, a1;
-  return slabRun(poly_.data(), n, j, j, a0, a1) && a0 <= i1 && i0 <= a1;
+  return slabRun(poly_.data(), n, j, j, a0, a1, margin_) && a0 <= i1 && i0 <= a1;
 }
 
 int32_t CellComplex::rowTree(int r) {
@@ -265,8 +266,8 @@ void CellComplex::registerCell(int32_t c) {
     head = e;
   };
   // In a row node of one row the run is the row's own; over several rows it
-  // is the run over their slab, one column wider each side (float rounding
-  // of the crossings; near() tests the row's own run).
+  // is the run over their slab, taken margin_ wider each side (the rows' own
+  // crossings round differently, by far less; near() tests the row's own run).
   auto addRow = [&](int r) {
     int ra = r, rb = r;
     while (ra < treeLeaves_) {
@@ -276,11 +277,7 @@ void CellComplex::registerCell(int32_t c) {
     ra -= treeLeaves_;
     rb = std::min(rb - treeLeaves_, gridN_ - 1);
     int i0, i1;
-    if (!slabRun(poly_.data(), n, ra, rb, i0, i1)) return;
-    if (ra < rb) {
-      i0 = std::max(i0 - 1, 0);
-      i1 = std::min(i1 + 1, gridN_ - 1);
-    }
+    if (!slabRun(poly_.data(), n, ra, rb, i0, i1, ra < rb ? 2 * margin_ : margin_)) return;
     const int32_t k = rowTree(r);
     // the canonical column nodes of the run [i0, i1]
     for (int l = i0 + treeLeaves_, h = i1 + treeLeaves_ + 1; l < h; l >>= 1, h >>= 1) {

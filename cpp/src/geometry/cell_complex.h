@@ -137,9 +137,10 @@ class CellComplex {
   void freeBlock(uint32_t start, uint32_t capLog);
 
   // The bucket columns [i0, i1] that the convex polygon covers within bucket
-  // rows ra..rb (their slab widened by margin_; the first and last rows and
-  // columns extend to infinity); false when it misses the slab.
-  bool slabRun(const Vec2d* poly, int n, int ra, int rb, int& i0, int& i1) const;
+  // rows ra..rb (their slab widened by margin_, the polygon's u extent in it
+  // by `widen`; the first and last rows and columns extend to infinity);
+  // false when it misses the slab.
+  bool slabRun(const Vec2d* poly, int n, int ra, int rb, int& i0, int& i1, double widen) const;
   // row(j, i0, i1) for every bucket row j the polygon covers.
   template <class F>
   void rasterize(const Vec2d* poly, int n, F&& row) const;
