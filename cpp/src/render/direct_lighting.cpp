@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <limits>
 
-#include "render/bsdf_sampling.h"
+#include "scene/bsdf_sampling.h"
 #include "render/embree_ray.h"
 
 namespace furrow {

@@ -2,7 +2,8 @@
 // BSDF strategy for multiple importance sampling): the diffuse lobe by the
 // cosine, the specular lobe by GGX's D(h) cos(h) (alpha = roughness^2, as
 // evalPreviewSurface), chosen in proportion to a rough estimate of their
-// albedos.
+// albedos. Section 6.3 samples glossy inter-reflection with it too (the
+// integrator's plain glossy hits, grooves/glossy_lobe.cpp inside grooves).
 #pragma once
 #include <algorithm>
 #include <cmath>
