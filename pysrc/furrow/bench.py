@@ -28,7 +28,7 @@ from .outputs import publish_image
 GEOMETRY_SPP = (1, 4, 16, 64, 256, 1024)
 GROOVES_SPP = (1, 4, 16)
 EFFECTS = ("masking", "shadowing", "peaks", "intersections", "ends", "oversampling",
-           "indirect", "transmission")
+           "indirect", "transmission", "glossy_indirect")
 FLOOR_ERROR = 0.01  # equal-error target: the grooves method's error, or 1% if larger
 
 _HELP = """\

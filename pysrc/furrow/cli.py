@@ -10,8 +10,8 @@ import os
 import sys
 
 from . import __version__
-from .contract import (EXIT_CODES_HELP, EXR_COMPRESSIONS, MAX_PIXELS_PER_SIDE, MAX_SEED,
-                       MAX_SPP, MAX_THREADS, MIN_CHORDAL_TOLERANCE, SECTION5_FOOTPRINTS,
+from .contract import (EXIT_CODES_HELP, EXR_COMPRESSIONS, MAX_GLOSSY_DIRECTIONS,
+                       MAX_PIXELS_PER_SIDE, MAX_SEED, MAX_SPP, MAX_THREADS, MIN_CHORDAL_TOLERANCE, SECTION5_FOOTPRINTS,
                        integer, real)
 from .errors import EXIT_INVALID, FurrowError
 from .resources import format_bytes
@@ -132,10 +132,18 @@ def add_frame_options(p):
                    "ratios by area) or segments (the paper's 5.6 alternative: the footprint's "
                    "two axes, ratios by length, combined by Jones-Perry weighting; faster, "
                    "less accurate, docs/accuracy.md)")
+    p.add_argument("--glossy-directions", type=integer(0, MAX_GLOSSY_DIRECTIONS), default=None,
+                   metavar="N",
+                   help="glossy and diffuse inter-reflection (section 6.3), over the render "
+                   "settings' groove:glossyDirections: N directions (unitless, 0 to "
+                   f"{MAX_GLOSSY_DIRECTIONS}) sampled from the UsdPreviewSurface lobe of each "
+                   "glossy (0 < roughness) facet portion, ground or surface at a chain's first "
+                   "bounce, one at each later bounce, within groove:maxDepth (default 0: off, "
+                   "glossy surfaces lit directly only; docs/grooves.md)")
     p.add_argument("--effects", metavar="LIST", default="",
                    help="override the render settings' groove effects, e.g. "
                    "'masking=off,shadowing=off'; effects: masking, shadowing, peaks, "
-                   "intersections, ends, oversampling, indirect, transmission. An effect that "
+                   "intersections, ends, oversampling, indirect, transmission, glossy_indirect. An effect that "
                    "is on is still only simulated where the scene calls for it")
 
 
@@ -162,7 +170,7 @@ def request_from_args(args):
         adaptive=args.adaptive, chordal_tolerance=args.chordal_tolerance,
         edge_spp=args.edge_spp, settings=args.settings, motion_samples=args.motion_samples,
         exr_compression=args.exr_compression, pixel_filter=pixel_filter,
-        section5_footprint=args.section5_footprint)
+        section5_footprint=args.section5_footprint, glossy_directions=args.glossy_directions)
 
 
 def frames_of(args) -> list:

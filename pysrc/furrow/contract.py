@@ -31,6 +31,10 @@ COMPRESSION_ATTR = "driver:parameters:OpenEXR:compression"  # husk's, on RenderP
 # set_groove_settings takes the same tokens.
 SECTION5_FOOTPRINTS = ("polygon", "segments")
 SECTION5_ATTR = "furrow:section5Footprint"  # on RenderSettings, as furrow:pixelFilter
+# groove:glossyDirections (section 6.3) and --glossy-directions: directions
+# sampled per glossy facet portion or hit at a chain's first bounce; the
+# core's set_groove_settings checks the same range.
+MAX_GLOSSY_DIRECTIONS = 256
 
 EXIT_CODES_HELP = ("Exit status: 0 success, 1 invalid arguments or scene data (one line "
                    "naming the file, prim, attribute or flag, the value and the allowed "

@@ -71,6 +71,8 @@ class RenderRequest:
     # How section-5 footprints are measured (contract.SECTION5_FOOTPRINTS);
     # None: the render settings' furrow:section5Footprint, else polygon.
     section5_footprint: Optional[str] = None
+    # groove:glossyDirections over the render settings' (None: keep theirs).
+    glossy_directions: Optional[int] = None
 
 
 @dataclass
@@ -107,6 +109,9 @@ def _check_request(req: RenderRequest) -> None:
     if req.exr_compression is not None and req.exr_compression not in contract.EXR_COMPRESSIONS:
         raise FurrowError(f"--exr-compression '{req.exr_compression}' is unknown "
                           f"({', '.join(contract.EXR_COMPRESSIONS)})")
+    if req.glossy_directions is not None:
+        contract.check("--glossy-directions", req.glossy_directions, 0,
+                       contract.MAX_GLOSSY_DIRECTIONS)
     if req.section5_footprint is not None and \
             req.section5_footprint not in contract.SECTION5_FOOTPRINTS:
         raise FurrowError(f"--section5-footprint '{req.section5_footprint}' is unknown "
@@ -254,6 +259,8 @@ def render(req: RenderRequest) -> RenderOutcome:
                                      index=index)
             if req.chordal_tolerance is not None:  # the command line over the render settings
                 delegate.settings.grooves.chordal_tolerance = req.chordal_tolerance
+            if req.glossy_directions is not None:
+                delegate.settings.grooves.glossy_directions = req.glossy_directions
             products = _products(req, stage, delegate.settings)
             if outputs is None and not req.bucket:  # the products' files, before the work
                 paths = [p for _, ps in products for p in ps]

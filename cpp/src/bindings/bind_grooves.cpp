@@ -78,7 +78,8 @@ int addGrooveSurface(Scene& s, const DoubleArray& profilePoints, const IntArray&
 
 void setGrooveSettings(Scene& s, const std::vector<std::string>& disabled, double tolerance,
                        int maxOversampling, const std::string& filter, int maxDepth,
-                       bool periodicRuns, const std::string& section5Footprint) {
+                       bool periodicRuns, const std::string& section5Footprint,
+                       int glossyDirections) {
   GrooveSettings g;
   for (const std::string& name : disabled) {
     Effect e;
@@ -96,6 +97,10 @@ void setGrooveSettings(Scene& s, const std::vector<std::string>& disabled, doubl
   g.oversamplingTolerance = tolerance;
   g.maxOversampling = maxOversampling;
   g.maxDepth = maxDepth;
+  if (glossyDirections < 0 || glossyDirections > kMaxGlossyDirections)
+    throw py::value_error("glossy directions must be between 0 and " +
+                          std::to_string(kMaxGlossyDirections));
+  g.glossyDirections = glossyDirections;
   g.periodicRuns = periodicRuns;
   if (section5Footprint == "polygon") g.section5Footprint = Section5Footprint::Polygon;
   else if (section5Footprint == "segments") g.section5Footprint = Section5Footprint::Segments;
@@ -139,6 +144,7 @@ py::object evaluateFootprintPy(const Scene& s, int surface, const std::vector<do
   settings.optics = materialOptics(s);
   EffectPlan plan = planEffects(s.grooveSurfaces, L.size(), settings);
   planIndirect(plan, s, settings);
+  restrictOptics(settings.optics, plan);
   GrooveScratch scratch;
   GrooveCounters counters;
   if (!evaluateFootprint(g, settings, plan, q, scratch, counters)) return py::none();
@@ -260,9 +266,12 @@ void bindGrooves(py::module_& m) {
         py::arg("oversampling_tolerance") = 0.25, py::arg("max_oversampling") = 4,
         py::arg("footprint_filter") = "parallelogram", py::arg("max_depth") = 8,
         py::arg("periodic_runs") = true, py::arg("section5_footprint") = "polygon",
+        py::arg("glossy_directions") = 0,
         "periodic_runs=False: a uniform array's copies copy by copy (the exact reference of "
         "the once-per-period integration); section5_footprint: polygon (areas, the default) "
-        "or segments (the paper's two axes with Jones-Perry weighting, 5.6)");
+        "or segments (the paper's two axes with Jones-Perry weighting, 5.6); "
+        "glossy_directions: directions sampled per glossy lobe at a chain's first bounce "
+        "(section 6.3, 0 = off)");
   m.def("evaluate_footprint", &evaluateFootprintPy, py::arg("scene"), py::arg("surface"),
         py::arg("F"), py::arg("A1"), py::arg("A2"), py::arg("E"),
         py::arg("lights") = std::vector<std::vector<double>>{}, py::arg("filter") = "box",

@@ -59,6 +59,7 @@ py::dict countersDict(const RenderResult& r) {
   c["face_cache_hits"] = g.faceCacheHits;
   c["face_cache_misses"] = g.faceCacheMisses;
   c["beams"] = g.beams;
+  c["glossy_directions"] = g.glossyDirections;
   c["beam_escapes"] = g.beamEscapes;
   c["beams_beyond_section"] = g.beamsBeyondSection;
   c["beams_negligible"] = g.beamsNegligible;

@@ -116,6 +116,16 @@ void planIndirect(EffectPlan& plan, const GrooveSettings& st, const SpecularCoun
              ? "no material transmits (opacity < 1 without opacityThreshold)"
          : st.maxDepth == 0 ? budget
                             : "indirect is switched off, and transmission is part of it");
+  decide(plan, st, Effect::GlossyIndirect,
+         c.glossySurfaces > 0 && st.glossyDirections > 0 && st.maxDepth > 0,
+         surfaces_have(c.glossySurfaces, "glossy materials (0 < roughness, opaque)") + ": " +
+             count(size_t(st.glossyDirections), "direction", "directions") +
+             " sampled from the lobe per facet portion or hit at a chain's first bounce, one "
+             "after, within " + std::to_string(st.maxDepth) + " bounces (section 6.3)",
+         c.glossySurfaces == 0 ? "no surface is glossy (0 < roughness, opaque)"
+         : st.glossyDirections == 0
+             ? "groove:glossyDirections is 0: glossy surfaces are lit directly only"
+             : budget);
 }
 
 }  // namespace furrow

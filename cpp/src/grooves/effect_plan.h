@@ -20,11 +20,14 @@ inline EffectPlan planEffects(const std::vector<GrooveSurface>& surfaces, size_t
 // Section 6: indirect (specular chains) where some grooved surface has a
 // mirror facet or some plain mesh a mirror material and the bounce budget
 // is > 0; transmission where a material has opacity < 1 without a cut-out
-// threshold. Counts from the scene (render/integrator.cpp).
+// threshold; glossy_indirect (6.3) where some surface is glossy (opaque,
+// 0 < roughness), groove:glossyDirections > 0 and the budget is > 0.
+// Counts from the scene (render/integrator.cpp).
 struct SpecularCounts {
   size_t mirrorGrooveSurfaces = 0;  // grooved surfaces with a mirror facet or ground
   size_t mirrorMeshes = 0;          // other meshes with a mirror material
   size_t transmissiveMaterials = 0;
+  size_t glossySurfaces = 0;        // grooved surfaces and meshes with a glossy material
 };
 void planIndirect(EffectPlan& plan, const GrooveSettings& settings, const SpecularCounts& counts);
 

@@ -4,7 +4,8 @@ namespace furrow {
 
 namespace {
 const char* const kNames[kEffectCount] = {"masking", "shadowing",  "peaks",    "intersections",
-                                          "ends",    "oversampling", "indirect", "transmission"};
+                                          "ends",    "oversampling", "indirect", "transmission",
+                                          "glossy_indirect"};
 }
 
 const char* effectName(Effect e) { return kNames[int(e)]; }
@@ -55,6 +56,7 @@ void GrooveCounters::add(const GrooveCounters& o) {
   periodicRuns += o.periodicRuns;
   periodicCopies += o.periodicCopies;
   sectionsWidened += o.sectionsWidened;
+  glossyDirections += o.glossyDirections;
   depthExhausted += o.depthExhausted;
   depthReached = depthReached > o.depthReached ? depthReached : o.depthReached;
 }

@@ -20,6 +20,7 @@ enum class Effect : int {
   Oversampling,   // 4.2, k x k sub-footprints for curved paths / varying scale
   Indirect,       // 6, specular inter-reflections on the same surface
   Transmission,   // 6, specular transmission through facets
+  GlossyIndirect, // 6.3, directions sampled from glossy lobes (groove:glossyDirections)
   Count
 };
 constexpr int kEffectCount = int(Effect::Count);
@@ -35,6 +36,9 @@ struct EffectPlan {
 
 // The largest bounce budget a render may ask for (groove:maxDepth).
 constexpr int kMaxBounceDepth = 64;
+// The most directions groove:glossyDirections may ask for (contract.py's
+// MAX_GLOSSY_DIRECTIONS).
+constexpr int kMaxGlossyDirections = 256;
 
 // How the footprint is weighed on the cross-section plane (4.2).
 enum class FootprintFilter { LargestAxis, Parallelogram };
@@ -54,6 +58,9 @@ struct GrooveSettings {
   // (filled by the renderer from the scene's materials).
   int maxDepth = 8;
   std::vector<FacetOptics> optics;
+  // 6.3: directions sampled from a glossy lobe (FacetOptics::glossy) at a
+  // chain's first bounce; one at every later bounce. 0: off.
+  int glossyDirections = 0;
   // A uniform array's copies in a footprint integrated once per period
   // (periodic_run.h); off: copy by copy, the exact reference it is tested
   // against.
@@ -105,6 +112,7 @@ struct GrooveCounters {
   uint64_t periodicRuns = 0;          // runs of identical copies integrated once per period
   uint64_t periodicCopies = 0;        // their interior copies, weighed in closed form
   uint64_t sectionsWidened = 0;       // sections re-placed wider for beams leaving them below a peak
+  uint64_t glossyDirections = 0;      // 6.3: directions sampled from glossy lobes (grooves and plain)
   uint64_t depthExhausted = 0;        // chains cut by the bounce budget (they end black)
   uint64_t depthReached = 0;          // the deepest bounce (a maximum, not a sum)
   void add(const GrooveCounters& o);

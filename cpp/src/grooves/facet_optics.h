@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "core/vec.h"
+#include "scene/preview_surface.h"
 
 namespace furrow {
 
@@ -19,7 +20,14 @@ struct FacetOptics {
   // without an opacityThreshold, 0 = opaque) and the glass index.
   double transmit = 0;
   double ior = 1.5;
+  // Section 6.3: an opaque material with 0 < roughness whose lobe is
+  // sampled (set only when glossy_indirect is on); `lobe` holds its
+  // constant UsdPreviewSurface inputs (the kernel sees no textures).
+  bool glossy = false;
+  PreviewSurface lobe;
   bool specular() const { return mirror || transmit > 0; }
+  // Whether beams leave this facet: reflected, refracted or sampled.
+  bool scatters() const { return specular() || glossy; }
   // Storm's mix(F0, F90, (1 - cos)^5), cos = cosine of incidence.
   Vec3d reflectance(double cosTheta) const {
     const double m = std::max(0.0, 1.0 - cosTheta), m2 = m * m;

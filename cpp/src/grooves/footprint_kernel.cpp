@@ -6,6 +6,7 @@
 
 #include "grooves/array_copies.h"
 #include "grooves/footprint_kernel.h"
+#include "grooves/glossy_lobe.h"
 #include "grooves/periodic_run.h"
 
 namespace furrow {
@@ -64,7 +65,8 @@ void flipHeights(UnifiedSection& sec) {
 }
 
 // Section 6: each facet's material and ground flag on the unified section
-// s.section; true when some facet is a mirror (then beams are traced).
+// s.section; true when some facet is a mirror, glass or sampled glossy
+// (then beams are traced).
 bool sectionMaterials(const GrooveSurface& surf, const GrooveSettings& settings,
                       GrooveScratch& s) {
   const UnifiedSection& sec = s.section;
@@ -83,13 +85,19 @@ bool sectionMaterials(const GrooveSurface& surf, const GrooveSettings& settings,
     s.sectionMaterial[i] = material;
     s.sectionGround[i] = src.groove < 0;
     const FacetOptics* o = settings.opticsOf(material);
-    mirror = mirror || (o && o->specular());
+    mirror = mirror || (o && o->scatters());
   }
   return mirror;
 }
 
-// 6.1, first bounce: the beams from every specular facet's part that the
-// viewer sees inside the footprint S.
+// 6.3: a camera footprint's glossy facets send groove:glossyDirections
+// directions each, deeper footprints (seen after a bounce) one.
+GlossySampling glossySampling(const GrooveSettings& settings, const GrooveQuery& q) {
+  return {q.rng, q.bounces == 0 ? settings.glossyDirections : 1};
+}
+
+// 6.1, first bounce: the beams from every specular (or sampled glossy)
+// facet's part that the viewer sees inside the footprint S.
 void reflectVisibleFacets(const SectionOptics& so, const GrooveSettings& settings,
                           const GrooveQuery& q, double tView, double weight, GrooveScratch& s,
                           GrooveCounters& counters) {
@@ -99,16 +107,16 @@ void reflectVisibleFacets(const SectionOptics& so, const GrooveSettings& setting
   for (int i = 0; i < sec.facetCount(); ++i) {
     const FacetOptics* o = settings.opticsOf(so.material[i]);
     const FacetInterval& vis = s.visible[size_t(i)];
-    if (!o || !o->specular() || !(vis.u0 < vis.u1)) continue;
+    if (!o || !o->scatters() || !(vis.u0 < vis.u1)) continue;
     const Vec2d a = sec.points[size_t(i)], b = sec.points[size_t(i) + 1];
     const double xi = a.x - a.y * tView, xj = b.x - b.y * tView;
     if (!(xj > xi)) continue;  // edge-on or facing away
     const double lo = std::max(xi + vis.u0 * (xj - xi), so.s0);
     const double hi = std::min(xi + vis.u1 * (xj - xi), so.s1);
     if (!(hi > lo)) continue;
-    scatterFromFacet(so, settings, metric, settings.maxDepth - q.bounces, i, (lo - xi) / (xj - xi),
-                     (hi - xi) / (xj - xi), xj - xi, xi, q.E, weight, so.ground[i] != 0, s.beams,
-                     s.beamWork, counters);
+    scatterFromFacet(so, settings, metric, settings.maxDepth - q.bounces,
+                     glossySampling(settings, q), i, (lo - xi) / (xj - xi), (hi - xi) / (xj - xi),
+                     xj - xi, xi, q.E, weight, so.ground[i] != 0, s.beams, s.beamWork, counters);
   }
 }
 
@@ -168,6 +176,9 @@ void groupBeams(const GrooveSurface& surf, const GrooveSettings& settings,
   const double tReal = inside ? -tView : tView;
   BeamOutputs& out = s.beams;
   const size_t hits = out.hits.size(), lit = out.hitLit.size(), escapes = out.escapes.size();
+  // A wider section traces the same glossy directions again (6.3): the
+  // choice to widen must not select the samples.
+  const Rng drawn = q.rng ? *q.rng : Rng(0, 0);
   traceSectionBeams(surf, settings, plan, q, B0, tReal, s0, s1, filterWeight, weight, s,
                     counters);
   const double needed = s.beamWork.reachNeeded;
@@ -175,6 +186,7 @@ void groupBeams(const GrooveSurface& surf, const GrooveSettings& settings,
   out.hits.resize(hits);
   out.hitLit.resize(lit);
   out.escapes.resize(escapes);
+  if (q.rng) *q.rng = drawn;
   ++counters.sectionsWidened;
   const Vec2d cells = surf.grid.cellSize();
   const double extent = std::hypot(cells.x * surf.grid.resU(), cells.y * surf.grid.resV());
@@ -294,7 +306,7 @@ double evaluateGroup(const GrooveSurface& surf, const GrooveSettings& settings,
       coverage += rView[i];
   }
   if (inside) flipHeights(s.section);  // the beams follow the real surface
-  if (plan.enabled(Effect::Indirect))
+  if (plan.enabled(Effect::Indirect) || plan.enabled(Effect::GlossyIndirect))
     groupBeams(surf, settings, plan, q, T0, B0, tView, s0, s1, f.weight, weight, s, counters);
   return coverage;
 }
@@ -380,32 +392,47 @@ bool evaluateSingle(const GrooveSurface& surf, const GrooveSettings& settings,
 }
 
 // Section 6.2 for a flat facet of normal N covering `ratio` of the
-// footprint: what it reflects and refracts leaves the surface (nothing of
-// the grooves is in the way on plain ground; on the polygon path this is
-// the first bounce only, counted as approximated).
+// footprint: what it reflects and refracts (or, glossy, the directions
+// sampled from its lobe, 6.3) leaves the surface (nothing of the grooves is
+// in the way on plain ground; on the polygon path this is the first bounce
+// only, counted as approximated).
 void scatterFlat(const GrooveSettings& settings, const EffectPlan& plan, const GrooveQuery& q,
                  const Vec3d& N, int32_t material, double ratio, bool ground, GrooveScratch& s,
                  GrooveCounters& counters) {
   const FacetOptics* o = settings.opticsOf(material);
-  if (!plan.enabled(Effect::Indirect) || !o || !o->specular() || !(ratio > 0)) return;
+  if (!(plan.enabled(Effect::Indirect) || plan.enabled(Effect::GlossyIndirect)) || !o ||
+      !o->scatters() || !(ratio > 0))
+    return;
   if (settings.maxDepth - q.bounces < 1) {
     ++counters.depthExhausted;
     return;
   }
   static const TextureMetric kOrthonormal;
   const TextureMetric& metric = q.metric ? *q.metric : kOrthonormal;
+  const auto send = [&](const Vec3d& dir, const Vec3d& w, bool specular) {
+    if (!(w.x > 0 || w.y > 0 || w.z > 0)) return;
+    s.beams.escapes.push_back({dir, w * ratio, 1, ground, specular});
+    ++counters.beamEscapes;
+    counters.depthReached = std::max(counters.depthReached, uint64_t(1));
+  };
+  if (o->glossy) {
+    const GlossySampling g = glossySampling(settings, q);
+    if (!g.rng) return;
+    for (int k = 0; k < g.first; ++k) {
+      ++counters.glossyDirections;
+      Vec3d dir, f;
+      // A direction into the surface (a slanted polygon facet's) is blocked.
+      if (sampleLobe(o->lobe, metric, N, -q.E, *g.rng, dir, f) && dir.z > 0)
+        send(dir, f * (1.0 / g.first), false);
+    }
+    return;
+  }
   double c;
   const Vec3d R = metric.reflect(-q.E, N, c);
   if (!(c > 0)) return;
   const Split sp = splitAt(*o, c, false);
-  const auto send = [&](const Vec3d& dir, const Vec3d& w) {
-    if (!(w.x > 0 || w.y > 0 || w.z > 0)) return;
-    s.beams.escapes.push_back({dir, w * ratio, 1, ground});
-    ++counters.beamEscapes;
-    counters.depthReached = std::max(counters.depthReached, uint64_t(1));
-  };
-  send(R, sp.reflect);
-  if (sp.cosOut > 0) send(metric.refract(-q.E, N, sp.eta, sp.cosOut), sp.refract);
+  send(R, sp.reflect, true);
+  if (sp.cosOut > 0) send(metric.refract(-q.E, N, sp.eta, sp.cosOut), sp.refract, true);
 }
 
 // The plain surface over a footprint (or part of one) with `weight`. Its
@@ -647,6 +674,7 @@ void mergeEscapes(std::vector<BeamEscape>& escapes) {
   if (escapes.size() < 2) return;
   const auto before = [](const BeamEscape& a, const BeamEscape& b) {
     if (a.depth != b.depth) return a.depth < b.depth;
+    if (a.seesLights != b.seesLights) return a.seesLights < b.seesLights;
     if (a.dir.x != b.dir.x) return a.dir.x < b.dir.x;
     if (a.dir.y != b.dir.y) return a.dir.y < b.dir.y;
     return a.dir.z < b.dir.z;
@@ -657,7 +685,7 @@ void mergeEscapes(std::vector<BeamEscape>& escapes) {
     BeamEscape& k = escapes[kept];
     const BeamEscape& e = escapes[i];
     const Vec3d d = e.dir - k.dir;
-    if (e.depth == k.depth && dot(d, d) <= 1e-24 * dot(k.dir, k.dir)) {
+    if (e.depth == k.depth && e.seesLights == k.seesLights && dot(d, d) <= 1e-24 * dot(k.dir, k.dir)) {
       k.weight += e.weight;
       k.groundRoot = k.groundRoot && e.groundRoot;
     } else {

@@ -40,6 +40,9 @@ struct GrooveQuery {
   // Whether facets report the height they are seen at (FacetContribution::
   // height): only lights at a finite distance use it.
   bool facetHeights = false;
+  // Section 6.3: the pixel's random stream glossy lobes are sampled from
+  // (null: glossy facets reflect nothing but their lights).
+  Rng* rng = nullptr;
 };
 
 // One facet's share of the footprint: r_view with masking only (for

@@ -20,12 +20,13 @@ namespace furrow {
 namespace {
 
 // Section 6 traces beams facet by facet: a run whose ground or profile
-// has a specular facet keeps the copy-by-copy path when indirect light is on.
+// has a specular (or sampled glossy) facet keeps the copy-by-copy path when
+// indirect light is on.
 bool anySpecular(const GrooveSurface& surf, const GrooveSettings& settings,
                  const GrooveProfileData& pr) {
   const auto specular = [&](int32_t material) {
     const FacetOptics* o = settings.opticsOf(material);
-    return o && o->specular();
+    return o && o->scatters();
   };
   if (specular(surf.surfaceMaterial)) return true;
   for (int k = 0; k + 1 < pr.pointCount; ++k)
@@ -46,7 +47,9 @@ bool evaluatePeriodicRun(const GrooveSurface& surf, const GrooveSettings& settin
   const FoundGroove run = s.found[size_t(s.group[0])];
   const GrooveArray& a = surf.arrays[size_t(run.array)];
   const GrooveProfileData& pr = surf.profiles[size_t(run.profile)];
-  if (plan.enabled(Effect::Indirect) && anySpecular(surf, settings, pr)) return false;
+  if ((plan.enabled(Effect::Indirect) || plan.enabled(Effect::GlossyIndirect)) &&
+      anySpecular(surf, settings, pr))
+    return false;
   const double scale = run.at.scale;
   const double step = a.pitch * dot(a.dir, f.B0);  // along B, from copy k to copy k + 1
   const double P = std::abs(step);

@@ -18,6 +18,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "grooves/glossy_lobe.h"
+
 namespace furrow {
 namespace {
 
@@ -130,23 +132,45 @@ double footprintMeasure(const SectionOptics& so, double x0, double x1) {
 }
 
 void scatterFromFacet(const SectionOptics& so, const GrooveSettings& settings,
-                      const TextureMetric& metric, int budget, int facet, double u0, double u1,
-                      double alpha, double beta, const Vec3d& E, double weight, bool groundRoot,
-                      BeamOutputs& out, BeamWork& w, GrooveCounters& counters) {
+                      const TextureMetric& metric, int budget, const GlossySampling& glossy,
+                      int facet, double u0, double u1, double alpha, double beta, const Vec3d& E,
+                      double weight, bool groundRoot, BeamOutputs& out, BeamWork& w,
+                      GrooveCounters& counters) {
   const UnifiedSection& sec = *so.section;
   w.stack.clear();
   w.perp.resize(sec.points.size());
   // The beams a specular facet sends on from its part [va, vb] (primary map
   // X = ka v + kb, measure m) that direction D reached after `depth`
-  // bounces with throughput thr: reflected and refracted by splitAt; off
-  // the section (facet < 0) they leave the surface at once.
+  // bounces with throughput thr: reflected and refracted by splitAt, or
+  // along directions sampled from a glossy lobe (6.3: the whole part goes
+  // each way, weighed f cos / pdf / n); off the section (facet < 0) they
+  // leave the surface at once.
   const auto scatter = [&](int j, const Vec3d& N, int32_t material, double va, double vb,
                            double ka, double kb, const Vec3d& D, const Vec3d& thr, int depth,
                            bool root, double m) {
     const FacetOptics* o = settings.opticsOf(material);
-    if (!o || !o->specular()) return;
+    if (!o || !o->scatters()) return;
     if (depth >= budget) {
       ++counters.depthExhausted;
+      return;
+    }
+    const auto send = [&](const Vec3d& dir, const Vec3d& weightOf, bool specular) {
+      if (!(weightOf.x > 0 || weightOf.y > 0 || weightOf.z > 0)) return;
+      if (j < 0) {
+        out.escapes.push_back({dir, thr * weightOf * m, depth + 1, root, specular});
+        ++counters.beamEscapes;
+        return;
+      }
+      w.stack.push_back({j, va, vb, ka, kb, dir, thr * weightOf, depth + 1, root, specular});
+    };
+    if (o->glossy) {  // opaque and rough: neither mirror nor glass
+      if (!glossy.rng) return;
+      const int n = depth == 0 ? glossy.first : 1;
+      for (int k = 0; k < n; ++k) {
+        ++counters.glossyDirections;
+        Vec3d dir, f;
+        if (sampleLobe(o->lobe, metric, N, D, *glossy.rng, dir, f)) send(dir, f * (1.0 / n), false);
+      }
       return;
     }
     double c;
@@ -154,17 +178,8 @@ void scatterFromFacet(const SectionOptics& so, const GrooveSettings& settings,
     const bool inside = c < 0;  // arriving from within the solid
     if (!(std::abs(c) > 0)) return;
     const Split sp = splitAt(*o, std::abs(c), inside);
-    const auto send = [&](const Vec3d& dir, const Vec3d& weightOf) {
-      if (!(weightOf.x > 0 || weightOf.y > 0 || weightOf.z > 0)) return;
-      if (j < 0) {
-        out.escapes.push_back({dir, thr * weightOf * m, depth + 1, root});
-        ++counters.beamEscapes;
-        return;
-      }
-      w.stack.push_back({j, va, vb, ka, kb, dir, thr * weightOf, depth + 1, root});
-    };
-    send(R, sp.reflect);
-    if (sp.cosOut > 0) send(metric.refract(D, N, sp.eta, sp.cosOut), sp.refract);
+    send(R, sp.reflect, true);
+    if (sp.cosOut > 0) send(metric.refract(D, N, sp.eta, sp.cosOut), sp.refract, true);
   };
   scatter(facet, sectionNormal(sec, facet, so.B0), so.material[facet], u0, u1, alpha, beta, -E,
           Vec3d{weight, weight, weight}, 0, groundRoot, 0.0);
@@ -181,7 +196,7 @@ void scatterFromFacet(const SectionOptics& so, const GrooveSettings& settings,
     const Vec2d d2{so.B0.x * b.dir.x + so.B0.y * b.dir.y, b.dir.z};
     const double len = std::hypot(d2.x, d2.y);
     const auto escape = [&](double m) {
-      out.escapes.push_back({b.dir, b.throughput * m, b.depth, b.groundRoot});
+      out.escapes.push_back({b.dir, b.throughput * m, b.depth, b.groundRoot, b.seesLights});
       ++counters.beamEscapes;
     };
     if (!(len > 1e-300)) {  // along the grooves: nothing in the section is ahead

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/rng.h"
 #include "grooves/cross_section.h"
 #include "grooves/effects.h"
 #include "grooves/facet_optics.h"
@@ -38,6 +39,10 @@ struct BeamEscape {
   Vec3d weight;  // throughput x footprint measure
   int32_t depth = 0;  // specular bounces already made
   bool groundRoot = false;
+  // The last bounce was specular: the scene ray sees the lights it meets.
+  // After a glossy one (6.3) it does not: the facet's light samples
+  // already count the light reaching it directly.
+  bool seesLights = true;
 };
 
 struct BeamOutputs {
@@ -80,6 +85,7 @@ struct BeamWork {
     Vec3d throughput;
     int32_t depth;
     bool groundRoot;
+    bool seesLights;  // BeamEscape::seesLights
   };
   std::vector<Beam> stack;
   std::vector<double> perp;    // per section point: its coordinate across the beam
@@ -95,14 +101,25 @@ struct BeamWork {
   double reachNeeded = 0;
 };
 
-// Starts the beams that facet `facet` reflects and refracts over its part
-// [u0, u1] seen from E (towards the viewer), whose primary base-line
-// position is x = alpha u + beta, scaled by `weight`; follows them and every
-// sub-beam up to `budget` bounces, appending hits and escapes to `out`.
+// How a footprint's beams sample glossy lobes (section 6.3): `first`
+// directions at the chain's first bounce (groove:glossyDirections for a
+// camera footprint), one at each later bounce, drawn from rng (null: glossy
+// facets send nothing).
+struct GlossySampling {
+  Rng* rng = nullptr;
+  int first = 0;
+};
+
+// Starts the beams that facet `facet` reflects and refracts (or, glossy,
+// samples) over its part [u0, u1] seen from E (towards the viewer), whose
+// primary base-line position is x = alpha u + beta, scaled by `weight`;
+// follows them and every sub-beam up to `budget` bounces, appending hits and
+// escapes to `out`.
 void scatterFromFacet(const SectionOptics& so, const GrooveSettings& settings,
-                      const TextureMetric& metric, int budget, int facet, double u0, double u1,
-                      double alpha, double beta, const Vec3d& E, double weight, bool groundRoot,
-                      BeamOutputs& out, BeamWork& work, GrooveCounters& counters);
+                      const TextureMetric& metric, int budget, const GlossySampling& glossy,
+                      int facet, double u0, double u1, double alpha, double beta, const Vec3d& E,
+                      double weight, bool groundRoot, BeamOutputs& out, BeamWork& work,
+                      GrooveCounters& counters);
 
 // The measure of the primary base-line range [x0, x1] (either order):
 // its part inside S, weighed as facetRatios weighs it.

@@ -78,7 +78,7 @@ GrooveQuery viewQuery(const SurfaceInteraction& si, const TextureFrame& frame) {
 GroovedRadiance shadeGrooved(const Scene& scene, const GrooveSurface& surface,
                              const GrooveSettings& settings, const EffectPlan& plan,
                              const SurfaceInteraction& si, const PixelFilter* filter,
-                             const LightSample* lights, int n, int bounces,
+                             const LightSample* lights, int n, int bounces, Rng& rng,
                              GrooveScratch& scratch, FootprintMaterials& materials,
                              GrooveCounters& counters) {
   GroovedRadiance out;
@@ -94,6 +94,7 @@ GroovedRadiance shadeGrooved(const Scene& scene, const GrooveSurface& surface,
   q.metric = &metric;
   q.bounces = bounces;
   q.filter = filter;
+  q.rng = &rng;
   for (int k = 0; k < nl && si.frontFacing; ++k)
     q.facetHeights = q.facetHeights || std::isfinite(lights[k].distance);
   if (!evaluateFootprint(surface, settings, plan, q, scratch, counters)) return out;
@@ -148,7 +149,8 @@ GroovedRadiance shadeGrooved(const Scene& scene, const GrooveSurface& surface,
     facet(out.radiance, m.surface, shadingNormal(m, f.ground, f.normal), si.wo, f.height,
           f.rView, scratch.rLit.data() + f.litOffset);  // (no lights: an empty vector's data)
   }
-  // Section 6.1: the facets the beams meet, lit by the same light samples.
+  // Section 6.1 (and 6.3): the facets the beams meet, lit by the same light
+  // samples.
   for (const BeamHit& h : scratch.beams.hits) {
     const MaterialSample& m = materials.get(h.material);
     Rgb seen;

@@ -17,6 +17,7 @@ namespace furrow {
 // chains leave the surface, their directions already in world space.
 // `bounces`: specular bounces before this footprint (of the budget).
 // `filter`: the pixel filter weighing the footprint (GrooveQuery::filter).
+// `rng`: the pixel's stream, that glossy lobes are sampled from (6.3).
 struct GroovedRadiance {
   Rgb radiance;
   bool plain = true;
@@ -24,7 +25,7 @@ struct GroovedRadiance {
 GroovedRadiance shadeGrooved(const Scene& scene, const GrooveSurface& surface,
                              const GrooveSettings& settings, const EffectPlan& plan,
                              const SurfaceInteraction& si, const PixelFilter* filter,
-                             const LightSample* lights, int n, int bounces,
+                             const LightSample* lights, int n, int bounces, Rng& rng,
                              GrooveScratch& scratch, FootprintMaterials& materials,
                              GrooveCounters& counters);
 

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "grooves/effect_plan.h"
+#include "grooves/glossy_lobe.h"
 #include "render/differentials.h"
 #include "render/direct_lighting.h"
 #include "render/embree_ray.h"
@@ -19,6 +20,10 @@ Vec3d reflect(const Vec3d& d, const Vec3d& n) { return d - n * (2.0 * dot(d, n))
 // Escapes of a grooved footprint below the camera level traced exactly.
 constexpr int kEscapesTraced = 4;
 
+// Section 6.3's glossy materials: rough and opaque (a rough glass keeps its
+// smooth refraction, and its reflection is lit directly).
+bool isGlossy(const PreviewSurface& m) { return !isMirror(m) && !(m.opacity < 1); }
+
 // A material's specular optics (what the kernel's FacetOptics holds):
 // mirror at roughness 0, refraction gain 1 - opacity and glass index ior as
 // hdPrman translates UsdPreviewSurface (docs/conventions.md). Cut-out
@@ -28,6 +33,8 @@ FacetOptics opticsOf(const PreviewSurface& m) {
   FacetOptics o{isMirror(m), c.f0, c.f90};
   o.transmit = std::clamp(1.0 - double(m.opacity), 0.0, 1.0);
   o.ior = m.ior;
+  o.glossy = isGlossy(m);
+  o.lobe = m;
   return o;
 }
 
@@ -84,24 +91,45 @@ Rgb Integrator::specular(const SurfaceInteraction& si, const RayDifferential& ra
   Rgb L;
   if (sp.reflect.x > 0 || sp.reflect.y > 0 || sp.reflect.z > 0)
     L += Rgb(sp.reflect) *
-         trace(reflected(si, ray, si.ns, reflect(-si.wo, si.ns)), depth + 1, rng, ts);
+         trace(reflected(si, ray, si.ns, reflect(-si.wo, si.ns)), depth + 1, rng, ts, true);
   if (sp.cosOut > 0 && (sp.refract.x > 0 || sp.refract.y > 0 || sp.refract.z > 0)) {
     // Snell's law with n on the incident side (pbrt-v4's Refract).
     const Vec3d t = -si.wo * sp.eta + si.ns * (sp.eta * c - sp.cosOut);
-    L += Rgb(sp.refract) * trace(reflected(si, ray, si.ns, normalize(t)), depth + 1, rng, ts);
+    L += Rgb(sp.refract) * trace(reflected(si, ray, si.ns, normalize(t)), depth + 1, rng, ts, true);
   }
   return L;
 }
 
-Rgb Integrator::trace(const RayDifferential& r, int depth, Rng& rng, IntegratorScratch& ts) const {
+Rgb Integrator::glossy(const SurfaceInteraction& si, const RayDifferential& ray,
+                       const PreviewSurface& m, int depth, Rng& rng, IntegratorScratch& ts) const {
+  if (!plan_.enabled(Effect::GlossyIndirect) || !isGlossy(m) || depth >= grooves_.maxDepth)
+    return {};
+  const int n = depth == 0 ? grooves_.glossyDirections : 1;
+  const double side = dot(si.wo, si.ng);
+  Rgb L;
+  for (int k = 0; k < n; ++k) {
+    ++ts.grooveCounters.glossyDirections;
+    Vec3d wi, f;
+    if (!sampleLobe(m, si.ns, si.wo, rng, wi, f)) continue;
+    if (!(dot(wi, si.ng) * side > 0)) continue;  // below the geometric surface
+    // The differentials reflect about the half vector, as a mirror's would.
+    L += Rgb(f * (1.0 / n)) *
+         trace(reflected(si, ray, normalize(wi + si.wo), wi), depth + 1, rng, ts, false);
+  }
+  return L;
+}
+
+Rgb Integrator::trace(const RayDifferential& r, int depth, Rng& rng, IntegratorScratch& ts,
+                      bool seesLights) const {
   ++ts.counters.sceneRays;
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   RTCRayHit rh = toEmbree(r.ray);
   rtcIntersect1(rtc_, &ctx, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID)
-    return lightsSeenAlong(scene_, r.ray.org, r.ray.dir, INFINITY);
-  const Rgb lights = lightsSeenAlong(scene_, r.ray.org, r.ray.dir, double(rh.ray.tfar));
+    return seesLights ? lightsSeenAlong(scene_, r.ray.org, r.ray.dir, INFINITY) : Rgb{};
+  const Rgb lights =
+      seesLights ? lightsSeenAlong(scene_, r.ray.org, r.ray.dir, double(rh.ray.tfar)) : Rgb{};
   SurfaceInteraction si = makeInteraction(scene_, accel_, rh, r.ray.dir);
   computeDifferentials(si, r.rx, r.ry);
   return lights + shade(si, r, depth, rng, ts);
@@ -122,11 +150,12 @@ Rgb Integrator::shade(SurfaceInteraction& si, const RayDifferential& ray, int de
     const GrooveSurface& surface = scene_.grooveSurfaces[size_t(mesh.grooveSurface)];
     GrooveScratch& gs = ts.grooves[size_t(depth)];
     const GroovedRadiance g = shadeGrooved(scene_, surface, grooves_, plan_, si, ray.filter,
-                                           lights, n, depth, gs, ts.materials[size_t(depth)],
+                                           lights, n, depth, rng, gs, ts.materials[size_t(depth)],
                                            ts.grooveCounters);
     if (g.plain) {  // no groove here: the base material as on a plain surface
       const PreviewSurface base = evaluateMaterial(scene_, surface.surfaceMaterial, si);
-      return shadePlain(base, si, lights, n) + specular(si, ray, base, depth, rng, ts);
+      return shadePlain(base, si, lights, n) + specular(si, ray, base, depth, rng, ts) +
+             glossy(si, ray, base, depth, rng, ts);
     }
     // 6.2: what the beams that leave the surface see, each after its own
     // bounces inside the grooves.
@@ -135,7 +164,8 @@ Rgb Integrator::shade(SurfaceInteraction& si, const RayDifferential& ray, int de
       // The differentials reflect about the mirror that sends wo to dir.
       const Vec3d h = normalize(e.dir + si.wo);
       return Rgb(e.weight * scale) *
-             trace(reflected(si, ray, length(h) > 0 ? h : si.ns, e.dir), depth + e.depth, rng, ts);
+             trace(reflected(si, ray, length(h) > 0 ? h : si.ns, e.dir), depth + e.depth, rng, ts,
+                   e.seesLights);
     };
     std::vector<int32_t>& order = ts.escapeOrder[size_t(depth)];
     order.clear();
@@ -180,7 +210,8 @@ Rgb Integrator::shade(SurfaceInteraction& si, const RayDifferential& ray, int de
   // Textures first: a normal map bends the shading normal the lights see.
   const PreviewSurface m = evaluateMaterial(scene_, mesh.materialOf(size_t(si.triangle)), si);
   const int n = sampleLightsMis(scene_, rtc_, si, m, rng, lights, c.shadowRays);
-  return shadePlain(m, si, lights, n) + specular(si, ray, m, depth, rng, ts);
+  return shadePlain(m, si, lights, n) + specular(si, ray, m, depth, rng, ts) +
+         glossy(si, ray, m, depth, rng, ts);
 }
 
 std::vector<FacetOptics> materialOptics(const Scene& scene) {
@@ -198,22 +229,44 @@ void planIndirect(EffectPlan& plan, const Scene& scene, const GrooveSettings& se
   const auto mirror = [&](int material) {
     return material >= 0 && isMirror(scene.material(material));
   };
+  // Cut-out materials are opaque where they are not cut (evaluateMaterial).
+  const auto glossy = [&](int material) {
+    PreviewSurface m = material >= 0 ? scene.material(material) : scene.defaultMaterial;
+    if (material >= 0 && scene.hasCutOut(material)) m.opacity = 1;
+    return isGlossy(m);
+  };
   for (const GrooveSurface& g : scene.grooveSurfaces) {
-    bool any = mirror(g.surfaceMaterial);
-    for (int32_t m : g.facetMaterials) any = any || mirror(m);
+    bool any = mirror(g.surfaceMaterial), rough = glossy(g.surfaceMaterial);
+    for (int32_t m : g.facetMaterials) {
+      any = any || mirror(m);
+      rough = rough || glossy(m);
+    }
     counts.mirrorGrooveSurfaces += any;
+    counts.glossySurfaces += rough;
   }
   for (const Mesh& mesh : scene.meshes) {
     if (mesh.grooveSurface >= 0) continue;
     bool any = mirror(mesh.material) || (mesh.material < 0 && isMirror(scene.defaultMaterial));
-    for (int32_t m : mesh.triangleMaterials) any = any || mirror(m);
+    bool rough = glossy(mesh.material);
+    for (int32_t m : mesh.triangleMaterials) {
+      any = any || mirror(m);
+      rough = rough || glossy(m);
+    }
     counts.mirrorMeshes += any;
+    counts.glossySurfaces += rough;
   }
   for (size_t i = 0; i < scene.materials.size(); ++i)
     counts.transmissiveMaterials +=
         scene.materials[i].opacity < 1 &&
         !(i < scene.materialInputs.size() && scene.materialInputs[i].opacityThreshold > 0);
   planIndirect(plan, settings, counts);
+}
+
+void restrictOptics(std::vector<FacetOptics>& optics, const EffectPlan& plan) {
+  for (FacetOptics& o : optics) {
+    if (!plan.enabled(Effect::Transmission)) o.transmit = 0;
+    if (!plan.enabled(Effect::GlossyIndirect)) o.glossy = false;
+  }
 }
 
 }  // namespace furrow

@@ -57,8 +57,11 @@ class Integrator {
   RTCScene rtc() const { return rtc_; }
 
  private:
-  // What a secondary ray sees: the lights before its hit, then the hit.
-  Rgb trace(const RayDifferential& r, int depth, Rng& rng, IntegratorScratch& ts) const;
+  // What a secondary ray sees: the lights before its hit (unless the ray
+  // was sampled from a glossy lobe, whose light samples count them), then
+  // the hit.
+  Rgb trace(const RayDifferential& r, int depth, Rng& rng, IntegratorScratch& ts,
+            bool seesLights) const;
   // The mirror reflection of the footprint's ray about world normal n
   // (origin at si, differentials reflected with it), towards dir.
   RayDifferential reflected(const SurfaceInteraction& si, const RayDifferential& in,
@@ -68,6 +71,11 @@ class Integrator {
   // (mirror at roughness 0, glass at opacity < 1).
   Rgb specular(const SurfaceInteraction& si, const RayDifferential& ray, const PreviewSurface& m,
                int depth, Rng& rng, IntegratorScratch& ts) const;
+  // Section 6.3 on a plain surface of glossy material m: the scene rays of
+  // directions sampled from its lobe (groove:glossyDirections at a camera
+  // hit, one deeper), each weighed f cos / pdf / n.
+  Rgb glossy(const SurfaceInteraction& si, const RayDifferential& ray, const PreviewSurface& m,
+             int depth, Rng& rng, IntegratorScratch& ts) const;
 
   const Scene& scene_;
   const Accel& accel_;
@@ -77,9 +85,11 @@ class Integrator {
 };
 
 // Each core material's optics for section 6 (FacetOptics), and the counts
-// that decide the indirect effect: grooved facets and plain meshes whose
-// material is a mirror.
+// that decide the indirect effects: grooved facets and plain meshes whose
+// material is a mirror or glossy. restrictOptics drops from the optics what
+// the plan turns off (transmission, glossy sampling).
 std::vector<FacetOptics> materialOptics(const Scene& scene);
 void planIndirect(EffectPlan& plan, const Scene& scene, const GrooveSettings& settings);
+void restrictOptics(std::vector<FacetOptics>& optics, const EffectPlan& plan);
 
 }  // namespace furrow

@@ -321,8 +321,7 @@ RenderResult render(const Scene& scene, const RenderSettings& settings) {
   EffectPlan plan = planEffects(scene.grooveSurfaces, lightCount, scene.grooveSettings,
                                 lightsReachingGroovedSurfaces(scene));
   planIndirect(plan, scene, grooveSettings);
-  if (!plan.enabled(Effect::Transmission))
-    for (FacetOptics& o : grooveSettings.optics) o.transmit = 0;
+  restrictOptics(grooveSettings.optics, plan);
   const Integrator integrator(scene, accel, plan, grooveSettings);
   TileContext tc{scene, accel, accel.handle(), settings, integrator,
                  PixelSampler(settings.spp, settings.jitter, settings.filter),

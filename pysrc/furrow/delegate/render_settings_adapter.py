@@ -15,7 +15,7 @@ from ..pixel_filter import settings_filter
 from ..stage_index import StageIndex
 
 EFFECTS = ("masking", "shadowing", "peaks", "intersections", "ends", "oversampling",
-           "indirect", "transmission")
+           "indirect", "transmission", "glossy_indirect")
 
 
 @dataclass
@@ -26,6 +26,8 @@ class GrooveSettingsData:
     chordal_tolerance: float = 1e-3
     footprint_filter: str = "parallelogram"
     max_depth: int = 8
+    # groove:glossyDirections (section 6.3; 0 = off)
+    glossy_directions: int = 0
     # furrow:section5Footprint on the RenderSettings prim (contract.SECTION5_FOOTPRINTS)
     section5_footprint: str = "polygon"
 
@@ -67,6 +69,7 @@ def _groove_settings(prim) -> GrooveSettingsData:
     data.chordal_tolerance = float(get("groove:chordalTolerance", 1e-3))
     data.footprint_filter = str(get("groove:footprintFilter", "parallelogram"))
     data.max_depth = int(get("groove:maxDepth", 8))
+    data.glossy_directions = int(get("groove:glossyDirections", 0))
     return data
 
 

@@ -280,6 +280,7 @@ class SceneDelegate:
                                   max_oversampling=gs.max_oversampling,
                                   footprint_filter=gs.footprint_filter,
                                   max_depth=gs.max_depth,
+                                  glossy_directions=gs.glossy_directions,
                                   section5_footprint=gs.section5_footprint)
         self.chordal_tolerance = gs.chordal_tolerance
         cam, cam_path, res = self.frame_camera(camera_path, resolution)

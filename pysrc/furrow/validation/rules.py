@@ -14,7 +14,7 @@ from typing import Callable, Optional
 import numpy as np
 from pxr import Tf, Usd, UsdGeom
 
-from ..contract import MIN_CHORDAL_TOLERANCE, SECTION5_ATTR
+from ..contract import MAX_GLOSSY_DIRECTIONS, MIN_CHORDAL_TOLERANCE, SECTION5_ATTR
 from ..delegate.render_settings_adapter import EFFECTS
 from ..pixel_filter import FILTER_ATTR, WIDTH_ATTR
 from .checks import (array_length, bad_targets, index_range, name_entries,
@@ -418,6 +418,10 @@ RULES = (
          "groove:maxDepth is in [0, 64].",
          "set groove:maxDepth in [0, 64] (default 8)",
          int_range("groove:maxDepth", 0, 64)),
+    Rule("GlossyDirections", RENDER, "OutOfRange",
+         f"groove:glossyDirections is in [0, {MAX_GLOSSY_DIRECTIONS}].",
+         f"set groove:glossyDirections in [0, {MAX_GLOSSY_DIRECTIONS}] (default 0: off)",
+         int_range("groove:glossyDirections", 0, MAX_GLOSSY_DIRECTIONS)),
     Rule("ChordalTolerance", RENDER, "OutOfRange",
          "groove:chordalTolerance is finite and >= 1e-7 (paths are stored as float).",
          "set groove:chordalTolerance >= 1e-7 (default 0.001)",
