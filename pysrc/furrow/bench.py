@@ -121,6 +121,26 @@ def add_bench_parser(sub):
     add_filters_parser(kinds)
     from .bench_reference import add_reference_parser
     add_reference_parser(kinds)
+    from .bench_glossy import add_glossy_parser
+    add_glossy_parser(kinds)
+
+
+def add_view_parser(kinds, name, summary, doc):
+    """A bench command that renders one view of STAGE: its --help is `doc`,
+    with the resolution, threads, camera and JSON options (added last)."""
+    p = kinds.add_parser(name, help=summary, description=doc,
+                         formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("stage", metavar="STAGE", help="USD stage with grooved surfaces")
+    return p
+
+
+def add_view_options(p):
+    """The resolution, threads, camera and JSON options of add_view_parser."""
+    p.add_argument("--res", nargs=2, type=int, metavar=("W", "H"),
+                   help="resolution in pixels (default: the stage's render settings)")
+    p.add_argument("--threads", type=int, default=0, help="worker threads (default: all cores)")
+    p.add_argument("--camera", metavar="PRIM_PATH", help="camera prim (default: settings)")
+    p.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
 
 
 # -- metrics --------------------------------------------------------------------

@@ -9,7 +9,6 @@ its lower half (near, for a floor seen from above its horizon such as
 fig15's) and in its upper half (far), with the render seconds (the fastest
 of 3 when under a second) and the footprints on each path.
 """
-import argparse
 import time
 
 from .contract import SECTION5_FOOTPRINTS
@@ -56,18 +55,12 @@ def modes_accuracy(stage_path, resolution=None, reference_spp=1024, threads=0,
 
 
 def add_section5_modes_parser(kinds):
-    p = kinds.add_parser("section5-modes", help="section 5 by polygons and by two segments: "
-                         "error against the geometry method and render time",
-                         description=__doc__,
-                         formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("stage", metavar="STAGE", help="USD stage with grooved surfaces")
-    p.add_argument("--res", nargs=2, type=int, metavar=("W", "H"),
-                   help="resolution in pixels (default: the stage's render settings)")
+    from .bench import add_view_options, add_view_parser
+    p = add_view_parser(kinds, "section5-modes", "section 5 by polygons and by two segments: "
+                        "error against the geometry method and render time", __doc__)
     p.add_argument("--reference-spp", type=int, default=1024, metavar="N",
                    help="samples per pixel of the geometry reference (default 1024)")
-    p.add_argument("--threads", type=int, default=0, help="worker threads (default: all cores)")
-    p.add_argument("--camera", metavar="PRIM_PATH", help="camera prim (default: settings)")
-    p.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
+    add_view_options(p)
     p.set_defaults(func=_run_section5_modes)
 
 
