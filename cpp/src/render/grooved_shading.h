@@ -23,7 +23,8 @@ namespace furrow {
 // `filter`: the pixel filter weighing the footprint (GrooveQuery::filter).
 // `lights` holds the samples occluded at si too (LightSample::occluded):
 // facets below the surface trace their own shadow rays in rtc (counted in
-// shadowRays).
+// shadowRays). `rng`: the pixel's stream, that glossy lobes are sampled
+// from (6.3).
 struct GroovedRadiance {
   Rgb radiance;
   bool plain = true;
@@ -31,7 +32,7 @@ struct GroovedRadiance {
 GroovedRadiance shadeGrooved(const Scene& scene, const GrooveSurface& surface,
                              const GrooveSettings& settings, const EffectPlan& plan,
                              const SurfaceInteraction& si, const PixelFilter* filter,
-                             const LightSample* lights, int n, int bounces,
+                             const LightSample* lights, int n, int bounces, Rng& rng,
                              RTCScene rtc, GrooveScratch& scratch, FootprintMaterials& materials,
                              GrooveCounters& counters, uint64_t& shadowRays);
 
