@@ -121,18 +121,18 @@ GroovedRadiance shadeGrooved(const Scene& scene, const GrooveSurface& surface,
   const double sameRay = 0.125 * std::sqrt(std::min(dot(si.dpdx, si.dpdx), dot(si.dpdy, si.dpdy)));
   const auto castShadowed = [&](const LightSample& l, const Vec3d& lift, const Vec3d& wi,
                                 double reach) {
-    const double up = dot(wi, si.ng), below = -dot(lift, si.ng);
-    if (below <= 0) {  // a peak above the plane: its ray leaves from the facet itself
-      if (length(lift) <= sameRay) return l.occluded;
-      ++counters.facetShadowRays;
-      return shadowRayBlocked(rtc, si.p + lift, si.ng, wi, reach, shadowRays);
+    // A peak above the plane sends its ray from the facet itself (t = 0).
+    const double below = -dot(lift, si.ng);
+    double t = 0;
+    if (below > 0) {
+      const double up = dot(wi, si.ng);
+      if (!(up > 0)) return true;  // the light is not above the plane where the facet is
+      t = below / up;
     }
-    if (!(up > 0)) return true;  // the light is not above the plane where the facet is
-    const double t = below / up;
-    const Vec3d exit = si.p + lift + wi * t;
-    if (length(exit - si.p) <= sameRay) return l.occluded;
+    const Vec3d origin = si.p + lift + wi * t;
+    if (length(origin - si.p) <= sameRay) return l.occluded;
     ++counters.facetShadowRays;
-    return shadowRayBlocked(rtc, exit, si.ng, wi, reach - t, shadowRays);
+    return shadowRayBlocked(rtc, origin, si.ng, wi, reach - t, shadowRays);
   };
   const auto facet = [&](Rgb& acc, const PreviewSurface& m, const Vec3d& N, const Vec3d& wo,
                          double height, double ratio, const double* lit) {
