@@ -26,6 +26,12 @@
 // at every screen position (what Embree asserts on) and finite light
 // values.
 //
+// And, from the bytes after those (section 6.3), the same footprint once
+// more with the materials that are neither mirror nor glass made glossy
+// (UsdPreviewSurface lobes of any roughness, metallic and colours in [0, 1],
+// both workflows), 1-8 directions a glossy facet and a seeded stream: the
+// sampled lobes' beams are checked as above.
+//
 // Build and run (docs/numerics.md): make fuzz
 //   FUZZ_RUNS=1000000 make fuzz     (the default; -runs= of libFuzzer)
 #include <algorithm>
@@ -200,7 +206,12 @@ void checkFootprint(const GrooveSurfaceInput& in, const GrooveSurface& s,
       check(std::isfinite(l) && l >= 0 && l <= h.ratio + 1e-12, "beam r_lit", l);
     }
   }
-  if (valid && settings.allowed[size_t(Effect::Masking)])
+  // Specular chains split what arrives, so what leaves is at most the
+  // footprint; a glossy lobe's sample weighs f cos / pdf, an unbiased
+  // estimate whose single values may exceed the lobe's albedo (their mean
+  // does not: the white furnace of tests/grooves/test_glossy.py), so with
+  // glossy directions only finiteness is checked, above.
+  if (valid && settings.allowed[size_t(Effect::Masking)] && settings.glossyDirections == 0)
     check(escaped <= 1 + 1e-6, "sum of escapes", escaped);
   // With masking switched off (--effects masking=off, an ablation) facets
   // overlapping in projection are all counted: sums above 1 are expected.
@@ -221,6 +232,43 @@ void checkModes(const GrooveSurfaceInput& in, const GrooveSurface& s,
   GrooveSettings seg = settings;
   seg.section5Footprint = Section5Footprint::Segments;
   checkFootprint(in, s, seg, plan, q, valid);
+}
+
+// Section 6.3: the footprint again with every material that neither
+// mirrors nor refracts made glossy from the next bytes (nothing to read:
+// nothing more is checked), sampled glossyDirections times at the first
+// bounce from a stream seeded by the bytes.
+void checkGlossy(Reader& r, const GrooveSurfaceInput& in, const GrooveSurface& s,
+                 GrooveSettings settings, GrooveQuery q, const SpecularCounts& counts,
+                 bool valid) {
+  if (r.n == 0) return;
+  const uint8_t which = r.byte();
+  const auto unit = [&] { const double x = std::fabs(r.real(1.0)); return x <= 1 ? x : 0.0; };
+  size_t glossy = 0;
+  for (size_t m = 0; m < settings.optics.size(); ++m) {
+    FacetOptics& o = settings.optics[m];
+    if (o.specular() || !((which >> m) & 1)) continue;
+    o.glossy = true;
+    o.lobe.diffuseColor = Rgb{float(unit()), float(unit()), float(unit())};
+    o.lobe.specularColor = Rgb{float(unit()), float(unit()), float(unit())};
+    // Roughness in (0, 1], down to mirror-like lobes (1e-300 -> float 0 is
+    // excluded: roughness 0 is a mirror, not a lobe).
+    o.lobe.roughness = std::max(float(unit()), FLT_MIN);
+    o.lobe.metallic = float(unit());
+    o.lobe.ior = float(1.0 + 2.0 * unit());
+    o.lobe.useSpecularWorkflow = (which >> 4) & 1;
+    ++glossy;
+  }
+  if (glossy == 0) return;
+  settings.glossyDirections = r.range(1, 8);
+  if (settings.maxDepth == 0) settings.maxDepth = 1;
+  Rng rng(r.u16(), r.u16());
+  q.rng = &rng;
+  EffectPlan plan = planEffects({s}, size_t(q.lightCount), settings);
+  SpecularCounts withGlossy = counts;
+  withGlossy.glossySurfaces = 1;
+  planIndirect(plan, settings, withGlossy);
+  checkModes(in, s, settings, plan, q, valid, (which >> 5) & 1);
 }
 
 }  // namespace
@@ -362,8 +410,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   q.L = L;
   q.facetHeights = true;  // as under a point light: every facet reports its seen height
 
+  const SpecularCounts counts{size_t(mirrors & 15 ? 1 : 0), 0, size_t(mirrors >> 4 ? 1 : 0)};
   EffectPlan plan = planEffects({s}, size_t(q.lightCount), settings);
-  planIndirect(plan, settings, {size_t(mirrors & 15 ? 1 : 0), 0, size_t(mirrors >> 4 ? 1 : 0)});
+  planIndirect(plan, settings, counts);
   checkModes(in, s, settings, plan, q, valid, segments);
 
   // Issue 14, from the bytes after the query (inputs that end before them
@@ -372,7 +421,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   // the once-per-period path unless periodicRuns is off - and weighed by
   // a pixel filter other than the box.
   const int nArrays = r.range(0, 2);
-  if (nArrays == 0) return 0;
+  if (nArrays == 0) {
+    checkGlossy(r, in, s, settings, q, counts, valid);
+    return 0;
+  }
   for (int i = 0; i < nArrays; ++i) {
     in.arrayTemplates.push_back(r.range(0, nPaths - 1 + (valid ? 0 : 1)));
     const int count = (r.byte() & 1) ? r.range(1, 30) : 10 * r.range(1, 12);
@@ -399,8 +451,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const PixelFilter filter(PixelFilterKind(r.range(0, 3)), 0.5 + 3.5 * double(r.byte()) / 255.0);
   if (r.byte() & 1) q.filter = &filter;
   EffectPlan arrayPlan = planEffects({arrays}, size_t(q.lightCount), settings);
-  planIndirect(arrayPlan, settings,
-               {size_t(mirrors & 15 ? 1 : 0), 0, size_t(mirrors >> 4 ? 1 : 0)});
+  planIndirect(arrayPlan, settings, counts);
   checkModes(in, arrays, settings, arrayPlan, q, valid, segments);
+  checkGlossy(r, in, arrays, settings, q, counts, valid);
   return 0;
 }
