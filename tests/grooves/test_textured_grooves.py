@@ -1,9 +1,9 @@
 """Issue 11, item 3: a grooved surface takes its base (ground facet) and
 groove facet materials through the textured material path. The grooves
-method at 1 spp (each material looked up once per footprint, at its UV
-and derivatives) against the geometry method at 256 spp (the same
-surface as triangles with the UVs of the base points they are raised
-from, each textured where it is hit)."""
+method at 1 spp (each textured facet looked up where the footprint
+centre's view ray meets it, with the footprint's derivatives) against the
+geometry method at 256 spp (the same surface as triangles with the UVs of
+the base points they are raised from, each textured where it is hit)."""
 import numpy as np
 import pytest
 from pxr import Sdf, Usd, UsdShade
@@ -69,14 +69,15 @@ def _textures(tmp_path):
     return "./checker.exr", "./ramp.exr"
 
 
-@pytest.mark.parametrize("tilt, base", [(0.0, "checker"), (35.0, "ramp")])
+@pytest.mark.parametrize("tilt, base", [(0.0, "checker"), (35.0, "ramp"), (35.0, "checker")])
 def test_textured_base_and_facets_match_the_geometry_method(tmp_path, tilt, base):
-    """The facets take the ramp, the base the checker head-on and the ramp
-    at 35 degrees. Measured relative RMSE: 0.23% and 1.6%. Each facet is
-    looked up at the footprint's UV, where a view along W sees it; an
-    oblique view sees a facet at depth w (UV units) at UV offset
-    w tan(theta), so the error grows with texture contrast over that
-    offset (docs/grooves.md): the checker at 35 degrees is 28% off."""
+    """The facets take the ramp, the base (the ground and every groove's
+    right facet) the checker head-on and at 35 degrees, and the ramp at 35
+    degrees. Measured relative RMSE: 0.23%, 0.82% and 0.28%. An oblique
+    view sees a facet at depth w (UV units) at UV offset w tan(theta) from
+    the footprint centre, and there it is looked up (docs/grooves.md):
+    looked up at the centre instead, the checker at 35 degrees is 28% off,
+    the ramp 1.6%."""
     checker, ramp = _textures(tmp_path)
     stage = _textured_stage(tmp_path, tilt, checker if base == "checker" else ramp, ramp)
     kw = dict(stage=stage, outputs=[], resolution=(64, 64))

@@ -29,4 +29,18 @@ const MaterialSample& FootprintMaterials::get(int material) {
   return samples_[slot];
 }
 
+bool FootprintMaterials::varies(int material) const {
+  return material >= 0 && size_t(material) < scene_->materialInputs.size() &&
+         scene_->materialInputs[size_t(material)].any();
+}
+
+const MaterialSample& FootprintMaterials::at(int material, const Vec2d& uv,
+                                             MaterialSample& moved) {
+  if (!varies(material)) return get(material);
+  SurfaceInteraction seen = *si_;
+  seen.uv = uv;
+  moved = sampleMaterial(*scene_, material, seen);
+  return moved;
+}
+
 }  // namespace furrow

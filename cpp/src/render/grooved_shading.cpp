@@ -96,8 +96,16 @@ GroovedRadiance shadeGrooved(const Scene& scene, const GrooveSurface& surface,
   q.filter = filter;
   q.rng = &rng;
   // Every light needs the facets' heights: a finite one is evaluated there,
-  // and any light's cast shadow is traced from there (below).
-  q.facetHeights = nl > 0 && si.frontFacing;
+  // and any light's cast shadow is traced from there (below); so does a
+  // textured facet, looked up where it is seen.
+  materials.begin(scene, si);
+  const auto textured = [&] {
+    if (materials.varies(surface.surfaceMaterial)) return true;
+    for (const int32_t m : surface.facetMaterials)
+      if (materials.varies(m)) return true;
+    return false;
+  };
+  q.facetHeights = si.frontFacing && (nl > 0 || textured());
   if (!evaluateFootprint(surface, settings, plan, q, scratch, counters)) return out;
   out.plain = false;
 
@@ -171,9 +179,16 @@ GroovedRadiance shadeGrooved(const Scene& scene, const GrooveSurface& surface,
     if (!m.bends || !(std::abs(nTex.z) > 1e-9 * length(nTex))) return n;
     return bentNormal(m.tangentNormal, n, n, frame.alongFacet(nTex, 0), frame.alongFacet(nTex, 1));
   };
-  materials.begin(scene, si);
+  // A facet's material where the facet is seen: the view ray through the
+  // footprint centre reaches its height h over F + E_uv h / E_w, the UV
+  // point its seen part lies over (the `lift` of its lights above); a
+  // constant material is the same everywhere (looked up once).
+  MaterialSample moved;
   for (const FacetContribution& f : scratch.facets) {
-    const MaterialSample& m = materials.get(f.material);
+    const double h = si.frontFacing ? f.height : 0.0;
+    const MaterialSample& m =
+        h == 0 ? materials.get(f.material)
+               : materials.at(f.material, si.uv + Vec2d{q.E.x, q.E.y} * (h * slope), moved);
     facet(out.radiance, m.surface, shadingNormal(m, f.ground, f.normal), si.wo, f.height,
           f.rView, scratch.rLit.data() + f.litOffset);  // (no lights: an empty vector's data)
   }
