@@ -39,3 +39,45 @@ def test_fig20_engraved_glass():
     assert stats["effects"]["transmission"]["enabled"]
     assert stats["counters"]["inside_views"] > 0
     assert err <= 0.05
+
+
+def _straight_grooved_slab(tmp_path):
+    """fig20's slab with its rings replaced by 40 straight grooves across the
+    view (along u, 0.02 apart in v): at 64x48 a pixel spans 1.7 groove
+    periods. What a groove wall refracts goes down into the slab, reflects
+    totally off the far face and meets the grooves again from within, on a
+    groove or on the flat ground depending on where in the groove period it
+    went in."""
+    from pxr import Gf, Sdf, Usd, Vt
+    layer = Sdf.Layer.CreateNew(str(tmp_path / "straight.usda"))
+    layer.subLayerPaths.append(str(ROOT / "stages" / "fig20.usda"))
+    stage = Usd.Stage.Open(layer)
+    stage.SetDefaultPrim(stage.GetPrimAtPath("/World"))
+    stage.SetMetadata("renderSettingsPrimPath", "/Render/Settings")
+    grooves = stage.GetPrimAtPath("/World/Grooves/Rings")
+    count = 40
+    points = []
+    for i in range(count):
+        v = 0.1 + 0.8 * (i + 0.5) / count
+        points += [Gf.Vec2f(0.05, v), Gf.Vec2f(0.95, v)]
+    grooves.GetAttribute("curveVertexCounts").Set(Vt.IntArray([2] * count))
+    grooves.GetAttribute("points").Set(Vt.Vec2fArray(points))
+    grooves.GetAttribute("type").Set("linear")
+    grooves.GetAttribute("wrap").Set("nonperiodic")
+    layer.Save()
+    return str(tmp_path / "straight.usda")
+
+
+def test_beams_through_glass_come_back_where_they_went_in(tmp_path):
+    """6.2's strips: each escape leaves from the strip of the base plane its
+    rays cross, with the footprint (and the pinhole's divergence) narrowed
+    to it. Measured 2.2% against the geometry method (5.3% when every escape
+    left from the footprint's centre with the whole footprint, which blurs
+    the bands the far face's reflection makes)."""
+    path = _straight_grooved_slab(tmp_path)
+    res = (64, 48)
+    grooves = render(RenderRequest(stage=path, outputs=[], resolution=res))
+    geometry = render(RenderRequest(stage=path, outputs=[], resolution=res, method="geometry",
+                                    spp=256))
+    assert grooves.stats["counters"]["inside_views"] > 0
+    assert errors(grooves.image, geometry.image)[0] <= 0.035

@@ -152,6 +152,8 @@ void traceSectionBeams(const GrooveSurface& surf, const GrooveSettings& settings
   so.weight = filterWeight;
   so.top = surf.h;
   so.bottom = -surf.d;
+  so.F = q.F;
+  so.strips = plan.enabled(Effect::Transmission);
   s.beamWork.reachNeeded = 0;
   reflectVisibleFacets(so, settings, q, tView, weight, s, counters);
 }
@@ -667,25 +669,57 @@ bool addSectionFacet(const GrooveSurface& surf, const UnifiedSection& sec, int i
 namespace {
 
 // 6.2: parts that leave the surface in the same direction after the same
-// number of bounces see the same scene: one scene ray for all of them.
-// Directions of one facet orientation reached along different chains agree
-// to rounding; sorted, then merged within 1e-12 (a deterministic order).
-void mergeEscapes(std::vector<BeamEscape>& escapes) {
+// number of bounces from one strip of the base plane (or, strip unknown,
+// from the footprint) see the same scene: one scene ray for all of them.
+// Strips that touch or overlap merge into their union. On a camera
+// footprint (`byStrip`), whose escapes are all traced, parts of one
+// direction from separate strips (through two grooves of the footprint)
+// stay apart, as their rays meet the scene in different places (a beam
+// through glass comes back to the grooves elsewhere in their period);
+// deeper, where the integrator samples escapes, they merge into the strip
+// spanning both (fewer, heavier escapes: less noise). Directions of one
+// facet orientation reached along different chains agree to rounding;
+// sorted, then merged within 1e-12 (a deterministic order).
+double stripLo(const BeamEscape& e) { return dot(e.at, e.across) - e.halfWidth; }
+double stripHi(const BeamEscape& e) { return dot(e.at, e.across) + e.halfWidth; }
+
+void mergeEscapes(std::vector<BeamEscape>& escapes, bool byStrip) {
   if (escapes.size() < 2) return;
   const auto before = [](const BeamEscape& a, const BeamEscape& b) {
     if (a.depth != b.depth) return a.depth < b.depth;
     if (a.seesLights != b.seesLights) return a.seesLights < b.seesLights;
     if (a.dir.x != b.dir.x) return a.dir.x < b.dir.x;
     if (a.dir.y != b.dir.y) return a.dir.y < b.dir.y;
-    return a.dir.z < b.dir.z;
+    if (a.dir.z != b.dir.z) return a.dir.z < b.dir.z;
+    if ((a.halfWidth < 0) != (b.halfWidth < 0)) return a.halfWidth < 0;
+    if (a.across.x != b.across.x) return a.across.x < b.across.x;
+    if (a.across.y != b.across.y) return a.across.y < b.across.y;
+    return stripLo(a) < stripLo(b);
   };
   std::sort(escapes.begin(), escapes.end(), before);
+  const auto parallel = [](const BeamEscape& k, const BeamEscape& e) {
+    const Vec2d d = e.across - k.across;
+    return k.halfWidth >= 0 && e.halfWidth >= 0 && dot(d, d) <= 1e-24;
+  };
+  const auto sameStrip = [&](const BeamEscape& k, const BeamEscape& e) {
+    if (!byStrip) return true;
+    if ((k.halfWidth < 0) || (e.halfWidth < 0)) return k.halfWidth < 0 && e.halfWidth < 0;
+    return parallel(k, e) && stripLo(e) <= stripHi(k) + 1e-9 * (k.halfWidth + e.halfWidth);
+  };
   size_t kept = 0;
   for (size_t i = 1; i < escapes.size(); ++i) {
     BeamEscape& k = escapes[kept];
     const BeamEscape& e = escapes[i];
     const Vec3d d = e.dir - k.dir;
-    if (e.depth == k.depth && e.seesLights == k.seesLights && dot(d, d) <= 1e-24 * dot(k.dir, k.dir)) {
+    if (e.depth == k.depth && e.seesLights == k.seesLights &&
+        dot(d, d) <= 1e-24 * dot(k.dir, k.dir) && sameStrip(k, e)) {
+      if (parallel(k, e)) {  // the strip spanning both (sorted: k starts first)
+        const double lo = stripLo(k), hi = std::max(stripHi(k), stripHi(e));
+        k.at += k.across * (0.5 * (lo + hi) - dot(k.at, k.across));
+        k.halfWidth = 0.5 * (hi - lo);
+      } else {
+        k.halfWidth = -1;  // strips across different groups: the footprint's
+      }
       k.weight += e.weight;
       k.groundRoot = k.groundRoot && e.groundRoot;
     } else {
@@ -704,7 +738,7 @@ bool evaluateFootprint(const GrooveSurface& surf, const GrooveSettings& settings
                        const EffectPlan& plan, const GrooveQuery& q, GrooveScratch& s,
                        GrooveCounters& counters) {
   const bool any = evaluate(surf, settings, plan, q, s, counters);
-  mergeEscapes(s.beams.escapes);
+  mergeEscapes(s.beams.escapes, q.bounces == 0);
   return any;
 }
 

@@ -122,6 +122,33 @@ void litMeasures(const SectionOptics& so, int j, double va, double vb, double ka
   }
 }
 
+// 6.2: where the rays of the part [ua, ub] of `facet` leaving along dir
+// (texture space) cross the base plane w = 0, and how wide that strip is.
+// Only the rays of primary positions inside S count (x = alpha u + beta
+// clipped to [s0, s1], as footprintMeasure weighs them); the strip's ends
+// are the part's ends carried along dir to w = 0 (a ray along the plane
+// keeps its b).
+void escapeSpan(const SectionOptics& so, int facet, double ua, double ub, double alpha,
+                double beta, const Vec3d& dir, BeamEscape& e) {
+  if (alpha != 0.0) {
+    const double lo = (so.s0 - beta) / alpha, hi = (so.s1 - beta) / alpha;
+    const double cmin = std::min(lo, hi), cmax = std::max(lo, hi);
+    const double a = std::clamp(std::min(ua, ub), cmin, cmax), b = std::clamp(std::max(ua, ub), cmin, cmax);
+    ua = a;
+    ub = b;
+  }
+  const double db = so.B0.x * dir.x + so.B0.y * dir.y;
+  const double run = std::abs(dir.z) > 1e-12 ? db / dir.z : 0.0;
+  const auto onPlane = [&](double u) {
+    const Vec2d p = pointOn(*so.section, facet, u);
+    return p.x - p.y * run;
+  };
+  const double b0 = onPlane(ua), b1 = onPlane(ub);
+  e.across = so.B0;
+  e.at = so.F + so.B0 * (0.5 * (b0 + b1));
+  e.halfWidth = 0.5 * std::abs(b1 - b0);
+}
+
 }  // namespace
 
 double footprintMeasure(const SectionOptics& so, double x0, double x1) {
@@ -195,12 +222,14 @@ void scatterFromFacet(const SectionOptics& so, const GrooveSettings& settings,
     counters.depthReached = std::max(counters.depthReached, uint64_t(b.depth));
     const Vec2d d2{so.B0.x * b.dir.x + so.B0.y * b.dir.y, b.dir.z};
     const double len = std::hypot(d2.x, d2.y);
-    const auto escape = [&](double m) {
-      out.escapes.push_back({b.dir, b.throughput * m, b.depth, b.groundRoot, b.seesLights});
+    const auto escape = [&](double m, double ua, double ub) {
+      BeamEscape e{b.dir, b.throughput * m, b.depth, b.groundRoot, b.seesLights};
+      if (so.strips) escapeSpan(so, b.facet, ua, ub, b.alpha, b.beta, b.dir, e);
+      out.escapes.push_back(e);
       ++counters.beamEscapes;
     };
     if (!(len > 1e-300)) {  // along the grooves: nothing in the section is ahead
-      escape(footprintMeasure(so, b.alpha * b.u0 + b.beta, b.alpha * b.u1 + b.beta));
+      escape(footprintMeasure(so, b.alpha * b.u0 + b.beta, b.alpha * b.u1 + b.beta), b.u0, b.u1);
       continue;
     }
     const Frame f{{d2.x / len, d2.y / len}};
@@ -218,7 +247,7 @@ void scatterFromFacet(const SectionOptics& so, const GrooveSettings& settings,
         continue;
       }
       if (pc.facet == -1) {
-        escape(m);
+        escape(m, ua, ub);
         continue;
       }
       // The hit facet's parameter v over the piece, and its primary map.

@@ -43,6 +43,17 @@ struct BeamEscape {
   // After a glossy one (6.3) it does not: the facet's light samples
   // already count the light reaching it directly.
   bool seesLights = true;
+  // Where the part's rays cross the base plane (6.2): the UV centre `at` of
+  // a strip of half-width `halfWidth` along the unit UV direction `across`
+  // (the section's B0), as long along the grooves as the footprint. A
+  // negative halfWidth: not known, or not recorded (SectionOptics::strips):
+  // the whole footprint's, from its centre.
+  // The scene ray leaves from there with a footprint of that strip: what a
+  // beam through glass meets after a bounce off the slab's far face depends
+  // on where in the groove period it went in.
+  Vec2d at;
+  Vec2d across;
+  double halfWidth = -1;
 };
 
 struct BeamOutputs {
@@ -74,6 +85,11 @@ struct SectionOptics {
   // below it may meet a protrusion the section does not hold.
   double top = 0;
   double bottom = 0;  // the deepest point -d (<= 0)
+  Vec2d F;           // the section's origin b = 0: the footprint centre (UV)
+  // Whether escapes record their strip (BeamEscape::at): with transmission
+  // on, where a beam into the solid comes back to the grooves depends on it;
+  // without, escapes keep the footprint (images as before strips).
+  bool strips = false;
 };
 
 struct BeamWork {

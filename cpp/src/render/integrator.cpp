@@ -46,6 +46,45 @@ Vec3d offsetTowards(const SurfaceInteraction& si, const Vec3d& dir) {
   return si.p + si.ng * (dot(dir, si.ng) >= 0 ? mag * 1e-5 : -mag * 1e-5);
 }
 
+// 6.2: the hit and its ray as a grooved escape leaves them: from the
+// centre of the strip of the base plane its rays cross, with the footprint
+// narrowed across the grooves to that strip (the pixel's extent along
+// them). A strip narrower than the footprint is a narrower part of the
+// screen: the screen offsets c that map to `across` (J c = across, J =
+// [duvdx duvdy]) shrink the ray's direction differentials as they shrink
+// its origins, since a pinhole's rays through the strip diverge only by the
+// strip's angle (through glass, after a bounce off the far face, the
+// divergence over the path would otherwise dominate the footprint). The
+// kernel's footprint half-width along `across` is |duvdx . across| +
+// |duvdy . across| (the support of the projected box); the strip's is
+// e.halfWidth. Unknown strips keep the hit's footprint.
+struct EscapeStart {
+  SurfaceInteraction si;
+  RayDifferential ray;
+};
+EscapeStart escapeStart(const SurfaceInteraction& si, const RayDifferential& ray,
+                        const BeamEscape& e) {
+  EscapeStart out{si, ray};
+  if (!(e.halfWidth >= 0)) return out;
+  const Vec2d off = e.at - si.uv;
+  out.si.p = si.p + si.dpdu * off.x + si.dpdv * off.y;
+  const double bx = dot(si.duvdx, e.across), by = dot(si.duvdy, e.across);
+  const double full = std::abs(bx) + std::abs(by);
+  const double det = si.duvdx.x * si.duvdy.y - si.duvdy.x * si.duvdx.y;
+  if (!(full > e.halfWidth) || !(std::abs(det) > 1e-300)) return out;
+  const double keep = 1.0 - e.halfWidth / full;
+  const Vec2d c{(e.across.x * si.duvdy.y - si.duvdy.x * e.across.y) / det,
+                (si.duvdx.x * e.across.y - e.across.x * si.duvdx.y) / det};
+  const Vec3d alongP = si.dpdx * c.x + si.dpdy * c.y;  // = dP along `across`
+  const Vec3d ddx = ray.rx.dir - ray.ray.dir, ddy = ray.ry.dir - ray.ray.dir;
+  const Vec3d alongD = ddx * c.x + ddy * c.y;
+  out.si.dpdx = si.dpdx - alongP * (bx * keep);
+  out.si.dpdy = si.dpdy - alongP * (by * keep);
+  out.ray.rx.dir = ray.rx.dir - alongD * (bx * keep);
+  out.ray.ry.dir = ray.ry.dir - alongD * (by * keep);
+  return out;
+}
+
 }  // namespace
 
 IntegratorScratch::IntegratorScratch(size_t lightCount, int maxDepth)
@@ -164,9 +203,10 @@ Rgb Integrator::shade(SurfaceInteraction& si, const RayDifferential& ray, int de
     const auto traceEscape = [&](const BeamEscape& e, double scale) {
       // The differentials reflect about the mirror that sends wo to dir.
       const Vec3d h = normalize(e.dir + si.wo);
-      return Rgb(e.weight * scale) *
-             trace(reflected(si, ray, length(h) > 0 ? h : si.ns, e.dir), depth + e.depth, rng, ts,
-                   e.seesLights);
+      const EscapeStart from = escapeStart(si, ray, e);
+      return Rgb(e.weight * scale) * trace(reflected(from.si, from.ray,
+                                                     length(h) > 0 ? h : si.ns, e.dir),
+                                           depth + e.depth, rng, ts, e.seesLights);
     };
     std::vector<int32_t>& order = ts.escapeOrder[size_t(depth)];
     order.clear();
