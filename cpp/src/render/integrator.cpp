@@ -17,8 +17,13 @@ namespace {
 
 Vec3d reflect(const Vec3d& d, const Vec3d& n) { return d - n * (2.0 * dot(d, n)); }
 
-// Escapes of a grooved footprint below the camera level traced exactly.
+// Escapes of a grooved footprint below the camera level traced exactly: 4,
+// and 16 with transmission on, where a footprint seen from within a slab
+// splits into tens of escapes of similar weight (fig20 at 64x48: with 4 the
+// one escape sampled for the rest left 2.5% noise, with 16 0.12%, for 19%
+// more scene rays). Without glass images stay as they were.
 constexpr int kEscapesTraced = 4;
+constexpr int kEscapesTracedThroughGlass = 16;
 
 // Section 6.3's glossy materials: rough and opaque (a rough glass keeps its
 // smooth refraction, and its reflection is lit directly).
@@ -222,23 +227,25 @@ Rgb Integrator::shade(SurfaceInteraction& si, const RayDifferential& ray, int de
     };
     // A footprint seen by a camera ray traces every escape (exact). Deeper,
     // a grooved footprint seen through glass may split into hundreds of
-    // escapes at every level: the kEscapesTraced heaviest are traced, and
+    // escapes at every level: the `traced` heaviest are traced, and
     // one of the rest chosen in proportion to its weight stands for all of
     // them (weighted by their sum over its own: unbiased, noise only there).
-    if (depth == 0 || order.size() <= size_t(kEscapesTraced) + 1) {
+    const int traced =
+        plan_.enabled(Effect::Transmission) ? kEscapesTracedThroughGlass : kEscapesTraced;
+    if (depth == 0 || order.size() <= size_t(traced) + 1) {
       for (int32_t i : order) L += traceEscape(gs.beams.escapes[size_t(i)], 1.0);
       return L;
     }
-    std::partial_sort(order.begin(), order.begin() + kEscapesTraced, order.end(),
+    std::partial_sort(order.begin(), order.begin() + traced, order.end(),
                       [&](int32_t a, int32_t b) { return weightOf(a) > weightOf(b) ||
                                                          (weightOf(a) == weightOf(b) && a < b); });
-    for (int k = 0; k < kEscapesTraced; ++k) L += traceEscape(gs.beams.escapes[size_t(order[size_t(k)])], 1.0);
+    for (int k = 0; k < traced; ++k) L += traceEscape(gs.beams.escapes[size_t(order[size_t(k)])], 1.0);
     double rest = 0;
-    for (size_t k = size_t(kEscapesTraced); k < order.size(); ++k) rest += weightOf(order[k]);
+    for (size_t k = size_t(traced); k < order.size(); ++k) rest += weightOf(order[k]);
     if (rest > 0) {
       double u = rng.uniform() * rest;
       size_t pick = order.size() - 1;
-      for (size_t k = size_t(kEscapesTraced); k < order.size(); ++k)
+      for (size_t k = size_t(traced); k < order.size(); ++k)
         if ((u -= weightOf(order[k])) < 0) {
           pick = k;
           break;
