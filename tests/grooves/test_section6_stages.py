@@ -33,12 +33,14 @@ def test_chrome_plate_reflects_the_scene():
 
 
 def test_fig20_engraved_glass():
-    """Measured 4.5% at 128x96 (docs/accuracy.md): above the issue's 2%, from
-    the views of the engraving from within the slab; a regression bound."""
+    """Measured 3.9% at 128x96 (docs/accuracy.md; 4.4% before 6.2's strips
+    and 16 traced escapes through glass): above the issue's 2%, from the
+    views of the engraving from within the slab and the slab's edges seen
+    through it; a regression bound."""
     err, stats = _compare("fig20.usda", (128, 96))
     assert stats["effects"]["transmission"]["enabled"]
     assert stats["counters"]["inside_views"] > 0
-    assert err <= 0.05
+    assert err <= 0.045
 
 
 def _straight_grooved_slab(tmp_path):
