@@ -17,8 +17,13 @@ namespace {
 
 Vec3d reflect(const Vec3d& d, const Vec3d& n) { return d - n * (2.0 * dot(d, n)); }
 
-// Escapes of a grooved footprint below the camera level traced exactly.
+// Escapes of a grooved footprint below the camera level traced exactly: 4,
+// and 16 with transmission on, where a footprint seen from within a slab
+// splits into tens of escapes of similar weight (fig20 at 64x48: with 4 the
+// one escape sampled for the rest left 2.5% noise, with 16 0.12%, for 19%
+// more scene rays). Without glass images stay as they were.
 constexpr int kEscapesTraced = 4;
+constexpr int kEscapesTracedThroughGlass = 16;
 
 // Section 6.3's glossy materials: rough and opaque (a rough glass keeps its
 // smooth refraction, and its reflection is lit directly).
@@ -44,6 +49,45 @@ FacetOptics opticsOf(const PreviewSurface& m) {
 Vec3d offsetTowards(const SurfaceInteraction& si, const Vec3d& dir) {
   const double mag = std::max({std::abs(si.p.x), std::abs(si.p.y), std::abs(si.p.z), 1.0});
   return si.p + si.ng * (dot(dir, si.ng) >= 0 ? mag * 1e-5 : -mag * 1e-5);
+}
+
+// 6.2: the hit and its ray as a grooved escape leaves them: from the
+// centre of the strip of the base plane its rays cross, with the footprint
+// narrowed across the grooves to that strip (the pixel's extent along
+// them). A strip narrower than the footprint is a narrower part of the
+// screen: the screen offsets c that map to `across` (J c = across, J =
+// [duvdx duvdy]) shrink the ray's direction differentials as they shrink
+// its origins, since a pinhole's rays through the strip diverge only by the
+// strip's angle (through glass, after a bounce off the far face, the
+// divergence over the path would otherwise dominate the footprint). The
+// kernel's footprint half-width along `across` is |duvdx . across| +
+// |duvdy . across| (the support of the projected box); the strip's is
+// e.halfWidth. Unknown strips keep the hit's footprint.
+struct EscapeStart {
+  SurfaceInteraction si;
+  RayDifferential ray;
+};
+EscapeStart escapeStart(const SurfaceInteraction& si, const RayDifferential& ray,
+                        const BeamEscape& e) {
+  EscapeStart out{si, ray};
+  if (!(e.halfWidth >= 0)) return out;
+  const Vec2d off = e.at - si.uv;
+  out.si.p = si.p + si.dpdu * off.x + si.dpdv * off.y;
+  const double bx = dot(si.duvdx, e.across), by = dot(si.duvdy, e.across);
+  const double full = std::abs(bx) + std::abs(by);
+  const double det = si.duvdx.x * si.duvdy.y - si.duvdy.x * si.duvdx.y;
+  if (!(full > e.halfWidth) || !(std::abs(det) > 1e-300)) return out;
+  const double keep = 1.0 - e.halfWidth / full;
+  const Vec2d c{(e.across.x * si.duvdy.y - si.duvdy.x * e.across.y) / det,
+                (si.duvdx.x * e.across.y - e.across.x * si.duvdx.y) / det};
+  const Vec3d alongP = si.dpdx * c.x + si.dpdy * c.y;  // = dP along `across`
+  const Vec3d ddx = ray.rx.dir - ray.ray.dir, ddy = ray.ry.dir - ray.ray.dir;
+  const Vec3d alongD = ddx * c.x + ddy * c.y;
+  out.si.dpdx = si.dpdx - alongP * (bx * keep);
+  out.si.dpdy = si.dpdy - alongP * (by * keep);
+  out.ray.rx.dir = ray.rx.dir - alongD * (bx * keep);
+  out.ray.ry.dir = ray.ry.dir - alongD * (by * keep);
+  return out;
 }
 
 }  // namespace
@@ -164,9 +208,10 @@ Rgb Integrator::shade(SurfaceInteraction& si, const RayDifferential& ray, int de
     const auto traceEscape = [&](const BeamEscape& e, double scale) {
       // The differentials reflect about the mirror that sends wo to dir.
       const Vec3d h = normalize(e.dir + si.wo);
-      return Rgb(e.weight * scale) *
-             trace(reflected(si, ray, length(h) > 0 ? h : si.ns, e.dir), depth + e.depth, rng, ts,
-                   e.seesLights);
+      const EscapeStart from = escapeStart(si, ray, e);
+      return Rgb(e.weight * scale) * trace(reflected(from.si, from.ray,
+                                                     length(h) > 0 ? h : si.ns, e.dir),
+                                           depth + e.depth, rng, ts, e.seesLights);
     };
     std::vector<int32_t>& order = ts.escapeOrder[size_t(depth)];
     order.clear();
@@ -182,23 +227,25 @@ Rgb Integrator::shade(SurfaceInteraction& si, const RayDifferential& ray, int de
     };
     // A footprint seen by a camera ray traces every escape (exact). Deeper,
     // a grooved footprint seen through glass may split into hundreds of
-    // escapes at every level: the kEscapesTraced heaviest are traced, and
+    // escapes at every level: the `traced` heaviest are traced, and
     // one of the rest chosen in proportion to its weight stands for all of
     // them (weighted by their sum over its own: unbiased, noise only there).
-    if (depth == 0 || order.size() <= size_t(kEscapesTraced) + 1) {
+    const int traced =
+        plan_.enabled(Effect::Transmission) ? kEscapesTracedThroughGlass : kEscapesTraced;
+    if (depth == 0 || order.size() <= size_t(traced) + 1) {
       for (int32_t i : order) L += traceEscape(gs.beams.escapes[size_t(i)], 1.0);
       return L;
     }
-    std::partial_sort(order.begin(), order.begin() + kEscapesTraced, order.end(),
+    std::partial_sort(order.begin(), order.begin() + traced, order.end(),
                       [&](int32_t a, int32_t b) { return weightOf(a) > weightOf(b) ||
                                                          (weightOf(a) == weightOf(b) && a < b); });
-    for (int k = 0; k < kEscapesTraced; ++k) L += traceEscape(gs.beams.escapes[size_t(order[size_t(k)])], 1.0);
+    for (int k = 0; k < traced; ++k) L += traceEscape(gs.beams.escapes[size_t(order[size_t(k)])], 1.0);
     double rest = 0;
-    for (size_t k = size_t(kEscapesTraced); k < order.size(); ++k) rest += weightOf(order[k]);
+    for (size_t k = size_t(traced); k < order.size(); ++k) rest += weightOf(order[k]);
     if (rest > 0) {
       double u = rng.uniform() * rest;
       size_t pick = order.size() - 1;
-      for (size_t k = size_t(kEscapesTraced); k < order.size(); ++k)
+      for (size_t k = size_t(traced); k < order.size(); ++k)
         if ((u -= weightOf(order[k])) < 0) {
           pick = k;
           break;
