@@ -132,8 +132,8 @@ void dump(const GrooveSurfaceInput& in, const GrooveQuery& q, const GrooveSurfac
   std::fprintf(stderr, "\npaths:");
   size_t v = 0;
   for (size_t i = 0; i < in.pathCounts.size(); ++i) {
-    std::fprintf(stderr, "\n  profile %d cubic %d periodic %d:", in.pathProfiles[i],
-                 int(in.pathCubic[i]), int(in.pathPeriodic[i]));
+    std::fprintf(stderr, "\n  profile %d cubic %d periodic %d open ends %d:", in.pathProfiles[i],
+                 int(in.pathCubic[i]), int(in.pathPeriodic[i]), int(in.pathOpenEnds[i]));
     for (int k = 0; k < in.pathCounts[i]; ++k, ++v)
       std::fprintf(stderr, " (%.17g, %.17g | %.17g)", in.pathPoints[v].x, in.pathPoints[v].y,
                    in.pathScales[v]);
@@ -315,6 +315,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     in.pathProfiles.push_back(r.range(0, nProfiles - 1 + (valid ? 0 : 1)));
     in.pathCubic.push_back(cubic);
     in.pathPeriodic.push_back(periodic);
+    in.pathOpenEnds.push_back(uint8_t(r.byte() & 3));  // ends on the UV border (any, here)
   }
   in.gridU = (r.byte() & 1) ? 0 : r.range(1, 64);
   in.gridV = in.gridU == 0 ? 0 : r.range(1, 64);

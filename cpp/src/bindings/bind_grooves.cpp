@@ -2,6 +2,8 @@
 // as a pure function for tests (furrow._core.grooves).
 #include <pybind11/stl.h>
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "bindings/bindings.h"
@@ -55,7 +57,8 @@ int addGrooveSurface(Scene& s, const DoubleArray& profilePoints, const IntArray&
                      int surfaceMaterial, const IntArray& arrayTemplates,
                      const IntArray& arrayCounts, const DoubleArray& arrayDirections,
                      const DoubleArray& arrayPitches, const DoubleArray& arrayPhases,
-                     const DoubleArray& copyScales, const IntArray& copyProfiles) {
+                     const DoubleArray& copyScales, const IntArray& copyProfiles,
+                     const IntArray& pathOpenEnds, const DoubleArray& uvBorder) {
   GrooveSurfaceInput in = grooveSurfaceInput(profilePoints, profileCounts, facetMaterials,
                                              pathPoints, pathCounts, pathProfiles, pathScales,
                                              pathCubic, pathPeriodic, repeat, surfaceMaterial);
@@ -66,6 +69,20 @@ int addGrooveSurface(Scene& s, const DoubleArray& profilePoints, const IntArray&
   in.arrayPhases = toVector<double>(arrayPhases, 1, "array_phases");
   in.copyScales = toVector<double>(copyScales, 1, "copy_scales");
   in.copyProfiles = toVector<int32_t>(copyProfiles, 1, "copy_profiles");
+  for (int32_t f : toVector<int32_t>(pathOpenEnds, 1, "path_open_ends")) {
+    if (f < 0 || f > 3) throw py::value_error("path_open_ends: values are 0-3 (bit 0 start, bit 1 end)");
+    in.pathOpenEnds.push_back(uint8_t(f));
+  }
+  // Border edges (ax, ay, bx, by), the surface on their left: lines closer
+  // than 1e-6 of the border's extent (float32 UVs) are one.
+  const std::vector<double> border = toVector<double>(uvBorder, 4, "uv_border");
+  double extent = 1;
+  for (size_t i = 0; i + 3 < border.size(); i += 4) {
+    in.borderA.push_back({border[i], border[i + 1]});
+    in.borderB.push_back({border[i + 2], border[i + 3]});
+    for (size_t k = 0; k < 4; ++k) extent = std::max(extent, std::abs(border[i + k]));
+  }
+  in.borderTolerance = 1e-6 * extent;
   in.gridU = grid.first;
   in.gridV = grid.second;
   try {
@@ -249,11 +266,15 @@ void bindGrooves(py::module_& m) {
         py::arg("array_templates") = IntArray(0), py::arg("array_counts") = IntArray(0),
         py::arg("array_directions") = DoubleArray(0), py::arg("array_pitches") = DoubleArray(0),
         py::arg("array_phases") = DoubleArray(0), py::arg("copy_scales") = DoubleArray(0),
-        py::arg("copy_profiles") = IntArray(0),
+        py::arg("copy_profiles") = IntArray(0), py::arg("path_open_ends") = IntArray(0),
+        py::arg("uv_border") = DoubleArray(0),
         "Add a grooved surface's data (section 3); returns its index for add_mesh. Path "
         "vertices and scales are stored in float32, the schema's precision. Procedural "
         "arrays: per array its template path index, count, direction (n, 2), pitch and "
-        "phase; per copy its scale factor and profile");
+        "phase; per copy its scale factor and profile. path_open_ends: per path (or empty), "
+        "bit 0 its start, bit 1 its end lies on the base mesh's UV border (no end there; "
+        "for a template, every copy's). uv_border: the base mesh's UV border edges (n, 4) as "
+        "(a, b), the surface on their left; a convex border bounds where facets exist");
   m.def(
       "groove_surface_bytes",
       [](const Scene& s, int surface) {

@@ -45,6 +45,9 @@ py::dict countersDict(const RenderResult& r) {
   // Section 5: footprints on the polygon path and the work done there.
   c["section5_footprints"] = g.section5Footprints;
   c["section5_fallbacks"] = g.section5Fallbacks;
+  c["border_footprints"] = g.borderFootprints;
+  c["border_fallbacks"] = g.borderFallbacks;
+  c["off_surface_rays"] = g.offSurfaceRays;
   c["section5_segment_footprints"] = g.section5SegmentFootprints;
   c["crossings"] = g.crossings;
   c["intersected_ends"] = g.intersectedEnds;

@@ -59,7 +59,9 @@ bool arrayEndsNear(const GrooveSurface& surf, const Vec2d& lo, const Vec2d& hi) 
   const Vec2d w{surf.w, surf.w};
   for (const GrooveArray& a : surf.arrays) {
     const PathPiece pc = surf.piece(surf.arrayPieces[a.firstPiece].id, false);
-    for (const Vec2d& p : {pc.p[0], pc.p[1]}) {
+    for (int e = 0; e < 2; ++e) {
+      if (e == 0 ? surf.openStart(a.templatePath) : surf.openEnd(a.templatePath)) continue;
+      const Vec2d p = pc.p[e];
       OffsetRange r;
       r.overlapping(a.dir, p - w, p + w, lo, hi);
       long k0, k1;

@@ -35,7 +35,8 @@ bool copyRange(const GrooveSurface& surf, const GrooveArray& a, const PieceBound
 
 // For a surface of straight one-segment arrays only
 // (GrooveSurface::straightArraysOnly): does some copy's end point lie
-// within w of the box [lo, hi]? Where none does, section 5's detection
+// within w of the box [lo, hi] (ends on the UV border are no ends:
+// GrooveSurface::openStart)? Where none does, section 5's detection
 // can find no end there (an end counts within its half-width <= w of the
 // region), and such a surface has neither crossings nor joints.
 bool arrayEndsNear(const GrooveSurface& surf, const Vec2d& lo, const Vec2d& hi);

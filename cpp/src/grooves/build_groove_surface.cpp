@@ -62,7 +62,9 @@ void addPath(const GrooveSurfaceInput& in, size_t pathIndex, size_t first, Groov
     s.pathScales.push_back(float(scale));
   }
   s.pathProfile.push_back(profile);
-  s.pathFlags.push_back(uint8_t((cubic ? kPathCubic : 0) | (periodic ? kPathPeriodic : 0)));
+  const uint8_t open = in.pathOpenEnds.empty() || periodic ? 0 : in.pathOpenEnds[pathIndex];
+  s.pathFlags.push_back(uint8_t((cubic ? kPathCubic : 0) | (periodic ? kPathPeriodic : 0) |
+                                (open & 1 ? kPathOpenStart : 0) | (open & 2 ? kPathOpenEnd : 0)));
   s.pathStart.push_back(uint32_t(s.pathVertices.size()));
   // Duplicate vertices make zero-length segments (and a Bezier whose control
   // points coincide, a zero-length curve) that add nothing: they stay in the
@@ -167,7 +169,8 @@ void scaleRange(const GrooveSurface& s, size_t i, double& lo, double& hi) {
   }
 }
 
-void summarise(GrooveSurface& s, const std::vector<PieceBounds>& live) {
+void summarise(GrooveSurface& s, const std::vector<PieceBounds>& live,
+               const std::vector<PieceBounds>& extent) {
   // w, h, d over every drawn path: the CSR paths but templates, and each
   // copy with its profile and scale factor.
   auto bound = [&](int32_t profile, double m) {
@@ -176,13 +179,23 @@ void summarise(GrooveSurface& s, const std::vector<PieceBounds>& live) {
     s.h = std::max(s.h, pr.wMax * m);
     s.d = std::max(s.d, -pr.wMin * m);
   };
+  // How far open ends run on (their faces finite): the pattern's extent,
+  // plus 2 w below. 0 (every end kept) where it overflows.
+  Vec2d plo{INFINITY, INFINITY}, phi{-INFINITY, -INFINITY};
+  for (const std::vector<PieceBounds>* v : {&live, &extent})
+    for (const PieceBounds& b : *v) {
+      plo = {std::min(plo.x, b.lo.x), std::min(plo.y, b.lo.y)};
+      phi = {std::max(phi.x, b.hi.x), std::max(phi.y, b.hi.y)};
+    }
+  const double diagonal = plo.x <= phi.x ? length(phi - plo) : 0.0;
+  s.runOff = std::isfinite(diagonal) ? diagonal : 0.0;
   std::vector<char> isTemplate(s.pathCount(), 0);
   for (const GrooveArray& g : s.arrays) isTemplate[g.templatePath] = 1;
   for (size_t i = 0; i < s.pathCount(); ++i) {
     double lo, m;
     scaleRange(s, i, lo, m);
     if (!isTemplate[i]) bound(s.pathProfile[i], m);
-    s.anyEnds = s.anyEnds || !s.periodic(i);
+    s.anyEnds = s.anyEnds || !(s.periodic(i) || (s.openStart(i) && s.openEnd(i)));
     s.varyingScale = s.varyingScale || lo != m;
   }
   for (const GrooveArray& g : s.arrays) {
@@ -191,6 +204,10 @@ void summarise(GrooveSurface& s, const std::vector<PieceBounds>& live) {
     for (uint32_t c = g.firstCopy; c < g.firstCopy + uint32_t(g.count); ++c)
       bound(s.copyProfile[c], m * double(s.copyScale[c]));
   }
+  const double runOff = s.runOff + 2.0 * s.w;
+  s.runOff = s.runOff > 0 && std::isfinite(runOff) ? runOff : 0.0;
+  for (size_t i = 0; i < s.pathCount() && s.runOff == 0; ++i)  // no open ends after all
+    s.anyEnds = s.anyEnds || !s.periodic(i);
   bool haveDir = false;
   Vec2d dir0;
   uint32_t previousPath = UINT32_MAX;
@@ -231,9 +248,11 @@ GrooveSurface buildGrooveSurface(const GrooveSurfaceInput& in) {
   GrooveSurface s;
   s.repeat = in.repeat;
   s.surfaceMaterial = in.surfaceMaterial;
+  s.domain = convexDomain(in.borderA, in.borderB, in.borderTolerance);
   addProfiles(in, s);
   const size_t np = in.pathCounts.size();
-  require(in.pathProfiles.size() == np && in.pathCubic.size() == np && in.pathPeriodic.size() == np,
+  require(in.pathProfiles.size() == np && in.pathCubic.size() == np && in.pathPeriodic.size() == np &&
+              (in.pathOpenEnds.empty() || in.pathOpenEnds.size() == np),
           "paths: per-path arrays differ in length");
   require(in.pathScales.size() == in.pathPoints.size(), "paths: one scale per vertex needed");
   std::vector<PieceBounds> live;
@@ -249,7 +268,8 @@ GrooveSurface buildGrooveSurface(const GrooveSurfaceInput& in) {
   s.pathProfile.collapse();
   s.pathFlags.collapse();
   addArrays(in, s, live);
-  summarise(s, live);
+  const std::vector<PieceBounds> extent = arrayExtent(s);
+  summarise(s, live, extent);
   s.straightArraysOnly = !s.arrays.empty() && live.empty() && !s.anyNonParallel && !s.repeat &&
                          s.arrayPieces.size() == s.arrays.size() &&
                          std::all_of(s.arrays.begin(), s.arrays.end(), [&](const GrooveArray& g) {
@@ -257,7 +277,7 @@ GrooveSurface buildGrooveSurface(const GrooveSurfaceInput& in) {
                                   s.pathStart[g.templatePath + 1] - s.pathStart[g.templatePath] == 2;
                          });
   for (GrooveArray& g : s.arrays) g.uniform = isUniform(s, g);
-  s.grid.build(live, in.gridU, in.gridV, in.repeat, arrayExtent(s));
+  s.grid.build(live, in.gridU, in.gridV, in.repeat, extent);
   return s;
 }
 

@@ -18,6 +18,9 @@ struct GrooveSurfaceInput {
   std::vector<double> pathScales;         // one per path vertex
   std::vector<uint8_t> pathCubic;         // per path: cubic Bezier (else polyline)
   std::vector<uint8_t> pathPeriodic;      // per path: closed loop
+  // Per path (or empty: none): bit 0 its start, bit 1 its end lies on the
+  // base mesh's UV border (kPathOpenStart / kPathOpenEnd).
+  std::vector<uint8_t> pathOpenEnds;
   // Procedural arrays (GrooveArray): the path index of each template (a
   // path of the arrays above, drawn only as its copies), the copies'
   // count, unit-less direction (normalised here), pitch and phase (UV), and
@@ -27,6 +30,11 @@ struct GrooveSurfaceInput {
   std::vector<double> arrayPitches, arrayPhases;
   std::vector<double> copyScales;
   std::vector<int32_t> copyProfiles;
+  // The base mesh's UV border edges (a, b), the surface on their left
+  // (uv_domain.h; empty: unbounded), and the UV distance below which two
+  // lines are one.
+  std::vector<Vec2d> borderA, borderB;
+  double borderTolerance = 0;
   int gridU = 0, gridV = 0;
   bool repeat = false;
   int surfaceMaterial = -1;

@@ -82,7 +82,8 @@ EffectPlan planEffects(const std::vector<GrooveSurface>& surfaces, size_t lightC
   decide(plan, st, Effect::Ends, ends > 0,
          surfaces_have(ends, "paths with ends") +
              ": footprints holding an end are evaluated " + measured,
-         "every path is a closed loop");
+         "every path is a closed loop or ends on its surface's UV border (where it runs off "
+         "the surface: no end)");
   planIndirect(plan, st, {});
   return plan;
 }

@@ -33,6 +33,9 @@ void GrooveCounters::add(const GrooveCounters& o) {
   subFootprints += o.subFootprints;
   section5Footprints += o.section5Footprints;
   section5Fallbacks += o.section5Fallbacks;
+  borderFootprints += o.borderFootprints;
+  borderFallbacks += o.borderFallbacks;
+  offSurfaceRays += o.offSurfaceRays;
   section5SegmentFootprints += o.section5SegmentFootprints;
   crossings += o.crossings;
   intersectedEnds += o.intersectedEnds;

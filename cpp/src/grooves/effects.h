@@ -89,6 +89,9 @@ struct GrooveCounters {
   uint64_t section5Footprints = 0;    // evaluated with polygons
   uint64_t section5Fallbacks = 0;     // too many strips or grazing: evaluated as in section 4
   uint64_t section5SegmentFootprints = 0;  // of section5Footprints, measured by segments (5.6)
+  uint64_t borderFootprints = 0;      // of section5Footprints, reaching the UV border (clipped to it)
+  uint64_t borderFallbacks = 0;       // reaching it but evaluated as in section 4 (unclipped)
+  uint64_t offSurfaceRays = 0;        // rays on past the surface for the part seeing no facet
   uint64_t crossings = 0;             // pairs of non-parallel strips, summed
   uint64_t intersectedEnds = 0;       // ends inside another groove (5.1 distance test)
   uint64_t isolatedEnds = 0;

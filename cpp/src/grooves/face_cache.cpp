@@ -18,6 +18,7 @@
 
 #include "grooves/footprint_kernel.h"
 #include "grooves/intersections.h"
+#include "grooves/uv_domain.h"
 
 namespace furrow {
 namespace {
@@ -80,25 +81,6 @@ void fill(const GrooveSurface& surf, Entry& e, IntersectionScratch& s, GrooveCou
     }
   }
   ++counters.faceCacheMisses;
-}
-
-// The part of polygon in[0, n) with sign * (coordinate `axis` - bound) <=
-// 0, a vertical half-space (Sutherland-Hodgman; z follows the edges, so
-// walls are cut too), into out; returns its vertex count.
-int cut(const Vec3d* in, int n, Vec3d* out, int axis, double bound, double sign) {
-  int m = 0;
-  const Vec3d* prev = &in[n - 1];
-  double dPrev = sign * ((axis == 0 ? prev->x : prev->y) - bound);
-  for (int i = 0; i < n; ++i) {
-    const Vec3d& cur = in[i];
-    const double d = sign * ((axis == 0 ? cur.x : cur.y) - bound);
-    if ((dPrev <= 0) != (d <= 0) && m < ConvexPolygon::kMaxVertices)
-      out[m++] = *prev + (cur - *prev) * (dPrev / (dPrev - d));
-    if (d <= 0 && m < ConvexPolygon::kMaxVertices) out[m++] = cur;
-    prev = &cur;
-    dPrev = d;
-  }
-  return m;
 }
 
 // A ground face over the rectangle [lo, hi] (relative to the footprint).
@@ -173,9 +155,11 @@ void footprintFaces(const GrooveSurface& surf, const GrooveQuery& q, const Secti
     Vec3d *v = bufA.v, *w = bufB.v;
     int n = f.n;
     for (int k = 0; k < n; ++k) v[k] = {f.v[k].x + D.x, f.v[k].y + D.y, f.v[k].z};
+    // sign * (coordinate `axis` - bound) <= 0, a vertical half-space.
     auto side = [&](int axis, double bound, double sign) {
       if (n < 3) return;
-      n = cut(v, n, w, axis, bound, sign);
+      const HalfPlane h{axis == 0 ? sign : 0.0, axis == 0 ? 0.0 : sign, -sign * bound};
+      n = cutVertical(v, n, w, h);
       std::swap(v, w);
     };
     if (b.lo.x < lo.x) side(0, r.lo.x, -1);

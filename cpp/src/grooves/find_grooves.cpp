@@ -115,8 +115,11 @@ void findGrooves(const GrooveSurface& surface, const EffectPlan& plan, const Gro
     // line must not carry the groove on past where it turns. Section 5
     // renders ends and joints exactly where they are in reach.
     const bool open = !surface.periodic(path), jointed = !surface.cubic(path);
-    const bool startEnds = at.t == 0.0 && (jointed || (open && surface.startsPath(path, piece)));
-    const bool endEnds = at.t == 1.0 && (jointed || (open && surface.endsPath(path, piece)));
+    // An end on the UV border runs off the surface: the groove goes on there.
+    const bool startEnds = at.t == 0.0 && (jointed || (open && surface.startsPath(path, piece))) &&
+                           !(surface.openStart(path) && surface.startsPath(path, piece));
+    const bool endEnds = at.t == 1.0 && (jointed || (open && surface.endsPath(path, piece))) &&
+                         !(surface.openEnd(path) && surface.endsPath(path, piece));
     if (startEnds || endEnds) {
       const double along = dot(F - at.P, at.T);
       if ((startEnds && along < 0) || (endEnds && along > 0)) {

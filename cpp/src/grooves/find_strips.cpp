@@ -66,7 +66,6 @@ bool segmentStrip(const GrooveSurface& surf, uint32_t piece, const Vec2d& shift,
   const Vec2d d = pc.p[1] - pc.p[0];
   const double len = length(d);
   if (!(len > 0)) return false;
-  const bool periodic = surf.periodic(path);
   st = Strip{};
   st.path = int32_t(path);
   st.profile = surf.pathProfile[path];
@@ -74,10 +73,14 @@ bool segmentStrip(const GrooveSurface& surf, uint32_t piece, const Vec2d& shift,
   st.T = d * (1.0 / len);
   st.B = {-st.T.y, st.T.x};
   st.O = pc.p[0] - (origin - shift);
-  st.l0 = 0;
-  st.l1 = len;
-  st.end0 = !periodic && surf.startsPath(path, piece);
-  st.end1 = !periodic && surf.endsPath(path, piece);
+  // An end on the UV border runs off the surface: the strip goes on past
+  // it, as far as the pattern reaches (GrooveSurface::runOff; its faces
+  // stay finite polygons), which a footprint overlapping the surface
+  // cannot outgrow unless it holds the whole pattern.
+  st.l0 = surf.openStart(path) && surf.startsPath(path, piece) ? -surf.runOff : 0.0;
+  st.l1 = surf.openEnd(path) && surf.endsPath(path, piece) ? len + surf.runOff : len;
+  st.end0 = surf.closedStart(path, piece);
+  st.end1 = surf.closedEnd(path, piece);
   st.piece = piece;
   st.shift = shift;
   st.reusable = pc.s[0] == pc.s[1];
@@ -86,8 +89,9 @@ bool segmentStrip(const GrooveSurface& surf, uint32_t piece, const Vec2d& shift,
 
 bool Section5Region::needs(const GrooveQuery& q, const Vec3d& n, const Vec2d& flo,
                            const Vec2d& fhi) const {
+  // Open faces (clipped to the UV border) shadow from either side.
   for (int k = 0; k < q.lightCount; ++k)
-    if (q.L[k].z > 0 && dot(n, q.L[k]) > 0) return true;
+    if (q.L[k].z > 0 && (dot(n, q.L[k]) > 0 || (open && dot(n, q.L[k]) < 0))) return true;
   return dot(n, q.E) > 0 && !(fhi.x < seenLo.x || flo.x > seenHi.x || fhi.y < seenLo.y ||
                               flo.y > seenHi.y);
 }
@@ -198,15 +202,17 @@ Section5Kinds findStrips(const GrooveSurface& surf, const GrooveQuery& q, const 
       st.scale = at.scale * pk.scale;
       if (!(st.scale > 0)) continue;
       const bool periodic = surf.periodic(path);
-      const bool first = !periodic && surf.startsPath(path, piece);
-      const bool last = !periodic && surf.endsPath(path, piece);
+      const bool starts = !periodic && surf.startsPath(path, piece);
+      const bool ends = !periodic && surf.endsPath(path, piece);
+      const bool first = starts && !surf.openStart(path), last = ends && !surf.openEnd(path);
       // A curved piece is straight within the footprint (4.2): its tangent
-      // line at the nearest point, ending only at a path end. Where that
-      // point is the piece's joint with the next and the footprint lies
-      // beyond it, the next piece holds the curve there (its tangent line
-      // is the right one; this one's would cross the neighbouring grooves).
+      // line at the nearest point, ending only at a path end (one on the UV
+      // border runs on: it has no end). Where that point is the piece's
+      // joint with the next and the footprint lies beyond it, the next piece
+      // holds the curve there (its tangent line is the right one; this
+      // one's would cross the neighbouring grooves).
       const double along = dot(F + centre - at.P, at.T);
-      if ((at.t >= 1.0 && !last && along > 0) || (at.t <= 0.0 && !first && along < 0)) continue;
+      if ((at.t >= 1.0 && !ends && along > 0) || (at.t <= 0.0 && !starts && along < 0)) continue;
       st.T = at.T;
       st.O = at.P - F;
       st.l0 = first ? std::min(0.0, dot(pc.p[0] - at.P, at.T)) : -INFINITY;
@@ -218,8 +224,9 @@ Section5Kinds findStrips(const GrooveSurface& surf, const GrooveQuery& q, const 
     // A polyline segment joins the next at a joint: where the one's end
     // wall reaches the region, the other (holding the joint point, within
     // w of the region) is part of the surface there too, even if its band
-    // misses the region itself.
-    const bool joint = !cubic && (!st.end0 || !st.end1);
+    // misses the region itself. (An end on the UV border joins nothing.)
+    const bool joint = !cubic && (!(st.end0 || (surf.openStart(path) && surf.startsPath(path, piece))) ||
+                                  !(st.end1 || (surf.openEnd(path) && surf.endsPath(path, piece))));
     if (!meetsBox(surf, st, centre, half) &&
         !(joint && meetsBox(surf, st, centre, half + Vec2d{surf.w, surf.w})))
       continue;

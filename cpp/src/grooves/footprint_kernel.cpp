@@ -313,7 +313,20 @@ double evaluateGroup(const GrooveSurface& surf, const GrooveSettings& settings,
 
 bool evaluateSection5(const GrooveSurface& surf, const GrooveSettings& settings,
                       const EffectPlan& plan, const GrooveQuery& q, double weight,
-                      GrooveScratch& s, GrooveCounters& counters);
+                      GrooveScratch& s, GrooveCounters& counters, bool borderOnly = false);
+
+// A footprint in which 4.1 finds no groove may still reach the UV border
+// where a groove runs off it within the section-5 region (which the view
+// and the lights sweep wider than 4.1's box): the polygon path takes it
+// then, as it takes its neighbours (evaluateSection5's border rule), so
+// that which footprints are clipped to the border does not depend on how
+// 4.1 lists the grooves (an array or its copies as paths).
+bool evaluateBorderOnly(const GrooveSurface& surf, const GrooveSettings& settings,
+                        const EffectPlan& plan, const GrooveQuery& q, double weight,
+                        GrooveScratch& s, GrooveCounters& counters) {
+  return surf.domain.bounded() && q.E.z >= 0 &&
+         evaluateSection5(surf, settings, plan, q, weight, s, counters, true);
+}
 
 // Drops the beam records from `first` on whose chain started on the ground.
 template <class Record>
@@ -337,7 +350,7 @@ bool evaluateSingle(const GrooveSurface& surf, const GrooveSettings& settings,
   // solid (section 6, through glass) is evaluated by groups.
   const bool section5 = q.E.z >= 0 &&
                         ((plan.enabled(Effect::Intersections) && surf.anyNonParallel) ||
-                         (plan.enabled(Effect::Ends) && surf.anyEnds));
+                         (plan.enabled(Effect::Ends) && surf.anyEnds) || surf.domain.bounded());
   if (section5 && evaluateSection5(surf, settings, plan, q, weight, s, counters)) return true;
   const size_t nFound = s.found.size(), firstFacet = s.facets.size();
   const size_t firstHit = s.beams.hits.size(), firstEscape = s.beams.escapes.size();
@@ -490,6 +503,11 @@ bool evaluateCells(const GrooveSurface& surf, const GrooveSettings& settings,
         any = true;
         continue;
       }
+      if (s.found.empty() && !s.pastEnd &&
+          evaluateBorderOnly(surf, settings, plan, sub, w, s, counters)) {
+        any = true;
+        continue;
+      }
       addPlainGround(surf, settings, plan, s, sub, w, counters);  // this part sees the plain surface
     }
   return any || !s.facets.empty();
@@ -501,7 +519,7 @@ bool evaluateCells(const GrooveSurface& surf, const GrooveSettings& settings,
 // the caller then evaluates it by groups, as in section 4.
 bool evaluateSection5(const GrooveSurface& surf, const GrooveSettings& settings,
                       const EffectPlan& plan, const GrooveQuery& q, double weight,
-                      GrooveScratch& s, GrooveCounters& counters) {
+                      GrooveScratch& s, GrooveCounters& counters, bool borderOnly) {
   IntersectionScratch& x = s.section5;
   // The footprint polygon (5.2): the pixel's projected quadrilateral, exact
   // for the box filter (the paper approximates it by a rhombus).
@@ -514,18 +532,29 @@ bool evaluateSection5(const GrooveSurface& surf, const GrooveSettings& settings,
   if (!(foot.area() > 0)) return false;
   Section5Region region;
   const bool polygons = section5Region(surf, q, foot, region);
+  // A region reaching past the surface's UV border with a groove running
+  // off it there takes the polygon path whatever else it holds: its faces
+  // are clipped to the border.
+  const bool nearBorder = !surf.domain.holds(region.lo + q.F, region.hi + q.F);
   // Parallel straight arrays: no end in reach means nothing for section 5,
   // found analytically instead of by collecting the strips.
-  if (surf.straightArraysOnly && !arrayEndsNear(surf, region.lo + q.F, region.hi + q.F))
+  if (borderOnly && !nearBorder) return false;
+  if (!nearBorder && surf.straightArraysOnly &&
+      !arrayEndsNear(surf, region.lo + q.F, region.hi + q.F))
     return false;
   const Section5Kinds kinds = findStrips(surf, q, region.lo, region.hi, x);
+  if (nearBorder) surf.domain.relativeTo(q.F, s.domainPlanes);
+  const bool border = nearBorder && stripsCrossBorder(surf, s.domainPlanes, region, x.strips);
+  if (borderOnly && !border) return false;
   const bool crossing = kinds.crossings + kinds.bends > 0;
   const bool end = kinds.intersectedEnds + kinds.isolatedEnds + kinds.corners > 0;
-  if (!crossing && !end) return false;
-  ++counters.intersectionOrEnd;
-  if (!((crossing && plan.enabled(Effect::Intersections)) || (end && plan.enabled(Effect::Ends))))
+  if (!crossing && !end && !border) return false;
+  if (crossing || end) ++counters.intersectionOrEnd;
+  if (!border &&
+      !((crossing && plan.enabled(Effect::Intersections)) || (end && plan.enabled(Effect::Ends))))
     return false;
   if (!polygons || x.strips.size() > size_t(kMaxSection5Strips)) {
+    counters.borderFallbacks += border;
     ++counters.section5Fallbacks;
     return false;
   }
@@ -538,14 +567,25 @@ bool evaluateSection5(const GrooveSurface& surf, const GrooveSettings& settings,
   counters.intersectedEnds += uint64_t(kinds.intersectedEnds);
   counters.isolatedEnds += uint64_t(kinds.isolatedEnds);
   counters.corners += uint64_t(kinds.corners);
+  x.open = region.open = border;
   footprintFaces(surf, q, region, foot.area(), x, counters);
+  if (border) {
+    ++counters.borderFootprints;
+    clipFacesToDomain(s.domainPlanes, x.faces);
+  }
   counters.facets += x.faces.size();
   const size_t firstFacet = s.facets.size();
+  s.backSeen = 0;
   if (settings.section5Footprint == Section5Footprint::Segments) {
     ++counters.section5SegmentFootprints;
     segmentRatios(surf, plan, q, weight, x, s);
   } else {
     polygonRatios(surf, plan, q, foot, weight, x, s, counters);
+  }
+  if (border) {  // what sees no facet, front or back, goes on to the scene behind
+    double seen = s.backSeen;
+    for (size_t f = firstFacet; f < s.facets.size(); ++f) seen += s.facets[f].rView;
+    s.offSurface += std::max(weight - seen, 0.0);
   }
   // Section 6 on polygons is not built yet: each mirror facet's visible
   // share reflects once, straight out of the surface (counted).
@@ -716,8 +756,10 @@ bool evaluate(const GrooveSurface& surf, const GrooveSettings& settings, const E
   s.facets.clear();
   s.rLit.clear();
   s.beams.clear();
+  s.offSurface = 0;
   findGrooves(surf, plan, q, s, counters, settings.periodicRuns);
-  if (s.found.empty() && !s.pastEnd) return false;
+  if (s.found.empty() && !s.pastEnd)
+    return evaluateBorderOnly(surf, settings, plan, q, 1.0, s, counters);
   ++counters.footprintsWithGrooves;
   for (const FoundGroove& g : s.found) counters.grooves += uint64_t(g.copies());
 

@@ -85,6 +85,14 @@ struct GrooveScratch {
   std::vector<FacetContribution> facets;
   std::vector<double> rLit;
   BeamOutputs beams;  // section 6: facets seen after bounces, parts leaving the surface
+  // The share of the footprint that sees no facet: where it reaches past
+  // the surface's UV border (off the surface, or through an open notch),
+  // 1 - sum r_i of the polygon path; the caller sends it to the scene
+  // behind (docs/grooves.md, "The surface's UV border"). 0 elsewhere.
+  double offSurface = 0;
+  // Of a border footprint, the share that sees a face from behind through
+  // the border's cut (dark: neither a facet nor off the surface).
+  double backSeen = 0;
   // internal, reused between footprints
   std::vector<FoundGroove> found;
   // The footprint centre lies beyond an end of a piece (a path end or a
@@ -104,6 +112,7 @@ struct GrooveScratch {
   std::vector<double> ratios;
   std::vector<FacetInterval> spans;  // a periodic run's period, before the clip to S
   IntersectionScratch section5;
+  std::vector<HalfPlane> domainPlanes;  // the UV domain relative to the footprint centre
   // Section 6 on a cross-section: each facet's material and whether it is
   // ground, every light's lit intervals (light-major), the beam stack.
   std::vector<int32_t> sectionMaterial;

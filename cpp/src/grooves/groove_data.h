@@ -10,6 +10,7 @@
 #include "core/collapsed_array.h"
 #include "core/vec.h"
 #include "grooves/path_grid.h"
+#include "grooves/uv_domain.h"
 
 namespace furrow {
 
@@ -31,7 +32,11 @@ struct PathPiece {
   bool cubic = false;
 };
 
-enum PathFlags : uint8_t { kPathCubic = 1, kPathPeriodic = 2 };
+// kPathOpenStart / kPathOpenEnd: that end of a nonperiodic path lies on the
+// base mesh's UV border, crossing it at right angles (its end facets would
+// lie off the surface): the groove runs off the surface there and has no
+// end (groove_borders.py, docs/grooves.md "Ends on the surface's border").
+enum PathFlags : uint8_t { kPathCubic = 1, kPathPeriodic = 2, kPathOpenStart = 4, kPathOpenEnd = 8 };
 
 // A procedural array (GrooveSet groove:array:*): copy k is the template
 // path translated by (phase + k pitch) along the unit direction. The
@@ -74,13 +79,17 @@ struct GrooveSurface {
   CollapsedArray<int32_t> copyProfile;   // per copy
   uint32_t copyCount = 0;
   bool repeat = false;       // groove:uvWrap = repeat: the pattern tiles with period 1
+  // The base mesh's UV domain (its border), where facets exist: footprints
+  // reaching its border take the polygon path, their faces clipped to it.
+  UvDomain domain;
   int surfaceMaterial = -1;  // the mesh's bound material (ground facets)
   // Common bounding values (section 3), scales included: the largest
   // half-width w (max |b|), height h (max w > 0) and depth d (max -w).
   double w = 0, h = 0, d = 0;
   bool curved = false;        // some piece is a Bezier or a polyline bends
   bool varyingScale = false;  // scales differ along some path
-  bool anyEnds = false;       // some path is nonperiodic
+  bool anyEnds = false;       // some nonperiodic path has an end off the UV border
+  double runOff = 0;          // the pattern's bounds' diagonal (UV): how far open ends run on
   bool anyNonParallel = false;
   // Every groove is a copy of a one-segment straight template and all are
   // parallel: section 5 can only meet the copies' ends (arrayEndsNear).
@@ -90,6 +99,9 @@ struct GrooveSurface {
   size_t pathIdCount() const { return pathCount() + copyCount; }
   bool cubic(size_t path) const { return pathFlags[path] & kPathCubic; }
   bool periodic(size_t path) const { return pathFlags[path] & kPathPeriodic; }
+  // (runOff is 0 where the pattern's extent overflows: every end is kept.)
+  bool openStart(size_t path) const { return (pathFlags[path] & kPathOpenStart) && runOff > 0; }
+  bool openEnd(size_t path) const { return (pathFlags[path] & kPathOpenEnd) && runOff > 0; }
   int step(size_t path) const { return cubic(path) ? 3 : 1; }
 
   // The path a piece (its first vertex) belongs to: the last CSR offset at
@@ -130,6 +142,14 @@ struct GrooveSurface {
       if (!same(k, last)) return false;
     return true;
   }
+  // The piece holds an end that section 5 renders: its path's first (last)
+  // piece, the path neither periodic nor open there.
+  bool closedStart(size_t path, uint32_t first) const {
+    return !periodic(path) && !openStart(path) && startsPath(path, first);
+  }
+  bool closedEnd(size_t path, uint32_t first) const {
+    return !periodic(path) && !openEnd(path) && endsPath(path, first);
+  }
 
   size_t memoryBytes() const {
     return profilePoints.size() * sizeof(Vec2d) + facetMaterials.size() * sizeof(int32_t) +
@@ -137,7 +157,8 @@ struct GrooveSurface {
            pathScales.memoryBytes() + pathStart.size() * sizeof(uint32_t) +
            pathProfile.memoryBytes() + pathFlags.memoryBytes() + grid.memoryBytes() +
            arrays.size() * sizeof(GrooveArray) + arrayPieces.size() * sizeof(PieceBounds) +
-           copyScale.memoryBytes() + copyProfile.memoryBytes();
+           copyScale.memoryBytes() + copyProfile.memoryBytes() +
+           domain.planes.size() * sizeof(HalfPlane);
   }
 
  private:

@@ -9,6 +9,7 @@
 //   intersecting_facets.cpp  5.2-5.3 faces of the surface: facets clipped by
 //                            the other grooves' sections, walls, ends
 //   face_cache.cpp           5.6 faces reused by the footprints that share strips
+//   domain_clipping.cpp      faces clipped to the surface's UV domain (its border)
 //   polygon_occlusion.cpp    5.4-5.5 masking, shadowing, ratio by area
 //   segment_occlusion.cpp    5.6 the same on the footprint's two axes, combined
 //                            by Jones-Perry weighting (segment_spans.cpp: spans)
@@ -23,6 +24,7 @@
 #include "grooves/effects.h"
 #include "grooves/groove_data.h"
 #include "grooves/segment_spans.h"
+#include "grooves/uv_domain.h"
 
 namespace furrow {
 
@@ -112,6 +114,12 @@ struct IntersectionScratch {
   std::vector<Chain> chains;
   FragmentSet fragments;
   std::vector<Face> faces;
+  // The faces were clipped to the surface's UV border (clipFacesToDomain):
+  // they no longer close the solid, so a ray towards a light may leave it
+  // through the cut instead of a face turned to the light, and faces turned
+  // away from a light shadow too (as a triangle blocks a shadow ray from
+  // either side).
+  bool open = false;
   // Walls: lines already processed (to build each wall once).
   struct WallLine {
     Vec2d a, m;
@@ -167,6 +175,9 @@ constexpr int kMaxSection5Strips = 48;
 // the grid's extent.
 struct Section5Region {
   Vec2d lo, hi, seenLo, seenHi;
+  // The faces will be clipped to the UV border (IntersectionScratch::open):
+  // faces turned away from a light can shadow too.
+  bool open = false;
   // Can a face with (outward) normal n over the bounds [flo, fhi] matter:
   // turned towards the viewer within what can be seen, or towards a light
   // above the surface (a shadower)?
@@ -216,6 +227,22 @@ void buildFaces(const GrooveSurface& surf, const GrooveQuery* cull, const Sectio
 // region.
 void footprintFaces(const GrooveSurface& surf, const GrooveQuery& q, const Section5Region& r,
                     double minArea, IntersectionScratch& s, GrooveCounters& counters);
+
+// The faces (relative to the footprint centre) clipped to the surface's UV
+// domain, its half-planes `planes` relative to the same centre
+// (UvDomain::relativeTo): a face wholly beyond the border is dropped, one
+// across it cut there (walls included), so that nothing beyond D is seen,
+// masks or shadows. The plane of a face is unchanged (Face::c stays).
+void clipFacesToDomain(const std::vector<HalfPlane>& planes, std::vector<Face>& faces);
+
+// Does some strip's band (its profile's b-range, scaled, over [l0, l1])
+// within the region r reach past the UV border (`planes` as above)? Only
+// then is the surface there other than inside D: grooves that stay inside
+// (parallel to the border, or ending before it) leave the footprint on its
+// path, and plain ground over the border is the base mesh's outline, which
+// the coverage edges antialias (docs/conventions.md).
+bool stripsCrossBorder(const GrooveSurface& surf, const std::vector<HalfPlane>& planes,
+                       const Section5Region& r, const std::vector<Strip>& strips);
 
 // 5.4-5.5: each face's share of the footprint polygon `foot` (UV, relative
 // to the centre), visible from E (masking) and lit by each light

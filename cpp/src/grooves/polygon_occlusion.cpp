@@ -52,7 +52,9 @@ void polygonRatios(const GrooveSurface& surf, const EffectPlan& plan, const Groo
   for (size_t i = 0; i < nf; ++i) {
     const Face& f = s.faces[i];
     s.viewProj[i].n = 0;
-    if (!(dot(f.normal, q.E) > 0)) continue;  // self-masked or edge-on (5.2)
+    // Self-masked or edge-on (5.2); faces open at the UV border are seen
+    // from behind too, through the cut (IntersectionScratch::open).
+    if (!(dot(f.normal, q.E) > 0) && !s.open) continue;
     s.viewProj[i] = project(f, view);
     s.viewBox[i] = boxOf(s.viewProj[i]);
     if (!s.viewProj[i].empty() && boxesMeet(s.viewBox[i], footBox)) s.targets.push_back(int32_t(i));
@@ -66,7 +68,18 @@ void polygonRatios(const GrooveSurface& surf, const EffectPlan& plan, const Groo
   size_t shadowFirst[kMaxKernelLights] = {}, shadowEnd[kMaxKernelLights] = {};
   s.shadowers.clear();
   for (int32_t ti : s.targets) {
-    const Face& f = s.faces[size_t(ti)];
+    // A face seen from behind (open faces only) is taken with its plane
+    // turned towards the viewer, for the depth order; what of it is seen
+    // shows its unlit back (the triangles' back faces: nothing lit reaches
+    // under the surface) and is counted in out.backSeen, not as a facet.
+    const bool back = !(dot(s.faces[size_t(ti)].normal, q.E) > 0);
+    Face turned;
+    if (back) {
+      turned = s.faces[size_t(ti)];
+      turned.normal = turned.normal * -1.0;
+      turned.c = -turned.c;
+    }
+    const Face& f = back ? turned : s.faces[size_t(ti)];
     const ConvexPolygon C = intersectClean(s.viewProj[size_t(ti)], footClean);
     ++counters.polygonClips;
     if (C.empty() || !(C.area() > tolA)) continue;
@@ -102,6 +115,10 @@ void polygonRatios(const GrooveSurface& surf, const EffectPlan& plan, const Groo
     const double rView = std::min(s.fragments.area() / footArea, 1.0);
     if (!(rView > 0)) continue;
     totalView += rView;
+    if (back) {
+      out.backSeen += rView * weight;
+      continue;
+    }
     double rLit[kMaxKernelLights];
     for (int k = 0; k < q.lightCount; ++k) {
       rLit[k] = 0;
@@ -111,7 +128,8 @@ void polygonRatios(const GrooveSurface& surf, const EffectPlan& plan, const Groo
       if (shadowing) {
         const Projector light(L);
         // Every face's projection towards this light, once per footprint
-        // (empty for faces turned away from it: they cannot shadow).
+        // (empty for faces turned away from it: they cannot shadow, unless
+        // the faces are open at the UV border, IntersectionScratch::open).
         const size_t base = size_t(k) * nf;
         if (s.lightProj.size() < base + nf) {
           s.lightProj.resize(base + nf);
@@ -121,7 +139,8 @@ void polygonRatios(const GrooveSurface& surf, const EffectPlan& plan, const Groo
           shadowFirst[k] = s.shadowers.size();
           for (size_t gi = 0; gi < nf; ++gi) {
             s.lightProj[base + gi].n = 0;
-            if (dot(s.faces[gi].normal, L) > 0) s.lightProj[base + gi] = project(s.faces[gi], light);
+            if (s.open || dot(s.faces[gi].normal, L) > 0)
+              s.lightProj[base + gi] = project(s.faces[gi], light);
             s.lightBox[base + gi] = boxOf(s.lightProj[base + gi]);
             if (!s.lightProj[base + gi].empty()) s.shadowers.push_back(int32_t(gi));
           }
@@ -184,6 +203,7 @@ void polygonRatios(const GrooveSurface& surf, const EffectPlan& plan, const Groo
   // above 1, which must not brighten the pixel.
   if (totalView > 1.0) {
     const double k = 1.0 / totalView;
+    out.backSeen *= k;
     for (size_t i = firstFacet; i < out.facets.size(); ++i) {
       FacetContribution& fc = out.facets[i];
       fc.rView *= k;

@@ -164,7 +164,7 @@ void segmentRatios(const GrooveSurface& surf, const EffectPlan& plan, const Groo
         if (!lightProjected[k]) {  // once per footprint, for both axes
           for (size_t i = 0; i < nf; ++i) {
             s.lightProj[base + i].n = 0;
-            if (dot(s.faces[i].normal, L) > 0)
+            if (s.open || dot(s.faces[i].normal, L) > 0)  // open: IntersectionScratch::open
               s.lightProj[base + i] = withoutNearDuplicates(project(s.faces[i], light));
             s.lightBox[base + i] = boxOf(s.lightProj[base + i]);
           }

@@ -120,19 +120,32 @@ Rgb Integrator::glossy(const SurfaceInteraction& si, const RayDifferential& ray,
 }
 
 Rgb Integrator::trace(const RayDifferential& r, int depth, Rng& rng, IntegratorScratch& ts,
-                      bool seesLights) const {
+                      bool seesLights, bool background) const {
   ++ts.counters.sceneRays;
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   RTCRayHit rh = toEmbree(r.ray);
   rtcIntersect1(rtc_, &ctx, &rh);
-  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID)
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
+    if (background) return furrow::background(scene_, r.ray.dir);
     return seesLights ? lightsSeenAlong(scene_, r.ray.org, r.ray.dir, INFINITY) : Rgb{};
+  }
   const Rgb lights =
       seesLights ? lightsSeenAlong(scene_, r.ray.org, r.ray.dir, double(rh.ray.tfar)) : Rgb{};
   SurfaceInteraction si = makeInteraction(scene_, accel_, rh, r.ray.dir);
   computeDifferentials(si, r.rx, r.ry);
   return lights + shade(si, r, depth, rng, ts);
+}
+
+Rgb Integrator::behind(const SurfaceInteraction& si, const RayDifferential& ray, int depth,
+                       Rng& rng, IntegratorScratch& ts) const {
+  ++ts.grooveCounters.offSurfaceRays;
+  // The hit beyond is shaded one scratch level down (this footprint's is in
+  // use); with no level left the part ends black, or the background for a
+  // camera ray.
+  if (depth >= grooves_.maxDepth)
+    return depth == 0 ? background(scene_, -si.wo) : Rgb{};
+  return trace(reflected(si, ray, si.ns, -si.wo), depth + 1, rng, ts, depth > 0, depth == 0);
 }
 
 Rgb Integrator::shade(SurfaceInteraction& si, const RayDifferential& ray, int depth, Rng& rng,
@@ -158,9 +171,10 @@ Rgb Integrator::shade(SurfaceInteraction& si, const RayDifferential& ray, int de
       return shadePlain(base, si, lights, n) + specular(si, ray, base, depth, rng, ts) +
              glossy(si, ray, base, depth, rng, ts);
     }
+    Rgb L = g.radiance;
+    if (gs.offSurface > 0) L += behind(si, ray, depth, rng, ts) * float(gs.offSurface);
     // 6.2: what the beams that leave the surface see, each after its own
     // bounces inside the grooves.
-    Rgb L = g.radiance;
     const auto traceEscape = [&](const BeamEscape& e, double scale) {
       // The differentials reflect about the mirror that sends wo to dir.
       const Vec3d h = normalize(e.dir + si.wo);

@@ -59,9 +59,16 @@ class Integrator {
  private:
   // What a secondary ray sees: the lights before its hit (unless the ray
   // was sampled from a glossy lobe, whose light samples count them), then
-  // the hit.
+  // the hit. `background`: where it misses, what a camera ray that misses
+  // sees (a camera ray going on past a surface).
   Rgb trace(const RayDifferential& r, int depth, Rng& rng, IntegratorScratch& ts,
-            bool seesLights) const;
+            bool seesLights, bool background = false) const;
+  // The part of a grooved footprint that sees no facet (past the surface's
+  // UV border, GrooveScratch::offSurface) sees the scene behind it: the ray
+  // goes on past the surface as the one that met it would (a camera ray's
+  // background where it misses, as the coverage-edge strata's misses).
+  Rgb behind(const SurfaceInteraction& si, const RayDifferential& ray, int depth, Rng& rng,
+             IntegratorScratch& ts) const;
   // The mirror reflection of the footprint's ray about world normal n
   // (origin at si, differentials reflected with it), towards dir.
   RayDifferential reflected(const SurfaceInteraction& si, const RayDifferential& in,

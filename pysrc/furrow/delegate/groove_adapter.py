@@ -17,6 +17,7 @@ from ..errors import FurrowError
 from ..usd_arrays import array_length, read_array
 from ..resources import (BYTES_PER_ARRAY_COPY, BYTES_PER_GRID_CELL, BYTES_PER_PATH_VERTEX,
                          MemoryBudget)
+from .groove_borders import open_path_ends, uv_border
 from .limits import Limits
 from .material_adapter import MaterialTable
 
@@ -194,8 +195,11 @@ def read_groove_surface(stage: Usd.Stage, mesh_prim, materials: MaterialTable,
         surface_material=surface_material, **arrays.fields())
 
 
-def add_groove_surface(core, data: GrooveSurfaceData, prim_path: str) -> int:
-    """Hand one surface's grooves to the core; returns its surface index."""
+def add_groove_surface(core, data: GrooveSurfaceData, prim_path: str, uv_triangles) -> int:
+    """Hand one surface's grooves to the core; returns its surface index.
+    uv_triangles: the base mesh's corner UVs (T, 3, 2), whose border tells
+    which path ends are none (groove_borders.py)."""
+    open_ends = open_path_ends(data, uv_triangles)
     try:
         return _core.add_groove_surface(
             core, data.profile_points, data.profile_counts, data.facet_materials,
@@ -204,6 +208,7 @@ def add_groove_surface(core, data: GrooveSurfaceData, prim_path: str) -> int:
             surface_material=data.surface_material, array_templates=data.array_templates,
             array_counts=data.array_counts, array_directions=data.array_directions,
             array_pitches=data.array_pitches, array_phases=data.array_phases,
-            copy_scales=data.copy_scales, copy_profiles=data.copy_profiles)
+            copy_scales=data.copy_scales, copy_profiles=data.copy_profiles,
+            path_open_ends=open_ends, uv_border=uv_border(uv_triangles))
     except ValueError as e:
         raise FurrowError(str(e), prim=prim_path, prop="groove:sets") from None

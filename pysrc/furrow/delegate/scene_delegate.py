@@ -451,7 +451,8 @@ class SceneDelegate:
         else:
             core.add_mesh(data.points, data.indices, data.normals, data.uvs, material=material,
                           triangle_materials=tri_mats, colors=data.colors,
-                          groove_surface=add_groove_surface(core, gdata, str(prim.GetPath())),
+                          groove_surface=add_groove_surface(core, gdata, str(prim.GetPath()),
+                                                            data.uvs),
                           prototype=prototype)
 
     def _uv_primvar(self, prim, material: int) -> str:
