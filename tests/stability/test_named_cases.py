@@ -335,10 +335,16 @@ def test_grooves_1e3_uv_units_wide(tmp_path):
     is two facets, so every pixel is a blend a * left + (1 - a) * right of
     the two facets' shading, pure away from u = 0.5. The groove runs far
     beyond the view's reach (100 deep x tan 30 degrees): a groove ending
-    within it would show its end wall (section 5)."""
+    within it would show its end wall (section 5). So does the surface (UV
+    [-99.5, 100.5]^2 at the same 0.5 UV per unit): facets exist only over
+    its UV domain, and a view ray that reached the groove's floor beyond a
+    border within that reach would leave the surface there, as on the
+    geometry method's triangles (docs/grooves.md, "The surface's UV
+    border")."""
     prof = np.array([(-1000.0, 0.0), (0.0, -100.0), (1000.0, 0.0)])
     case = kit.RenderCase(prof, [np.array([(0.5, -1e4), (0.5, 1e4)])], view=(30, 90),
-                          light=(50, 170), frame=1.5, res=(16, 16))
+                          light=(50, 170), frame=1.5, res=(16, 16), size=200.0,
+                          st_scale=200.0, st_offset=(-99.5, -99.5))
     img, _ = case.check(tmp_path, "wide")
     n = np.array([0.1, 0.0, 1.0]) / math.sqrt(1.01)      # facet at u < 0.5 (b > 0)
     m = case.materials()[0]
