@@ -6,6 +6,7 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -57,7 +58,33 @@ struct TileContext {
   PixelRect region;           // the pixels rendered (the output buffers)
   PixelRect apron;            // region + edgeReach pixels (in the image): centres for edges
   int edgeReach;              // neighbours compared for coverage edges, in pixels
+  // Per mesh: every triangle in one plane, so that its outline is its UV
+  // border, which a grooved footprint integrates (GrooveScratch::offSurface).
+  const std::vector<char>& planar;
 };
+
+// Whether every vertex the mesh uses lies in the plane of its first three
+// (to 1e-9 of the mesh's extent): its silhouette from any view is then its
+// border. A subdivision surface's limit lies in its cage's plane (the
+// subdivision rules are affine combinations).
+bool isPlanar(const Mesh& m) {
+  if (m.indices.size() < 3) return false;
+  const auto point = [&](uint32_t i) {
+    return Vec3d{m.points[3 * size_t(i)], m.points[3 * size_t(i) + 1], m.points[3 * size_t(i) + 2]};
+  };
+  const Vec3d a = point(m.indices[0]);
+  const Vec3d n = cross(point(m.indices[1]) - a, point(m.indices[2]) - a);
+  double extent = 0;
+  for (size_t i = 0; i + 2 < m.points.size(); i += 3)
+    extent = std::max({extent, std::abs(m.points[i] - a.x), std::abs(m.points[i + 1] - a.y),
+                       std::abs(m.points[i + 2] - a.z)});
+  const double len = length(n);
+  if (!(len > 0) || !(extent > 0)) return false;
+  const Vec3d u = n / len;
+  for (uint32_t i : m.indices)
+    if (std::abs(dot(point(i) - a, u)) > 1e-9 * extent) return false;
+  return true;
+}
 
 constexpr int kMiss = -1;
 
@@ -110,9 +137,12 @@ bool primaryHit(const TileContext& tc, double sx, double sy, const Vec2d& h, con
 }
 
 // Radiance of one pixel sample at screen position (sx, sy) in pixels; geom:
-// the geometry it meets, kMiss for the background.
+// the geometry it meets, kMiss for the background; cover: how much of the
+// sample's footprint it covers (1 - the part of a grooved footprint past
+// its surface's UV border, which the radiance has as the scene behind);
+// border: that part is more than rounding, on a planar surface.
 Rgb traceSample(const TileContext& tc, const PixelSampler& sampler, int i, double sx, double sy,
-                Rng& lightRng, TileScratch& ts, int& geom) {
+                Rng& lightRng, TileScratch& ts, int& geom, double& cover, bool& border) {
   RenderCounters& c = ts.counters;
   const Scene& scene = tc.scene;
   // One lens point per sample, shared by its differential rays.
@@ -120,10 +150,20 @@ Rgb traceSample(const TileContext& tc, const PixelSampler& sampler, int i, doubl
                                                  : Vec2d{0.5, 0.5};
   SurfaceInteraction si;
   RayDifferential ray;
+  cover = 0;
+  border = false;
   if (!primaryHit(tc, sx, sy, sampler.footprintHalfAxes(i), lens, c, si, geom, ray))
     return background(scene, ray.ray.dir);
   ray.filter = sampler.footprintFilter();
-  return tc.integrator.shade(si, ray, 0, lightRng, ts);
+  const Rgb L = tc.integrator.shade(si, ray, 0, lightRng, ts);
+  cover = 1;
+  if (scene.meshes[size_t(si.mesh)].grooveSurface >= 0 && si.hasUV) {
+    const double off = ts.grooves.front().offSurface;  // the camera footprint's (depth 0)
+    cover = 1 - off;
+    // (A share of rounding size is no border: the pixel keeps its strata.)
+    border = off > 1e-6 && tc.planar[size_t(si.mesh)];
+  }
+  return L;
 }
 
 // Polled per pixel row: a row of a tile is well under a millisecond of work.
@@ -133,7 +173,8 @@ bool cancelled(const RenderSettings& s) {
 
 struct PixelValue {
   Rgb sum;
-  int covered = 0;
+  double covered = 0;
+  bool border = false;  // the first sample's footprint reached a planar surface's UV border
   float minLum = INFINITY, maxLum = 0;
   CentreKey first = 0;  // what the first sample met (the centre at spp 1): centreKey
 };
@@ -151,12 +192,17 @@ PixelValue samplePixel(const TileContext& tc, const PixelSampler& sampler, int x
   for (int i = 0; i < sampler.count(); ++i) {
     const Vec2d o = sampler.offset(i, rng);
     int geom = kMiss;
-    const Rgb L = traceSample(tc, sampler, i, x + o.x, y + o.y, lightRng, ts, geom);
+    double cover;
+    bool border;
+    const Rgb L = traceSample(tc, sampler, i, x + o.x, y + o.y, lightRng, ts, geom, cover, border);
     const bool hit = geom != kMiss;
-    if (i == 0) v.first = centreKey(geom, ts.deltaMask);
+    if (i == 0) {
+      v.first = centreKey(geom, ts.deltaMask);
+      v.border = border;
+    }
     const float lum = 0.2126f * L.x + 0.7152f * L.y + 0.0722f * L.z;
     v.sum += L;
-    v.covered += hit;
+    v.covered += cover;
     v.minLum = std::min(v.minLum, hit ? lum : -1.0f);  // coverage edges count as contrast
     v.maxLum = std::max(v.maxLum, lum);
   }
@@ -180,27 +226,42 @@ void writePixel(const PixelRect& region, int x, int y, const PixelValue& v, int 
 // radius <= 1 pixel: an edge inside the support lies between two centres at
 // most that far apart) is re-sampled with the edge sampler. The decision
 // depends on the pixel grid only, never on the tiling or the threads.
-void refineCoverageEdges(const TileContext& tc, const std::vector<CentreKey>& centres, int x0,
-                         int x1, int y0, int y1, float* rgba, TileScratch& ts) {
+// A pixel whose first sample's footprint reached a planar grooved surface's
+// UV border (`borders`, over tc.region) has the border integrated exactly:
+// the part of the footprint past it is the scene behind, its coverage
+// 1 - that part. When every neighbour met that surface too or nothing,
+// there is no other edge to refine and the first pass stands.
+void refineCoverageEdges(const TileContext& tc, const std::vector<CentreKey>& centres,
+                         const std::vector<char>& borders, int x0, int x1, int y0, int y1,
+                         float* rgba, TileScratch& ts) {
   const RenderSettings& s = tc.settings;
   auto at = [&](int x, int y) { return centres[tc.apron.index(x, y)]; };
   for (int y = y0; y < y1 && !cancelled(s); ++y)
     for (int x = x0; x < x1; ++x) {
-      bool edge = false;
+      bool edge = false, otherThanNothing = false;
       const int r = tc.edgeReach;
-      for (int ny = std::max(0, y - r); ny <= std::min(s.height - 1, y + r) && !edge; ++ny)
-        for (int nx = std::max(0, x - r); nx <= std::min(s.width - 1, x + r) && !edge; ++nx)
-          edge = at(nx, ny) != at(x, y);
+      const CentreKey own = at(x, y);
+      for (int ny = std::max(0, y - r); ny <= std::min(s.height - 1, y + r); ++ny)
+        for (int nx = std::max(0, x - r); nx <= std::min(s.width - 1, x + r); ++nx) {
+          const CentreKey k = at(nx, ny);
+          edge = edge || k != own;
+          otherThanNothing = otherThanNothing || (k != own && k != centreKey(kMiss, 0));
+        }
       if (!edge) continue;
+      if (borders[tc.region.index(x, y)] && !otherThanNothing) {
+        ++ts.counters.borderPixels;
+        continue;
+      }
       writePixel(tc.region, x, y, samplePixel(tc, tc.edgeSampler, x, y, ts),
                  tc.edgeSampler.count(), rgba);
       ++ts.counters.edgePixels;
     }
 }
 
-// centres: when not empty, receives each pixel's first-sample centre key.
+// centres: when not empty, receives each pixel's first-sample centre key
+// (over tc.apron), and borders whether it reached a UV border (over tc.region).
 void renderTile(const TileContext& tc, int x0, int x1, int y0, int y1, float* rgba,
-                std::vector<CentreKey>& centres, TileScratch& ts) {
+                std::vector<CentreKey>& centres, std::vector<char>& borders, TileScratch& ts) {
   const RenderSettings& s = tc.settings;
   for (int y = y0; y < y1 && !cancelled(s); ++y)
     for (int x = x0; x < x1; ++x) {
@@ -216,7 +277,10 @@ void renderTile(const TileContext& tc, int x0, int x1, int y0, int y1, float* rg
         }
       }
       writePixel(tc.region, x, y, v, used->count(), rgba);
-      if (!centres.empty()) centres[tc.apron.index(x, y)] = v.first;
+      if (!centres.empty()) {
+        centres[tc.apron.index(x, y)] = v.first;
+        borders[tc.region.index(x, y)] = v.border;
+      }
     }
 }
 
@@ -323,6 +387,9 @@ RenderResult render(const Scene& scene, const RenderSettings& settings) {
   planIndirect(plan, scene, grooveSettings);
   restrictOptics(grooveSettings.optics, plan);
   const Integrator integrator(scene, accel, plan, grooveSettings);
+  std::vector<char> planar(scene.meshes.size(), 0);
+  for (size_t m = 0; m < scene.meshes.size(); ++m)
+    planar[m] = scene.meshes[m].grooveSurface >= 0 && isPlanar(scene.meshes[m]);
   TileContext tc{scene, accel, accel.handle(), settings, integrator,
                  PixelSampler(settings.spp, settings.jitter, settings.filter),
                  PixelSampler(std::min(settings.spp, 4), settings.jitter, settings.filter),
@@ -330,21 +397,23 @@ RenderResult render(const Scene& scene, const RenderSettings& settings) {
                  plan,
                  region,
                  apron,
-                 reach};
+                 reach,
+                 planar};
   const bool edges = settings.spp == 1 && !settings.adaptive && tc.edgeSampler.count() > 1;
   const long tiles = tileCount(region);
   Progress progress(settings.progress, settings.alfProgress, edges ? 2 * tiles : tiles);
   tbb::enumerable_thread_specific<TileScratch> scratch(
       [&] { return TileScratch(lightCount, grooveSettings.maxDepth); });
   std::vector<CentreKey> centres(edges ? apron.count() : 0, 0);
+  std::vector<char> borders(edges ? region.count() : 0, 0);
   forEachTile(region, settings, scratch, [&](int x0, int x1, int y0, int y1, TileScratch& ts) {
-    renderTile(tc, x0, x1, y0, y1, out.rgba.data(), centres, ts);
+    renderTile(tc, x0, x1, y0, y1, out.rgba.data(), centres, borders, ts);
     progress.tick();
   });
   if (edges && !cancelled(settings)) {  // a second pass: edges need the neighbours' centres, across tiles
     apronCentres(tc, centres, scratch.local());
     forEachTile(region, settings, scratch, [&](int x0, int x1, int y0, int y1, TileScratch& ts) {
-      refineCoverageEdges(tc, centres, x0, x1, y0, y1, out.rgba.data(), ts);
+      refineCoverageEdges(tc, centres, borders, x0, x1, y0, y1, out.rgba.data(), ts);
       progress.tick();
     });
   }
@@ -373,6 +442,7 @@ RenderResult render(const Scene& scene, const RenderSettings& settings) {
     out.counters.escapesSampled += ts.counters.escapesSampled;
     out.counters.refinedPixels += ts.counters.refinedPixels;
     out.counters.edgePixels += ts.counters.edgePixels;
+    out.counters.borderPixels += ts.counters.borderPixels;
     out.grooveCounters.add(ts.grooveCounters);
   });
   out.effects = tc.plan;

@@ -68,6 +68,9 @@ struct RenderCounters {
   uint64_t escapesSampled = 0; // below the camera level: one escape chosen for the lightest ones
   uint64_t refinedPixels = 0;  // adaptive: pixels re-sampled at full spp
   uint64_t edgePixels = 0;     // coverage edges re-sampled with edgeSpp
+  // Coverage edges kept from the first pass: a planar grooved surface's own
+  // UV border against nothing, which the footprint integrates exactly.
+  uint64_t borderPixels = 0;
 };
 
 struct RenderResult {
