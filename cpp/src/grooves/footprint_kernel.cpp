@@ -792,8 +792,16 @@ bool evaluate(const GrooveSurface& surf, const GrooveSettings& settings, const E
   s.beams.clear();
   s.offSurface = 0;
   findGrooves(surf, plan, q, s, counters, settings.periodicRuns);
-  if (s.found.empty() && !s.pastEnd)
-    return evaluateBorderOnly(surf, settings, plan, q, 1.0, s, counters);
+  if (s.found.empty() && !s.pastEnd) {
+    if (evaluateBorderOnly(surf, settings, plan, q, 1.0, s, counters)) return true;
+    // No groove in reach and the footprint wholly past the border (a camera
+    // ray below a mesh's edge, render/notch_hit.h): only the ground could be
+    // seen, and it is not there.
+    const double ex = std::abs(q.A1.x) + std::abs(q.A2.x), ey = std::abs(q.A1.y) + std::abs(q.A2.y);
+    if (!surf.domain.excludes(q.F - Vec2d{ex, ey}, q.F + Vec2d{ex, ey})) return false;
+    s.offSurface = 1.0;
+    return true;
+  }
   ++counters.footprintsWithGrooves;
   for (const FoundGroove& g : s.found) counters.grooves += uint64_t(g.copies());
 
