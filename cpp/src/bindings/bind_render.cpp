@@ -32,6 +32,7 @@ py::dict countersDict(const RenderResult& r) {
   c["refined_pixels"] = r.counters.refinedPixels;
   c["edge_pixels"] = r.counters.edgePixels;
   c["border_pixels"] = r.counters.borderPixels;
+  c["notch_hits"] = r.counters.notchHits;
   c["footprints_shaded"] = g.footprints;
   c["footprints_with_grooves"] = g.footprintsWithGrooves;
   c["mean_grooves_per_footprint"] = withGrooves > 0 ? double(g.grooves) / withGrooves : 0.0;

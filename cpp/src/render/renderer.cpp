@@ -20,6 +20,7 @@
 #include "render/integrator.h"
 #include "render/light_reach.h"
 #include "render/material_eval.h"
+#include "render/notch_hit.h"
 #include "render/progress.h"
 #include "render/sampler.h"
 
@@ -123,11 +124,24 @@ bool primaryHit(const TileContext& tc, double sx, double sy, const Vec2d& h, con
   RTCRayHit rh = toEmbree(ray);
   ++c.primaryRays;
   rtcIntersect1(tc.rtc, &ctx, &rh);  // cut-outs are skipped by Embree's filter (scene.cpp)
+  // Below a grooved mesh's edge before anything else: into its notches,
+  // seen through the footprint where the ray crossed the surface's plane.
+  Vec3d crossing;
+  bool notch = false;
+  if (const RTCScene skirts = tc.accel.skirts()) {
+    RTCRayHit sk = toEmbree(ray);
+    if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) sk.ray.tfar = rh.ray.tfar;
+    rtcIntersect1(skirts, &ctx, &sk);
+    notch = sk.hit.geomID != RTC_INVALID_GEOMETRY_ID &&
+            notchHit(tc.accel, tc.rtc, ray, sk, rh, crossing);
+    if (notch) ++c.notchHits;
+  }
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
     geom = kMiss;
     return false;
   }
   si = makeInteraction(scene, tc.accel, rh, ray.dir);
+  if (notch) moveInPlane(si, crossing);
   geom = geometryKey(rh.hit);
   ++c.hits;
   rd.rx = scene.camera.generate((sx + h.x) / W, sy / H, lens);
@@ -443,6 +457,7 @@ RenderResult render(const Scene& scene, const RenderSettings& settings) {
     out.counters.refinedPixels += ts.counters.refinedPixels;
     out.counters.edgePixels += ts.counters.edgePixels;
     out.counters.borderPixels += ts.counters.borderPixels;
+    out.counters.notchHits += ts.counters.notchHits;
     out.grooveCounters.add(ts.grooveCounters);
   });
   out.effects = tc.plan;

@@ -71,6 +71,9 @@ struct RenderCounters {
   // Coverage edges kept from the first pass: a planar grooved surface's own
   // UV border against nothing, which the footprint integrates exactly.
   uint64_t borderPixels = 0;
+  // Camera rays that passed below a grooved mesh's edge into its notches
+  // (render/notch_hit.h).
+  uint64_t notchHits = 0;
 };
 
 struct RenderResult {

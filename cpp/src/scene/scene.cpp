@@ -206,6 +206,27 @@ Accel::Accel(const Scene& scene) : sceneData_(scene) {
     topInstance_[id] = int(i);
   }
   rtcCommitScene(scene_);
+  skirtEdges_ = borderSkirts(scene);
+  if (!skirtEdges_.empty()) {
+    std::vector<float> points;
+    std::vector<uint32_t> indices;
+    for (const SkirtEdge& e : skirtEdges_) {
+      const uint32_t v = uint32_t(points.size() / 3);
+      for (const Vec3d& p : {e.a, e.b, e.b + e.down, e.a + e.down})
+        points.insert(points.end(), {float(p.x), float(p.y), float(p.z)});
+      indices.insert(indices.end(), {v, v + 1, v + 2, v, v + 2, v + 3});
+    }
+    skirts_ = newScene();
+    RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+    copyBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), points,
+               points.size() / 3, 1, true);
+    copyBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t), indices,
+               indices.size() / 3, 0, true);
+    rtcCommitGeometry(g);
+    rtcAttachGeometry(skirts_, g);
+    rtcReleaseGeometry(g);
+    rtcCommitScene(skirts_);
+  }
   bytes_ = size_t(std::max(0LL, allocated_.load()));
 }
 
@@ -222,6 +243,7 @@ void Accel::resolve(unsigned geomID, unsigned instID, int& mesh, int& instance) 
 
 Accel::~Accel() {
   if (scene_) rtcReleaseScene(scene_);
+  if (skirts_) rtcReleaseScene(skirts_);
   for (RTCScene s : prototypeScenes_) rtcReleaseScene(s);
   if (device_) rtcReleaseDevice(device_);
 }

@@ -10,6 +10,7 @@
 
 #include "grooves/effects.h"
 #include "grooves/groove_data.h"
+#include "scene/border_skirts.h"
 #include "scene/camera.h"
 #include "scene/lights.h"
 #include "scene/mesh.h"
@@ -79,6 +80,11 @@ class Accel {
   // What a hit met: the mesh and the instance placing it (-1 = the world).
   void resolve(unsigned geomID, unsigned instID, int& mesh, int& instance) const;
   RTCGeometry geometry(int mesh) const { return geometries_[size_t(mesh)]; }
+  // The grooved meshes' border skirts (scene/border_skirts.h), a scene of
+  // their own that only camera rays meet (null: none); triangles 2k and
+  // 2k + 1 are edge k's.
+  RTCScene skirts() const { return skirts_; }
+  const SkirtEdge& skirtEdge(unsigned primID) const { return skirtEdges_[primID / 2]; }
 
   // What the cut-out filter of a mesh's geometry needs (rays of every kind
   // pass through cut-outs: Embree's intersection and occlusion filters).
@@ -93,6 +99,8 @@ class Accel {
   std::vector<CutOutFilterData> filters_;  // per mesh, stable once built
   RTCDevice device_ = nullptr;
   RTCScene scene_ = nullptr;
+  RTCScene skirts_ = nullptr;
+  std::vector<SkirtEdge> skirtEdges_;
   std::vector<RTCScene> prototypeScenes_;
   std::vector<RTCGeometry> geometries_;  // per mesh (held by its scene)
   std::vector<int> topMesh_, topInstance_;  // top-level geometry id -> mesh / instance
