@@ -453,6 +453,21 @@ void scatterFlat(const GrooveSettings& settings, const EffectPlan& plan, const G
 // The plain surface over a footprint (or part of one) with `weight`. Its
 // normal faces the viewer, as the section's facets do: seen from within the
 // solid (E.z < 0, section 6) that is -W.
+// The share of the footprint's area over the UV domain D (planes: scratch).
+double insideShare(const UvDomain& domain, const GrooveQuery& q, std::vector<HalfPlane>& planes) {
+  ConvexPolygon foot;
+  foot.push(q.A1 * -1.0 - q.A2);
+  foot.push(q.A1 - q.A2);
+  foot.push(q.A1 + q.A2);
+  foot.push(q.A2 - q.A1);
+  if (cross(foot.v[1] - foot.v[0], foot.v[2] - foot.v[0]) < 0) std::reverse(foot.v, foot.v + 4);
+  const double area = foot.area();  // counter-clockwise: > 0
+  if (!(area > 0)) return 1.0;
+  domain.relativeTo(q.F, planes);
+  for (const HalfPlane& h : planes) foot = clip(foot, h);
+  return std::clamp(foot.area() / area, 0.0, 1.0);
+}
+
 void addPlainGround(const GrooveSurface& surf, const GrooveSettings& settings,
                     const EffectPlan& plan, GrooveScratch& s, const GrooveQuery& q,
                     double weight, GrooveCounters& counters) {
@@ -777,7 +792,20 @@ bool evaluate(const GrooveSurface& surf, const GrooveSettings& settings, const E
 bool evaluateFootprint(const GrooveSurface& surf, const GrooveSettings& settings,
                        const EffectPlan& plan, const GrooveQuery& q, GrooveScratch& s,
                        GrooveCounters& counters) {
-  const bool any = evaluate(surf, settings, plan, q, s, counters);
+  bool any = evaluate(surf, settings, plan, q, s, counters);
+  if (!any && surf.domain.bounded()) {
+    // No groove reached the footprint, which leaves it the plain ground:
+    // only its part over D is (the area's share; a pixel filter other than
+    // the box weighs it alike), and the rest sees the scene behind, all of
+    // it for a footprint wholly past the border (a camera ray below a
+    // mesh's edge, render/notch_hit.h).
+    const double inside = insideShare(surf.domain, q, s.domainPlanes);
+    if (inside < 1.0 - 1e-12) {
+      if (inside > 0) addPlainGround(surf, settings, plan, s, q, inside, counters);
+      s.offSurface = 1.0 - inside;
+      any = true;
+    }
+  }
   mergeEscapes(s.beams.escapes, q.bounces == 0);
   return any;
 }
@@ -792,16 +820,8 @@ bool evaluate(const GrooveSurface& surf, const GrooveSettings& settings, const E
   s.beams.clear();
   s.offSurface = 0;
   findGrooves(surf, plan, q, s, counters, settings.periodicRuns);
-  if (s.found.empty() && !s.pastEnd) {
-    if (evaluateBorderOnly(surf, settings, plan, q, 1.0, s, counters)) return true;
-    // No groove in reach and the footprint wholly past the border (a camera
-    // ray below a mesh's edge, render/notch_hit.h): only the ground could be
-    // seen, and it is not there.
-    const double ex = std::abs(q.A1.x) + std::abs(q.A2.x), ey = std::abs(q.A1.y) + std::abs(q.A2.y);
-    if (!surf.domain.excludes(q.F - Vec2d{ex, ey}, q.F + Vec2d{ex, ey})) return false;
-    s.offSurface = 1.0;
-    return true;
-  }
+  if (s.found.empty() && !s.pastEnd)
+    return evaluateBorderOnly(surf, settings, plan, q, 1.0, s, counters);
   ++counters.footprintsWithGrooves;
   for (const FoundGroove& g : s.found) counters.grooves += uint64_t(g.copies());
 

@@ -15,15 +15,6 @@ bool UvDomain::holds(const Vec2d& lo, const Vec2d& hi) const {
   return true;
 }
 
-bool UvDomain::excludes(const Vec2d& lo, const Vec2d& hi) const {
-  for (const HalfPlane& h : planes) {
-    // The box's corner farthest in against the plane's normal.
-    const Vec2d c{h.a > 0 ? lo.x : hi.x, h.b > 0 ? lo.y : hi.y};
-    if (h.eval(c) > 0) return true;
-  }
-  return false;
-}
-
 void UvDomain::relativeTo(const Vec2d& origin, std::vector<HalfPlane>& out) const {
   out.resize(planes.size());
   for (size_t i = 0; i < planes.size(); ++i) {

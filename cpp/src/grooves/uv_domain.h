@@ -20,9 +20,6 @@ struct UvDomain {
   bool bounded() const { return !planes.empty(); }
   // Does the box [lo, hi] (UV) lie wholly in D? (True when unbounded.)
   bool holds(const Vec2d& lo, const Vec2d& hi) const;
-  // Does the box lie wholly outside D, past one of its lines? (False when
-  // unbounded.)
-  bool excludes(const Vec2d& lo, const Vec2d& hi) const;
   // The planes moved to coordinates relative to `origin` (a footprint's
   // centre), in `out` (reused storage).
   void relativeTo(const Vec2d& origin, std::vector<HalfPlane>& out) const;
