@@ -480,9 +480,12 @@ def test_footprint_covering_the_whole_grooved_region(tmp_path):
                 assert kit.groove_coverage(res) == pytest.approx(
                     20 * 0.02 * length / (2 * a) ** 2, rel=1e-9)
     # In a render: the whole plane inside one pixel (its centre on the plane).
+    # Its footprint reaches past the UV border, so the pixel's coverage is
+    # the plane's share of it: its area 2 x 2 seen 20 degrees from its
+    # normal in an orthographic pixel 200 wide.
     img, _ = kit.RenderCase(V, kit.parallel_paths(20, 0.3, 0.7), view=(20, 0), frame=200.0,
                             res=(1, 1)).check(tmp_path, "far")
-    assert img[0, 0, 3] == 1
+    assert img[0, 0, 3] == pytest.approx(4 * math.cos(math.radians(20)) / 200**2, rel=1e-4)
 
 
 # --- degenerate but legal data, through the command line ------------------
