@@ -453,21 +453,6 @@ void scatterFlat(const GrooveSettings& settings, const EffectPlan& plan, const G
 // The plain surface over a footprint (or part of one) with `weight`. Its
 // normal faces the viewer, as the section's facets do: seen from within the
 // solid (E.z < 0, section 6) that is -W.
-// The share of the footprint's area over the UV domain D (planes: scratch).
-double insideShare(const UvDomain& domain, const GrooveQuery& q, std::vector<HalfPlane>& planes) {
-  ConvexPolygon foot;
-  foot.push(q.A1 * -1.0 - q.A2);
-  foot.push(q.A1 - q.A2);
-  foot.push(q.A1 + q.A2);
-  foot.push(q.A2 - q.A1);
-  if (cross(foot.v[1] - foot.v[0], foot.v[2] - foot.v[0]) < 0) std::reverse(foot.v, foot.v + 4);
-  const double area = foot.area();  // counter-clockwise: > 0
-  if (!(area > 0)) return 1.0;
-  domain.relativeTo(q.F, planes);
-  for (const HalfPlane& h : planes) foot = clip(foot, h);
-  return std::clamp(foot.area() / area, 0.0, 1.0);
-}
-
 void addPlainGround(const GrooveSurface& surf, const GrooveSettings& settings,
                     const EffectPlan& plan, GrooveScratch& s, const GrooveQuery& q,
                     double weight, GrooveCounters& counters) {
@@ -480,6 +465,29 @@ void addPlainGround(const GrooveSurface& surf, const GrooveSettings& settings,
   fc.litOffset = int32_t(s.rLit.size());
   for (int l = 0; l < q.lightCount; ++l) s.rLit.push_back(q.L[l].z > 0 ? weight : 0.0);
   s.facets.push_back(fc);
+}
+
+// The footprint polygon (5.2), relative to its centre and counter-clockwise:
+// the pixel's projected quadrilateral, exact for the box filter (the paper
+// approximates it by a rhombus).
+ConvexPolygon footprintPolygon(const GrooveQuery& q) {
+  ConvexPolygon foot;
+  foot.push(q.A1 * -1.0 - q.A2);
+  foot.push(q.A1 - q.A2);
+  foot.push(q.A1 + q.A2);
+  foot.push(q.A2 - q.A1);
+  if (cross(foot.v[1] - foot.v[0], foot.v[2] - foot.v[0]) < 0) std::reverse(foot.v, foot.v + 4);
+  return foot;
+}
+
+// The share of the footprint's area over the UV domain D (planes: scratch).
+double insideShare(const UvDomain& domain, const GrooveQuery& q, std::vector<HalfPlane>& planes) {
+  ConvexPolygon foot = footprintPolygon(q);
+  const double area = foot.area();
+  if (!(area > 0)) return 1.0;
+  domain.relativeTo(q.F, planes);
+  for (const HalfPlane& h : planes) foot = clip(foot, h);
+  return std::clamp(foot.area() / area, 0.0, 1.0);
 }
 
 // Cells per axis of a section-5 footprint under a pixel filter other than
@@ -538,14 +546,7 @@ bool evaluateSection5(const GrooveSurface& surf, const GrooveSettings& settings,
                       const EffectPlan& plan, const GrooveQuery& q, double weight,
                       GrooveScratch& s, GrooveCounters& counters, bool borderOnly) {
   IntersectionScratch& x = s.section5;
-  // The footprint polygon (5.2): the pixel's projected quadrilateral, exact
-  // for the box filter (the paper approximates it by a rhombus).
-  ConvexPolygon foot;
-  foot.push(q.A1 * -1.0 - q.A2);
-  foot.push(q.A1 - q.A2);
-  foot.push(q.A1 + q.A2);
-  foot.push(q.A2 - q.A1);
-  if (cross(foot.v[1] - foot.v[0], foot.v[2] - foot.v[0]) < 0) std::reverse(foot.v, foot.v + 4);
+  const ConvexPolygon foot = footprintPolygon(q);
   if (!(foot.area() > 0)) return false;
   Section5Region region;
   const bool polygons = section5Region(surf, q, foot, region);
