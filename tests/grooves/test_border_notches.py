@@ -9,7 +9,14 @@ import numpy as np
 import pytest
 
 from furrow.bench import errors
-from grooves.test_uv_border import _render, _stage
+from furrow.render import RenderRequest, render
+from grooves.scenes import border_stage as _stage
+
+
+def _render(path, method, spp=1, threads=0):
+    out = render(RenderRequest(stage=path, outputs=[], resolution=(64, 64), method=method,
+                               spp=spp, camera="/World/Cam", threads=threads))
+    return out.image, out.stats
 
 
 # Relative RMSE per pixel, whole image, 64x64, measured 2026-12-25: with the
