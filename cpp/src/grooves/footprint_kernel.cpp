@@ -482,6 +482,8 @@ ConvexPolygon footprintPolygon(const GrooveQuery& q) {
 
 // The share of the footprint's area over the UV domain D (planes: scratch).
 double insideShare(const UvDomain& domain, const GrooveQuery& q, std::vector<HalfPlane>& planes) {
+  const Vec2d e{std::abs(q.A1.x) + std::abs(q.A2.x), std::abs(q.A1.y) + std::abs(q.A2.y)};
+  if (domain.holds(q.F - e, q.F + e)) return 1.0;  // the usual footprint, well inside
   ConvexPolygon foot = footprintPolygon(q);
   const double area = foot.area();
   if (!(area > 0)) return 1.0;
@@ -590,6 +592,7 @@ bool evaluateSection5(const GrooveSurface& surf, const GrooveSettings& settings,
   if (border) {
     ++counters.borderFootprints;
     clipFacesToDomain(s.domainPlanes, x.faces);
+    s.borderClipped = true;
   }
   counters.facets += x.faces.size();
   const size_t firstFacet = s.facets.size();
@@ -794,15 +797,25 @@ bool evaluateFootprint(const GrooveSurface& surf, const GrooveSettings& settings
                        const EffectPlan& plan, const GrooveQuery& q, GrooveScratch& s,
                        GrooveCounters& counters) {
   bool any = evaluate(surf, settings, plan, q, s, counters);
-  if (!any && surf.domain.bounded()) {
-    // No groove reached the footprint, which leaves it the plain ground:
-    // only its part over D is (the area's share; a pixel filter other than
-    // the box weighs it alike), and the rest sees the scene behind, all of
-    // it for a footprint wholly past the border (a camera ray below a
-    // mesh's edge, render/notch_hit.h).
+  if (surf.domain.bounded() && !s.borderClipped) {
+    // A footprint reaching past the UV border that the polygon path did not
+    // clip (no groove's band crosses the border in it, or none reached it:
+    // the plain ground): only its area's share over D is the surface, the
+    // rest sees the scene behind, all of it for a footprint wholly past the
+    // border (a camera ray below a mesh's edge, render/notch_hit.h). What
+    // it holds is taken as spread evenly over it (a pixel filter other than
+    // the box weighs the share alike).
     const double inside = insideShare(surf.domain, q, s.domainPlanes);
     if (inside < 1.0 - 1e-12) {
-      if (inside > 0) addPlainGround(surf, settings, plan, s, q, inside, counters);
+      if (!any) {
+        if (inside > 0) addPlainGround(surf, settings, plan, s, q, inside, counters);
+      } else {
+        for (FacetContribution& f : s.facets) f.rView *= inside;
+        for (double& r : s.rLit) r *= inside;
+        for (BeamHit& h : s.beams.hits) h.ratio *= inside;
+        for (double& r : s.beams.hitLit) r *= inside;
+        for (BeamEscape& e : s.beams.escapes) e.weight = e.weight * inside;
+      }
       s.offSurface = 1.0 - inside;
       any = true;
     }
@@ -820,6 +833,7 @@ bool evaluate(const GrooveSurface& surf, const GrooveSettings& settings, const E
   s.rLit.clear();
   s.beams.clear();
   s.offSurface = 0;
+  s.borderClipped = false;
   findGrooves(surf, plan, q, s, counters, settings.periodicRuns);
   if (s.found.empty() && !s.pastEnd)
     return evaluateBorderOnly(surf, settings, plan, q, 1.0, s, counters);

@@ -90,6 +90,10 @@ struct GrooveScratch {
   // 1 - sum r_i of the polygon path; the caller sends it to the scene
   // behind (docs/grooves.md, "The surface's UV border"). 0 elsewhere.
   double offSurface = 0;
+  // Some part of the footprint took the polygon path clipped to the UV
+  // border (offSurface is then its own); else evaluateFootprint cuts the
+  // footprint to the border by its area's share.
+  bool borderClipped = false;
   // Of a border footprint, the share that sees a face from behind through
   // the border's cut (dark: neither a facet nor off the surface).
   double backSeen = 0;
