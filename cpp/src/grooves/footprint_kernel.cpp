@@ -480,8 +480,11 @@ ConvexPolygon footprintPolygon(const GrooveQuery& q) {
   return foot;
 }
 
-// The share of the footprint's area over the UV domain D (planes: scratch).
-double insideShare(const UvDomain& domain, const GrooveQuery& q, std::vector<HalfPlane>& planes) {
+// The share of the footprint's area over the UV domain D (planes: scratch)
+// and, where it is below 1, the centroid of the rest relative to F.
+double insideShare(const UvDomain& domain, const GrooveQuery& q, std::vector<HalfPlane>& planes,
+                   Vec2d& outsideAt) {
+  outsideAt = {0, 0};
   const Vec2d e{std::abs(q.A1.x) + std::abs(q.A2.x), std::abs(q.A1.y) + std::abs(q.A2.y)};
   if (domain.holds(q.F - e, q.F + e)) return 1.0;  // the usual footprint, well inside
   ConvexPolygon foot = footprintPolygon(q);
@@ -489,7 +492,10 @@ double insideShare(const UvDomain& domain, const GrooveQuery& q, std::vector<Hal
   if (!(area > 0)) return 1.0;
   domain.relativeTo(q.F, planes);
   for (const HalfPlane& h : planes) foot = clip(foot, h);
-  return std::clamp(foot.area() / area, 0.0, 1.0);
+  const double inside = std::clamp(foot.area() / area, 0.0, 1.0);
+  // The whole footprint's centroid is F: the rest's balances the inside's.
+  if (inside > 0 && inside < 1) outsideAt = foot.centroid() * (-inside / (1.0 - inside));
+  return inside;
 }
 
 // Cells per axis of a section-5 footprint under a pixel filter other than
@@ -797,15 +803,17 @@ bool evaluateFootprint(const GrooveSurface& surf, const GrooveSettings& settings
                        const EffectPlan& plan, const GrooveQuery& q, GrooveScratch& s,
                        GrooveCounters& counters) {
   bool any = evaluate(surf, settings, plan, q, s, counters);
-  if (surf.domain.bounded() && !s.borderClipped) {
-    // A footprint reaching past the UV border that the polygon path did not
-    // clip (no groove's band crosses the border in it, or none reached it:
-    // the plain ground): only its area's share over D is the surface, the
+  if (surf.domain.bounded() && !s.borderClipped && q.E.z >= 0) {
+    // A footprint seen from above reaching past the UV border that the
+    // polygon path did not clip (no groove's band crosses the border in it,
+    // or none reached it: the plain ground; a view from within the solid,
+    // section 6, is left unclipped as there): only its area's share over D
+    // is the surface, the
     // rest sees the scene behind, all of it for a footprint wholly past the
     // border (a camera ray below a mesh's edge, render/notch_hit.h). What
     // it holds is taken as spread evenly over it (a pixel filter other than
     // the box weighs the share alike).
-    const double inside = insideShare(surf.domain, q, s.domainPlanes);
+    const double inside = insideShare(surf.domain, q, s.domainPlanes, s.offSurfaceAt);
     if (inside < 1.0 - 1e-12) {
       if (!any) {
         if (inside > 0) addPlainGround(surf, settings, plan, s, q, inside, counters);
@@ -833,6 +841,7 @@ bool evaluate(const GrooveSurface& surf, const GrooveSettings& settings, const E
   s.rLit.clear();
   s.beams.clear();
   s.offSurface = 0;
+  s.offSurfaceAt = {0, 0};
   s.borderClipped = false;
   findGrooves(surf, plan, q, s, counters, settings.periodicRuns);
   if (s.found.empty() && !s.pastEnd)

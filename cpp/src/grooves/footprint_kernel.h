@@ -90,6 +90,10 @@ struct GrooveScratch {
   // 1 - sum r_i of the polygon path; the caller sends it to the scene
   // behind (docs/grooves.md, "The surface's UV border"). 0 elsewhere.
   double offSurface = 0;
+  // Where the part off the surface crosses the surface's plane: its
+  // centroid's UV offset from the footprint centre (0: the centre), for
+  // the ray that goes on from there.
+  Vec2d offSurfaceAt;
   // Some part of the footprint took the polygon path clipped to the UV
   // border (offSurface is then its own); else evaluateFootprint cuts the
   // footprint to the border by its area's share.

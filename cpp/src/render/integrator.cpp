@@ -181,15 +181,20 @@ Rgb Integrator::trace(const RayDifferential& r, int depth, Rng& rng, IntegratorS
   return lights + shade(si, r, depth, rng, ts);
 }
 
-Rgb Integrator::behind(const SurfaceInteraction& si, const RayDifferential& ray, int depth,
-                       Rng& rng, IntegratorScratch& ts) const {
+Rgb Integrator::behind(const SurfaceInteraction& si, const RayDifferential& ray, const Vec2d& at,
+                       int depth, Rng& rng, IntegratorScratch& ts) const {
   ++ts.grooveCounters.offSurfaceRays;
   // The hit beyond is shaded one scratch level down (this footprint's is in
   // use); with no level left the part ends black, or the background for a
   // camera ray.
   if (depth >= grooves_.maxDepth)
     return depth == 0 ? background(scene_, -si.wo) : Rgb{};
-  return trace(reflected(si, ray, si.ns, -si.wo), depth + 1, rng, ts, depth > 0, depth == 0);
+  // The ray goes on from where the part's rays cross the surface's plane
+  // (`at`, UV from the footprint centre): past the edge of a solid's face
+  // it meets the next face from outside, as those rays do.
+  SurfaceInteraction from = si;
+  from.p = si.p + si.dpdu * at.x + si.dpdv * at.y;
+  return trace(reflected(from, ray, si.ns, -si.wo), depth + 1, rng, ts, depth > 0, depth == 0);
 }
 
 Rgb Integrator::shade(SurfaceInteraction& si, const RayDifferential& ray, int depth, Rng& rng,
@@ -216,7 +221,8 @@ Rgb Integrator::shade(SurfaceInteraction& si, const RayDifferential& ray, int de
              glossy(si, ray, base, depth, rng, ts);
     }
     Rgb L = g.radiance;
-    if (gs.offSurface > 0) L += behind(si, ray, depth, rng, ts) * float(gs.offSurface);
+    if (gs.offSurface > 0)
+      L += behind(si, ray, gs.offSurfaceAt, depth, rng, ts) * float(gs.offSurface);
     // 6.2: what the beams that leave the surface see, each after its own
     // bounces inside the grooves.
     const auto traceEscape = [&](const BeamEscape& e, double scale) {

@@ -67,8 +67,8 @@ class Integrator {
   // UV border, GrooveScratch::offSurface) sees the scene behind it: the ray
   // goes on past the surface as the one that met it would (a camera ray's
   // background where it misses, as the coverage-edge strata's misses).
-  Rgb behind(const SurfaceInteraction& si, const RayDifferential& ray, int depth, Rng& rng,
-             IntegratorScratch& ts) const;
+  Rgb behind(const SurfaceInteraction& si, const RayDifferential& ray, const Vec2d& at,
+             int depth, Rng& rng, IntegratorScratch& ts) const;
   // The mirror reflection of the footprint's ray about world normal n
   // (origin at si, differentials reflected with it), towards dir.
   RayDifferential reflected(const SurfaceInteraction& si, const RayDifferential& in,
