@@ -32,6 +32,9 @@
 // both workflows), 1-8 directions a glossy facet and a seeded stream: the
 // sampled lobes' beams are checked as above.
 //
+// And after those, the same footprint over a UV domain (checkBorder): a
+// rectangle or hostile edges, the border clipping and shares checked.
+//
 // Build and run (docs/numerics.md): make fuzz
 //   FUZZ_RUNS=1000000 make fuzz     (the default; -runs= of libFuzzer)
 #include <algorithm>
@@ -271,6 +274,49 @@ void checkGlossy(Reader& r, const GrooveSurfaceInput& in, const GrooveSurface& s
   checkModes(in, s, settings, plan, q, valid, (which >> 5) & 1);
 }
 
+// The surface's UV border: the footprint again over the same paths with a
+// UV domain from the next bytes - a rectangle (any size, possibly empty or
+// inverted), or three to five edges of any values (hostile loops, which
+// leave the domain unbounded) - so that the faces clipped to it, the share
+// of an unclipped footprint over it and the part sent to the scene behind
+// are checked as above, and that part is a share of the footprint.
+void checkBorder(Reader& r, GrooveSurfaceInput in, GrooveSettings settings, const GrooveQuery& q,
+                 const SpecularCounts& counts, bool valid) {
+  if (r.n == 0) return;
+  const uint8_t kind = r.byte();
+  if (kind & 1) {
+    const Vec2d lo{r.real(), r.real()};
+    const Vec2d hi{lo.x + std::fabs(r.real()), lo.y + std::fabs(r.real())};
+    const Vec2d c[4] = {lo, {hi.x, lo.y}, hi, {lo.x, hi.y}};  // counter-clockwise
+    for (int k = 0; k < 4; ++k) {
+      in.borderA.push_back(c[k]);
+      in.borderB.push_back(c[(k + 1) % 4]);
+    }
+  } else {
+    const int n = r.range(3, 5);
+    for (int k = 0; k < n; ++k) {
+      in.borderA.push_back({r.real(), r.real()});
+      in.borderB.push_back({r.real(), r.real()});
+    }
+  }
+  in.borderTolerance = (kind & 2) ? 0.0 : 1e-6;
+  GrooveSurface s;
+  try {
+    s = buildGrooveSurface(in);
+  } catch (const std::invalid_argument&) {
+    return;
+  }
+  EffectPlan plan = planEffects({s}, size_t(q.lightCount), settings);
+  planIndirect(plan, settings, counts);
+  GrooveScratch scratch;
+  GrooveCounters counters;
+  if (evaluateFootprint(s, settings, plan, q, scratch, counters))
+    check(std::isfinite(scratch.offSurface) && scratch.offSurface >= 0 &&
+              scratch.offSurface <= 1 + 1e-9,
+          "off-surface share", scratch.offSurface);
+  checkModes(in, s, settings, plan, q, valid, (kind >> 2) & 1);
+}
+
 }  // namespace
 
 // A camera and a light decoded from the input: accepted values must be safe
@@ -424,6 +470,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const int nArrays = r.range(0, 2);
   if (nArrays == 0) {
     checkGlossy(r, in, s, settings, q, counts, valid);
+    checkBorder(r, in, settings, q, counts, valid);
     return 0;
   }
   for (int i = 0; i < nArrays; ++i) {
@@ -455,5 +502,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   planIndirect(arrayPlan, settings, counts);
   checkModes(in, arrays, settings, arrayPlan, q, valid, segments);
   checkGlossy(r, in, arrays, settings, q, counts, valid);
+  checkBorder(r, in, settings, q, counts, valid);
   return 0;
 }

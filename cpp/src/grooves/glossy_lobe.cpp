@@ -44,12 +44,18 @@ Vec3d across(const TextureMetric& m, const Vec3d* f, int count) {
 bool sampleLobe(const PreviewSurface& m, const Vec3d& n, const Vec3d& wo, Rng& rng, Vec3d& wi,
                 Vec3d& weight) {
   const double uLobe = rng.uniform(), u1 = rng.uniform(), u2 = rng.uniform();
+  // A viewer in the surface's plane (or below it) sees no lobe: Storm's
+  // specular term divides by the cosine there (found by the fuzz target:
+  // an infinite weight at E.w = 0).
+  if (!(dot(wo, n) > 0)) return false;
   const PreviewSurfaceSampler sampler(m, n, wo);
   if (!sampler.sample(uLobe, u1, u2, wi)) return false;
   const double pdf = sampler.pdf(wi);
   if (!(pdf > 0) || !std::isfinite(pdf)) return false;
   const BrdfTerms f = evalPreviewSurface(m, n, wo, wi);
   weight = (Vec3d(f.diffuse) + Vec3d(f.specular)) * (1.0 / pdf);
+  if (!(std::isfinite(weight.x) && std::isfinite(weight.y) && std::isfinite(weight.z)))
+    return false;
   return weight.x > 0 || weight.y > 0 || weight.z > 0;
 }
 
