@@ -38,6 +38,9 @@ def add_farm_bench_parser(kinds):
     p.add_argument("--exr-compression", choices=EXR_COMPRESSIONS, default="zip", metavar="NAME",
                    help="both halves' EXR compression (default zip; rle writes ~4x faster, "
                    "files ~20%% larger)")
+    p.add_argument("--farm-threads", type=int, default=None, metavar="N",
+                   help="the farm's --threads per frame (default: furrow farm's, 1 on a "
+                   "LocalCluster)")
     p.add_argument("--out", metavar="FILE.json", help="write the figures as JSON")
     p.set_defaults(func=_run_farm_bench)
 
@@ -49,11 +52,12 @@ def _measure(args, frames, tmp) -> dict:
                          resolution=tuple(args.res), exr_compression=args.exr_compression)
     local = [render(dataclasses.replace(base, frame=f)).stats for f in frames]
     summary = os.path.join(tmp, "summary.json")
+    threads = [] if args.farm_threads is None else ["--threads", str(args.farm_threads)]
     t0 = time.perf_counter()
     r = subprocess.run([sys.executable, "-m", "furrow.cli", "farm", args.stage, "-q",
                         "--frames", args.frames, "--res", *map(str, args.res),
                         "--workers", str(args.workers), "--summary", summary,
-                        "--exr-compression", args.exr_compression,
+                        "--exr-compression", args.exr_compression, *threads,
                         "-o", os.path.join(tmp, "farm.$F4.exr")],
                        capture_output=True, text=True)
     command_seconds = time.perf_counter() - t0

@@ -13,6 +13,7 @@ fails the same way everywhere.
 """
 import argparse
 import dataclasses
+import logging
 import os
 import pathlib
 import re
@@ -186,11 +187,20 @@ def _client(args, log):
             return Client(args.scheduler, timeout="20s"), None
         except (OSError, TimeoutError) as e:
             raise FurrowError(f"cannot reach the Dask scheduler {args.scheduler} ({e})") from None
+    import dask
     workers = args.workers or os.cpu_count() or 1
     # One single-threaded process per worker: a frame's TBB threads are set
-    # by --threads, and processes keep USD's and TBB's globals apart.
-    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                           dashboard_address=":0", silence_logs=40)
+    # by --threads, and processes keep USD's and TBB's globals apart. Dask's
+    # statistical profiler (a stack sample every 10 ms) and its GIL monitor
+    # (every 1 ms) see nothing of a render in C++ and take the GIL from the
+    # frame's Python parts: off on the workers we start (the Nanny hands them
+    # this config). Logs below CRITICAL stay quiet: a worker's heartbeat
+    # meeting the closing scheduler at the end is not an error of the farm,
+    # whose own failures are reported from the tasks' results.
+    with dask.config.set({"distributed.worker.profile.enabled": False,
+                          "distributed.admin.system-monitor.gil.enabled": False}):
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                               dashboard_address=":0", silence_logs=logging.CRITICAL)
     log(f"LocalCluster of {workers} workers")
     return Client(cluster), cluster
 

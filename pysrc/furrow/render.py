@@ -11,6 +11,7 @@ line's -o files, else the RenderProducts of the render settings
 (furrow.render_products), each rendered with its own camera framing from
 the one translated scene.
 """
+import collections
 import contextlib
 import json
 import math
@@ -120,11 +121,48 @@ def _check_request(req: RenderRequest) -> None:
         raise FurrowError("-o replaces the RenderProducts: give one or the other")
 
 
+# The errors of the stages validated in this process, by _layers_key: a
+# sequence, or a farm worker, renders many frames of the same files, and the
+# rules do not depend on the frame (they read every time sample), so an
+# unchanged set of layers is validated once (~10 ms of a fig14 frame's ~0.4 s
+# on one thread). A few entries: a worker may alternate between stages.
+_VALIDATED: "collections.OrderedDict" = collections.OrderedDict()
+_VALIDATED_ENTRIES = 8
+
+
+def _layers_key(stage, label):
+    """Every layer the stage composes, by identifier and its file's inode,
+    size and modification time (an edited or replaced layer is another key),
+    or None when a layer has no file or unsaved edits (the session layer
+    empty is fine)."""
+    layers = []
+    for layer in stage.GetUsedLayers():
+        if layer.anonymous and layer.empty:
+            continue
+        if layer.anonymous or layer.dirty or not layer.realPath:
+            return None
+        try:
+            st = os.stat(layer.realPath)
+        except OSError:
+            return None
+        layers.append((layer.identifier, st.st_ino, st.st_size, st.st_mtime_ns))
+    return (label, *sorted(layers))
+
+
 def _refuse_invalid(stage, label, index):
     """Groove data that `furrow validate` rejects is refused here too, with
     the same rule and fix, before any work is done."""
     from .validation import validate_stage
-    errors = [i for i in validate_stage(stage, label, index) if i.severity == "error"]
+    key = _layers_key(stage, label)
+    errors = _VALIDATED.get(key) if key is not None else None
+    if errors is None:
+        errors = [i for i in validate_stage(stage, label, index) if i.severity == "error"]
+        if key is not None:
+            _VALIDATED[key] = errors
+            while len(_VALIDATED) > _VALIDATED_ENTRIES:
+                _VALIDATED.popitem(last=False)
+    else:
+        _VALIDATED.move_to_end(key)
     if errors:
         first = errors[0]
         more = f" (and {len(errors) - 1} more; run furrow validate)" if len(errors) > 1 else ""
@@ -366,9 +404,16 @@ def _render_products(req, stage, delegate, scene, products, outputs, stats_path,
 def _black_where_covered(rgba) -> bool:
     """Whether the image has covered pixels and all of them are black: the
     lights that exist reach nothing the camera sees (below every horizon,
-    shadowed), which the checks before the render cannot tell."""
+    shadowed), which the checks before the render cannot tell. Masks of the
+    channels rather than a copy of the covered pixels: ~1 ms instead of ~8
+    for 640x360, paid by every frame of a sequence."""
     covered = rgba[..., 3] > 0
-    return bool(covered.any()) and not rgba[..., :3][covered].any()
+    if not covered.any():
+        return False
+    lit = rgba[..., 0] != 0
+    lit |= rgba[..., 1] != 0
+    lit |= rgba[..., 2] != 0
+    return not (lit & covered).any()
 
 
 def bucket_rows(rect, index, count) -> tuple:

@@ -1,4 +1,5 @@
 """Frame ranges, frame tokens, and attributes read at each frame's time."""
+import dataclasses
 import subprocess
 import sys
 
@@ -117,3 +118,32 @@ def test_motion_blur_averages_the_shutter(tmp_path):
     UsdRender.Settings(stage.GetPrimAtPath("/Render/Settings")).CreateDisableMotionBlurAttr(True)
     stage.Save()
     assert np.array_equal(beauty(10, 4), beauty(10))
+
+
+def test_unchanged_layers_are_validated_once_an_edited_layer_again(tmp_path, monkeypatch):
+    """Frames of one stage in one process (a sequence, a farm worker) pay
+    its validation once; a layer edited between two frames is validated
+    again, so invalid data written in between is still refused."""
+    import furrow.validation
+    from furrow.render import RenderRequest, render
+    from pipeline_stages import grooved_plane
+    from pxr import Usd
+    calls = []
+    validate = furrow.validation.validate_stage
+    monkeypatch.setattr(furrow.validation, "validate_stage",
+                        lambda *a: calls.append(a[1]) or validate(*a))
+    path = tmp_path / "plane.usda"
+    grooved_plane(str(path)).Save()
+    request = RenderRequest(stage=str(path), outputs=[str(tmp_path / "f.$F4.png")],
+                            resolution=(8, 8))
+    for frame in (1, 2, 3):
+        render(dataclasses.replace(request, frame=frame))
+    assert len(calls) == 1
+    stage = Usd.Stage.Open(str(path))
+    stage.GetPrimAtPath("/World/Grooves/V").GetAttribute("points").Set(
+        [(-0.05, 0.0), (0.0, float("nan")), (0.05, 0.0)])
+    stage.Save()
+    del stage
+    with pytest.raises(FurrowError, match="/World/Grooves/V"):
+        render(dataclasses.replace(request, frame=4))
+    assert len(calls) == 2
