@@ -100,6 +100,9 @@ def test_local_cluster_matches_local_render_and_resume(tmp_path, sequence):
                "--summary", summary, cwd=tmp_path)
     assert r.returncode == 0, r.stderr
     assert "ALF_PROGRESS 100%" in r.stderr and "render seconds per frame" in r.stderr
+    # The cluster's own logs stay quiet, its shutdown too (a worker's last
+    # heartbeat meeting the closed scheduler once printed a traceback).
+    assert "Traceback" not in r.stderr and "distributed." not in r.stderr, r.stderr
     result = check_every_frame(tmp_path, reference, summary)
     rendered = sorted(x["frame"] for x in result["rendered"])
     expected = sorted(set(range(1, FRAMES + 1)) - done | set(damaged))
