@@ -18,6 +18,10 @@
 namespace furrow {
 namespace {
 
+// The shortfall from 1 at which the seen shares are taken as the whole
+// footprint (5.6's stop): a few hundred ulps of the faces' rounding.
+constexpr double kSeenComplete = 1e-12;
+
 // The bounds, in the projection along the light `light`, of the fragments
 // (in the view's projection) carried along the view onto face f's plane.
 Box litBounds(const FragmentSet& fragments, const Face& f, const Projector& view,
@@ -68,6 +72,11 @@ void polygonRatios(const GrooveSurface& surf, const EffectPlan& plan, const Groo
   size_t shadowFirst[kMaxKernelLights] = {}, shadowEnd[kMaxKernelLights] = {};
   s.shadowers.clear();
   for (int32_t ti : s.targets) {
+    // 5.6: "stop when the ratios reach 1". The faces partition what the
+    // footprint sees, so once their seen shares sum to 1 every target left
+    // is wholly masked (what rounding leaves is below the slivers dropped
+    // against tolA), and its masking need not be computed.
+    if (masking && totalView >= 1.0 - kSeenComplete) break;
     // A face seen from behind (open faces only) is taken with its plane
     // turned towards the viewer, for the depth order; what of it is seen
     // shows its unlit back (the triangles' back faces: nothing lit reaches
