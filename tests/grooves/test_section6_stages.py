@@ -3,6 +3,7 @@ geometry method (the same surface as triangles, tracing the same specular
 chains through Embree) at 256 spp. The issue's acceptance is <= 2% against
 >= 4096 spp at full resolution (docs/accuracy.md has those runs); these are
 small, quick versions of it."""
+import numpy as np
 import pytest
 
 from furrow.bench import errors
@@ -83,3 +84,28 @@ def test_beams_through_glass_come_back_where_they_went_in(tmp_path):
                                     spp=256))
     assert grooves.stats["counters"]["inside_views"] > 0
     assert errors(grooves.image, geometry.image)[0] <= 0.035
+
+
+@pytest.mark.parametrize("E", [(0.0, 0.6, -0.8), (0.0, 0.8, -0.6)])
+def test_views_from_within_the_glass_lose_no_light(E):
+    """A footprint of fig20's rings seen from within the slab (E.w < 0):
+    lossless glass (opacity 0) sends everything that meets it on, reflected
+    or refracted (F + (1 - F) = 1, all of it reflected past the critical
+    angle: E at 53 degrees), so the escapes' weights sum to 1 but for the
+    chains the budget (8) cuts (< 2e-4 here). Large footprints are
+    oversampled (4.2), and their cells inside the innermost ring see the
+    plain ground: that part was lost (scatterFlat took the view as one from
+    above), a quarter of the 0.2-wide footprint at the centre, all of the
+    0.04-wide one; fig20 at depth 8 was 7.5% from the geometry method with
+    it, 3.1% without (64x48, 256 spp)."""
+    from furrow import _core
+    from furrow.delegate import SceneDelegate
+    from furrow.stage_io import open_stage
+    scene = SceneDelegate(open_stage(ROOT / "stages" / "fig20.usda")).translate(
+        resolution=(64, 48)).core
+    _core.set_groove_settings(scene, max_depth=8)
+    for F, a in [((0.5, 0.5), 0.1), ((0.5, 0.5), 0.02), ((0.5, 0.41), 0.03), ((0.5, 0.3), 0.01)]:
+        r = _core.evaluate_footprint(scene, 0, list(F), [a, 0.0], [0.0, a], list(E), [])
+        assert r is not None
+        total = np.sum([e[1] for e in r["escapes"]], axis=0)
+        assert total == pytest.approx([1.0, 1.0, 1.0], abs=1e-3), (F, a)

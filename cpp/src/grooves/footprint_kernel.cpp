@@ -410,7 +410,7 @@ bool evaluateSingle(const GrooveSurface& surf, const GrooveSettings& settings,
 // footprint: what it reflects and refracts (or, glossy, the directions
 // sampled from its lobe, 6.3) leaves the surface (nothing of the grooves is
 // in the way on plain ground; on the polygon path this is the first bounce
-// only, counted as approximated).
+// only, counted as approximated). N is the facet's outward normal.
 void scatterFlat(const GrooveSettings& settings, const EffectPlan& plan, const GrooveQuery& q,
                  const Vec3d& N, int32_t material, double ratio, bool ground, GrooveScratch& s,
                  GrooveCounters& counters) {
@@ -442,17 +442,23 @@ void scatterFlat(const GrooveSettings& settings, const EffectPlan& plan, const G
     }
     return;
   }
+  // Seen from within the solid (section 6: E.w < 0, a ray through glass
+  // meeting the plain ground from below, as an oversampled cell beyond the
+  // grooves may) the ray arrives on the far side of N = W: it leaves the
+  // denser medium, as scatterFromFacet's beams from below do (total
+  // internal reflection past the critical angle).
+  const bool inside = q.E.z < 0;
   double c;
   const Vec3d R = metric.reflect(-q.E, N, c);
-  if (!(c > 0)) return;
-  const Split sp = splitAt(*o, c, false);
+  if (!(inside ? c < 0 : c > 0)) return;
+  const Split sp = splitAt(*o, std::abs(c), inside);
   send(R, sp.reflect, true);
   if (sp.cosOut > 0) send(metric.refract(-q.E, N, sp.eta, sp.cosOut), sp.refract, true);
 }
 
 // The plain surface over a footprint (or part of one) with `weight`. Its
 // normal faces the viewer, as the section's facets do: seen from within the
-// solid (E.z < 0, section 6) that is -W.
+// solid (E.z < 0, section 6) that is -W (scatterFlat takes the outward W).
 void addPlainGround(const GrooveSurface& surf, const GrooveSettings& settings,
                     const EffectPlan& plan, GrooveScratch& s, const GrooveQuery& q,
                     double weight, GrooveCounters& counters) {
