@@ -109,3 +109,36 @@ def test_views_from_within_the_glass_lose_no_light(E):
         assert r is not None
         total = np.sum([e[1] for e in r["escapes"]], axis=0)
         assert total == pytest.approx([1.0, 1.0, 1.0], abs=1e-3), (F, a)
+
+
+def test_camera_escapes_leave_from_their_own_wall():
+    """6.2's strips on a camera footprint of fig20's rings (1.6 groove
+    periods at 64x48, seen from the stage's camera): what the walls refract
+    leaves from one strip per wall. A strip of half-width hw cannot send
+    more than the part of the footprint its rays came through, about
+    hw / extent (the footprint's half-extent across the grooves; measured
+    at most 0.99). Directions through different grooves agree only to
+    rounding, and the merge once sorted them by their bits before their
+    place: a strip merged into a later one gave the pair its own place and
+    width, up to 10.5 times its share, in 45 of these 132 footprints (fig20
+    vs geometry at 4096 spp, 64x48: 3.24% -> 2.63% without it)."""
+    from furrow import _core
+    from furrow.delegate import SceneDelegate
+    from furrow.stage_io import open_stage
+    scene = SceneDelegate(open_stage(ROOT / "stages" / "fig20.usda")).translate(
+        resolution=(64, 48)).core
+    E = [-0.040, -0.656, 0.754]  # towards the camera, pixel (34, 30)
+    A1, A2 = [0.01147, 0.0], [-0.00044, -0.01501]
+    checked = 0
+    for k in range(-5, 6):
+        for j in range(12):
+            r = _core.evaluate_footprint(scene, 0, [0.5 + 0.003 * k, 0.15 + 0.00317 * j], A1, A2,
+                                         E, [])
+            assert r is not None
+            for _, w, _, _, across, hw in r["escapes"]:
+                if hw <= 0 or w[0] < 0.01:
+                    continue
+                extent = abs(np.dot(A1, across)) + abs(np.dot(A2, across))
+                assert w[0] <= 1.5 * hw / extent
+                checked += 1
+    assert checked > 500

@@ -192,11 +192,14 @@ py::object evaluateFootprintPy(const Scene& s, int surface, const std::vector<do
   d["section5_footprints"] = counters.section5Footprints;
   d["section5_segment_footprints"] = counters.section5SegmentFootprints;
   // Section 6: the parts that leave the surface (texture-space direction,
-  // weight, bounces) and the counters of the beams.
+  // weight, bounces, and 6.2's strip: centre, unit direction across it,
+  // half-width, negative when not recorded) and the counters of the beams.
   py::list escapes;
   for (const BeamEscape& e : scratch.beams.escapes)
     escapes.append(py::make_tuple(py::make_tuple(e.dir.x, e.dir.y, e.dir.z),
-                                  py::make_tuple(e.weight.x, e.weight.y, e.weight.z), e.depth));
+                                  py::make_tuple(e.weight.x, e.weight.y, e.weight.z), e.depth,
+                                  py::make_tuple(e.at.x, e.at.y),
+                                  py::make_tuple(e.across.x, e.across.y), e.halfWidth));
   d["escapes"] = escapes;
   d["beam_hits"] = scratch.beams.hits.size();
   d["beams"] = counters.beams;

@@ -749,25 +749,48 @@ namespace {
 // through glass comes back to the grooves elsewhere in their period);
 // deeper, where the integrator samples escapes, they merge into the strip
 // spanning both (fewer, heavier escapes: less noise). Directions of one
-// facet orientation reached along different chains agree to rounding;
-// sorted, then merged within 1e-12 (a deterministic order).
+// facet orientation reached along different chains, or through different
+// grooves, agree only to rounding: sorted by direction, each run within
+// 1e-12 of its first member takes that member's direction, and a run's
+// recorded strips are sorted by place, as the union needs (sorted by the
+// directions' bits alone they came in any order, and a strip merged into
+// a later one lent the pair its own place and width: fig20's camera
+// footprints sent what 4 walls refract from one of them). A deterministic
+// order.
 double stripLo(const BeamEscape& e) { return dot(e.at, e.across) - e.halfWidth; }
 double stripHi(const BeamEscape& e) { return dot(e.at, e.across) + e.halfWidth; }
 
 void mergeEscapes(std::vector<BeamEscape>& escapes, bool byStrip) {
   if (escapes.size() < 2) return;
-  const auto before = [](const BeamEscape& a, const BeamEscape& b) {
+  const auto byDirection = [](const BeamEscape& a, const BeamEscape& b) {
     if (a.depth != b.depth) return a.depth < b.depth;
     if (a.seesLights != b.seesLights) return a.seesLights < b.seesLights;
     if (a.dir.x != b.dir.x) return a.dir.x < b.dir.x;
     if (a.dir.y != b.dir.y) return a.dir.y < b.dir.y;
-    if (a.dir.z != b.dir.z) return a.dir.z < b.dir.z;
+    return a.dir.z < b.dir.z;
+  };
+  const auto sameDirection = [](const BeamEscape& k, const BeamEscape& e) {
+    const Vec3d d = e.dir - k.dir;
+    return e.depth == k.depth && e.seesLights == k.seesLights &&
+           dot(d, d) <= 1e-24 * dot(k.dir, k.dir);
+  };
+  const auto byPlace = [](const BeamEscape& a, const BeamEscape& b) {
     if ((a.halfWidth < 0) != (b.halfWidth < 0)) return a.halfWidth < 0;
     if (a.across.x != b.across.x) return a.across.x < b.across.x;
     if (a.across.y != b.across.y) return a.across.y < b.across.y;
     return stripLo(a) < stripLo(b);
   };
-  std::sort(escapes.begin(), escapes.end(), before);
+  std::sort(escapes.begin(), escapes.end(), byDirection);
+  for (size_t first = 0; first < escapes.size();) {
+    size_t end = first + 1;
+    bool strips = escapes[first].halfWidth >= 0;
+    for (; end < escapes.size() && sameDirection(escapes[first], escapes[end]); ++end) {
+      escapes[end].dir = escapes[first].dir;
+      strips = strips || escapes[end].halfWidth >= 0;
+    }
+    if (strips) std::sort(escapes.begin() + long(first), escapes.begin() + long(end), byPlace);
+    first = end;
+  }
   const auto parallel = [](const BeamEscape& k, const BeamEscape& e) {
     const Vec2d d = e.across - k.across;
     return k.halfWidth >= 0 && e.halfWidth >= 0 && dot(d, d) <= 1e-24;
@@ -781,9 +804,8 @@ void mergeEscapes(std::vector<BeamEscape>& escapes, bool byStrip) {
   for (size_t i = 1; i < escapes.size(); ++i) {
     BeamEscape& k = escapes[kept];
     const BeamEscape& e = escapes[i];
-    const Vec3d d = e.dir - k.dir;
-    if (e.depth == k.depth && e.seesLights == k.seesLights &&
-        dot(d, d) <= 1e-24 * dot(k.dir, k.dir) && sameStrip(k, e)) {
+    const bool sameRun = e.dir.x == k.dir.x && e.dir.y == k.dir.y && e.dir.z == k.dir.z;
+    if (e.depth == k.depth && e.seesLights == k.seesLights && sameRun && sameStrip(k, e)) {
       if (parallel(k, e)) {  // the strip spanning both (sorted: k starts first)
         const double lo = stripLo(k), hi = std::max(stripHi(k), stripHi(e));
         k.at += k.across * (0.5 * (lo + hi) - dot(k.at, k.across));
