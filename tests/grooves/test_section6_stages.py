@@ -12,11 +12,11 @@ from furrow.render import RenderRequest, render
 ROOT = __import__("pathlib").Path(__file__).resolve().parents[2]
 
 
-def _compare(stage, res, spp=256):
+def _compare(stage, res, spp=256, chordal_tolerance=None):
     path = str(ROOT / "stages" / stage)
     grooves = render(RenderRequest(stage=path, outputs=[], resolution=res))
     geometry = render(RenderRequest(stage=path, outputs=[], resolution=res, method="geometry",
-                                    spp=spp))
+                                    spp=spp, chordal_tolerance=chordal_tolerance))
     return errors(grooves.image, geometry.image)[0], grooves.stats
 
 
@@ -34,14 +34,19 @@ def test_chrome_plate_reflects_the_scene():
 
 
 def test_fig20_engraved_glass():
-    """Measured 3.9% at 128x96 (docs/accuracy.md; 4.4% before 6.2's strips
-    and 16 traced escapes through glass): above the issue's 2%, from the
-    views of the engraving from within the slab and the slab's edges seen
-    through it; a regression bound."""
-    err, stats = _compare("fig20.usda", (128, 96))
+    """Against the geometry method with its rings tessellated to 1e-5 UV, as
+    the bench's references are (at the stage's default 1e-3 each ring is a
+    polygon of 20 to 50 chords whose walls turn up to 9 to 4 degrees from
+    the circle's: that reference is 3.2% from the converged one at 128x96,
+    1e-4 and 1e-5 agree within their noise). Measured 2.6%
+    (docs/accuracy.md, 2026-12-25, stop 10; 3.5% against the 1e-3 one, 3.9%
+    before the plain ground seen from within and the strips' order were
+    fixed): above the issue's 2%, from the slab's edges (1-spp strata) and
+    views of plain faces near the critical angle; a regression bound."""
+    err, stats = _compare("fig20.usda", (128, 96), chordal_tolerance=1e-5)
     assert stats["effects"]["transmission"]["enabled"]
     assert stats["counters"]["inside_views"] > 0
-    assert err <= 0.045
+    assert err <= 0.03
 
 
 def _straight_grooved_slab(tmp_path):
