@@ -3,6 +3,7 @@ geometry method (the same surface as triangles, tracing the same specular
 chains through Embree) at 256 spp. The issue's acceptance is <= 2% against
 >= 4096 spp at full resolution (docs/accuracy.md has those runs); these are
 small, quick versions of it."""
+import numpy as np
 import pytest
 
 from furrow.bench import errors
@@ -11,11 +12,11 @@ from furrow.render import RenderRequest, render
 ROOT = __import__("pathlib").Path(__file__).resolve().parents[2]
 
 
-def _compare(stage, res, spp=256):
+def _compare(stage, res, spp=256, chordal_tolerance=None):
     path = str(ROOT / "stages" / stage)
     grooves = render(RenderRequest(stage=path, outputs=[], resolution=res))
     geometry = render(RenderRequest(stage=path, outputs=[], resolution=res, method="geometry",
-                                    spp=spp))
+                                    spp=spp, chordal_tolerance=chordal_tolerance))
     return errors(grooves.image, geometry.image)[0], grooves.stats
 
 
@@ -33,14 +34,19 @@ def test_chrome_plate_reflects_the_scene():
 
 
 def test_fig20_engraved_glass():
-    """Measured 3.9% at 128x96 (docs/accuracy.md; 4.4% before 6.2's strips
-    and 16 traced escapes through glass): above the issue's 2%, from the
-    views of the engraving from within the slab and the slab's edges seen
-    through it; a regression bound."""
-    err, stats = _compare("fig20.usda", (128, 96))
+    """Against the geometry method with its rings tessellated to 1e-5 UV, as
+    the bench's references are (at the stage's default 1e-3 each ring is a
+    polygon of 20 to 50 chords whose walls turn up to 9 to 4 degrees from
+    the circle's: that reference is 3.2% from the converged one at 128x96,
+    1e-4 and 1e-5 agree within their noise). Measured 2.6%
+    (docs/accuracy.md, 2026-12-25, stop 10; 3.5% against the 1e-3 one, 3.9%
+    before the plain ground seen from within and the strips' order were
+    fixed): above the issue's 2%, from the slab's edges (1-spp strata) and
+    views of plain faces near the critical angle; a regression bound."""
+    err, stats = _compare("fig20.usda", (128, 96), chordal_tolerance=1e-5)
     assert stats["effects"]["transmission"]["enabled"]
     assert stats["counters"]["inside_views"] > 0
-    assert err <= 0.045
+    assert err <= 0.03
 
 
 def _straight_grooved_slab(tmp_path):
@@ -83,3 +89,61 @@ def test_beams_through_glass_come_back_where_they_went_in(tmp_path):
                                     spp=256))
     assert grooves.stats["counters"]["inside_views"] > 0
     assert errors(grooves.image, geometry.image)[0] <= 0.035
+
+
+@pytest.mark.parametrize("E", [(0.0, 0.6, -0.8), (0.0, 0.8, -0.6)])
+def test_views_from_within_the_glass_lose_no_light(E):
+    """A footprint of fig20's rings seen from within the slab (E.w < 0):
+    lossless glass (opacity 0) sends everything that meets it on, reflected
+    or refracted (F + (1 - F) = 1, all of it reflected past the critical
+    angle: E at 53 degrees), so the escapes' weights sum to 1 but for the
+    chains the budget (8) cuts (< 2e-4 here). Large footprints are
+    oversampled (4.2), and their cells inside the innermost ring see the
+    plain ground: that part was lost (scatterFlat took the view as one from
+    above), a quarter of the 0.2-wide footprint at the centre, all of the
+    0.04-wide one; fig20 at depth 8 was 7.5% from the geometry method with
+    it, 3.1% without (64x48, 256 spp)."""
+    from furrow import _core
+    from furrow.delegate import SceneDelegate
+    from furrow.stage_io import open_stage
+    scene = SceneDelegate(open_stage(ROOT / "stages" / "fig20.usda")).translate(
+        resolution=(64, 48)).core
+    _core.set_groove_settings(scene, max_depth=8)
+    for F, a in [((0.5, 0.5), 0.1), ((0.5, 0.5), 0.02), ((0.5, 0.41), 0.03), ((0.5, 0.3), 0.01)]:
+        r = _core.evaluate_footprint(scene, 0, list(F), [a, 0.0], [0.0, a], list(E), [])
+        assert r is not None
+        total = np.sum([e[1] for e in r["escapes"]], axis=0)
+        assert total == pytest.approx([1.0, 1.0, 1.0], abs=1e-3), (F, a)
+
+
+def test_camera_escapes_leave_from_their_own_wall():
+    """6.2's strips on a camera footprint of fig20's rings (1.6 groove
+    periods at 64x48, seen from the stage's camera): what the walls refract
+    leaves from one strip per wall. A strip of half-width hw cannot send
+    more than the part of the footprint its rays came through, about
+    hw / extent (the footprint's half-extent across the grooves; measured
+    at most 0.99). Directions through different grooves agree only to
+    rounding, and the merge once sorted them by their bits before their
+    place: a strip merged into a later one gave the pair its own place and
+    width, up to 10.5 times its share, in 45 of these 132 footprints (fig20
+    vs geometry at 4096 spp, 64x48: 3.24% -> 2.63% without it)."""
+    from furrow import _core
+    from furrow.delegate import SceneDelegate
+    from furrow.stage_io import open_stage
+    scene = SceneDelegate(open_stage(ROOT / "stages" / "fig20.usda")).translate(
+        resolution=(64, 48)).core
+    E = [-0.040, -0.656, 0.754]  # towards the camera, pixel (34, 30)
+    A1, A2 = [0.01147, 0.0], [-0.00044, -0.01501]
+    checked = 0
+    for k in range(-5, 6):
+        for j in range(12):
+            r = _core.evaluate_footprint(scene, 0, [0.5 + 0.003 * k, 0.15 + 0.00317 * j], A1, A2,
+                                         E, [])
+            assert r is not None
+            for _, w, _, _, across, hw in r["escapes"]:
+                if hw <= 0 or w[0] < 0.01:
+                    continue
+                extent = abs(np.dot(A1, across)) + abs(np.dot(A2, across))
+                assert w[0] <= 1.5 * hw / extent
+                checked += 1
+    assert checked > 500
