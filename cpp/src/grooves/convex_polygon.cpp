@@ -210,4 +210,15 @@ double FragmentSet::area() const {
   return a;
 }
 
+Vec2d FragmentSet::centroid() const {
+  double a = 0;
+  Vec2d c{0, 0};
+  for (const ConvexPolygon& f : items) {
+    const double fa = f.area();
+    a += fa;
+    c += f.centroid() * fa;
+  }
+  return a > 0 ? c * (1.0 / a) : Vec2d{0, 0};
+}
+
 }  // namespace furrow

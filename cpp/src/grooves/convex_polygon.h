@@ -79,6 +79,8 @@ struct FragmentSet {
   // Returns the number of fragments Q cut (for the kernel's counters).
   int subtract(const ConvexPolygon& q);  // q: convex, counter-clockwise
   double area() const;
+  // The area-weighted mean of the fragments' centroids ({0, 0} when empty).
+  Vec2d centroid() const;
   // Bound on the fragments one footprint may hold; beyond it a subtraction
   // is skipped (counted by the caller), so pathological inputs cannot grow
   // memory or time without limit.

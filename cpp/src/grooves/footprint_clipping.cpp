@@ -173,18 +173,18 @@ void facetSpans(const UnifiedSection& s, double tView, const FacetInterval* visi
   });
 }
 
-double facetSeenHeight(const UnifiedSection& s, int i, double tView, const FacetInterval& visible,
-                       double s0, double s1) {
+Vec2d facetSeenPoint(const UnifiedSection& s, int i, double tView, const FacetInterval& visible,
+                     double s0, double s1) {
   const Vec2d p = s.points[size_t(i)], q = s.points[size_t(i) + 1];
   const double t = clampedSlope(tView);
   // x = b - w t along the facet, linear in its parameter u (p at 0, q at 1).
   const double xi = p.x - p.y * t, xj = q.x - q.y * t;
   double u0 = std::max(visible.u0, 0.0), u1 = std::min(visible.u1, 1.0);
-  if (!(xj > xi) || !(u1 > u0)) return 0.5 * (p.y + q.y);
+  if (!(xj > xi) || !(u1 > u0)) return {0.5 * (xi + xj), 0.5 * (p.y + q.y)};
   const double c0 = std::max(u0, (s0 - xi) / (xj - xi)), c1 = std::min(u1, (s1 - xi) / (xj - xi));
   if (c1 > c0) u0 = c0, u1 = c1;
   const double u = 0.5 * (u0 + u1);
-  return p.y + (q.y - p.y) * u;
+  return {xi + (xj - xi) * u, p.y + (q.y - p.y) * u};
 }
 
 // Sum over i < count of the weight of span + i P (paper 4.2 on a periodic

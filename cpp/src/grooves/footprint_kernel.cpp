@@ -628,7 +628,8 @@ bool evaluateSection5(const GrooveSurface& surf, const GrooveSettings& settings,
 }  // namespace
 
 void accumulateFacet(GrooveScratch& s, size_t first, int64_t key, const Vec3d& normal,
-                     int32_t material, double height, double rView, const double* rLit,
+                     int32_t material, double height, const Vec2d& seen, double rView,
+                     const double* rLit,
                      int lightCount, double weight, size_t litStride) {
   // Pieces of one facet merge only when their normals agree: a sliver left
   // by rounding where two grooves touch (a few ulps long) has a meaningless
@@ -655,6 +656,10 @@ void accumulateFacet(GrooveScratch& s, size_t first, int64_t key, const Vec3d& n
     fc.heightWeight = add;
   }
   fc.rView += add;
+  if (key >= 0 && add > 0) {
+    fc.seenSum += seen * add;
+    fc.seenWeight += add;
+  }
   for (int k = 0; k < lightCount; ++k)
     s.rLit[size_t(fc.litOffset + k)] += rLit[size_t(k) * litStride] * weight;
 }
@@ -703,10 +708,36 @@ void sectionRatios(const UnifiedSection& sec, const SectionFrame& f, const Groov
   }
 }
 
+namespace {
+
+// The middle of the footprint's chord at x along B, {p : B . p = x} for p
+// = a A1 + b A2 in the parallelogram |a|, |b| <= 1 (relative to F): where
+// the rays that see a groove's section at x cross the footprint on
+// average. The nearest point of the footprint for an x beyond it.
+Vec2d chordMiddle(const GrooveQuery& q, const Vec2d& B, double x) {
+  const double alpha = dot(q.A1, B), beta = dot(q.A2, B);
+  // Parametrised by the coefficient whose axis crosses B less steeply
+  // (a for |beta| >= |alpha|): the other follows, and stays in [-1, 1].
+  const bool byA = std::abs(beta) >= std::abs(alpha);
+  const double along = byA ? alpha : beta, across = byA ? beta : alpha;
+  if (!(std::abs(across) > 0)) return {0, 0};
+  double lo = -1, hi = 1;
+  if (std::abs(along) > 0) {
+    const double c0 = (x - std::abs(across)) / along, c1 = (x + std::abs(across)) / along;
+    lo = std::min(c0, c1);
+    hi = std::max(c0, c1);
+  }
+  const double c = std::clamp(0.5 * (std::max(lo, -1.0) + std::min(hi, 1.0)), -1.0, 1.0);
+  const double other = std::clamp((x - c * along) / across, -1.0, 1.0);
+  return byA ? q.A1 * c + q.A2 * other : q.A1 * other + q.A2 * c;
+}
+
+}  // namespace
+
 bool addSectionFacet(const GrooveSurface& surf, const UnifiedSection& sec, int i,
                      const SectionFrame& f, int32_t profile, bool mirrored, const double* r,
                      size_t stride, const GrooveQuery& q, double weight, size_t first,
-                     GrooveScratch& s) {
+                     GrooveScratch& s, long copies, double pitch) {
   bool any = r[0] > 0;
   for (int k = 0; k < q.lightCount && !any; ++k) any = r[stride * size_t(k + 1)] > 0;
   if (!any) return false;
@@ -721,13 +752,27 @@ bool addSectionFacet(const GrooveSurface& surf, const UnifiedSection& sec, int i
   }
   Vec3d normal = key < 0 ? Vec3d{0, 0, 1} : sectionNormal(sec, i, f.B0);
   if (f.inside) normal.z = -normal.z;  // back from the flipped section: facing the viewer below
-  // Where the footprint sees the facet (s.visible: sectionRatios' masking).
-  // Views from within the solid keep the hit's depth.
-  const double height = key < 0 || f.inside || !q.facetHeights
-                            ? 0.0
-                            : facetSeenHeight(sec, i, f.tView, s.visible[size_t(i)], f.s0, f.s1);
-  accumulateFacet(s, first, key, normal, material, height, r[0], r + stride, q.lightCount, weight,
-                  stride);
+  // Where the footprint sees the facet (s.visible: sectionRatios' masking):
+  // its height, and the footprint point it is seen through, the middle of
+  // the footprint's chord along the groove there. A periodic run's period
+  // stands for `copies` copies `pitch` apart along B: the middle of those
+  // inside S. Views from within the solid keep the hit's depth and centre.
+  double height = 0;
+  Vec2d seen = q.F;
+  if (key >= 0 && !f.inside && q.facetHeights) {
+    const Vec2d at = facetSeenPoint(sec, i, f.tView, s.visible[size_t(i)], f.s0, f.s1);
+    height = at.y;
+    double x = at.x;
+    if (copies > 1 && pitch > 0) {
+      const double last = double(copies - 1);
+      const double lo = std::clamp(std::ceil((f.s0 - x) / pitch), 0.0, last);
+      const double hi = std::clamp(std::floor((f.s1 - x) / pitch), lo, last);
+      x += 0.5 * (lo + hi) * pitch;
+    }
+    seen = q.F + chordMiddle(q, f.B0, x);
+  }
+  accumulateFacet(s, first, key, normal, material, height, seen, r[0], r + stride, q.lightCount,
+                  weight, stride);
   return true;
 }
 

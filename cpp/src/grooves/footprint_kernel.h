@@ -60,6 +60,18 @@ struct FacetContribution {
   // their grooves' scales; the largest, unlike a mean, does not depend on the
   // order the pieces come in (an array and its explicit copies render alike).
   double height = 0, heightWeight = 0;
+  // Where in the footprint the facet is seen (4.4 evaluated per facet, not
+  // per footprint): the r_view-weighted mean, over its pieces, of the UV
+  // point where the view rays that see each piece cross the surface's
+  // plane. A groove crossing an elongated footprint off its centre is seen
+  // along rays, and lit from points, half a pixel away from the centre's
+  // (grooved_shading.cpp). Not kept on the ground (seenWeight 0), which is
+  // shaded at the centre as the plain surface around it.
+  Vec2d seenSum;
+  double seenWeight = 0;
+  Vec2d seenAt(const Vec2d& centre) const {
+    return seenWeight > 0 ? seenSum * (1.0 / seenWeight) : centre;
+  }
 };
 
 struct FoundGroove {
@@ -134,9 +146,11 @@ struct GrooveScratch {
 // the contributions from index `first` on, merged with an earlier one of
 // the same key and normal so that the BRDF is evaluated once per distinct
 // facet (4.4). Used by the segment (4.2) and the polygon (5.5) paths.
-// height: the piece's mean texture-space height (FacetContribution::height).
+// height: the piece's mean texture-space height (FacetContribution::height);
+// seen: the UV point it is seen through (FacetContribution::seenSum).
 void accumulateFacet(GrooveScratch& s, size_t first, int64_t key, const Vec3d& normal,
-                     int32_t material, double height, double rView, const double* rLit,
+                     int32_t material, double height, const Vec2d& seen, double rView,
+                     const double* rLit,
                      int lightCount, double weight, size_t litStride = 1);
 
 // Returns false when no groove affects the footprint (the caller shades

@@ -99,10 +99,10 @@ bool evaluatePeriodicRun(const GrooveSurface& surf, const GrooveSettings& settin
     return long(std::clamp(std::floor((mid - (cLeft + e0)) / P), -1.0, double(N)));
   };
   const size_t first = s.facets.size();
-  const auto add = [&](int i, const double* r, size_t stride) {
+  const auto add = [&](int i, const double* r, size_t stride, long copies = 1) {
     const bool groove = s.section.sources[size_t(i)].groove >= 0;
     if (addSectionFacet(surf, s.section, i, f, groove ? run.profile : -1, false, r, stride, q,
-                        weight, first, s) &&
+                        weight, first, s, copies, P) &&
         groove)
       coverage += r[0];
   };
@@ -122,7 +122,7 @@ bool evaluatePeriodicRun(const GrooveSurface& surf, const GrooveSettings& settin
       for (int k = 0; k <= q.lightCount; ++k)
         period[k] = periodicMeasure(s.spans[nf * size_t(k) + size_t(i)], P, interior, f.s0, f.s1,
                                     f.weight);
-      add(i, period, 1);
+      add(i, period, 1, interior);
     }
   }
   // The right end.

@@ -38,11 +38,12 @@ void sectionRatios(const UnifiedSection& sec, const SectionFrame& f, const Groov
 // 4.4: facet i of sec with ratios r[0] (view) and r[stride (k + 1)] (light
 // k) into the contributions from `first` on, as a facet of `profile`
 // (mirrored or not), or of the ground for profile -1. False (nothing
-// added) when every ratio is 0.
+// added) when every ratio is 0. A periodic run's period stands for
+// `copies` copies of the facet, `pitch` apart along B (where it is seen).
 bool addSectionFacet(const GrooveSurface& surf, const UnifiedSection& sec, int i,
                      const SectionFrame& f, int32_t profile, bool mirrored, const double* r,
                      size_t stride, const GrooveQuery& q, double weight, size_t first,
-                     GrooveScratch& s);
+                     GrooveScratch& s, long copies = 1, double pitch = 0);
 
 // The group s.group = {one run} (FoundGroove::array >= 0) evaluated once
 // per period: adds its contributions times `weight`, sets coverage (sum

@@ -195,8 +195,11 @@ void polygonRatios(const GrooveSurface& surf, const EffectPlan& plan, const Groo
       }
       rLit[k] = std::min(s.lit.area() / footArea, rView);
     }
+    // Seen through its visible fragments' centroid (relative to F): where
+    // its view rays and light points are (FacetContribution::seenSum).
+    const Vec2d seen = q.F + (q.facetHeights && !f.ground ? s.fragments.centroid() : Vec2d{});
     accumulateFacet(out, firstFacet, f.ground ? -1 : f.key, f.ground ? Vec3d{0, 0, 1} : f.normal,
-                    f.material, seenHeight(f, q.facetHeights), rView, rLit, q.lightCount,
+                    f.material, seenHeight(f, q.facetHeights), seen, rView, rLit, q.lightCount,
                     weight);
   }
   // The faces partition the footprint; rounding may leave the sum a few ulps

@@ -79,13 +79,15 @@ void facetRatios(const UnifiedSection& s, double tView, const FacetInterval* vis
 void facetSpans(const UnifiedSection& s, double tView, const FacetInterval* visible,
                 const FacetInterval* lit, FacetInterval* spans);
 
-// The mean height w of facet i's visible part inside S (the part the
-// footprint sees; `visible` its visibleIntervals entry): where a light at a
-// finite distance lights it (grooved_shading.cpp). A facet seen only
-// outside S takes its visible part's, one seen edge-on its middle. O(1):
-// only the facets that contribute ask.
-double facetSeenHeight(const UnifiedSection& s, int i, double tView, const FacetInterval& visible,
-                       double s0, double s1);
+// The middle of facet i's visible part inside S (the part the footprint
+// sees; `visible` its visibleIntervals entry): {x, w}, its height w, where
+// a light at a finite distance lights it, and x on the base line (from the
+// footprint centre along B) where the view ray through that point crosses
+// the surface's plane, where it is seen from (grooved_shading.cpp). A facet
+// seen only outside S takes its visible part's, one seen edge-on its
+// middle. O(1): only the facets that contribute ask.
+Vec2d facetSeenPoint(const UnifiedSection& s, int i, double tView, const FacetInterval& visible,
+                     double s0, double s1);
 
 // Sum over i = 0 .. count - 1 of the footprint weight (as facetRatios's) of
 // the interval span + i P, P > 0: one facet of every period of a periodic

@@ -144,8 +144,12 @@ void segmentRatios(const GrooveSurface& surf, const EffectPlan& plan, const Groo
       const double rView = spansLength(g.visible) / 2;
       if (!(rView > 0)) continue;
       total[axis] += rView;
-      for (const SegmentSpan& v : g.visible) g.starts.push_back({v.lo, v.wLo, ti});
-      g.entries.push_back({ti, rView, g.lits.size()});
+      double mid = 0;  // the visible spans' mean parameter along the axis
+      for (const SegmentSpan& v : g.visible) {
+        g.starts.push_back({v.lo, v.wLo, ti});
+        mid += 0.5 * (v.lo + v.hi) * (v.hi - v.lo);
+      }
+      g.entries.push_back({ti, rView, g.lits.size(), d * (mid / (2 * rView))});
       g.lits.resize(g.lits.size() + size_t(q.lightCount), 0.0);
       for (int k = 0; k < q.lightCount; ++k) {
         const Vec3d& L = q.L[k];
@@ -220,7 +224,7 @@ void segmentRatios(const GrooveSurface& surf, const EffectPlan& plan, const Groo
     const Face& f = s.faces[size_t(en.face)];
     const double k = weight * axisWeight[axis] / std::max(total[axis], 1.0);
     accumulateFacet(out, firstFacet, f.ground ? -1 : f.key, f.ground ? Vec3d{0, 0, 1} : f.normal,
-                    f.material, seenHeight(f, q.facetHeights), en.rView,
+                    f.material, seenHeight(f, q.facetHeights), q.F + en.seen, en.rView,
                     g.lits.data() + en.litOffset, q.lightCount, k);
   }
 }

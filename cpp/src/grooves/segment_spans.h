@@ -71,6 +71,7 @@ struct SegmentScratch {
     int32_t face = 0;
     double rView = 0;
     size_t litOffset = 0;  // into lits, one value per light
+    Vec2d seen;            // the visible spans' mean point, from the centre
   };
   std::vector<Entry> entries;
   std::vector<double> lits;

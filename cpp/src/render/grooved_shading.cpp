@@ -78,7 +78,7 @@ GrooveQuery viewQuery(const SurfaceInteraction& si, const TextureFrame& frame) {
 GroovedRadiance shadeGrooved(const Scene& scene, const GrooveSurface& surface,
                              const GrooveSettings& settings, const EffectPlan& plan,
                              const SurfaceInteraction& si, const PixelFilter* filter,
-                             const LightSample* lights, int n, int bounces, Rng& rng,
+                             const Vec3d& ddx, const Vec3d& ddy, const LightSample* lights, int n, int bounces, Rng& rng,
                              RTCScene rtc, GrooveScratch& scratch, FootprintMaterials& materials,
                              GrooveCounters& counters, uint64_t& shadowRays) {
   GroovedRadiance out;
@@ -111,13 +111,51 @@ GroovedRadiance shadeGrooved(const Scene& scene, const GrooveSurface& surface,
 
   // Adds one facet seen from wo with normal N (world), covering `ratio` of
   // the footprint and `lit[k]` of it lit by light k. A facet is lit from
-  // where it is: the point where the view ray through the footprint centre
-  // reaches the facet's height. A light at a finite distance keeps its
-  // sample point, so the direction turns and the irradiance goes by the
-  // inverse square of the distance (a point light 0.25 above a floor 0.01
-  // deep: 8% less). The kernel's occlusion keeps the footprint's one
-  // direction per light (the paper's 4.3), which only sees the grooves.
-  const double slope = 1.0 / std::max(q.E.z, 1e-2);  // the view ray's run per unit of height
+  // where it is: `at` (world, from si.p), where the view ray through the
+  // point it is seen through reaches the facet's height. A light at a
+  // finite distance keeps its sample point, so the direction turns and the
+  // irradiance goes by the inverse square of the distance (a point light
+  // 0.25 above a floor 0.01 deep: 8% less). The kernel's occlusion keeps
+  // the footprint's one direction per light (the paper's 4.3), which only
+  // sees the grooves.
+  //
+  // The paper evaluates 4.4 with the footprint's one view direction and
+  // light point. A groove crossing an elongated footprint off its centre
+  // (a grazing view: a pixel's footprint 3.6 times longer than wide at 16
+  // degrees) is seen along rays up to half a pixel's angle away, and lit
+  // from points up to half the footprint away; a narrow GGX lobe (alpha
+  // 0.09) turns by ~20% per degree there, so the glint of a lone scratch
+  // came out 5-12% off per pixel, bright on one side of its peak and dark
+  // on the other (docs/accuracy.md, stop 10). Each facet is therefore seen
+  // along the ray through its own seen point (FacetContribution::seenSum),
+  // the differential rays interpolated there, and lit from below that
+  // point; the ground stays at the centre, as the plain surface around it.
+  const double det = si.duvdx.x * si.duvdy.y - si.duvdy.x * si.duvdx.y;
+  struct Seen {
+    Vec3d wo;     // towards the viewer (world)
+    Vec3d along;  // from si.p to where the view ray crosses the surface's plane
+    Vec2d uv;     // that point's UV
+    double slope; // the view ray's run per unit of height, texture space
+    Vec3d E;      // wo in texture space
+  };
+  const auto seenAt = [&](const FacetContribution* f) {
+    Seen v{si.wo, Vec3d{}, si.uv, 1.0 / std::max(q.E.z, 1e-2), q.E};
+    if (!f || f->ground || !(std::abs(det) > 1e-300)) return v;
+    const Vec2d off = f->seenAt(si.uv) - si.uv;
+    // off = a duvdx + b duvdy: the footprint's own coordinates, |a|, |b| <= 1.
+    const double a = std::clamp((off.x * si.duvdy.y - si.duvdy.x * off.y) / det, -1.0, 1.0);
+    const double b = std::clamp((si.duvdx.x * off.y - off.x * si.duvdx.y) / det, -1.0, 1.0);
+    if (a == 0 && b == 0) return v;
+    const Vec3d dir = ddx * a + ddy * b - si.wo;
+    if (!(dot(dir, dir) > 0)) return v;
+    v.wo = normalize(dir) * -1.0;
+    v.along = si.dpdx * a + si.dpdy * b;
+    v.uv = si.uv + si.duvdx * a + si.duvdy * b;
+    v.E = frame.toTexture(v.wo);
+    v.slope = 1.0 / std::max(v.E.z, 1e-2);
+    return v;
+  };
+  const double slope = 1.0 / std::max(q.E.z, 1e-2);  // the centre view ray's run per unit of height
   // Shadows cast by the rest of the scene: a facet below the surface sends
   // its own shadow ray, from where the ray from its point towards the light
   // leaves the surface's plane, d / tan(elevation) from the footprint's
@@ -142,20 +180,25 @@ GroovedRadiance shadeGrooved(const Scene& scene, const GrooveSurface& surface,
     ++counters.facetShadowRays;
     return shadowRayBlocked(rtc, origin, si.ng, wi, reach - t, shadowRays);
   };
-  const auto facet = [&](Rgb& acc, const PreviewSurface& m, const Vec3d& N, const Vec3d& wo,
+  const auto facet = [&](Rgb& acc, const PreviewSurface& m, const Vec3d& N, const Seen& v,
                          double height, double ratio, const double* lit) {
     acc += m.emissiveColor * float(ratio);
     // Seen from within the solid (glass), facets keep the hit's depth.
     const double h = si.frontFacing ? height : 0.0;
+    // The cast shadow's ray leaves from below the footprint's centre, as
+    // before (one ray per pixel resolves no finer than the centre's).
     const Vec3d lift = (frame.col[0] * (q.E.x * slope) + frame.col[1] * (q.E.y * slope) +
                         frame.col[2]) * h;
+    const Vec3d at = v.along + (frame.col[0] * (v.E.x * v.slope) +
+                                frame.col[1] * (v.E.y * v.slope) + frame.col[2]) * h;
+    const bool displaced = h != 0 || v.along.x != 0 || v.along.y != 0 || v.along.z != 0;
     for (int k = 0; k < nl; ++k) {
       if (!(lit[k] > 0) || (h == 0 && lights[k].occluded)) continue;
       Vec3d wi = lights[k].wi;
       double reach = lights[k].distance;
       float falloff = 1.0f;
-      if (h != 0 && std::isfinite(lights[k].distance)) {
-        const Vec3d toLight = wi * lights[k].distance - lift;
+      if (displaced && std::isfinite(lights[k].distance)) {
+        const Vec3d toLight = wi * lights[k].distance - at;
         const double d = length(toLight);
         if (d > 0) {
           wi = toLight / d;
@@ -164,7 +207,7 @@ GroovedRadiance shadeGrooved(const Scene& scene, const GrooveSurface& surface,
         }
       }
       if (h != 0 && castShadowed(lights[k], lift, wi, reach)) continue;
-      const BrdfTerms b = evalPreviewSurface(m, N, wo, wi);
+      const BrdfTerms b = evalPreviewSurface(m, N, v.wo, wi);
       acc += (b.diffuse * lights[k].diffuse + b.specular * lights[k].specular) *
              lights[k].irradiance * (falloff * float(lit[k]));
     }
@@ -179,26 +222,29 @@ GroovedRadiance shadeGrooved(const Scene& scene, const GrooveSurface& surface,
     if (!m.bends || !(std::abs(nTex.z) > 1e-9 * length(nTex))) return n;
     return bentNormal(m.tangentNormal, n, n, frame.alongFacet(nTex, 0), frame.alongFacet(nTex, 1));
   };
-  // A facet's material where the facet is seen: the view ray through the
-  // footprint centre reaches its height h over F + E_uv h / E_w, the UV
-  // point its seen part lies over (the `lift` of its lights above); a
+  // A facet's material where the facet is seen: the view ray through its
+  // seen point (uv) reaches its height h over uv + E_uv h / E_w, the UV
+  // point its seen part lies over (the `at` of its lights above); a
   // constant material is the same everywhere (looked up once).
   MaterialSample moved;
   for (const FacetContribution& f : scratch.facets) {
     const double h = si.frontFacing ? f.height : 0.0;
+    const Seen v = seenAt(&f);
     const MaterialSample& m =
         h == 0 ? materials.get(f.material)
-               : materials.at(f.material, si.uv + Vec2d{q.E.x, q.E.y} * (h * slope), moved);
-    facet(out.radiance, m.surface, shadingNormal(m, f.ground, f.normal), si.wo, f.height,
-          f.rView, scratch.rLit.data() + f.litOffset);  // (no lights: an empty vector's data)
+               : materials.at(f.material, v.uv + Vec2d{v.E.x, v.E.y} * (h * v.slope), moved);
+    facet(out.radiance, m.surface, shadingNormal(m, f.ground, f.normal), v, f.height, f.rView,
+          scratch.rLit.data() + f.litOffset);  // (no lights: an empty vector's data)
   }
   // Section 6.1 (and 6.3): the facets the beams meet, lit by the same light
   // samples.
   for (const BeamHit& h : scratch.beams.hits) {
     const MaterialSample& m = materials.get(h.material);
     Rgb seen;
-    facet(seen, m.surface, shadingNormal(m, h.ground, h.normal), frame.vectorToWorld(h.wo), 0.0,
-          h.ratio, scratch.beams.hitLit.data() + h.litOffset);
+    Seen v = seenAt(nullptr);
+    v.wo = frame.vectorToWorld(h.wo);
+    facet(seen, m.surface, shadingNormal(m, h.ground, h.normal), v, 0.0, h.ratio,
+          scratch.beams.hitLit.data() + h.litOffset);
     out.radiance += seen * Rgb(h.throughput);
   }
   for (BeamEscape& e : scratch.beams.escapes) e.dir = frame.vectorToWorld(e.dir);

@@ -21,6 +21,10 @@ namespace furrow {
 // chains leave the surface, their directions already in world space.
 // `bounces`: specular bounces before this footprint (of the budget).
 // `filter`: the pixel filter weighing the footprint (GrooveQuery::filter).
+// `ddx`, `ddy`: how the view ray's direction changes over the footprint's
+// half-axes si.dpdx, si.dpdy (the differential rays' minus the ray's; 0 for
+// an orthographic camera): a facet seen off the footprint's centre is seen
+// and lit along its own rays (FacetContribution::seenSum).
 // `lights` holds the samples occluded at si too (LightSample::occluded):
 // facets below the surface trace their own shadow rays in rtc (counted in
 // shadowRays). `rng`: the pixel's stream, that glossy lobes are sampled
@@ -32,7 +36,7 @@ struct GroovedRadiance {
 GroovedRadiance shadeGrooved(const Scene& scene, const GrooveSurface& surface,
                              const GrooveSettings& settings, const EffectPlan& plan,
                              const SurfaceInteraction& si, const PixelFilter* filter,
-                             const LightSample* lights, int n, int bounces, Rng& rng,
+                             const Vec3d& ddx, const Vec3d& ddy, const LightSample* lights, int n, int bounces, Rng& rng,
                              RTCScene rtc, GrooveScratch& scratch, FootprintMaterials& materials,
                              GrooveCounters& counters, uint64_t& shadowRays);
 

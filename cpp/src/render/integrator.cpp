@@ -212,6 +212,7 @@ Rgb Integrator::shade(SurfaceInteraction& si, const RayDifferential& ray, int de
     const GrooveSurface& surface = scene_.grooveSurfaces[size_t(mesh.grooveSurface)];
     GrooveScratch& gs = ts.grooves[size_t(depth)];
     const GroovedRadiance g = shadeGrooved(scene_, surface, grooves_, plan_, si, ray.filter,
+                                           ray.rx.dir - ray.ray.dir, ray.ry.dir - ray.ray.dir,
                                            lights, n, depth, rng, rtc_, gs,
                                            ts.materials[size_t(depth)], ts.grooveCounters,
                                            c.shadowRays);
