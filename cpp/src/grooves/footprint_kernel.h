@@ -65,8 +65,8 @@ struct FacetContribution {
   // point where the view rays that see each piece cross the surface's
   // plane. A groove crossing an elongated footprint off its centre is seen
   // along rays, and lit from points, half a pixel away from the centre's
-  // (grooved_shading.cpp). Not kept on the ground (seenWeight 0), which is
-  // shaded at the centre as the plain surface around it.
+  // (grooved_shading.cpp). Not kept on the ground (seenWeight 0): shading
+  // sees it through the rest of the footprint.
   Vec2d seenSum;
   double seenWeight = 0;
   Vec2d seenAt(const Vec2d& centre) const {

@@ -129,8 +129,22 @@ GroovedRadiance shadeGrooved(const Scene& scene, const GrooveSurface& surface,
   // on the other (docs/accuracy.md, stop 10). Each facet is therefore seen
   // along the ray through its own seen point (FacetContribution::seenSum),
   // the differential rays interpolated there, and lit from below that
-  // point; the ground stays at the centre, as the plain surface around it.
+  // point. The ground is seen through the rest of the footprint: the
+  // point that keeps the seen points' r_view-weighted mean at the centre
+  // (the footprint's own), so that a view or light varying linearly over
+  // the footprint sums to the centre's evaluation as before, whatever the
+  // grooves cover (with the ground at the centre and only the grooves
+  // moved, a joint under fig16's lamp in a top view shifted 0.6% of a
+  // pixel's light to its row neighbour). No groove facet: the centre, as
+  // the plain surface around it.
   const double det = si.duvdx.x * si.duvdy.y - si.duvdy.x * si.duvdx.y;
+  double groundView = 0;
+  Vec2d moment;  // sum over groove facets of r_view (seen point - centre)
+  for (const FacetContribution& f : scratch.facets) {
+    if (f.ground) groundView += f.rView;
+    else moment += (f.seenAt(si.uv) - si.uv) * f.rView;
+  }
+  const Vec2d groundOffset = groundView > 0 ? moment * (-1.0 / groundView) : Vec2d{};
   struct Seen {
     Vec3d wo;     // towards the viewer (world)
     Vec3d along;  // from si.p to where the view ray crosses the surface's plane
@@ -140,8 +154,8 @@ GroovedRadiance shadeGrooved(const Scene& scene, const GrooveSurface& surface,
   };
   const auto seenAt = [&](const FacetContribution* f) {
     Seen v{si.wo, Vec3d{}, si.uv, 1.0 / std::max(q.E.z, 1e-2), q.E};
-    if (!f || f->ground || !(std::abs(det) > 1e-300)) return v;
-    const Vec2d off = f->seenAt(si.uv) - si.uv;
+    if (!f || !(std::abs(det) > 1e-300)) return v;
+    const Vec2d off = f->ground ? groundOffset : f->seenAt(si.uv) - si.uv;
     // off = a duvdx + b duvdy: the footprint's own coordinates, |a|, |b| <= 1.
     const double a = std::clamp((off.x * si.duvdy.y - si.duvdy.x * off.y) / det, -1.0, 1.0);
     const double b = std::clamp((si.duvdx.x * off.y - off.x * si.duvdx.y) / det, -1.0, 1.0);
