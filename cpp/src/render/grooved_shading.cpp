@@ -78,8 +78,9 @@ GrooveQuery viewQuery(const SurfaceInteraction& si, const TextureFrame& frame) {
 GroovedRadiance shadeGrooved(const Scene& scene, const GrooveSurface& surface,
                              const GrooveSettings& settings, const EffectPlan& plan,
                              const SurfaceInteraction& si, const PixelFilter* filter,
-                             const Vec3d& ddx, const Vec3d& ddy, const LightSample* lights, int n, int bounces, Rng& rng,
-                             RTCScene rtc, GrooveScratch& scratch, FootprintMaterials& materials,
+                             const Vec3d& ddx, const Vec3d& ddy, const LightSample* lights,
+                             int n, int bounces, Rng& rng, RTCScene rtc,
+                             GrooveScratch& scratch, FootprintMaterials& materials,
                              GrooveCounters& counters, uint64_t& shadowRays) {
   GroovedRadiance out;
   const TextureFrame frame(si);
@@ -137,6 +138,7 @@ GroovedRadiance shadeGrooved(const Scene& scene, const GrooveSurface& surface,
   // moved, a joint under fig16's lamp in a top view shifted 0.6% of a
   // pixel's light to its row neighbour). No groove facet: the centre, as
   // the plain surface around it.
+  const double slope = 1.0 / std::max(q.E.z, 1e-2);  // the centre view ray's run per unit of height
   const double det = si.duvdx.x * si.duvdy.y - si.duvdy.x * si.duvdx.y;
   double groundView = 0;
   Vec2d moment;  // sum over groove facets of r_view (seen point - centre)
@@ -153,7 +155,7 @@ GroovedRadiance shadeGrooved(const Scene& scene, const GrooveSurface& surface,
     Vec3d E;      // wo in texture space
   };
   const auto seenAt = [&](const FacetContribution* f) {
-    Seen v{si.wo, Vec3d{}, si.uv, 1.0 / std::max(q.E.z, 1e-2), q.E};
+    Seen v{si.wo, Vec3d{}, si.uv, slope, q.E};
     if (!f || !(std::abs(det) > 1e-300)) return v;
     const Vec2d off = f->ground ? groundOffset : f->seenAt(si.uv) - si.uv;
     // off = a duvdx + b duvdy: the footprint's own coordinates, |a|, |b| <= 1.
@@ -169,7 +171,6 @@ GroovedRadiance shadeGrooved(const Scene& scene, const GrooveSurface& surface,
     v.slope = 1.0 / std::max(v.E.z, 1e-2);
     return v;
   };
-  const double slope = 1.0 / std::max(q.E.z, 1e-2);  // the centre view ray's run per unit of height
   // Shadows cast by the rest of the scene: a facet below the surface sends
   // its own shadow ray, from where the ray from its point towards the light
   // leaves the surface's plane, d / tan(elevation) from the footprint's

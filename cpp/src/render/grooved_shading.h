@@ -36,8 +36,9 @@ struct GroovedRadiance {
 GroovedRadiance shadeGrooved(const Scene& scene, const GrooveSurface& surface,
                              const GrooveSettings& settings, const EffectPlan& plan,
                              const SurfaceInteraction& si, const PixelFilter* filter,
-                             const Vec3d& ddx, const Vec3d& ddy, const LightSample* lights, int n, int bounces, Rng& rng,
-                             RTCScene rtc, GrooveScratch& scratch, FootprintMaterials& materials,
+                             const Vec3d& ddx, const Vec3d& ddy, const LightSample* lights,
+                             int n, int bounces, Rng& rng, RTCScene rtc,
+                             GrooveScratch& scratch, FootprintMaterials& materials,
                              GrooveCounters& counters, uint64_t& shadowRays);
 
 // The groove AOVs of a footprint, seen from the viewer (no lights).
