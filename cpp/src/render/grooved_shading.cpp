@@ -125,9 +125,9 @@ GroovedRadiance shadeGrooved(const Scene& scene, const GrooveSurface& surface,
   // (a grazing view: a pixel's footprint 3.6 times longer than wide at 16
   // degrees) is seen along rays up to half a pixel's angle away, and lit
   // from points up to half the footprint away; a narrow GGX lobe (alpha
-  // 0.09) turns by ~20% per degree there, so the glint of a lone scratch
-  // came out 5-12% off per pixel, bright on one side of its peak and dark
-  // on the other (docs/accuracy.md, stop 10). Each facet is therefore seen
+  // 0.09) changes by up to ~20% per degree the light turns, so the glint
+  // of a lone scratch came out 5-12% off per pixel, bright on one side of
+  // its peak and dark on the other (docs/accuracy.md, stop 10). Each facet is therefore seen
   // along the ray through its own seen point (FacetContribution::seenSum),
   // the differential rays interpolated there, and lit from below that
   // point. The ground is seen through the rest of the footprint: the
