@@ -175,6 +175,24 @@ void checkFootprint(const GrooveSurfaceInput& in, const GrooveSurface& s,
           "litOffset", f.litOffset);
     check(std::isfinite(f.rView) && f.rView >= 0, "r_view", f.rView);
     check(std::isfinite(f.height), "facet height", f.height);
+    // The point a groove facet is seen through lies in the footprint
+    // (grooved_shading.cpp evaluates its view ray and lights there).
+    const Vec2d seen = f.seenAt(q.F) - q.F;
+    check(std::isfinite(seen.x) && std::isfinite(seen.y), "seen point", seen.x);
+    // Inside it on footprints of sane size and place, not slivers: with
+    // hostile magnitudes (|F| 1e38, faces 1e77 wide) clipping keeps no
+    // precision and the point is only finite (shading clamps it into the
+    // footprint).
+    const double det = q.A1.x * q.A2.y - q.A2.x * q.A1.y;
+    const double n1 = length(q.A1), n2 = length(q.A2);
+    const bool sane = std::fabs(q.F.x) <= 1e3 && std::fabs(q.F.y) <= 1e3 && s.h + s.d <= 1e3 &&
+                      std::min(n1, n2) >= 1e-9 && std::max(n1, n2) <= 1e3;
+    if (sane && std::fabs(det) > 1e-3 * n1 * n2) {
+      const double a = (seen.x * q.A2.y - q.A2.x * seen.y) / det,
+                   b = (q.A1.x * seen.y - seen.x * q.A1.y) / det;
+      check(std::fabs(a) <= 1 + 1e-6 && std::fabs(b) <= 1 + 1e-6, "seen point off the footprint",
+            std::max(std::fabs(a), std::fabs(b)));
+    }
     const double len = length(f.normal);
     check(std::isfinite(len) && std::fabs(len - 1) < 1e-9, "normal length", len);
     sumView += f.rView;

@@ -158,9 +158,14 @@ GroovedRadiance shadeGrooved(const Scene& scene, const GrooveSurface& surface,
     Seen v{si.wo, Vec3d{}, si.uv, slope, q.E};
     if (!f || !(std::abs(det) > 1e-300)) return v;
     const Vec2d off = f->ground ? groundOffset : f->seenAt(si.uv) - si.uv;
-    // off = a duvdx + b duvdy: the footprint's own coordinates, |a|, |b| <= 1.
-    const double a = std::clamp((off.x * si.duvdy.y - si.duvdy.x * off.y) / det, -1.0, 1.0);
-    const double b = std::clamp((si.duvdx.x * off.y - off.x * si.duvdx.y) / det, -1.0, 1.0);
+    // off = a duvdx + b duvdy: the footprint's own coordinates, clamped to
+    // |a|, |b| <= 1 (a hostile footprint's clipping may leave its point
+    // anywhere, or not finite: the centre then).
+    double a = (off.x * si.duvdy.y - si.duvdy.x * off.y) / det;
+    double b = (si.duvdx.x * off.y - off.x * si.duvdx.y) / det;
+    if (!(std::isfinite(a) && std::isfinite(b))) return v;
+    a = std::clamp(a, -1.0, 1.0);
+    b = std::clamp(b, -1.0, 1.0);
     if (a == 0 && b == 0) return v;
     const Vec3d dir = ddx * a + ddy * b - si.wo;
     if (!(dot(dir, dir) > 0)) return v;
