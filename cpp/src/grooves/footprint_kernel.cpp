@@ -662,7 +662,11 @@ void accumulateFacet(GrooveScratch& s, size_t first, int64_t key, const Vec3d& n
     fc.heightWeight = add;
   }
   fc.rView += add;
-  if (key >= 0 && add > 0) {
+  // A piece seen through a degenerate footprint (axes collinear to ~1e-300:
+  // found by the fuzz target, cpp/fuzz/corpus/regress-seen-point-degenerate-
+  // footprint) has no seen point: it adds nothing to the mean, and a facet
+  // without any is seen through the centre.
+  if (key >= 0 && add > 0 && std::isfinite(seen.x) && std::isfinite(seen.y)) {
     fc.seenSum += seen * add;
     fc.seenWeight += add;
   }

@@ -70,7 +70,8 @@ struct FacetContribution {
   Vec2d seenSum;
   double seenWeight = 0;
   Vec2d seenAt(const Vec2d& centre) const {
-    return seenWeight > 0 ? seenSum * (1.0 / seenWeight) : centre;
+    // A quotient, not a reciprocal: a subnormal weight's reciprocal is inf.
+    return seenWeight > 0 ? Vec2d{seenSum.x / seenWeight, seenSum.y / seenWeight} : centre;
   }
 };
 
