@@ -192,7 +192,11 @@ void checkFootprint(const GrooveSurfaceInput& in, const GrooveSurface& s,
     // of its narrow half-axis past its side, not diagnosed further (shading
     // clamps it into the footprint); a view 1e-4 degrees from grazing is
     // 6e5 to 1.
+    // Grooves of sane width too: the seed-36 run's 3.4e41-wide flat profile
+    // (cpp/fuzz/corpus/regress-seen-point-huge-groove) left a seen point
+    // 1.8e9 footprints away, its clipping at ulps of 1e25.
     const bool sane = std::fabs(q.F.x) <= 1e3 && std::fabs(q.F.y) <= 1e3 && s.h + s.d <= 1e3 &&
+                      s.w <= 1e3 &&
                       std::min(n1, n2) >= 1e-9 && std::max(n1, n2) <= 1e3 &&
                       std::max(n1, n2) <= 1e6 * std::min(n1, n2);
     if (sane && std::fabs(det) > 1e-3 * n1 * n2) {
